@@ -1,0 +1,32 @@
+#include "agent/action_set.h"
+
+#include <algorithm>
+#include <cmath>
+#include <set>
+
+namespace amm {
+
+ActionSet::ActionSet(const ActionSetDef& def) {
+  std::set<double> offsets{0.0};
+  for (double s : def.translation_steps) {
+    offsets.insert(s);
+    offsets.insert(-s);
+  }
+  for (double x : offsets) {
+    for (double y : offsets) {
+      if (x == 0 && y == 0) continue;
+      for (double r : def.rotations_deg) {
+        actions_.push_back({{x, y}, deg2rad(r)});
+        reach_ = std::max(reach_, std::hypot(x, y));
+      }
+    }
+  }
+}
+
+Pose2 ActionSet::destination(const Pose2& from, const Pose2& frame, int a) const {
+  const Action& act = (*this)[a];
+  const Vec2 move = rotate(act.translation, frame.theta);
+  return {from.p + move, wrap_angle(std::atan2(move.y, move.x) + act.rotation)};
+}
+
+}  // namespace amm

@@ -1,0 +1,8 @@
+amm_module(core
+  rng.cpp
+  parallel.cpp
+  progress.cpp
+  cancel.cpp
+  atomic_file.cpp
+  text.cpp)
+target_link_libraries(amm_core PUBLIC Threads::Threads)

@@ -1,0 +1,25 @@
+// Small text helpers shared by the loaders and writers.
+//
+// Promise: number formatting is locale-independent and fixed ("%.6f" style), so
+// outputs are byte-identical across runs; parsing is strict (the whole field must be a
+// number).
+#pragma once
+
+#include <optional>
+#include <string>
+#include <string_view>
+#include <vector>
+
+namespace amm {
+
+std::string format_fixed(double v, int decimals = 6);
+std::string_view trim(std::string_view s);
+std::vector<std::string_view> split(std::string_view s, char sep);
+std::optional<double> parse_double(std::string_view s);
+std::optional<long long> parse_int(std::string_view s);
+std::size_t edit_distance(std::string_view a, std::string_view b);
+// The candidate closest to `word` by edit distance, if close enough to be a likely typo.
+std::optional<std::string> closest_match(std::string_view word, const std::vector<std::string>& candidates);
+std::string json_escape(std::string_view s);
+
+}  // namespace amm

@@ -1,0 +1,61 @@
+// Scenario files (SPEC 9): a strict YAML loader that fills each module's config struct.
+//
+// Promise: load_scenario_*() either returns a complete, range-checked Scenario or throws
+// ScenarioError whose message is one line "FILE:LINE:COL: what was wrong, what was
+// expected" (an unknown key names the closest known key). Overrides ("key.path=value",
+// the CLI's --set) are applied to the YAML tree before validation, so they are checked
+// exactly like the file; an error in one names "--set key.path=value". Sizes that would
+// exhaust memory are rejected. to_yaml() writes a scenario that loads back equal.
+#pragma once
+
+#include <cstdint>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include "agent/action_set.h"
+#include "agent/episode.h"
+#include "sim/environment.h"
+#include "sim/layout.h"
+#include "sim/robot.h"
+
+namespace amm {
+
+struct OutputDef {
+  std::string dir;   // default: out/<scenario name>
+  int episodes = 1;  // episode figures/videos per layout and method (render issue)
+};
+
+struct Scenario {
+  std::string name = "quick";
+  std::uint64_t seed = 1;
+  std::vector<LayoutDef> layouts;  // at least one; names unique
+  DomainShiftDef domain_shift;
+  RobotDef robot;
+  EpisodeDef episode;
+  ActionSetDef actions;
+  std::vector<std::string> methods{"random"};
+  OutputDef output;
+
+  // The episode setup for one of this scenario's layouts.
+  EpisodeSetup episode_setup(const LayoutDef& layout) const;
+};
+
+struct ScenarioError : std::runtime_error {
+  using std::runtime_error::runtime_error;
+};
+
+// Methods the runner knows today (grows with the NNQL issue).
+const std::vector<std::string>& known_methods();
+
+Scenario load_scenario_file(const std::string& path, const std::vector<std::string>& overrides = {});
+// `origin` names the text in messages and is the base for relative file paths.
+Scenario load_scenario_text(const std::string& text, const std::string& origin,
+                            const std::vector<std::string>& overrides = {});
+// The built-in quick scenario (the text of scenarios/quick.yaml, compiled in).
+Scenario builtin_scenario(const std::vector<std::string>& overrides = {});
+const std::string& builtin_scenario_text();
+
+std::string to_yaml(const Scenario& s);
+
+}  // namespace amm

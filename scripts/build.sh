@@ -1,0 +1,15 @@
+#!/usr/bin/env bash
+# Configures and builds amm: scripts/build.sh [BUILD_DIR] [extra cmake arguments...]
+# Default BUILD_DIR is build/ (Release). Uses Ninja when present, 2 jobs unless JOBS is set.
+set -euo pipefail
+cd "$(dirname "$0")/.."
+dir="${1:-build}"
+shift || true
+gen=()
+if command -v ninja >/dev/null 2>&1; then gen=(-G Ninja); fi
+if [ ! -f "$dir/CMakeCache.txt" ]; then
+  cmake -S . -B "$dir" "${gen[@]}" -DCMAKE_BUILD_TYPE=Release "$@"
+elif [ $# -gt 0 ]; then
+  cmake -S . -B "$dir" "$@"
+fi
+cmake --build "$dir" -j "${JOBS:-2}"

@@ -1,0 +1,48 @@
+#include "sim/environment.h"
+
+#include <cmath>
+
+namespace amm {
+
+void apply_domain_shift(PoleMap& map, int ops, const Box& region, double appearance_probability, Rng& rng) {
+  for (int i = 0; i < ops; ++i) {
+    const bool appear = rng.bernoulli(appearance_probability) || map.empty();
+    if (appear) {
+      const double x = rng.uniform(region.lo.x, region.hi.x);
+      const double y = rng.uniform(region.lo.y, region.hi.y);
+      map.poles.push_back({static_cast<float>(x), static_cast<float>(y)});
+    } else {
+      map.poles.erase(map.poles.begin() + static_cast<std::ptrdiff_t>(rng.below(map.size())));
+    }
+  }
+}
+
+EnvironmentSet::EnvironmentSet(PoleMap prototype, DomainShiftDef def, std::uint64_t seed, double appearance_margin)
+    : prototype_(std::move(prototype)), def_(def), seed_(seed), region_(prototype_.bounds().grown(appearance_margin)) {}
+
+Environment EnvironmentSet::train(int k) const {
+  Rng rng = Rng::stream(seed_, "train-env", static_cast<std::uint64_t>(k));
+  Environment env{prototype_, -1};
+  const int ops = static_cast<int>(std::lround(def_.train_change_fraction * static_cast<double>(prototype_.size())));
+  apply_domain_shift(env.map, ops, region_, def_.appearance_probability, rng);
+  env.map.poles.shrink_to_fit();
+  return env;
+}
+
+int EnvironmentSet::test_source(int k) const {
+  Rng rng = Rng::stream(seed_, "test-env-source", static_cast<std::uint64_t>(k));
+  return static_cast<int>(rng.below(static_cast<std::uint64_t>(def_.train_environments)));
+}
+
+Environment EnvironmentSet::test(int k) const {
+  const int source = test_source(k);
+  Environment env = train(source);
+  env.source = source;
+  Rng rng = Rng::stream(seed_, "test-env", static_cast<std::uint64_t>(k));
+  const int ops = static_cast<int>(std::lround(def_.test_change_fraction * static_cast<double>(env.map.size())));
+  apply_domain_shift(env.map, ops, region_, def_.appearance_probability, rng);
+  env.map.poles.shrink_to_fit();
+  return env;
+}
+
+}  // namespace amm

@@ -1,0 +1,60 @@
+// Layout prototypes (SPEC 3): circular park, pole-lined road, rectangular parking lot,
+// or a map read from a CSV file.
+//
+// Promise: a prototype is a pure function of (LayoutDef, seed): the same def and seed
+// give the same poles, bit for bit.
+#pragma once
+
+#include <stdexcept>
+#include <string>
+
+#include "core/rng.h"
+#include "sim/pole_map.h"
+
+namespace amm {
+
+enum class LayoutType { Circular, Road, Rectangular, File };
+const char* layout_type_name(LayoutType t);
+
+struct LayoutDef {
+  // Label used in outputs (curves.csv, summary.json); defaults to the type name.
+  std::string name = "circular";
+  LayoutType type = LayoutType::Circular;
+
+  // circular: pole i at angle (i + r_i) * 2*pi / count on a circle, r_i ~ U[0,1).
+  Vec2 center{500, 500};
+  double radius = 40;  // m
+  int count = 100;
+
+  // road: first pole at road_start, then x_i = x_{i-1} + r * spacing until x > road_end_x.
+  Vec2 road_start{0, 500};
+  double road_end_x = 1000;
+
+  // rectangular: the same incremental rule along the perimeter of [rect_min, rect_max],
+  // counter-clockwise from rect_min.
+  Vec2 rect_min{400, 400};
+  Vec2 rect_max{600, 600};
+
+  // road and rectangular: the increment is r * spacing, r ~ U[0,1) (ΔL, m).
+  double spacing = 1.0;
+
+  // file: CSV with `x,y` per line, header optional; relative paths are resolved by the
+  // scenario loader against the scenario file's folder.
+  std::string file;
+
+  double pole_radius = 0.1;  // m, every pole
+};
+
+struct LayoutError : std::runtime_error {
+  using std::runtime_error::runtime_error;
+};
+
+// Builds the prototype. Throws LayoutError (naming file and line) for a bad CSV.
+PoleMap make_prototype(const LayoutDef& def, Rng& rng);
+
+// Reads `x,y` lines (an optional header line of non-numbers first; blank lines and
+// lines starting with '#' skipped). Throws LayoutError "FILE:LINE: ..." on bad input.
+PoleMap read_pole_csv(const std::string& path);
+PoleMap parse_pole_csv(const std::string& text, const std::string& name);
+
+}  // namespace amm

@@ -1,0 +1,32 @@
+// Odometry: the robot's own estimate of its motion (SPEC 3).
+//
+// Promise: the estimate lives in the odometry frame (the true pose at t = 0 is its
+// origin); with zero noise it equals the true pose expressed in that frame exactly.
+// Noise per move: translation std = translation_noise * distance moved, rotation std
+// = rotation_noise_deg, drawn from the caller's Rng.
+#pragma once
+
+#include "core/rng.h"
+#include "sim/geometry.h"
+
+namespace amm {
+
+struct OdometryDef {
+  double translation_noise = 0.0;   // std dev per metre moved (fraction)
+  double rotation_noise_deg = 0.0;  // std dev per move (degrees)
+};
+
+class Odometry {
+ public:
+  explicit Odometry(const OdometryDef& def) : def_(def) {}
+  void reset() { estimate_ = Pose2{}; }
+  // The robot moved from true pose `from` to `to`.
+  void move(const Pose2& from, const Pose2& to, Rng& rng);
+  const Pose2& estimate() const { return estimate_; }
+
+ private:
+  OdometryDef def_;
+  Pose2 estimate_;
+};
+
+}  // namespace amm

@@ -1,0 +1,25 @@
+find_package(GTest REQUIRED)
+include(GoogleTest)
+
+# amm_test(NAME SOURCES... LIBS ... [CLI]): one test program per module; CLI tests get
+# the path of the `amm` program in AMM_BIN.
+function(amm_test name)
+  cmake_parse_arguments(T "CLI" "" "SOURCES;LIBS" ${ARGN})
+  add_executable(${name} ${T_SOURCES})
+  target_link_libraries(${name} PRIVATE ${T_LIBS} GTest::gtest_main)
+  target_compile_definitions(${name} PRIVATE
+    AMM_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+    AMM_SHARED_DATA_DIR="${PROJECT_SOURCE_DIR}/../shared/data")
+  if(T_CLI)
+    add_dependencies(${name} amm)
+    gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES ENVIRONMENT "AMM_BIN=$<TARGET_FILE:amm>")
+  else()
+    gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60)
+  endif()
+endfunction()
+
+amm_test(core_test SOURCES core_test.cpp LIBS amm::core)
+amm_test(sim_test SOURCES sim_layout_test.cpp sim_range_finder_test.cpp LIBS amm::sim box2d::box2d)
+amm_test(agent_test SOURCES agent_episode_test.cpp LIBS amm::agent)
+amm_test(scenario_test SOURCES scenario_test.cpp LIBS amm::eval)
+amm_test(experiment_test SOURCES experiment_test.cpp cli_test.cpp LIBS amm::eval CLI)

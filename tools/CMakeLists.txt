@@ -1,0 +1,12 @@
+add_executable(amm amm.cpp cli_env.cpp bench.cpp)
+target_link_libraries(amm PRIVATE amm::eval CLI11::CLI11)
+target_compile_definitions(amm PRIVATE AMM_VERSION="${PROJECT_VERSION}")
+set_target_properties(amm PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})
+
+if(AMM_BUILD_BENCHMARKS)
+  find_package(benchmark REQUIRED)
+  add_executable(amm_bench_sim benchmarks/sim_bench.cpp)
+  target_link_libraries(amm_bench_sim PRIVATE amm::agent benchmark::benchmark)
+  target_compile_definitions(amm_bench_sim PRIVATE AMM_SHARED_DATA_DIR="${PROJECT_SOURCE_DIR}/../shared/data")
+  set_target_properties(amm_bench_sim PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})
+endif()

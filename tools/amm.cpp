@@ -1,0 +1,194 @@
+// The `amm` command-line program: argument parsing and calls into eval/ (SPEC 9).
+#include <CLI/CLI.hpp>
+#include <cstdio>
+#include <filesystem>
+#include <iostream>
+
+#include "core/atomic_file.h"
+#include "core/cancel.h"
+#include "core/progress.h"
+#include "core/text.h"
+#include "eval/experiment.h"
+#include "sim/layout.h"
+#include "sim/range_finder.h"
+#include "sim/world.h"
+#include "tools/bench.h"
+#include "tools/cli_env.h"
+
+namespace {
+
+using namespace amm;
+
+struct Common {
+  std::vector<std::string> sets;
+  int threads = 0;
+  bool quiet = false;
+};
+
+void add_common(CLI::App* cmd, Common& c) {
+  cmd->add_option("--set", c.sets, "Override one scenario value, KEY.PATH=VALUE (repeatable)");
+}
+
+Scenario load(const std::string& path, const Common& c) {
+  return path.empty() ? builtin_scenario(c.sets) : load_scenario_file(path, c.sets);
+}
+
+int cmd_validate(const std::vector<std::string>& files, const Common& c) {
+  int status = 0;
+  for (const std::string& f : files) {
+    try {
+      load_scenario_file(f, c.sets);
+      std::cout << "ok " << f << "\n";
+    } catch (const ScenarioError& e) {
+      std::cerr << "amm: " << e.what() << "\n";
+      status = 2;
+    }
+  }
+  return status;
+}
+
+int cmd_poles(const std::string& scenario, const std::string& env, const std::string& layout, const Common& c) {
+  const Scenario s = load(scenario, c);
+  const LayoutDef& l = pick_layout(s, layout);
+  const EnvRef ref = parse_env_ref(env, s.domain_shift);
+  const PoleMap map = resolve_env(make_environment_set(s, l), ref);
+  std::string out = "pole,x,y\n";
+  for (std::size_t i = 0; i < map.size(); ++i) {
+    out += std::to_string(i) + "," + format_fixed(map.poles[i].x) + "," + format_fixed(map.poles[i].y) + "\n";
+  }
+  std::cout << out;
+  return 0;
+}
+
+int cmd_scan(const std::string& scenario, const std::string& env, const std::string& pose_text,
+             const std::string& layout, const Common& c) {
+  const Scenario s = load(scenario, c);
+  const LayoutDef& l = pick_layout(s, layout);
+  const EnvRef ref = parse_env_ref(env, s.domain_shift);
+  const Pose2 pose = parse_pose(pose_text);
+  const PoleMap map = resolve_env(make_environment_set(s, l), ref);
+  World world(map, WorldDef{l.pole_radius, s.robot.radius});
+  std::vector<int> inside;
+  world.poles_near(pose.p, l.pole_radius, inside);
+  if (!inside.empty()) throw UsageError("--pose lies inside pole " + std::to_string(inside.front()));
+  world.set_robot(pose);
+  const RangeFinder orf(s.robot.orf);
+  Scan scan;
+  orf.cast(world, pose, scan);
+  Rng rng = Rng::stream(s.seed, "cli-scan", 0);
+  orf.corrupt(scan, rng);
+  std::string out = "ray,angle_deg,range,hit_x,hit_y,pole\n";
+  for (int k = 0; k < scan.rays(); ++k) {
+    const Vec2 e = scan.end_point(k);
+    out += std::to_string(k) + "," + format_fixed(rad2deg(scan.angle(k))) + "," +
+           format_fixed(scan.range[static_cast<std::size_t>(k)]) + "," + format_fixed(e.x) + "," +
+           format_fixed(e.y) + "," + std::to_string(scan.pole[static_cast<std::size_t>(k)]) + "\n";
+  }
+  std::cout << out;
+  return 0;
+}
+
+int cmd_run(const std::string& scenario, std::string out_dir, const Common& c) {
+  const Scenario s = load(scenario, c);
+  if (out_dir.empty()) out_dir = s.output.dir.empty() ? "out/" + s.name : s.output.dir;
+  const ExperimentResult r = run_experiment(s, RunOptions{c.threads});
+  write_outputs(out_dir, s, r);
+  if (!c.quiet) {
+    std::fprintf(stderr, "wrote %s/{scenario.yaml,curves.csv,summary.json} in %.2f s\n", out_dir.c_str(),
+                 r.total_seconds);
+    for (const MethodCurve& curve : r.curves) {
+      std::fprintf(stderr, "  %-14s %-22s detected %6.2f%% at t=%zu\n", curve.layout.c_str(), curve.method.c_str(),
+                   curve.detected_pct.back(), curve.detected_pct.size() - 1);
+    }
+  }
+  return 0;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app{"amm: active map-matching simulator and learning engine"};
+  app.set_version_flag("--version", std::string("amm ") + AMM_VERSION);
+  app.require_subcommand(1);
+  Common common;
+  app.add_option("--threads", common.threads, "Worker threads (0 = all cores); results do not depend on it")
+      ->check(CLI::Range(0, 1024));
+  app.add_flag("--quiet,-q", common.quiet, "No progress output");
+
+  std::vector<std::string> validate_files;
+  auto* validate = app.add_subcommand("validate", "Check scenario files; prints 'ok FILE' for each valid one");
+  validate->add_option("files", validate_files, "Scenario files")->required();
+  add_common(validate, common);
+
+  std::string scenario, env = "prototype", pose, layout, out_dir;
+  auto* poles = app.add_subcommand("poles", "Print an environment's poles as CSV (pole,x,y)");
+  poles->add_option("scenario", scenario, "Scenario file")->required();
+  poles->add_option("--env", env, "prototype, train:K, test:K or source:K")->capture_default_str();
+  poles->add_option("--layout", layout, "Layout name (default: the scenario's first)");
+  add_common(poles, common);
+
+  auto* scan = app.add_subcommand("scan", "One ORF scan as CSV (ray,angle_deg,range,hit_x,hit_y,pole)");
+  scan->add_option("scenario", scenario, "Scenario file")->required();
+  scan->add_option("--env", env, "prototype, train:K, test:K or source:K")->capture_default_str();
+  scan->add_option("--pose", pose, "X,Y,THETA_DEG in the world frame")->required();
+  scan->add_option("--layout", layout, "Layout name (default: the scenario's first)");
+  add_common(scan, common);
+
+  auto* run = app.add_subcommand("run", "Run a whole experiment (default: the built-in quick scenario)");
+  run->add_option("scenario", scenario, "Scenario file");
+  run->add_option("--out", out_dir, "Output folder (default: output.dir, else out/<scenario name>)");
+  run->add_option("--threads", common.threads, "Worker threads (0 = all cores)")->check(CLI::Range(0, 1024));
+  add_common(run, common);
+
+  BenchOptions bench_options;
+  auto* bench = app.add_subcommand("bench", "Measure the simulator against its baselines (same run)");
+  bench->add_option("--scans", bench_options.scans, "Scans per layout and implementation")
+      ->check(CLI::Range(1, 10000000));
+  bench->add_option("--episodes", bench_options.episodes, "Random-policy episodes")->check(CLI::Range(1, 1000000));
+  bench->add_option("--poles-csv", bench_options.pole_csv, "Also measure a real pole map (x,y CSV)");
+
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::CallForHelp& e) {
+    return app.exit(e);
+  } catch (const CLI::CallForAllHelp& e) {
+    return app.exit(e);
+  } catch (const CLI::CallForVersion& e) {
+    return app.exit(e);
+  } catch (const CLI::ParseError& e) {
+    std::cerr << "amm: " << e.what() << " (see amm --help)\n";
+    return 2;
+  }
+
+  install_interrupt_handler();
+  if (common.quiet) set_progress_mode(ProgressMode::Off);
+  try {
+    if (*validate) return cmd_validate(validate_files, common);
+    if (*poles) return cmd_poles(scenario, env, layout, common);
+    if (*scan) return cmd_scan(scenario, env, pose, layout, common);
+    if (*run) return cmd_run(scenario, out_dir, common);
+    if (*bench) return run_bench(bench_options);
+  } catch (const Cancelled&) {
+    std::cerr << "amm: interrupted; finished outputs were kept, nothing partial was written\n";
+    return 130;
+  } catch (const ScenarioError& e) {
+    std::cerr << "amm: " << e.what() << "\n";
+    return 2;
+  } catch (const UsageError& e) {
+    std::cerr << "amm: " << e.what() << "\n";
+    return 2;
+  } catch (const LayoutError& e) {
+    std::cerr << "amm: " << e.what() << "\n";
+    return 2;
+  } catch (const EpisodeError& e) {
+    std::cerr << "amm: " << e.what() << "\n";
+    return 2;
+  } catch (const IoError& e) {
+    std::cerr << "amm: " << e.what() << "\n";
+    return 2;
+  } catch (const std::exception& e) {
+    std::cerr << "amm: error: " << e.what() << "\n";
+    return 1;
+  }
+  return 2;
+}

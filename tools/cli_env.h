@@ -1,0 +1,29 @@
+// Parsing of the command line's environment and pose arguments.
+#pragma once
+
+#include <string>
+
+#include "eval/scenario.h"
+#include "sim/environment.h"
+
+namespace amm {
+
+struct UsageError : std::runtime_error {
+  using std::runtime_error::runtime_error;
+};
+
+// "prototype", "train:K", "test:K" or "source:K" (the a-priori map of test environment K).
+struct EnvRef {
+  enum Kind { Prototype, Train, Test, Source } kind = Prototype;
+  int index = 0;
+};
+EnvRef parse_env_ref(const std::string& text, const DomainShiftDef& def);
+PoleMap resolve_env(const EnvironmentSet& set, const EnvRef& ref);
+
+// "X,Y,THETA_DEG" (theta in degrees).
+Pose2 parse_pose(const std::string& text);
+
+// The layout named `name`, or the scenario's first layout when `name` is empty.
+const LayoutDef& pick_layout(const Scenario& s, const std::string& name);
+
+}  // namespace amm
