@@ -1,5 +1,11 @@
 amm_module(agent
   action_set.cpp
+  local_map.cpp
+  ics.cpp
+  descriptor.cpp
+  perception.cpp
+  state_index.cpp
+  nnql.cpp
   random_planner.cpp
   episode.cpp)
-target_link_libraries(amm_agent PUBLIC amm::sim amm::core)
+target_link_libraries(amm_agent PUBLIC amm::sim amm::vpr amm::core)

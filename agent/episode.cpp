@@ -3,6 +3,7 @@
 #include <cmath>
 #include <string>
 
+#include "agent/perception.h"
 #include "sim/odometry.h"
 
 namespace amm {
@@ -49,6 +50,7 @@ EpisodeTrace run_episode(const PoleMap& map, const EpisodeSetup& setup, Planner&
   const RangeFinder orf(setup.robot.orf);
   const ActionSet actions(setup.actions);
   const double range = setup.robot.orf.max_range;
+  Perception perception(setup.perception);
 
   EpisodeTrace trace;
   trace.pole_count = world.pole_count();
@@ -59,29 +61,39 @@ EpisodeTrace run_episode(const PoleMap& map, const EpisodeSetup& setup, Planner&
   Odometry odometry(setup.robot.odometry);
   std::vector<std::uint8_t> detected(map.size(), 0);
   int detected_count = 0;
-
   Scan scan;
-  orf.cast(world, pose, scan);
-  orf.corrupt(scan, rng);
-  detected_count += detect(scan, detected);
-  trace.steps.push_back({pose, odometry.estimate(), -1, detected_count, detected_count, 0});
-  if (observer) observer->on_step(0, world, scan, trace.steps.back());
-
-  planner.begin_episode();
   std::vector<std::uint8_t> executable(static_cast<std::size_t>(actions.size()));
   std::vector<int> near;
   std::vector<Vec2> near_detected;
   std::vector<Pose2> destinations(static_cast<std::size_t>(actions.size()));
-  for (int t = 1; t <= setup.episode.steps; ++t) {
+
+  // Observe at the current pose; returns the newly detected poles.
+  auto observe = [&]() {
+    orf.cast(world, pose, scan);
+    orf.corrupt(scan, rng);
+    if (setup.perceive) perception.update(scan, odometry.estimate());
+    const int fresh = detect(scan, detected);
+    detected_count += fresh;
+    return fresh;
+  };
+  // The executable actions from the current pose, in the current action frame.
+  auto plan_context = [&](int t) {
+    // The action frame: the ICS (or the robot's frame), known to the robot relative to
+    // itself, so it is placed in the world through the true pose.
+    Pose2 frame = pose;
+    if (setup.perceive) {
+      const Pose2& odo = odometry.estimate();
+      frame.theta = wrap_angle(pose.theta + perception.frame().theta - odo.theta);
+    }
     // Detected poles that could be within range of some destination.
-    world.poles_near(pose.p, actions.reach() + range, near);
+    world.poles_near(pose.p, actions.reach() + range, near, /*sorted=*/false);
     near_detected.clear();
     for (const int id : near) {
       if (detected[static_cast<std::size_t>(id)]) near_detected.push_back(world.pole(id));
     }
     int count = 0;
     for (int a = 0; a < actions.size(); ++a) {
-      const Pose2 dest = actions.destination(pose, pose, a);
+      const Pose2 dest = actions.destination(pose, frame, a);
       destinations[static_cast<std::size_t>(a)] = dest;
       bool sees = false;
       for (const Vec2& q : near_detected) {
@@ -94,10 +106,25 @@ EpisodeTrace run_episode(const PoleMap& map, const EpisodeSetup& setup, Planner&
       executable[static_cast<std::size_t>(a)] = ok;
       count += ok;
     }
+    PlanContext ctx;
+    ctx.step = t;
+    ctx.executable = &executable;
+    ctx.executable_count = count;
+    ctx.code = perception.code();
+    ctx.perception = setup.perceive ? &perception : nullptr;
+    return ctx;
+  };
 
+  const int first = observe();
+  trace.steps.push_back({pose, odometry.estimate(), -1, first, detected_count, 0});
+  if (observer) observer->on_step(0, world, scan, perception, trace.steps.back());
+
+  planner.begin_episode();
+  for (int t = 1; t <= setup.episode.steps; ++t) {
+    const PlanContext ctx = plan_context(t);
     int chosen = -1;
-    if (count > 0) {
-      chosen = planner.choose(PlanContext{t, &executable, count}, rng);
+    if (ctx.executable_count > 0) {
+      chosen = planner.choose(ctx, rng);
       if (chosen < 0 || chosen >= actions.size() || !executable[static_cast<std::size_t>(chosen)]) {
         throw EpisodeError("planner '" + planner.name() + "' chose action " + std::to_string(chosen) +
                            ", which is not executable at step " + std::to_string(t));
@@ -107,14 +134,12 @@ EpisodeTrace run_episode(const PoleMap& map, const EpisodeSetup& setup, Planner&
       pose = dest;
       world.set_robot(pose);
     }
-    orf.cast(world, pose, scan);
-    orf.corrupt(scan, rng);
-    const int reward = detect(scan, detected);
-    detected_count += reward;
+    const int reward = observe();
     if (chosen >= 0) planner.observe(chosen, reward);
-    trace.steps.push_back({pose, odometry.estimate(), chosen, reward, detected_count, count});
-    if (observer) observer->on_step(t, world, scan, trace.steps.back());
+    trace.steps.push_back({pose, odometry.estimate(), chosen, reward, detected_count, ctx.executable_count});
+    if (observer) observer->on_step(t, world, scan, perception, trace.steps.back());
   }
+  planner.end_episode();
   return trace;
 }
 

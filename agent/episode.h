@@ -13,6 +13,7 @@
 #include <vector>
 
 #include "agent/action_set.h"
+#include "agent/perception.h"
 #include "agent/planner.h"
 #include "core/rng.h"
 #include "sim/pole_map.h"
@@ -34,6 +35,10 @@ struct EpisodeSetup {
   RobotDef robot;
   ActionSetDef actions;
   EpisodeDef episode;
+  PerceptionDef perception;  // the agent's local map, ICS and descriptor
+  // Run the perception pipeline every step (the ICS mode also sets the action frame:
+  // mode none = the robot's frame). Off only for pure simulator measurements.
+  bool perceive = true;
 };
 
 struct EpisodeStep {
@@ -57,7 +62,8 @@ struct EpisodeTrace {
 class EpisodeObserver {
  public:
   virtual ~EpisodeObserver() = default;
-  virtual void on_step(int t, const World& world, const Scan& scan, const EpisodeStep& step) = 0;
+  virtual void on_step(int t, const World& world, const Scan& scan, const Perception& perception,
+                       const EpisodeStep& step) = 0;
 };
 
 struct EpisodeError : std::runtime_error {

@@ -1,8 +1,9 @@
 // The planner interface: users plug their own NBV policy in here (SPEC 4, 6).
 //
-// Promise to planners: choose() is called once per step with the executable actions
-// marked; it must return the index of an executable action (the episode checks), and
-// may draw randomness only from the Rng it is given, so episodes are reproducible.
+// Promise to planners: choose() is called once per step that has an executable action,
+// with them marked; it must return the index of an executable action (the episode
+// checks), and may draw randomness only from the Rng it is given, so episodes are
+// reproducible.
 #pragma once
 
 #include <cstdint>
@@ -13,10 +14,15 @@
 
 namespace amm {
 
+class Perception;
+
+// What a planner sees before it chooses the action of step `step`.
 struct PlanContext {
   int step = 0;  // 1..T
   const std::vector<std::uint8_t>* executable = nullptr;  // one flag per action
   int executable_count = 0;
+  std::uint64_t code = 0;                 // the local map descriptor (LMD)
+  const Perception* perception = nullptr; // local map and ICS (null when not perceiving)
 };
 
 class Planner {
@@ -26,8 +32,11 @@ class Planner {
   virtual void begin_episode() {}
   // Called only when at least one action is executable.
   virtual int choose(const PlanContext& ctx, Rng& rng) = 0;
-  // The outcome of the chosen action: the reward (newly detected poles).
+  // The outcome of the chosen action: the reward (newly detected poles). The next
+  // state arrives with the next choose() (a step with nothing executable is skipped:
+  // the robot stays and no action is observed), or end_episode() after the last step.
   virtual void observe(int /*action*/, double /*reward*/) {}
+  virtual void end_episode() {}
 };
 
 // Uniform over the executable actions.

@@ -4,5 +4,6 @@ amm_module(core
   progress.cpp
   cancel.cpp
   atomic_file.cpp
-  text.cpp)
+  text.cpp
+  binary_io.cpp)
 target_link_libraries(amm_core PUBLIC Threads::Threads)

@@ -52,13 +52,13 @@ class RuleChecker final : public EpisodeObserver {
   RuleChecker(const PoleMap& map, const EpisodeSetup& setup) : map_(map), setup_(setup), actions_(setup.actions) {
     detected_.assign(map.size(), 0);
   }
-  void on_step(int t, const World&, const Scan& scan, const EpisodeStep& step) override {
+  void on_step(int t, const World&, const Scan& scan, const Perception& perception, const EpisodeStep& step) override {
     if (t > 0) {
       // Recompute the executable actions at the previous pose with the detections so far.
       int count = 0;
       bool chosen_ok = step.action < 0;
       for (int a = 0; a < actions_.size(); ++a) {
-        const Pose2 dest = actions_.destination(prev_, prev_, a);
+        const Pose2 dest = actions_.destination(prev_, prev_frame_, a);
         bool free = true, sees = false;
         for (std::size_t i = 0; i < map_.size(); ++i) {
           const double d = (map_.poles[i].pos() - dest.p).norm();
@@ -82,6 +82,8 @@ class RuleChecker final : public EpisodeObserver {
     }
     EXPECT_EQ(fresh, step.reward);
     prev_ = step.pose;
+    // The action frame: the perception's frame placed through the true pose.
+    prev_frame_ = {step.pose.p, step.pose.theta + perception.frame().theta - step.odometry.theta};
     ++steps_;
   }
   int steps_ = 0;
@@ -91,7 +93,7 @@ class RuleChecker final : public EpisodeObserver {
   EpisodeSetup setup_;
   ActionSet actions_;
   std::vector<std::uint8_t> detected_;
-  Pose2 prev_;
+  Pose2 prev_, prev_frame_;
 };
 
 PoleMap layout_map(LayoutType t, std::uint64_t seed) {
@@ -104,10 +106,12 @@ PoleMap layout_map(LayoutType t, std::uint64_t seed) {
 }  // namespace
 
 TEST(Episode, RandomPolicyFollowsTheRules) {
-  for (LayoutType t : {LayoutType::Circular, LayoutType::Road, LayoutType::Rectangular}) {
+  for (LayoutType t : {LayoutType::Circular, LayoutType::Road, LayoutType::Rectangular})
+  for (IcsMode mode : {IcsMode::None, IcsMode::AxisOrigin}) {
     const PoleMap map = layout_map(t, 3);
     EpisodeSetup setup;
     setup.episode.steps = 40;
+    setup.perception.ics.mode = mode;
     RandomPlanner planner;
     RuleChecker checker(map, setup);
     Rng start(1), rng(2);

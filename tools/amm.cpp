@@ -8,6 +8,7 @@
 #include "core/cancel.h"
 #include "core/progress.h"
 #include "core/text.h"
+#include "agent/perception.h"
 #include "eval/experiment.h"
 #include "sim/layout.h"
 #include "sim/range_finder.h"
@@ -66,17 +67,7 @@ int cmd_scan(const std::string& scenario, const std::string& env, const std::str
   const LayoutDef& l = pick_layout(s, layout);
   const EnvRef ref = parse_env_ref(env, s.domain_shift);
   const Pose2 pose = parse_pose(pose_text);
-  const PoleMap map = resolve_env(make_environment_set(s, l), ref);
-  World world(map, WorldDef{l.pole_radius, s.robot.radius});
-  std::vector<int> inside;
-  world.poles_near(pose.p, l.pole_radius, inside);
-  if (!inside.empty()) throw UsageError("--pose lies inside pole " + std::to_string(inside.front()));
-  world.set_robot(pose);
-  const RangeFinder orf(s.robot.orf);
-  Scan scan;
-  orf.cast(world, pose, scan);
-  Rng rng = Rng::stream(s.seed, "cli-scan", 0);
-  orf.corrupt(scan, rng);
+  const Scan scan = scan_at(s, l, resolve_env(make_environment_set(s, l), ref), pose);
   std::string out = "ray,angle_deg,range,hit_x,hit_y,pole\n";
   for (int k = 0; k < scan.rays(); ++k) {
     const Vec2 e = scan.end_point(k);
@@ -85,6 +76,38 @@ int cmd_scan(const std::string& scenario, const std::string& env, const std::str
            format_fixed(e.y) + "," + std::to_string(scan.pole[static_cast<std::size_t>(k)]) + "\n";
   }
   std::cout << out;
+  return 0;
+}
+
+IcsMode parse_ics_mode(const std::string& text) {
+  for (IcsMode m : {IcsMode::None, IcsMode::Axis, IcsMode::AxisOrigin}) {
+    if (text == ics_mode_name(m)) return m;
+  }
+  throw UsageError("--ics: expected none, axis or axis+origin, got '" + text + "'");
+}
+
+int cmd_describe(const std::string& scenario, const std::string& env, const std::string& pose_text,
+                 const std::string& layout, const std::string& ics, const Common& c) {
+  const Scenario s = load(scenario, c);
+  const LayoutDef& l = pick_layout(s, layout);
+  const EnvRef ref = parse_env_ref(env, s.domain_shift);
+  const Pose2 pose = parse_pose(pose_text);
+  const IcsMode mode = parse_ics_mode(ics);
+  const Scan scan = scan_at(s, l, resolve_env(make_environment_set(s, l), ref), pose);
+  // A fresh local map: the odometry frame is the pose itself.
+  PerceptionDef def = s.episode_setup(l).perception;
+  def.ics.mode = mode;
+  Perception perception(def);
+  perception.update(scan, Pose2{});
+  const Pose2 frame = pose.compose(perception.frame());
+  double axis = std::fmod(rad2deg(frame.theta), 180.0);
+  if (axis < 0) axis += 180.0;
+  if (axis >= 180.0) axis -= 180.0;
+  char code[24];
+  std::snprintf(code, sizeof code, "0x%016llx", static_cast<unsigned long long>(perception.code()));
+  std::cout << "{\"origin\":[" << format_fixed(frame.p.x) << "," << format_fixed(frame.p.y)
+            << "],\"axis_deg\":" << format_fixed(axis) << ",\"landmarks\":" << perception.local_map().landmarks().size()
+            << ",\"code\":\"" << code << "\"}\n";
   return 0;
 }
 
@@ -134,6 +157,15 @@ int main(int argc, char** argv) {
   scan->add_option("--layout", layout, "Layout name (default: the scenario's first)");
   add_common(scan, common);
 
+  std::string ics = "axis+origin";
+  auto* describe = app.add_subcommand("describe", "ICS and local map descriptor of one scan at a pose, as JSON");
+  describe->add_option("scenario", scenario, "Scenario file")->required();
+  describe->add_option("--env", env, "prototype, train:K, test:K or source:K")->capture_default_str();
+  describe->add_option("--pose", pose, "X,Y,THETA_DEG in the world frame")->required();
+  describe->add_option("--ics", ics, "none, axis or axis+origin")->capture_default_str();
+  describe->add_option("--layout", layout, "Layout name (default: the scenario's first)");
+  add_common(describe, common);
+
   auto* run = app.add_subcommand("run", "Run a whole experiment (default: the built-in quick scenario)");
   run->add_option("scenario", scenario, "Scenario file");
   run->add_option("--out", out_dir, "Output folder (default: output.dir, else out/<scenario name>)");
@@ -166,6 +198,7 @@ int main(int argc, char** argv) {
     if (*validate) return cmd_validate(validate_files, common);
     if (*poles) return cmd_poles(scenario, env, layout, common);
     if (*scan) return cmd_scan(scenario, env, pose, layout, common);
+    if (*describe) return cmd_describe(scenario, env, pose, layout, ics, common);
     if (*run) return cmd_run(scenario, out_dir, common);
     if (*bench) return run_bench(bench_options);
   } catch (const Cancelled&) {

@@ -1,6 +1,7 @@
 #include "tools/cli_env.h"
 
 #include "core/text.h"
+#include "sim/world.h"
 
 namespace amm {
 
@@ -44,6 +45,20 @@ Pose2 parse_pose(const std::string& text) {
     if (x && y && th) return {{*x, *y}, wrap_angle(deg2rad(*th))};
   }
   throw UsageError("--pose: expected X,Y,THETA_DEG (three numbers), got '" + text + "'");
+}
+
+Scan scan_at(const Scenario& s, const LayoutDef& layout, const PoleMap& map, const Pose2& pose) {
+  World world(map, WorldDef{layout.pole_radius, s.robot.radius});
+  std::vector<int> inside;
+  world.poles_near(pose.p, layout.pole_radius, inside);
+  if (!inside.empty()) throw UsageError("--pose lies inside pole " + std::to_string(inside.front()));
+  world.set_robot(pose);
+  const RangeFinder orf(s.robot.orf);
+  Scan scan;
+  orf.cast(world, pose, scan);
+  Rng rng = Rng::stream(s.seed, "cli-scan", 0);
+  orf.corrupt(scan, rng);
+  return scan;
 }
 
 const LayoutDef& pick_layout(const Scenario& s, const std::string& name) {

@@ -5,6 +5,7 @@
 
 #include "eval/scenario.h"
 #include "sim/environment.h"
+#include "sim/range_finder.h"
 
 namespace amm {
 
@@ -22,6 +23,10 @@ PoleMap resolve_env(const EnvironmentSet& set, const EnvRef& ref);
 
 // "X,Y,THETA_DEG" (theta in degrees).
 Pose2 parse_pose(const std::string& text);
+
+// One ORF scan of `map` from `pose` with the scenario's sensor (noise and dropout drawn
+// from the stream (seed, "cli-scan", 0)); UsageError when the pose is inside a pole.
+Scan scan_at(const Scenario& s, const LayoutDef& layout, const PoleMap& map, const Pose2& pose);
 
 // The layout named `name`, or the scenario's first layout when `name` is empty.
 const LayoutDef& pick_layout(const Scenario& s, const std::string& name);

@@ -1,0 +1,198 @@
+#include "agent/local_map.h"
+
+#include <cmath>
+#include <limits>
+
+namespace amm {
+
+void FreeGrid::set(std::int64_t cx, std::int64_t cy) {
+  // Arithmetic shifts and masks: tile = floor(c / 64), offset = c mod 64, for negatives too.
+  const std::int64_t tx = cx >> 6, ty = cy >> 6;
+  const std::int64_t k = key(tx, ty);
+  if (k != last_key_) {
+    last_ = &tiles_[k];
+    last_key_ = k;
+  }
+  last_->rows[cy & 63] |= 1ULL << (cx & 63);
+}
+
+void FreeGrid::mark(Vec2 p) { set(cell_floor(p.x * inv_), cell_floor(p.y * inv_)); }
+
+void FreeGrid::mark_ray(Vec2 origin, Vec2 dir, double length) {
+  // In cell units the samples are origin / res + i * dir, i = 0, 1, ... while i * res < length.
+  const double ox = origin.x * inv_, oy = origin.y * inv_;
+  const int samples = length > 0 ? static_cast<int>(std::ceil(length * inv_)) : 0;
+  for (int i = 0; i < samples; ++i) set(cell_floor(ox + dir.x * i), cell_floor(oy + dir.y * i));
+}
+
+bool FreeGrid::is_free(Vec2 p) const {
+  const std::int64_t cx = cell_floor(p.x * inv_), cy = cell_floor(p.y * inv_);
+  const std::int64_t tx = cx >> 6, ty = cy >> 6;
+  const auto it = tiles_.find(key(tx, ty));
+  if (it == tiles_.end()) return false;
+  return (it->second.rows[cy & 63] >> (cx & 63)) & 1ULL;
+}
+
+std::size_t FreeGrid::count() const {
+  std::size_t n = 0;
+  for (const auto& [k, tile] : tiles_) {
+    for (std::uint64_t r : tile.rows) n += static_cast<std::size_t>(__builtin_popcountll(r));
+  }
+  return n;
+}
+
+LocalMap::LocalMap(const LocalMapDef& def) : def_(def), free_(def.free_resolution) {}
+
+void LocalMap::clear() {
+  landmarks_.clear();
+  by_cell_.clear();
+  free_.clear();
+}
+
+std::int64_t LocalMap::cell_key(Vec2 p) const {
+  const auto cx = static_cast<std::int64_t>(std::floor(p.x / def_.merge_radius));
+  const auto cy = static_cast<std::int64_t>(std::floor(p.y / def_.merge_radius));
+  return (cx << 32) ^ (cy & 0xffffffff);
+}
+
+int LocalMap::nearest(Vec2 p) const {
+  int best = -1;
+  double best_d = std::numeric_limits<double>::infinity();
+  for (std::size_t i = 0; i < landmarks_.size(); ++i) {
+    const double d = (landmarks_[i].pos - p).norm2();
+    if (d < best_d) {
+      best_d = d;
+      best = static_cast<int>(i);
+    }
+  }
+  return best;
+}
+
+void LocalMap::add_estimate(Vec2 p, int hits) {
+  // The merge partner is the nearest landmark within merge_radius: search the 3x3 cells.
+  const auto cx = static_cast<std::int64_t>(std::floor(p.x / def_.merge_radius));
+  const auto cy = static_cast<std::int64_t>(std::floor(p.y / def_.merge_radius));
+  int best = -1;
+  double best_d = def_.merge_radius * def_.merge_radius;
+  for (std::int64_t dx = -1; dx <= 1; ++dx) {
+    for (std::int64_t dy = -1; dy <= 1; ++dy) {
+      const auto it = by_cell_.find(((cx + dx) << 32) ^ ((cy + dy) & 0xffffffff));
+      if (it == by_cell_.end()) continue;
+      for (const int id : it->second) {
+        const double d = (landmarks_[static_cast<std::size_t>(id)].pos - p).norm2();
+        if (d <= best_d && (best < 0 || d < best_d || id < best)) {
+          best_d = d;
+          best = id;
+        }
+      }
+    }
+  }
+  if (best < 0) {
+    by_cell_[cell_key(p)].push_back(static_cast<int>(landmarks_.size()));
+    landmarks_.push_back({p, hits});
+    return;
+  }
+  Landmark& l = landmarks_[static_cast<std::size_t>(best)];
+  const std::int64_t old_key = cell_key(l.pos);
+  const double w = static_cast<double>(hits) / (l.hits + hits);
+  l.pos = l.pos + (p - l.pos) * w;
+  l.hits += hits;
+  const std::int64_t new_key = cell_key(l.pos);
+  if (new_key != old_key) {
+    auto& ids = by_cell_[old_key];
+    for (std::size_t i = 0; i < ids.size(); ++i) {
+      if (ids[i] == best) {
+        ids.erase(ids.begin() + static_cast<std::ptrdiff_t>(i));
+        break;
+      }
+    }
+    by_cell_[new_key].push_back(best);
+  }
+}
+
+void LocalMap::add_scan(const Scan& scan, const Pose2& odometry) {
+  const int n = scan.rays();
+  thread_local std::vector<Vec2> dirs, ends;
+  dirs.resize(static_cast<std::size_t>(n));
+  ends.resize(static_cast<std::size_t>(n));
+  // Ray directions in the odometry frame: two trig calls and a rotation recurrence
+  // (drift ~1e-13 over 360 rays).
+  const double c1 = std::cos(scan.resolution), s1 = std::sin(scan.resolution);
+  Vec2 dir{std::cos(odometry.theta), std::sin(odometry.theta)};
+  for (int k = 0; k < n; ++k) {
+    dirs[static_cast<std::size_t>(k)] = dir;
+    const double r = scan.range[static_cast<std::size_t>(k)];
+    ends[static_cast<std::size_t>(k)] = odometry.p + dir * r;
+    dir = {dir.x * c1 - dir.y * s1, dir.x * s1 + dir.y * c1};
+  }
+
+  // Negative part: sample each valid ray every free_resolution up to (not including) the
+  // last cell before its end point.
+  const double step = def_.free_resolution;
+  for (int k = 0; k < n; ++k) {
+    if (!scan.valid[static_cast<std::size_t>(k)]) continue;
+    const double r = scan.range[static_cast<std::size_t>(k)];
+    free_.mark_ray(odometry.p, dirs[static_cast<std::size_t>(k)], scan.hit(k) ? r - step : r);
+  }
+
+  // Positive part: runs of adjacent hit rays whose end points are close form one pole.
+  const bool full = std::fabs(n * scan.resolution - 2.0 * M_PI) < 1e-9;
+  auto is_hit = [&](int k) { return scan.hit(k); };
+  // Start a run walk at a ray that does not continue a run from its predecessor, so a
+  // run across ray 0 (full circle) is not split.
+  int start = 0;
+  if (full) {
+    for (start = 0; start < n; ++start) {
+      const int prev = (start + n - 1) % n;
+      if (!is_hit(start) || !is_hit(prev) ||
+          (ends[static_cast<std::size_t>(start)] - ends[static_cast<std::size_t>(prev)]).norm() > def_.cluster_gap) {
+        break;
+      }
+    }
+    if (start == n) start = 0;  // every ray hits one ring of poles: start anywhere
+  }
+  // A run's centre: with two or more hits, the circle of the known radius through the
+  // run's first and last end points, on the far side of their chord (exact without
+  // noise); with one hit, the end point pushed back by the radius along the ray.
+  int count = 0, first = -1, last = -1;
+  auto flush = [&] {
+    if (count == 0) return;
+    const double r = def_.pole_radius;
+    const Vec2 e1 = ends[static_cast<std::size_t>(first)], e2 = ends[static_cast<std::size_t>(last)];
+    Vec2 centre;
+    const Vec2 chord = e2 - e1;
+    const double half = 0.5 * chord.norm();
+    if (count >= 2 && half > 1e-9 && half < r) {
+      const Vec2 mid = (e1 + e2) * 0.5;
+      Vec2 normal{-chord.y / (2 * half), chord.x / (2 * half)};
+      if ((mid - odometry.p).dot(normal) < 0) normal = normal * -1.0;
+      centre = mid + normal * std::sqrt(r * r - half * half);
+    } else {
+      // One hit (or a chord no circle of radius r spans: noise): along the middle ray.
+      const Vec2 mean = (e1 + e2) * 0.5;
+      const Vec2 d = mean - odometry.p;
+      const double dn = d.norm();
+      centre = dn > 0 ? mean + d * (r / dn) : mean;
+    }
+    add_estimate(centre, count);
+    count = 0;
+  };
+  int prev_k = -1;
+  for (int i = 0; i < n; ++i) {
+    const int k = full ? (start + i) % n : i;
+    if (!is_hit(k)) {
+      flush();
+      prev_k = -1;
+      continue;
+    }
+    const Vec2 e = ends[static_cast<std::size_t>(k)];
+    if (prev_k >= 0 && (e - ends[static_cast<std::size_t>(prev_k)]).norm() > def_.cluster_gap) flush();
+    if (count == 0) first = k;
+    last = k;
+    ++count;
+    prev_k = k;
+  }
+  flush();
+}
+
+}  // namespace amm

@@ -1,0 +1,90 @@
+// The agent's local map (SPEC 5.1), in its odometry frame, growing over an episode.
+//
+// Promise: built only from what the robot senses (scans) and its odometry estimate;
+// no ground-truth pole ids are read. Positive part: landmark points estimated from runs
+// of adjacent rays that hit (a run of two or more: the circle of the known pole radius
+// through its first and last end points; a single hit: the end point pushed back by the
+// radius), merged with an existing landmark within merge_radius (hit-weighted running
+// mean) or added. Negative part: free space swept by the rays
+// before their end points, on a fine grid of free_resolution cells (dropped rays sweep
+// nothing).
+#pragma once
+
+#include <cstdint>
+#include <unordered_map>
+#include <vector>
+
+#include "sim/geometry.h"
+#include "sim/range_finder.h"
+
+namespace amm {
+
+struct LocalMapDef {
+  double merge_radius = 0.25;    // m: a new estimate this close to a landmark updates it
+  double cluster_gap = 0.3;      // m: adjacent hit end points closer than this are one pole
+  double free_resolution = 0.25; // m: cell size of the free-space grid
+  double pole_radius = 0.1;      // m: the sensor model's pole radius (centre = surface + r)
+};
+
+struct Landmark {
+  Vec2 pos;      // odometry frame
+  int hits = 0;  // rays that supported it (the running-mean weight)
+};
+
+// A sparse bit grid of free cells, in tiles of 64 x 64 cells.
+class FreeGrid {
+ public:
+  explicit FreeGrid(double resolution = 0.25) : res_(resolution), inv_(1.0 / resolution) {}
+  void clear() { tiles_.clear(); last_key_ = kNoTile; last_ = nullptr; }
+  void mark(Vec2 p);
+  // Marks the cells of the points origin + dir * s for s = 0, resolution, 2 resolution,
+  // ... while s < length (dir a unit vector).
+  void mark_ray(Vec2 origin, Vec2 dir, double length);
+  bool is_free(Vec2 p) const;
+  double resolution() const { return res_; }
+  std::size_t tiles() const { return tiles_.size(); }
+  std::size_t count() const;  // free cells
+
+ private:
+  struct Tile {
+    std::uint64_t rows[64] = {};
+  };
+  static constexpr std::int64_t kNoTile = INT64_MIN;
+  static std::int64_t key(std::int64_t tx, std::int64_t ty) { return (tx << 32) ^ (ty & 0xffffffff); }
+  // floor(v) for |v| < 2^40 without a libm call (the default build has no SSE4.1).
+  static std::int64_t cell_floor(double v) {
+    constexpr double kOffset = 1099511627776.0;  // 2^40
+    return static_cast<std::int64_t>(v + kOffset) - static_cast<std::int64_t>(kOffset);
+  }
+  void set(std::int64_t cx, std::int64_t cy);
+  double res_, inv_;
+  std::unordered_map<std::int64_t, Tile> tiles_;
+  std::int64_t last_key_ = kNoTile;  // one-entry cache: consecutive marks hit the same tile
+  Tile* last_ = nullptr;
+};
+
+class LocalMap {
+ public:
+  explicit LocalMap(const LocalMapDef& def = {});
+  void clear();
+  // Adds a scan taken at `odometry` (the robot's pose estimate in the odometry frame).
+  void add_scan(const Scan& scan, const Pose2& odometry);
+
+  const std::vector<Landmark>& landmarks() const { return landmarks_; }
+  const FreeGrid& free_space() const { return free_; }
+  const LocalMapDef& def() const { return def_; }
+  // Index of the landmark nearest to p, or -1 when there is none.
+  int nearest(Vec2 p) const;
+
+ private:
+  void add_estimate(Vec2 p, int hits);
+  std::int64_t cell_key(Vec2 p) const;
+
+  LocalMapDef def_;
+  std::vector<Landmark> landmarks_;
+  // Landmark ids by merge cell (merge_radius cells), for merging without a full scan.
+  std::unordered_map<std::int64_t, std::vector<int>> by_cell_;
+  FreeGrid free_;
+};
+
+}  // namespace amm

@@ -1,0 +1,154 @@
+#include "agent/nnql.h"
+
+#include <cmath>
+#include <limits>
+
+namespace amm {
+
+namespace {
+std::int64_t rrf_radius_units(double radius) {
+  return static_cast<std::int64_t>(std::floor(radius * static_cast<double>(kRrfUnit) + 0.5));
+}
+}  // namespace
+
+ActionMemory::ActionMemory(StateKind kind, bool fast) : kind_(kind) {
+  if (kind == StateKind::Code) {
+    codes_ = fast ? std::unique_ptr<CodeIndex>(new MultiIndexCodeIndex) : std::unique_ptr<CodeIndex>(new BruteForceCodeIndex);
+  } else {
+    rrfs_ = fast ? std::unique_ptr<RrfIndex>(new InvertedRrfIndex) : std::unique_ptr<RrfIndex>(new BruteForceRrfIndex);
+  }
+}
+
+void ActionMemory::neighbours(const NnqlState& s, double radius, std::vector<std::int32_t>& out) const {
+  if (kind_ == StateKind::Code) {
+    codes_->query(s.code, static_cast<int>(std::floor(radius + 1e-9)), out);
+  } else {
+    rrfs_->query(s.rrf, rrf_radius_units(radius), out);
+  }
+}
+
+std::int32_t ActionMemory::insert(const NnqlState& s, double value) {
+  q.push_back(value);
+  return kind_ == StateKind::Code ? codes_->add(s.code) : rrfs_->add(s.rrf);
+}
+
+std::size_t ActionMemory::bytes() const {
+  return q.capacity() * sizeof(double) + (codes_ ? codes_->bytes() : rrfs_->bytes());
+}
+
+QMemory::QMemory(StateKind kind, int actions, bool fast) : kind_(kind) {
+  memories_.reserve(static_cast<std::size_t>(actions));
+  for (int a = 0; a < actions; ++a) memories_.emplace_back(kind, fast);
+}
+
+std::size_t QMemory::items() const {
+  std::size_t n = 0;
+  for (const auto& m : memories_) n += m.size();
+  return n;
+}
+
+std::size_t QMemory::bytes() const {
+  std::size_t n = 0;
+  for (const auto& m : memories_) n += m.bytes();
+  return n;
+}
+
+NnqlPlanner::NnqlPlanner(std::string name, const NnqlDef& def, StateKind kind, int actions,
+                         const PlaceRecognizer* recognizer, const RrfDef& rrf)
+    : name_(std::move(name)), def_(def), kind_(kind), recognizer_(recognizer), rrf_def_(rrf),
+      memory_(kind, actions, def.fast_index) {
+  if (kind == StateKind::Rrf && !recognizer_) throw std::invalid_argument("NNQL on RRF states needs a place recognizer");
+}
+
+void NnqlPlanner::set_training(bool training, int episode) {
+  training_ = training;
+  epsilon_ = training ? 1.0 / (def_.epsilon_slope * (episode + 1) + def_.epsilon_offset) : 0.0;
+}
+
+NnqlState NnqlPlanner::state_of(std::uint64_t code) const {
+  NnqlState s;
+  s.code = code;
+  if (kind_ == StateKind::Rrf) s.rrf = make_rrf(*recognizer_, code, rrf_def_);
+  return s;
+}
+
+double NnqlPlanner::q_value(const NnqlState& s, int action) const {
+  const ActionMemory& m = memory_.action(action);
+  m.neighbours(s, def_.rho, scratch_);
+  if (scratch_.empty()) return def_.q0;
+  double sum = 0;
+  for (const std::int32_t id : scratch_) sum += m.q[static_cast<std::size_t>(id)];
+  return sum / static_cast<double>(scratch_.size());
+}
+
+void NnqlPlanner::begin_episode() { pending_ = false; }
+
+void NnqlPlanner::update(double target) {
+  ActionMemory& m = memory_.action(a_);
+  m.neighbours(s_, def_.rho, scratch_);
+  for (const std::int32_t id : scratch_) {
+    double& q = m.q[static_cast<std::size_t>(id)];
+    q += def_.alpha * (target - q);
+  }
+  // Insert unless an item lies within rho_insert (reuse the rho result when it covers it).
+  bool close = false;
+  if (def_.rho_insert >= def_.rho) {
+    close = !scratch_.empty();
+  } else {
+    m.neighbours(s_, def_.rho_insert, scratch_);
+    close = !scratch_.empty();
+  }
+  if (!close) m.insert(s_, target);
+  ++updates_;
+  pending_ = false;
+}
+
+int NnqlPlanner::choose(const PlanContext& ctx, Rng& rng) {
+  const NnqlState s = state_of(ctx.code);
+  const auto& exec = *ctx.executable;
+  // Q of every executable action: for the TD target of the pending step and the choice.
+  double best = -std::numeric_limits<double>::infinity();
+  top_.clear();
+  for (std::size_t a = 0; a < exec.size(); ++a) {
+    if (!exec[a]) continue;
+    const double q = q_value(s, static_cast<int>(a));
+    if (q > best) {
+      best = q;
+      top_.assign(1, static_cast<std::int32_t>(a));
+    } else if (q == best) {
+      top_.push_back(static_cast<std::int32_t>(a));
+    }
+  }
+  if (training_ && pending_) update(r_ + def_.gamma * best);
+
+  int chosen;
+  if (training_ && rng.bernoulli(epsilon_)) {
+    std::uint64_t pick = rng.below(static_cast<std::uint64_t>(ctx.executable_count));
+    chosen = -1;
+    for (std::size_t a = 0; a < exec.size(); ++a) {
+      if (exec[a] && pick-- == 0) {
+        chosen = static_cast<int>(a);
+        break;
+      }
+    }
+  } else {
+    chosen = top_[top_.size() == 1 ? 0 : rng.below(top_.size())];
+  }
+  if (training_) {
+    s_ = s;
+    a_ = chosen;
+  }
+  return chosen;
+}
+
+void NnqlPlanner::observe(int action, double reward) {
+  if (!training_ || action != a_) return;
+  r_ = reward;
+  pending_ = true;
+}
+
+void NnqlPlanner::end_episode() {
+  if (training_ && pending_) update(r_);
+}
+
+}  // namespace amm

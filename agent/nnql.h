@@ -1,0 +1,126 @@
+// Nearest-neighbour Q-learning (NNQL, SPEC 6): one exact radius-search memory per
+// action; Q(s, a) is the mean q of the items of engine a within rho of s (Q0 when there
+// is none).
+//
+// Promise: a training step on (s, a, r, s') sets y = r + gamma * max over the actions
+// executable at s' of Q(s', a') (y = r after the episode's last step), moves every
+// neighbour of s in engine a by alpha * (y - q), and inserts s with q = y when engine a
+// has no item within rho_insert of s. Neighbours are visited in id order, so training
+// is a pure function of its inputs. States are the RRF of the LMD under a place
+// recognizer (L1 radius, exact units), or the raw 64-bit code (Hamming radius).
+// Greedy ties are broken by the episode's Rng.
+#pragma once
+
+#include <cstdint>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "agent/planner.h"
+#include "agent/state_index.h"
+#include "vpr/place_recognizer.h"
+#include "vpr/rrf.h"
+
+namespace amm {
+
+enum class StateKind : std::uint32_t { Rrf = 0, Code = 1 };
+
+struct NnqlDef {
+  double alpha = 0.1;
+  double gamma = 0.9;
+  double rho = 2.0;         // neighbour radius: L1 on RRFs, Hamming bits on codes
+  double rho_insert = 0.0;  // insert when no item is this close (0: an exact duplicate)
+  double q0 = 0.0;          // Q of an action with no neighbour
+  // Exploration: epsilon = 1 / (epsilon_slope * (episode + 1) + epsilon_offset).
+  double epsilon_slope = 0.1;
+  double epsilon_offset = 1.0;
+  int epochs = 1;           // passes over the training environments
+  bool fast_index = true;   // multi-index hash / inverted lists (false: brute force)
+};
+
+// A state as NNQL sees it.
+struct NnqlState {
+  std::uint64_t code = 0;
+  Rrf rrf;
+};
+
+// The Q memory of one action.
+class ActionMemory {
+ public:
+  ActionMemory(StateKind kind, bool fast);
+  void neighbours(const NnqlState& s, double radius, std::vector<std::int32_t>& out) const;
+  std::int32_t insert(const NnqlState& s, double q);
+  std::size_t size() const { return q.size(); }
+  std::size_t bytes() const;
+  const CodeIndex* codes() const { return codes_.get(); }
+  const RrfIndex* rrfs() const { return rrfs_.get(); }
+
+  std::vector<double> q;
+
+ private:
+  StateKind kind_;
+  std::unique_ptr<CodeIndex> codes_;
+  std::unique_ptr<RrfIndex> rrfs_;
+};
+
+class QMemory {
+ public:
+  QMemory(StateKind kind, int actions, bool fast);
+  StateKind kind() const { return kind_; }
+  int actions() const { return static_cast<int>(memories_.size()); }
+  ActionMemory& action(int a) { return memories_[static_cast<std::size_t>(a)]; }
+  const ActionMemory& action(int a) const { return memories_[static_cast<std::size_t>(a)]; }
+  std::size_t items() const;
+  std::size_t bytes() const;
+
+ private:
+  StateKind kind_;
+  std::vector<ActionMemory> memories_;
+};
+
+class NnqlPlanner final : public Planner {
+ public:
+  // `recognizer` is required for StateKind::Rrf (and must outlive the planner).
+  NnqlPlanner(std::string name, const NnqlDef& def, StateKind kind, int actions,
+              const PlaceRecognizer* recognizer, const RrfDef& rrf = {});
+
+  std::string name() const override { return name_; }
+  // Training: epsilon-greedy with the schedule at `episode`, TD updates on. Test: greedy.
+  void set_training(bool training, int episode = 0);
+  double epsilon() const { return epsilon_; }
+
+  void begin_episode() override;
+  int choose(const PlanContext& ctx, Rng& rng) override;
+  void observe(int action, double reward) override;
+  void end_episode() override;
+
+  // Q(s, a) for a state.
+  double q_value(const NnqlState& s, int action) const;
+  NnqlState state_of(std::uint64_t code) const;
+
+  QMemory& memory() { return memory_; }
+  const QMemory& memory() const { return memory_; }
+  long updates() const { return updates_; }
+
+ private:
+  void update(double target);
+
+  std::string name_;
+  NnqlDef def_;
+  StateKind kind_;
+  const PlaceRecognizer* recognizer_;
+  RrfDef rrf_def_;
+  QMemory memory_;
+  bool training_ = false;
+  double epsilon_ = 0;
+  // The pending transition (s, a, r) waiting for s'.
+  bool pending_ = false;
+  NnqlState s_;
+  int a_ = -1;
+  double r_ = 0;
+  long updates_ = 0;
+  mutable std::vector<std::int32_t> scratch_;
+  std::vector<std::int32_t> top_;
+};
+
+}  // namespace amm

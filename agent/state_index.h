@@ -1,0 +1,102 @@
+// Exact radius search over NNQL memory states (SPEC 6).
+//
+// Promise: every index returns exactly the ids of the stored states within the radius
+// of the query (the same set as a linear scan), in ascending id order; ids are given
+// out 0, 1, 2, ... in insertion order. query() is safe from several threads at once
+// (while nothing is added). Two state kinds, each with a brute-force
+// reference and a fast engine behind one interface:
+//   64-bit LMD codes under Hamming distance: BruteForceCodeIndex, MultiIndexCodeIndex
+//     (3 disjoint substrings hashed: any code within distance 2 equals the query on one
+//     of them, by pigeonhole; radius > 2 falls back to a scan, still exact);
+//   sparse RRFs under L1 (in exact units, vpr/rrf.h): BruteForceRrfIndex,
+//     InvertedRrfIndex (posting lists per class: a state within the radius must share
+//     one of the query's best classes whose reciprocal ranks add up past the radius;
+//     a query lighter than the radius falls back to a scan).
+#pragma once
+
+#include <cstdint>
+#include <memory>
+#include <string>
+#include <unordered_map>
+#include <vector>
+
+#include "vpr/rrf.h"
+
+namespace amm {
+
+class CodeIndex {
+ public:
+  virtual ~CodeIndex() = default;
+  virtual std::int32_t add(std::uint64_t code) = 0;
+  virtual void query(std::uint64_t code, int radius, std::vector<std::int32_t>& out) const = 0;
+  virtual std::size_t size() const = 0;
+  virtual std::uint64_t state(std::int32_t id) const = 0;
+  virtual std::size_t bytes() const = 0;
+};
+
+class RrfIndex {
+ public:
+  virtual ~RrfIndex() = default;
+  virtual std::int32_t add(const Rrf& rrf) = 0;
+  // `radius_units`: the L1 radius times kRrfUnit.
+  virtual void query(const Rrf& rrf, std::int64_t radius_units, std::vector<std::int32_t>& out) const = 0;
+  virtual std::size_t size() const = 0;
+  virtual const Rrf& state(std::int32_t id) const = 0;
+  virtual std::size_t bytes() const = 0;
+};
+
+class BruteForceCodeIndex final : public CodeIndex {
+ public:
+  std::int32_t add(std::uint64_t code) override;
+  void query(std::uint64_t code, int radius, std::vector<std::int32_t>& out) const override;
+  std::size_t size() const override { return codes_.size(); }
+  std::uint64_t state(std::int32_t id) const override { return codes_[static_cast<std::size_t>(id)]; }
+  std::size_t bytes() const override { return codes_.capacity() * sizeof(std::uint64_t); }
+
+ private:
+  std::vector<std::uint64_t> codes_;
+};
+
+class MultiIndexCodeIndex final : public CodeIndex {
+ public:
+  std::int32_t add(std::uint64_t code) override;
+  void query(std::uint64_t code, int radius, std::vector<std::int32_t>& out) const override;
+  std::size_t size() const override { return codes_.size(); }
+  std::uint64_t state(std::int32_t id) const override { return codes_[static_cast<std::size_t>(id)]; }
+  std::size_t bytes() const override;
+
+ private:
+  static std::uint32_t part(std::uint64_t code, int k);
+  std::vector<std::uint64_t> codes_;
+  std::unordered_map<std::uint32_t, std::vector<std::int32_t>> tables_[3];
+};
+
+class BruteForceRrfIndex final : public RrfIndex {
+ public:
+  std::int32_t add(const Rrf& rrf) override;
+  void query(const Rrf& rrf, std::int64_t radius_units, std::vector<std::int32_t>& out) const override;
+  std::size_t size() const override { return states_.size(); }
+  const Rrf& state(std::int32_t id) const override { return states_[static_cast<std::size_t>(id)]; }
+  std::size_t bytes() const override;
+
+ private:
+  std::vector<Rrf> states_;
+};
+
+class InvertedRrfIndex final : public RrfIndex {
+ public:
+  std::int32_t add(const Rrf& rrf) override;
+  void query(const Rrf& rrf, std::int64_t radius_units, std::vector<std::int32_t>& out) const override;
+  std::size_t size() const override { return states_.size(); }
+  const Rrf& state(std::int32_t id) const override { return states_[static_cast<std::size_t>(id)]; }
+  std::size_t bytes() const override;
+
+ private:
+  std::vector<Rrf> states_;
+  std::unordered_map<std::int32_t, std::vector<std::int32_t>> postings_;  // class -> ids
+};
+
+// Total reciprocal-rank mass of an RRF, in units.
+std::int64_t rrf_mass_units(const Rrf& rrf);
+
+}  // namespace amm

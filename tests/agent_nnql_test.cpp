@@ -1,0 +1,152 @@
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "agent/nnql.h"
+#include "core/rng.h"
+
+using namespace amm;
+
+namespace {
+
+// A chain 0 - 1 - 2 - 3 - 4: action 0 moves right, 1 moves left (left of 0 stays);
+// reaching 4 gives reward 1 and ends the episode. States are far-apart codes, rho = 0:
+// NNQL is tabular Q-learning here, so the values are known by hand:
+// Q(i, right) = gamma^(3 - i), Q(i, left) = gamma * Q(max(i - 1, 0), right).
+struct Chain {
+  std::vector<std::uint64_t> codes;
+  explicit Chain(Rng& rng) {
+    while (codes.size() < 5) {
+      const std::uint64_t c = rng.next_u64();
+      bool far = true;
+      for (auto o : codes) far &= std::popcount(o ^ c) > 8;
+      if (far) codes.push_back(c);
+    }
+  }
+};
+
+void run_chain_episode(NnqlPlanner& p, const Chain& chain, Rng& rng) {
+  std::vector<std::uint8_t> exec{1, 1};
+  p.begin_episode();
+  int s = 0;
+  for (int t = 1; t <= 50; ++t) {
+    PlanContext ctx;
+    ctx.step = t;
+    ctx.executable = &exec;
+    ctx.executable_count = 2;
+    ctx.code = chain.codes[static_cast<std::size_t>(s)];
+    const int a = p.choose(ctx, rng);
+    s = a == 0 ? s + 1 : std::max(0, s - 1);
+    const double r = s == 4 ? 1.0 : 0.0;
+    p.observe(a, r);
+    if (s == 4) break;
+  }
+  p.end_episode();
+}
+
+}  // namespace
+
+TEST(Nnql, ChainConvergesToHandValues) {
+  Rng rng(1);
+  const Chain chain(rng);
+  NnqlDef def;
+  def.rho = 0;
+  def.alpha = 0.2;
+  def.epsilon_slope = 0.0;  // constant epsilon = 1 / (0 + 2) = 0.5: explore both actions
+  def.epsilon_offset = 2.0;
+  NnqlPlanner p("chain", def, StateKind::Code, 2, nullptr);
+  for (int e = 0; e < 3000; ++e) {
+    p.set_training(true, e);
+    run_chain_episode(p, chain, rng);
+  }
+  const double g = def.gamma;
+  for (int i = 0; i < 4; ++i) {
+    const NnqlState s = p.state_of(chain.codes[static_cast<std::size_t>(i)]);
+    EXPECT_NEAR(p.q_value(s, 0), std::pow(g, 3 - i), 1e-3) << "state " << i;
+    EXPECT_NEAR(p.q_value(s, 1), g * std::pow(g, 3 - std::max(i - 1, 0)), 1e-3) << "state " << i;
+  }
+  // One memory item per (state, action) seen: rho_insert = 0 stores no duplicates.
+  EXPECT_EQ(p.memory().action(0).size(), 4u);
+  EXPECT_EQ(p.memory().action(1).size(), 4u);
+  // The greedy test policy walks right.
+  p.set_training(false);
+  std::vector<std::uint8_t> exec{1, 1};
+  for (int i = 0; i < 4; ++i) {
+    PlanContext ctx;
+    ctx.executable = &exec;
+    ctx.executable_count = 2;
+    ctx.code = chain.codes[static_cast<std::size_t>(i)];
+    EXPECT_EQ(p.choose(ctx, rng), 0);
+  }
+}
+
+TEST(Nnql, NeighbourhoodMeanAndQ0) {
+  NnqlDef def;
+  def.q0 = -7;
+  NnqlPlanner p("codes", def, StateKind::Code, 1, nullptr);
+  NnqlState a{0b0000, {}}, b{0b0011, {}}, far{~0ULL, {}};
+  p.memory().action(0).insert(a, 1.0);
+  p.memory().action(0).insert(b, 3.0);
+  EXPECT_DOUBLE_EQ(p.q_value(a, 0), 2.0);          // both within Hamming 2
+  EXPECT_DOUBLE_EQ(p.q_value({0b0111, {}}, 0), 3.0);  // only b within 2
+  EXPECT_DOUBLE_EQ(p.q_value(far, 0), -7.0);
+}
+
+TEST(Nnql, UpdateMovesNeighboursAndInsertsNewStates) {
+  NnqlDef def;
+  def.alpha = 0.5;
+  NnqlPlanner p("codes", def, StateKind::Code, 1, nullptr);
+  p.set_training(true, 0);
+  std::vector<std::uint8_t> exec{1};
+  Rng rng(3);
+  PlanContext ctx;
+  ctx.executable = &exec;
+  ctx.executable_count = 1;
+  p.begin_episode();
+  ctx.code = 0;
+  p.choose(ctx, rng);
+  p.observe(0, 4.0);
+  p.end_episode();  // y = r = 4: a new item q = 4
+  ASSERT_EQ(p.memory().action(0).size(), 1u);
+  EXPECT_DOUBLE_EQ(p.memory().action(0).q[0], 4.0);
+  p.begin_episode();
+  ctx.code = 1;  // within rho = 2 of code 0: moves it, and is inserted (not a duplicate)
+  p.choose(ctx, rng);
+  p.observe(0, 0.0);
+  p.end_episode();
+  ASSERT_EQ(p.memory().action(0).size(), 2u);
+  EXPECT_DOUBLE_EQ(p.memory().action(0).q[0], 2.0);  // 4 + 0.5 * (0 - 4)
+  EXPECT_DOUBLE_EQ(p.memory().action(0).q[1], 0.0);
+}
+
+TEST(Nnql, BruteForceAndFastMemoriesTrainTheSame) {
+  Rng data(9);
+  std::vector<std::uint64_t> bases;
+  for (int i = 0; i < 30; ++i) bases.push_back(data.next_u64());
+  auto train = [&](bool fast) {
+    NnqlDef def;
+    def.fast_index = fast;
+    NnqlPlanner p("codes", def, StateKind::Code, 4, nullptr);
+    Rng rng(4), world(5);
+    std::vector<std::uint8_t> exec{1, 1, 0, 1};
+    for (int e = 0; e < 200; ++e) {
+      p.set_training(true, e);
+      p.begin_episode();
+      for (int t = 0; t < 20; ++t) {
+        PlanContext ctx;
+        ctx.executable = &exec;
+        ctx.executable_count = 3;
+        ctx.code = bases[world.below(bases.size())] ^ (1ULL << world.below(64));
+        const int a = p.choose(ctx, rng);
+        p.observe(a, static_cast<double>(world.below(3)));
+      }
+      p.end_episode();
+    }
+    std::vector<double> all;
+    for (int a = 0; a < 4; ++a) all.insert(all.end(), p.memory().action(a).q.begin(), p.memory().action(a).q.end());
+    return all;
+  };
+  const auto fast = train(true), slow = train(false);
+  EXPECT_EQ(fast, slow);
+  EXPECT_GT(fast.size(), 100u);
+}
