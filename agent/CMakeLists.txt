@@ -6,6 +6,8 @@ amm_module(agent
   perception.cpp
   state_index.cpp
   nnql.cpp
+  training.cpp
+  model.cpp
   random_planner.cpp
   episode.cpp)
 target_link_libraries(amm_agent PUBLIC amm::sim amm::vpr amm::core)

@@ -56,8 +56,15 @@ std::size_t QMemory::bytes() const {
 NnqlPlanner::NnqlPlanner(std::string name, const NnqlDef& def, StateKind kind, int actions,
                          const PlaceRecognizer* recognizer, const RrfDef& rrf)
     : name_(std::move(name)), def_(def), kind_(kind), recognizer_(recognizer), rrf_def_(rrf),
-      memory_(kind, actions, def.fast_index) {
+      memory_(std::make_shared<QMemory>(kind, actions, def.fast_index)) {
   if (kind == StateKind::Rrf && !recognizer_) throw std::invalid_argument("NNQL on RRF states needs a place recognizer");
+}
+
+std::unique_ptr<NnqlPlanner> NnqlPlanner::test_copy() const {
+  auto copy = std::make_unique<NnqlPlanner>(*this);
+  copy->set_training(false);
+  copy->pending_ = false;
+  return copy;
 }
 
 void NnqlPlanner::set_training(bool training, int episode) {
@@ -73,7 +80,7 @@ NnqlState NnqlPlanner::state_of(std::uint64_t code) const {
 }
 
 double NnqlPlanner::q_value(const NnqlState& s, int action) const {
-  const ActionMemory& m = memory_.action(action);
+  const ActionMemory& m = memory_->action(action);
   m.neighbours(s, def_.rho, scratch_);
   if (scratch_.empty()) return def_.q0;
   double sum = 0;
@@ -84,7 +91,7 @@ double NnqlPlanner::q_value(const NnqlState& s, int action) const {
 void NnqlPlanner::begin_episode() { pending_ = false; }
 
 void NnqlPlanner::update(double target) {
-  ActionMemory& m = memory_.action(a_);
+  ActionMemory& m = memory_->action(a_);
   m.neighbours(s_, def_.rho, scratch_);
   for (const std::int32_t id : scratch_) {
     double& q = m.q[static_cast<std::size_t>(id)];

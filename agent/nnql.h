@@ -83,6 +83,8 @@ class NnqlPlanner final : public Planner {
   // `recognizer` is required for StateKind::Rrf (and must outlive the planner).
   NnqlPlanner(std::string name, const NnqlDef& def, StateKind kind, int actions,
               const PlaceRecognizer* recognizer, const RrfDef& rrf = {});
+  // A greedy planner sharing this one's memory (read only): one per test thread.
+  std::unique_ptr<NnqlPlanner> test_copy() const;
 
   std::string name() const override { return name_; }
   // Training: epsilon-greedy with the schedule at `episode`, TD updates on. Test: greedy.
@@ -98,8 +100,11 @@ class NnqlPlanner final : public Planner {
   double q_value(const NnqlState& s, int action) const;
   NnqlState state_of(std::uint64_t code) const;
 
-  QMemory& memory() { return memory_; }
-  const QMemory& memory() const { return memory_; }
+  QMemory& memory() { return *memory_; }
+  const QMemory& memory() const { return *memory_; }
+  const NnqlDef& def() const { return def_; }
+  const RrfDef& rrf_def() const { return rrf_def_; }
+  StateKind kind() const { return kind_; }
   long updates() const { return updates_; }
 
  private:
@@ -110,7 +115,7 @@ class NnqlPlanner final : public Planner {
   StateKind kind_;
   const PlaceRecognizer* recognizer_;
   RrfDef rrf_def_;
-  QMemory memory_;
+  std::shared_ptr<QMemory> memory_;
   bool training_ = false;
   double epsilon_ = 0;
   // The pending transition (s, a, r) waiting for s'.

@@ -7,5 +7,14 @@ configure_file(builtin_scenario.cpp.in ${CMAKE_CURRENT_BINARY_DIR}/builtin_scena
 amm_module(eval
   scenario.cpp
   experiment.cpp
+  method.cpp
+  grid_index.cpp
+  rigid_fit.cpp
+  map_matcher.cpp
+  ransac_localizer.cpp
+  exhaustive_localizer.cpp
+  localizer_cli.cpp
   ${CMAKE_CURRENT_BINARY_DIR}/builtin_scenario.cpp)
 target_link_libraries(amm_eval PUBLIC amm::agent PRIVATE yaml-cpp)
+find_package(Eigen3 3.4 REQUIRED NO_MODULE)
+target_link_libraries(amm_eval PRIVATE Eigen3::Eigen)

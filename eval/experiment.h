@@ -1,10 +1,14 @@
-// The experiment runner (SPEC 7, 9): environments, methods, test episodes, curves.
+// The experiment runner (SPEC 7, 9): environments, training, test episodes with
+// localization at every step, curves.
 //
 // Promise: run_experiment() is a pure function of the scenario: every environment and
 // episode draws from streams named by (scenario seed, layout, stage, index), episodes
-// run on `threads` threads into fixed slots, and means are summed in episode order, so
-// curves_csv() is byte-identical for any thread count. Start poses do not depend on the
-// method: every method starts test episode k from the same pose.
+// run on `threads` threads into fixed slots, means are summed in episode order and
+// Q-learning is one fixed-order sequence, so curves.csv and the models are
+// byte-identical for any thread count. Every method starts test episode k from the same
+// pose. With an output folder, finished stages are kept there (models/ and stages/,
+// each written whole or not at all) and a re-run reuses those whose scenario hash
+// matches, so an interrupted run resumes where it stopped and ends with the same bytes.
 #pragma once
 
 #include <cstdint>
@@ -19,15 +23,25 @@
 namespace amm {
 
 struct RunOptions {
-  int threads = 0;  // 0: all hardware threads
+  int threads = 0;          // 0: all hardware threads
+  std::string out_dir;      // where stages and models are kept (empty: nothing kept)
+  std::string models_dir;   // reuse models from here first (empty: out_dir/models)
+};
+
+struct StageSeconds {
+  double explore = 0, cluster = 0, train = 0, test = 0;
+  bool reused = false;  // loaded from a finished stage of an earlier run
 };
 
 struct MethodCurve {
   std::string layout;
   std::string method;
   std::vector<double> detected_pct;      // per step 0..T, mean over test episodes
-  std::vector<double> localization_pct;  // per step; empty until the localizer exists
-  double test_seconds = 0;               // wall time of the test episodes
+  std::vector<double> localization_pct;  // per step 0..T, % of test episodes localized
+  StageSeconds seconds;
+  std::size_t model_items = 0;           // NNQL memory items (learned methods)
+  std::size_t model_bytes = 0;
+  long train_steps = 0;
 };
 
 struct ExperimentResult {
@@ -39,10 +53,21 @@ struct ExperimentResult {
 std::uint64_t layout_seed(const Scenario& s, const LayoutDef& layout);
 // The layout's environment set (prototype from the layout seed).
 EnvironmentSet make_environment_set(const Scenario& s, const LayoutDef& layout);
-// A planner for a method name (ScenarioError for an unknown one).
-std::unique_ptr<Planner> make_planner(const std::string& method);
+// The episode setup of a method on a layout (its ICS mode set).
+EpisodeSetup method_setup(const Scenario& s, const LayoutDef& layout, const std::string& method);
+// Hash of everything a (layout, method) model depends on.
+std::uint64_t model_hash(const Scenario& s, const LayoutDef& layout, const std::string& method);
 
 ExperimentResult run_experiment(const Scenario& s, const RunOptions& options);
+
+// `amm train`: trains one learned method on one layout and saves its model file.
+struct TrainedModelInfo {
+  std::size_t items = 0, bytes = 0;
+  long steps = 0;
+  double seconds = 0;
+};
+TrainedModelInfo train_and_save(const Scenario& s, const LayoutDef& layout, const std::string& method,
+                                const std::string& path, const RunOptions& options);
 
 std::string curves_csv(const ExperimentResult& r);
 std::string summary_json(const Scenario& s, const ExperimentResult& r);

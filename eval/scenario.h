@@ -15,15 +15,26 @@
 
 #include "agent/action_set.h"
 #include "agent/episode.h"
+#include "agent/nnql.h"
+#include "agent/perception.h"
+#include "eval/ransac_def.h"
 #include "sim/environment.h"
 #include "sim/layout.h"
 #include "sim/robot.h"
+#include "vpr/place_classes.h"
+#include "vpr/rrf.h"
 
 namespace amm {
 
 struct OutputDef {
   std::string dir;   // default: out/<scenario name>
   int episodes = 1;  // episode figures/videos per layout and method (render issue)
+};
+
+// How test episodes are localized and scored (SPEC 7).
+struct LocalizationDef {
+  RansacDef ransac;
+  double success_radius = 1.0;  // m: a step is localized when the position error is below
 };
 
 struct Scenario {
@@ -34,6 +45,11 @@ struct Scenario {
   RobotDef robot;
   EpisodeDef episode;
   ActionSetDef actions;
+  PerceptionDef perception;  // local_map, ics, descriptor (pole radius and range filled per layout)
+  PlaceClassesDef vpr;
+  RrfDef rrf;
+  NnqlDef nnql;
+  LocalizationDef localization;
   std::vector<std::string> methods{"random"};
   OutputDef output;
 

@@ -10,6 +10,10 @@
 #include "core/text.h"
 #include "agent/perception.h"
 #include "eval/experiment.h"
+#include "eval/localizer.h"
+#include "eval/localizer_cli.h"
+#include "eval/method.h"
+#include "agent/model.h"
 #include "sim/layout.h"
 #include "sim/range_finder.h"
 #include "sim/world.h"
@@ -111,10 +115,10 @@ int cmd_describe(const std::string& scenario, const std::string& env, const std:
   return 0;
 }
 
-int cmd_run(const std::string& scenario, std::string out_dir, const Common& c) {
+int cmd_run(const std::string& scenario, std::string out_dir, const std::string& models_dir, const Common& c) {
   const Scenario s = load(scenario, c);
   if (out_dir.empty()) out_dir = s.output.dir.empty() ? "out/" + s.name : s.output.dir;
-  const ExperimentResult r = run_experiment(s, RunOptions{c.threads});
+  const ExperimentResult r = run_experiment(s, RunOptions{c.threads, out_dir, models_dir});
   write_outputs(out_dir, s, r);
   if (!c.quiet) {
     std::fprintf(stderr, "wrote %s/{scenario.yaml,curves.csv,summary.json} in %.2f s\n", out_dir.c_str(),
@@ -127,12 +131,30 @@ int cmd_run(const std::string& scenario, std::string out_dir, const Common& c) {
   return 0;
 }
 
+int cmd_train(const std::string& scenario, const std::string& method, const std::string& out,
+              const std::string& layout, const Common& c) {
+  const Scenario s = load(scenario, c);
+  const LayoutDef& l = pick_layout(s, layout);
+  const auto& names = known_methods();
+  if (std::find(names.begin(), names.end(), method) == names.end() || !method_spec(method).learned) {
+    throw UsageError("--method: '" + method + "' is not a learned method (lmd_rrt_none, lmd_rrt_axis, "
+                     "lmd_rrt_axis_origin, lmd_code)");
+  }
+  const TrainedModelInfo info = train_and_save(s, l, method, out, RunOptions{c.threads, "", ""});
+  if (!c.quiet) {
+    std::fprintf(stderr, "wrote %s: %zu memory items, %zu bytes in memory, %ld training steps in %.2f s\n",
+                 out.c_str(), info.items, info.bytes, info.steps, info.seconds);
+  }
+  return 0;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
   CLI::App app{"amm: active map-matching simulator and learning engine"};
   app.set_version_flag("--version", std::string("amm ") + AMM_VERSION);
   app.require_subcommand(1);
+  app.fallthrough();  // --threads and --quiet may also follow the subcommand
   Common common;
   app.add_option("--threads", common.threads, "Worker threads (0 = all cores); results do not depend on it")
       ->check(CLI::Range(0, 1024));
@@ -169,8 +191,24 @@ int main(int argc, char** argv) {
   auto* run = app.add_subcommand("run", "Run a whole experiment (default: the built-in quick scenario)");
   run->add_option("scenario", scenario, "Scenario file");
   run->add_option("--out", out_dir, "Output folder (default: output.dir, else out/<scenario name>)");
-  run->add_option("--threads", common.threads, "Worker threads (0 = all cores)")->check(CLI::Range(0, 1024));
+  std::string models_dir;
+  run->add_option("--models", models_dir, "Reuse trained models from this folder (else OUT/models; trained when missing)");
   add_common(run, common);
+
+  std::string method, model_out;
+  auto* train = app.add_subcommand("train", "Train one method's model on one layout and write the model file");
+  train->add_option("scenario", scenario, "Scenario file")->required();
+  train->add_option("--method", method, "Method: lmd_rrt_none, lmd_rrt_axis, lmd_rrt_axis_origin or lmd_code")->required();
+  train->add_option("--out", model_out, "Model file to write")->required();
+  train->add_option("--layout", layout, "Layout name (default: the scenario's first)");
+  add_common(train, common);
+
+  std::string map_csv, local_csv;
+  int top_k = 10;
+  auto* localize = app.add_subcommand("localize", "Match local landmarks against a map: ranked pose hypotheses as CSV");
+  localize->add_option("--map", map_csv, "Map CSV (x,y per line, header optional)")->required();
+  localize->add_option("--local", local_csv, "Local landmarks CSV (x,y per line, header optional)")->required();
+  localize->add_option("--top", top_k, "Hypotheses to print")->check(CLI::Range(1, 1000))->capture_default_str();
 
   BenchOptions bench_options;
   auto* bench = app.add_subcommand("bench", "Measure the simulator against its baselines (same run)");
@@ -199,7 +237,9 @@ int main(int argc, char** argv) {
     if (*poles) return cmd_poles(scenario, env, layout, common);
     if (*scan) return cmd_scan(scenario, env, pose, layout, common);
     if (*describe) return cmd_describe(scenario, env, pose, layout, ics, common);
-    if (*run) return cmd_run(scenario, out_dir, common);
+    if (*run) return cmd_run(scenario, out_dir, models_dir, common);
+    if (*train) return cmd_train(scenario, method, model_out, layout, common);
+    if (*localize) return run_localize(map_csv, local_csv, top_k, std::cout);
     if (*bench) return run_bench(bench_options);
   } catch (const Cancelled&) {
     std::cerr << "amm: interrupted; finished outputs were kept, nothing partial was written\n";
@@ -211,6 +251,12 @@ int main(int argc, char** argv) {
     std::cerr << "amm: " << e.what() << "\n";
     return 2;
   } catch (const LayoutError& e) {
+    std::cerr << "amm: " << e.what() << "\n";
+    return 2;
+  } catch (const LocalizeError& e) {
+    std::cerr << "amm: " << e.what() << "\n";
+    return 2;
+  } catch (const ModelError& e) {
     std::cerr << "amm: " << e.what() << "\n";
     return 2;
   } catch (const EpisodeError& e) {

@@ -1,0 +1,44 @@
+// A trained NNQL model and its file format (docs/MODELS.md).
+//
+// Promise: save_model() writes, atomically (temporary file + rename), a little-endian
+// file: "AMMMODEL" | u32 version | u64 scenario hash | method | state kind | ICS mode |
+// NNQL and RRF parameters | place classes (vpr's own checksummed bytes, or none) |
+// per action: item count, then (state, q) per item in id order | u64 FNV-1a of every
+// byte before it. load_model() checks magic, version, checksum and the scenario hash
+// before it builds anything, and reports any defect as one ModelError naming the file;
+// a loaded model equals the saved one (same bytes when saved again).
+#pragma once
+
+#include <cstdint>
+#include <memory>
+#include <optional>
+#include <stdexcept>
+#include <string>
+#include <string_view>
+
+#include "agent/ics.h"
+#include "agent/nnql.h"
+#include "vpr/kmeans_recognizer.h"
+#include "vpr/place_classes.h"
+
+namespace amm {
+
+struct ModelError : std::runtime_error {
+  using std::runtime_error::runtime_error;
+};
+
+inline constexpr std::uint32_t kModelFormatVersion = 1;
+
+struct NnqlModel {
+  std::string method;
+  IcsMode ics = IcsMode::AxisOrigin;
+  std::unique_ptr<KMeansPlaceRecognizer> recognizer;  // null for code states
+  std::unique_ptr<NnqlPlanner> planner;
+};
+
+std::string serialize_model(const NnqlModel& model, std::uint64_t scenario_hash);
+NnqlModel deserialize_model(std::string_view bytes, const std::string& name, std::uint64_t scenario_hash);
+void save_model(const std::string& path, const NnqlModel& model, std::uint64_t scenario_hash);
+NnqlModel load_model(const std::string& path, std::uint64_t scenario_hash);
+
+}  // namespace amm
