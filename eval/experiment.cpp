@@ -1,5 +1,6 @@
 #include "eval/experiment.h"
 
+#include <algorithm>
 #include <chrono>
 #include <cstdio>
 #include <filesystem>
@@ -45,25 +46,42 @@ std::uint64_t stage_hash(const Scenario& s, const LayoutDef& layout) {
   return fnv1a64(to_yaml(reduced(s, layout)));
 }
 
-// Localizes the local map at every step of an episode and records the outcome.
+// Localizes the local map at every step of an episode against the candidate maps
+// (index 0: the a-priori map) and records whether the step was localized.
 class StepLocalizer final : public EpisodeObserver {
  public:
-  StepLocalizer(const Localizer& localizer, const LocalizationDef& def, Rng rng, std::vector<std::uint8_t>& success)
-      : localizer_(localizer), def_(def), rng_(rng), success_(success) {}
+  StepLocalizer(const std::vector<std::unique_ptr<RansacLocalizer>>& maps, const LocalizationDef& def, Rng rng,
+                std::vector<std::uint8_t>& success)
+      : maps_(maps), def_(def), rng_(rng), success_(success) {}
   void on_step(int, const World&, const Scan&, const Perception& perception, const EpisodeStep& step) override {
     local_.clear();
     for (const Landmark& l : perception.local_map().landmarks()) local_.push_back(l.pos);
-    const std::vector<PoseHypothesis> hyps = localizer_.localize(local_, rng_);
+    // The best hypothesis over all candidate maps (score, then lower RMS).
+    int best_map = -1;
+    bool tied = false;
+    PoseHypothesis best;
+    for (std::size_t m = 0; m < maps_.size(); ++m) {
+      const std::vector<PoseHypothesis> hyps = maps_[m]->localize(local_, rng_);
+      if (hyps.empty()) continue;
+      const PoseHypothesis& h = hyps.front();
+      if (best_map < 0 || h.score > best.score || (h.score == best.score && h.rms < best.rms)) {
+        tied = best_map >= 0 && h.score == best.score && h.rms == best.rms;
+        best = h;
+        best_map = static_cast<int>(m);
+      } else if (h.score == best.score && h.rms == best.rms) {
+        tied = true;
+      }
+    }
     bool ok = false;
-    if (!hyps.empty()) {
-      const Pose2 estimate = hyps.front().pose.compose(step.odometry);
+    if (best_map == 0 && !tied) {
+      const Pose2 estimate = best.pose.compose(step.odometry);
       ok = (estimate.p - step.pose.p).norm() < def_.success_radius;
     }
     success_.push_back(ok);
   }
 
  private:
-  const Localizer& localizer_;
+  const std::vector<std::unique_ptr<RansacLocalizer>>& maps_;
   const LocalizationDef& def_;
   Rng rng_;
   std::vector<std::uint8_t>& success_;
@@ -196,6 +214,19 @@ EnvironmentSet make_environment_set(const Scenario& s, const LayoutDef& layout) 
   return EnvironmentSet(make_prototype(layout, rng), s.domain_shift, seed, s.robot.orf.max_range);
 }
 
+std::vector<int> candidate_maps(const Scenario& s, const EnvironmentSet& envs, std::uint64_t seed, int k) {
+  const int source = envs.test_source(k);
+  std::vector<int> ids{source};
+  const int available = envs.def().train_environments - 1;
+  const int want = std::min(s.localization.dummy_maps, available);
+  Rng rng = Rng::stream(seed, "dummy-maps", static_cast<std::uint64_t>(k));
+  while (static_cast<int>(ids.size()) < 1 + want) {
+    const int id = static_cast<int>(rng.below(static_cast<std::uint64_t>(envs.def().train_environments)));
+    if (std::find(ids.begin(), ids.end(), id) == ids.end()) ids.push_back(id);
+  }
+  return ids;
+}
+
 EpisodeSetup method_setup(const Scenario& s, const LayoutDef& layout, const std::string& method) {
   EpisodeSetup setup = s.episode_setup(layout);
   setup.perception.ics.mode = method_spec(method).ics;
@@ -251,8 +282,11 @@ ExperimentResult run_experiment(const Scenario& s, const RunOptions& options) {
       ProgressBar bar(layout.name + " test episodes", static_cast<std::size_t>(n));
       parallel_for(static_cast<std::size_t>(n), options.threads, [&](std::size_t k) {
         const Environment env = envs.test(static_cast<int>(k));
-        const Environment source = envs.train(env.source);
-        const RansacLocalizer localizer(source.map, s.localization.ransac);
+        // Candidate maps: the a-priori map (the source) first, then the dummy maps.
+        std::vector<std::unique_ptr<RansacLocalizer>> maps;
+        for (const int id : candidate_maps(s, envs, seed, static_cast<int>(k))) {
+          maps.push_back(std::make_unique<RansacLocalizer>(envs.train(id).map, s.localization.ransac));
+        }
         for (std::size_t m = 0; m < methods; ++m) {
           const std::string& method = s.methods[m];
           std::unique_ptr<Planner> planner;
@@ -263,7 +297,7 @@ ExperimentResult run_experiment(const Scenario& s, const RunOptions& options) {
           }
           Rng start = Rng::stream(seed, "test-start", k);
           Rng rng = Rng::stream(seed, "test/" + method, k);
-          StepLocalizer observer(localizer, s.localization, Rng::stream(seed, "localize/" + method, k), localized[m][k]);
+          StepLocalizer observer(maps, s.localization, Rng::stream(seed, "localize/" + method, k), localized[m][k]);
           const EpisodeTrace trace = run_episode(env.map, method_setup(s, layout, method), *planner, start, rng, &observer);
           for (int t = 0; t <= steps; ++t) detected[m][k].push_back(trace.detected_pct(t));
         }

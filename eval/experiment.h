@@ -53,6 +53,10 @@ struct ExperimentResult {
 std::uint64_t layout_seed(const Scenario& s, const LayoutDef& layout);
 // The layout's environment set (prototype from the layout seed).
 EnvironmentSet make_environment_set(const Scenario& s, const LayoutDef& layout);
+// The candidate maps of test environment k: its source (the a-priori map) first, then
+// localization.dummy_maps other training environments (distinct, from stream
+// "dummy-maps"). The result figure draws the same ones.
+std::vector<int> candidate_maps(const Scenario& s, const EnvironmentSet& envs, std::uint64_t seed, int k);
 // The episode setup of a method on a layout (its ICS mode set).
 EpisodeSetup method_setup(const Scenario& s, const LayoutDef& layout, const std::string& method);
 // Hash of everything a (layout, method) model depends on.

@@ -35,6 +35,11 @@ struct OutputDef {
 struct LocalizationDef {
   RansacDef ransac;
   double success_radius = 1.0;  // m: a step is localized when the position error is below
+  // Candidate maps besides the a-priori map: other training environments of the same
+  // layout (the paper's "dummy environments"). A step is localized only when the best
+  // hypothesis over all candidates lies on the a-priori map (a tie with a dummy map is
+  // ambiguous: not localized) and within success_radius.
+  int dummy_maps = 2;
 };
 
 struct Scenario {

@@ -1,5 +1,10 @@
 #include <gtest/gtest.h>
 
+#include <filesystem>
+
+#include "agent/model.h"
+#include "core/atomic_file.h"
+#include "core/binary_io.h"
 #include "core/rng.h"
 #include "eval/experiment.h"
 
@@ -61,9 +66,75 @@ TEST(Experiment, LayoutsHaveIndependentStreams) {
   EXPECT_EQ(a.test(3).map.hash(), b.test(3).map.hash());
 }
 
-// Fixed-seed regression: a change to any stream, layout, domain shift, sensor or
-// episode rule shows here. Update the number only for a deliberate change, and say so.
+namespace {
+Scenario learned_scenario() {
+  Scenario s = small_scenario();
+  s.layouts.resize(1);
+  s.domain_shift.train_environments = 30;
+  s.domain_shift.test_environments = 6;
+  s.episode.steps = 15;
+  s.vpr.classes = 50;
+  s.methods = {"random", "lmd_rrt_axis_origin", "lmd_code"};
+  return s;
+}
+}  // namespace
+
+TEST(Experiment, ModelsAreByteIdenticalForAnyThreadCount) {
+  const Scenario s = learned_scenario();
+  const auto dir = std::filesystem::temp_directory_path() / ("amm_exp_models_" + std::to_string(::getpid()));
+  std::filesystem::create_directories(dir);
+  for (const std::string method : {"lmd_rrt_axis_origin", "lmd_code"}) {
+    const std::string a = (dir / (method + "_1")).string(), b = (dir / (method + "_2")).string();
+    RunOptions one{1, "", ""}, two{2, "", ""};
+    const TrainedModelInfo info = train_and_save(s, s.layouts[0], method, a, one);
+    train_and_save(s, s.layouts[0], method, b, two);
+    EXPECT_GT(info.items, 50u);
+    EXPECT_EQ(read_file(a), read_file(b)) << method;
+    // A model of another scenario is refused.
+    Scenario other = s;
+    other.nnql.alpha = 0.3;
+    EXPECT_THROW(load_model(a, model_hash(other, other.layouts[0], method)), ModelError);
+    EXPECT_NO_THROW(load_model(a, model_hash(s, s.layouts[0], method)));
+  }
+  std::filesystem::remove_all(dir);
+}
+
+TEST(Experiment, InterruptedRunResumesToTheSameBytes) {
+  Scenario s = learned_scenario();
+  s.layouts = small_scenario().layouts;  // two layouts: the second can be "unfinished"
+  const auto dir = std::filesystem::temp_directory_path() / ("amm_exp_resume_" + std::to_string(::getpid()));
+  const std::string full = (dir / "full").string(), part = (dir / "part").string();
+  const std::string reference = curves_csv(run_experiment(s, RunOptions{2, full, ""}));
+  // Simulate a run stopped after the first layout: its stage and models exist, the
+  // second layout's do not.
+  run_experiment(s, RunOptions{1, part, ""});
+  std::filesystem::remove(part + "/stages/road.test.csv");
+  std::filesystem::remove(part + "/models/road__lmd_code.ammmodel");
+  const ExperimentResult resumed = run_experiment(s, RunOptions{2, part, ""});
+  EXPECT_EQ(curves_csv(resumed), reference);
+  EXPECT_TRUE(resumed.curves[0].seconds.reused);
+  EXPECT_FALSE(resumed.curves.back().seconds.reused);
+  EXPECT_TRUE(std::filesystem::exists(part + "/models/road__lmd_code.ammmodel"));
+  std::filesystem::remove_all(dir);
+}
+
+TEST(Experiment, LearnedMethodsHaveCurvesAndLocalization) {
+  const ExperimentResult r = run_experiment(learned_scenario(), RunOptions{2, "", ""});
+  ASSERT_EQ(r.curves.size(), 3u);
+  for (const MethodCurve& c : r.curves) {
+    ASSERT_EQ(c.localization_pct.size(), c.detected_pct.size());
+    for (double v : c.localization_pct) {
+      EXPECT_GE(v, 0.0);
+      EXPECT_LE(v, 100.0);
+    }
+  }
+  EXPECT_GT(r.curves[1].model_items, 0u);
+}
+
+// Fixed-seed regression: a change to any stream, layout, domain shift, sensor, episode
+// rule, perception, NNQL or localizer shows here. Update the number only for a
+// deliberate change, and say so in the commit.
 TEST(Experiment, FixedSeedRegression) {
-  const std::string csv = curves_csv(run_experiment(small_scenario(), RunOptions{2}));
-  EXPECT_EQ(hash_name(csv), 0ULL) << "curves hash changed:\n" << csv.substr(0, 400);
+  const std::string csv = curves_csv(run_experiment(learned_scenario(), RunOptions{2, "", ""}));
+  EXPECT_EQ(fnv1a64(csv), 0ULL) << "curves hash changed:\n" << csv.substr(0, 600);
 }

@@ -93,33 +93,39 @@ int run_bench(const BenchOptions& o) {
                 us_fast, us_slow / us_fast, differ, total);
   }
 
-  std::printf("\n| layout | random-policy episodes | steps | steps/s (incl. world build) | ms per world build |\n");
+  std::printf("\n| layout | random-policy episodes | steps/s, simulator only | steps/s, with perception (local map, ICS, LMD) | ms per world build |\n");
   std::printf("|---|---:|---:|---:|---:|\n");
   for (const NamedLayout& nl : bench_layouts(o)) {
     Rng rng(11);
     const EnvironmentSet envs(make_prototype(nl.def, rng), shift, 11, robot.orf.max_range);
     std::vector<Environment> train;
     for (int k = 0; k < 16; ++k) train.push_back(envs.train(k));
-    EpisodeSetup setup;
-    setup.pole_radius = nl.def.pole_radius;
-    RandomPlanner planner;
+    auto steps_per_second = [&](bool perceive) {
+      EpisodeSetup setup;
+      setup.pole_radius = nl.def.pole_radius;
+      setup.perception.local_map.pole_radius = nl.def.pole_radius;
+      setup.perceive = perceive;
+      RandomPlanner planner;
+      const auto t0 = Clock::now();
+      long steps = 0;
+      for (int e = 0; e < o.episodes; ++e) {
+        Rng start = Rng::stream(11, "bench-start", static_cast<std::uint64_t>(e));
+        Rng act = Rng::stream(11, "bench-episode", static_cast<std::uint64_t>(e));
+        const EpisodeTrace tr = run_episode(train[static_cast<std::size_t>(e) % train.size()].map, setup, planner,
+                                            start, act);
+        steps += static_cast<long>(tr.steps.size()) - 1;
+      }
+      return static_cast<double>(steps) / seconds(t0);
+    };
+    const double sim_only = steps_per_second(false);
+    const double with_perception = steps_per_second(true);
     auto t0 = Clock::now();
-    long steps = 0;
-    for (int e = 0; e < o.episodes; ++e) {
-      Rng start = Rng::stream(11, "bench-start", static_cast<std::uint64_t>(e));
-      Rng act = Rng::stream(11, "bench-episode", static_cast<std::uint64_t>(e));
-      const EpisodeTrace tr = run_episode(train[static_cast<std::size_t>(e) % train.size()].map, setup, planner,
-                                          start, act);
-      steps += static_cast<long>(tr.steps.size()) - 1;
-    }
-    const double t_ep = seconds(t0);
-    t0 = Clock::now();
     for (int e = 0; e < 20; ++e) {
       World w(train[static_cast<std::size_t>(e) % train.size()].map, WorldDef{});
       g_sink = g_sink + static_cast<float>(w.pole_count());
     }
     const double t_build = seconds(t0) / 20;
-    std::printf("| %s | %d | %ld | %.0f | %.3f |\n", nl.name.c_str(), o.episodes, steps, steps / t_ep,
+    std::printf("| %s | %d | %.0f | %.0f | %.3f |\n", nl.name.c_str(), o.episodes, sim_only, with_perception,
                 1e3 * t_build);
   }
 
