@@ -14,6 +14,7 @@
 #include "core/parallel.h"
 #include "core/progress.h"
 #include "core/text.h"
+#include "eval/episode_record.h"
 #include "eval/method.h"
 #include "eval/ransac_localizer.h"
 
@@ -51,17 +52,21 @@ std::uint64_t stage_hash(const Scenario& s, const LayoutDef& layout) {
 class StepLocalizer final : public EpisodeObserver {
  public:
   StepLocalizer(const std::vector<std::unique_ptr<RansacLocalizer>>& maps, const LocalizationDef& def, Rng rng,
-                std::vector<std::uint8_t>& success)
-      : maps_(maps), def_(def), rng_(rng), success_(success) {}
-  void on_step(int, const World&, const Scan&, const Perception& perception, const EpisodeStep& step) override {
+                std::vector<std::uint8_t>& success, EpisodeRecord* record)
+      : maps_(maps), def_(def), rng_(rng), success_(success), record_(record) {}
+  void on_step(int, const World&, const Scan& scan, const Perception& perception, const EpisodeStep& step) override {
     local_.clear();
     for (const Landmark& l : perception.local_map().landmarks()) local_.push_back(l.pos);
     // The best hypothesis over all candidate maps (score, then lower RMS).
     int best_map = -1;
     bool tied = false;
     PoseHypothesis best;
+    std::vector<RecordedHypothesis> on_prior;
     for (std::size_t m = 0; m < maps_.size(); ++m) {
       const std::vector<PoseHypothesis> hyps = maps_[m]->localize(local_, rng_);
+      if (m == 0 && record_) {
+        for (const PoseHypothesis& h : hyps) on_prior.push_back({h.pose.compose(step.odometry), h.score});
+      }
       if (hyps.empty()) continue;
       const PoseHypothesis& h = hyps.front();
       if (best_map < 0 || h.score > best.score || (h.score == best.score && h.rms < best.rms)) {
@@ -78,6 +83,21 @@ class StepLocalizer final : public EpisodeObserver {
       ok = (estimate.p - step.pose.p).norm() < def_.success_radius;
     }
     success_.push_back(ok);
+    if (record_) {
+      record_->poses.push_back(step.pose);
+      std::vector<int> hit;
+      std::vector<Vec2> ends;
+      for (int k = 0; k < scan.rays(); ++k) {
+        if (scan.hit(k)) hit.push_back(scan.pole[static_cast<std::size_t>(k)]);
+        ends.push_back(scan.end_point(k));
+      }
+      std::sort(hit.begin(), hit.end());
+      hit.erase(std::unique(hit.begin(), hit.end()), hit.end());
+      record_->detected.push_back(std::move(hit));
+      record_->rays.push_back(std::move(ends));
+      record_->hypotheses.push_back(std::move(on_prior));
+      record_->localized.push_back(ok);
+    }
   }
 
  private:
@@ -85,8 +105,30 @@ class StepLocalizer final : public EpisodeObserver {
   const LocalizationDef& def_;
   Rng rng_;
   std::vector<std::uint8_t>& success_;
+  EpisodeRecord* record_;
   std::vector<Vec2> local_;
 };
+
+// The candidate maps' localizers of test environment k.
+std::vector<std::unique_ptr<RansacLocalizer>> candidate_localizers(const Scenario& s, const EnvironmentSet& envs,
+                                                                   std::uint64_t seed, int k) {
+  std::vector<std::unique_ptr<RansacLocalizer>> maps;
+  for (const int id : candidate_maps(s, envs, seed, k)) {
+    maps.push_back(std::make_unique<RansacLocalizer>(envs.train(id).map, s.localization.ransac));
+  }
+  return maps;
+}
+
+// One test episode of one method, exactly as the runner plays it.
+EpisodeTrace play_test_episode(const Scenario& s, const LayoutDef& layout, const Environment& env,
+                               const std::vector<std::unique_ptr<RansacLocalizer>>& maps, Planner& planner,
+                               const std::string& method, std::uint64_t seed, std::size_t k,
+                               std::vector<std::uint8_t>& localized, EpisodeRecord* record) {
+  Rng start = Rng::stream(seed, "test-start", k);
+  Rng rng = Rng::stream(seed, "test/" + method, k);
+  StepLocalizer observer(maps, s.localization, Rng::stream(seed, "localize/" + method, k), localized, record);
+  return run_episode(env.map, method_setup(s, layout, method), planner, start, rng, &observer);
+}
 
 struct TrainedMethod {
   NnqlModel model;
@@ -282,11 +324,7 @@ ExperimentResult run_experiment(const Scenario& s, const RunOptions& options) {
       ProgressBar bar(layout.name + " test episodes", static_cast<std::size_t>(n));
       parallel_for(static_cast<std::size_t>(n), options.threads, [&](std::size_t k) {
         const Environment env = envs.test(static_cast<int>(k));
-        // Candidate maps: the a-priori map (the source) first, then the dummy maps.
-        std::vector<std::unique_ptr<RansacLocalizer>> maps;
-        for (const int id : candidate_maps(s, envs, seed, static_cast<int>(k))) {
-          maps.push_back(std::make_unique<RansacLocalizer>(envs.train(id).map, s.localization.ransac));
-        }
+        const auto maps = candidate_localizers(s, envs, seed, static_cast<int>(k));
         for (std::size_t m = 0; m < methods; ++m) {
           const std::string& method = s.methods[m];
           std::unique_ptr<Planner> planner;
@@ -295,10 +333,8 @@ ExperimentResult run_experiment(const Scenario& s, const RunOptions& options) {
           } else {
             planner = std::make_unique<RandomPlanner>();
           }
-          Rng start = Rng::stream(seed, "test-start", k);
-          Rng rng = Rng::stream(seed, "test/" + method, k);
-          StepLocalizer observer(maps, s.localization, Rng::stream(seed, "localize/" + method, k), localized[m][k]);
-          const EpisodeTrace trace = run_episode(env.map, method_setup(s, layout, method), *planner, start, rng, &observer);
+          const EpisodeTrace trace =
+              play_test_episode(s, layout, env, maps, *planner, method, seed, k, localized[m][k], nullptr);
           for (int t = 0; t <= steps; ++t) detected[m][k].push_back(trace.detected_pct(t));
         }
       }, &bar);
@@ -327,6 +363,31 @@ ExperimentResult run_experiment(const Scenario& s, const RunOptions& options) {
   }
   result.total_seconds = seconds_since(t_start);
   return result;
+}
+
+EpisodeRecord record_test_episode(const Scenario& s, const LayoutDef& layout, const std::string& method, int k,
+                                  const RunOptions& options) {
+  const EnvironmentSet envs = make_environment_set(s, layout);
+  const std::uint64_t seed = layout_seed(s, layout);
+  const MethodSpec& spec = method_spec(method);
+  std::unique_ptr<TrainedMethod> trained;
+  std::unique_ptr<Planner> planner;
+  if (spec.learned) {
+    trained = std::make_unique<TrainedMethod>(obtain_model(s, layout, spec, envs, options));
+    planner = trained->model.planner->test_copy();
+  } else {
+    planner = std::make_unique<RandomPlanner>();
+  }
+  EpisodeRecord record;
+  record.layout = layout.name;
+  record.method = method;
+  record.test_index = k;
+  const Environment env = envs.test(k);
+  record.map = env.map;
+  const auto maps = candidate_localizers(s, envs, seed, k);
+  std::vector<std::uint8_t> localized;
+  play_test_episode(s, layout, env, maps, *planner, method, seed, static_cast<std::size_t>(k), localized, &record);
+  return record;
 }
 
 TrainedModelInfo train_and_save(const Scenario& s, const LayoutDef& layout, const std::string& method,

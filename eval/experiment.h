@@ -17,6 +17,7 @@
 #include <vector>
 
 #include "agent/planner.h"
+#include "eval/episode_record.h"
 #include "eval/scenario.h"
 #include "sim/environment.h"
 
@@ -63,6 +64,11 @@ EpisodeSetup method_setup(const Scenario& s, const LayoutDef& layout, const std:
 std::uint64_t model_hash(const Scenario& s, const LayoutDef& layout, const std::string& method);
 
 ExperimentResult run_experiment(const Scenario& s, const RunOptions& options);
+
+// Test episode k of `method` on `layout`, replayed exactly as run_experiment() plays it
+// (models loaded from options' folders when they match, trained otherwise), recorded.
+EpisodeRecord record_test_episode(const Scenario& s, const LayoutDef& layout, const std::string& method, int k,
+                                  const RunOptions& options);
 
 // `amm train`: trains one learned method on one layout and saves its model file.
 struct TrainedModelInfo {

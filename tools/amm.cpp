@@ -13,6 +13,9 @@
 #include "eval/localizer.h"
 #include "eval/localizer_cli.h"
 #include "eval/method.h"
+#include "render/experiment_figures.h"
+#include "render/image.h"
+#include "render/video.h"
 #include "agent/model.h"
 #include "sim/layout.h"
 #include "sim/range_finder.h"
@@ -115,17 +118,89 @@ int cmd_describe(const std::string& scenario, const std::string& env, const std:
   return 0;
 }
 
-int cmd_run(const std::string& scenario, std::string out_dir, const std::string& models_dir, const Common& c) {
+int cmd_run(const std::string& scenario, std::string out_dir, const std::string& models_dir, bool figures,
+            const Common& c) {
   const Scenario s = load(scenario, c);
   if (out_dir.empty()) out_dir = s.output.dir.empty() ? "out/" + s.name : s.output.dir;
-  const ExperimentResult r = run_experiment(s, RunOptions{c.threads, out_dir, models_dir});
+  const RunOptions options{c.threads, out_dir, models_dir};
+  const ExperimentResult r = run_experiment(s, options);
   write_outputs(out_dir, s, r);
+  RunFigures fig;
+  if (figures) fig = write_run_figures(out_dir, s, r, options);
   if (!c.quiet) {
-    std::fprintf(stderr, "wrote %s/{scenario.yaml,curves.csv,summary.json} in %.2f s\n", out_dir.c_str(),
-                 r.total_seconds);
+    std::fprintf(stderr, "wrote %s/{scenario.yaml,curves.csv,summary.json%s} in %.2f s\n", out_dir.c_str(),
+                 figures ? ",fig5.png,episodes/" : "", r.total_seconds);
+    for (const std::string& note : fig.notes) std::fprintf(stderr, "  note: %s\n", note.c_str());
     for (const MethodCurve& curve : r.curves) {
-      std::fprintf(stderr, "  %-14s %-22s detected %6.2f%% at t=%zu\n", curve.layout.c_str(), curve.method.c_str(),
-                   curve.detected_pct.back(), curve.detected_pct.size() - 1);
+      std::fprintf(stderr, "  %-12s %-20s t=%zu: detected %6.2f%%, localized %6.2f%%\n", curve.layout.c_str(),
+                   curve.method.c_str(), curve.detected_pct.size() - 1, curve.detected_pct.back(),
+                   curve.localization_pct.empty() ? 0.0 : curve.localization_pct.back());
+    }
+  }
+  return 0;
+}
+
+std::vector<int> parse_steps(const std::string& text) {
+  std::vector<int> steps;
+  for (auto part : split(text, ',')) {
+    const auto v = parse_int(part);
+    if (!v || *v < 0 || *v > 1000000) throw UsageError("--steps: expected step numbers like 1,4,6, got '" + text + "'");
+    steps.push_back(static_cast<int>(*v));
+  }
+  return steps;
+}
+
+struct RenderArgs {
+  std::string episode = "test:0", method = "lmd_rrt_axis_origin", models, steps, png, video, size;
+  bool rays = false;
+};
+
+int cmd_render(const std::string& scenario, const std::string& layout, const RenderArgs& a, const Common& c) {
+  const Scenario s = load(scenario, c);
+  const LayoutDef& l = pick_layout(s, layout);
+  const EnvRef ref = parse_env_ref(a.episode, s.domain_shift);
+  if (ref.kind != EnvRef::Test) throw UsageError("--episode: expected test:K, got '" + a.episode + "'");
+  try {
+    method_spec(a.method);
+  } catch (const std::invalid_argument&) {
+    throw UsageError("--method: unknown method '" + a.method + "'");
+  }
+  if (a.png.empty() && a.video.empty()) throw UsageError("nothing to write: give --png FILE and/or --video FILE");
+  EpisodeFigureDef fig;
+  if (!a.steps.empty()) fig.steps = parse_steps(a.steps);
+  fig.show_rays = a.rays;
+  int width = 0, height = 0;
+  if (!a.size.empty()) {
+    const auto parts = split(a.size, 'x');
+    const auto w = parts.size() == 2 ? parse_int(parts[0]) : std::nullopt;
+    const auto h = parts.size() == 2 ? parse_int(parts[1]) : std::nullopt;
+    if (!w || !h || *w < 64 || *h < 64 || *w > 8192 || *h > 8192) {
+      throw UsageError("--size: expected WxH in pixels (64..8192), got '" + a.size + "'");
+    }
+    width = static_cast<int>(*w);
+    height = static_cast<int>(*h);
+  }
+  const EpisodeRecord record = record_test_episode(s, l, a.method, ref.index, RunOptions{c.threads, "", a.models});
+  const EpisodeFigureInput input = episode_figure_input(record);
+  if (!a.png.empty()) {
+    if (width > 0) {
+      // The figure fits in WxH: square frames, `columns` per row.
+      const int frames = static_cast<int>(episode_figure_steps(input, fig).size());
+      const int cols = std::max(1, std::min(fig.columns, frames));
+      const int rows = std::max(1, (frames + cols - 1) / cols);
+      fig.frame_size = std::max(64, std::min(width / cols, height / rows));
+    }
+    write_png(render_episode_figure(input, fig), a.png);
+    if (!c.quiet) std::fprintf(stderr, "wrote %s\n", a.png.c_str());
+  }
+  if (!a.video.empty()) {
+    VideoDef vd;
+    vd.frame.show_rays = a.rays;
+    if (width > 0) vd.frame_size = std::min(width, height);
+    const VideoResult v = write_episode_video(a.video, input, vd);
+    if (!c.quiet) {
+      std::fprintf(stderr, "wrote %s (%d frames, %dx%d, codec %s%s)\n", v.path.c_str(), v.frames, v.width, v.height,
+                   v.fourcc.c_str(), v.fallback ? ", a fallback" : "");
     }
   }
   return 0;
@@ -195,6 +270,23 @@ int main(int argc, char** argv) {
   run->add_option("--models", models_dir, "Reuse trained models from this folder (else OUT/models; trained when missing)");
   add_common(run, common);
 
+  bool no_figures = false;
+  run->add_flag("--no-figures", no_figures, "Skip fig5.png and the episode figures and videos");
+
+  RenderArgs render_args;
+  auto* render = app.add_subcommand("render", "Draw a test episode: a figure like Fig. 3 (PNG) and/or a video (MP4)");
+  render->add_option("scenario", scenario, "Scenario file")->required();
+  render->add_option("--episode", render_args.episode, "test:K")->capture_default_str();
+  render->add_option("--method", render_args.method, "Method")->capture_default_str();
+  render->add_option("--layout", layout, "Layout name (default: the scenario's first)");
+  render->add_option("--models", render_args.models, "Use trained models from this folder (trained when missing)");
+  render->add_option("--steps", render_args.steps, "Steps of the figure's frames, e.g. 1,4,6,9,19,26,28,29,31");
+  render->add_option("--png", render_args.png, "Episode figure to write");
+  render->add_option("--video", render_args.video, "Episode video to write (MP4, or the fallback codec's file)");
+  render->add_option("--size", render_args.size, "WxH: the figure fits in it; video frames are min(W,H) square");
+  render->add_flag("--rays", render_args.rays, "Draw the rays of each frame's step");
+  add_common(render, common);
+
   std::string method, model_out;
   auto* train = app.add_subcommand("train", "Train one method's model on one layout and write the model file");
   train->add_option("scenario", scenario, "Scenario file")->required();
@@ -237,7 +329,8 @@ int main(int argc, char** argv) {
     if (*poles) return cmd_poles(scenario, env, layout, common);
     if (*scan) return cmd_scan(scenario, env, pose, layout, common);
     if (*describe) return cmd_describe(scenario, env, pose, layout, ics, common);
-    if (*run) return cmd_run(scenario, out_dir, models_dir, common);
+    if (*run) return cmd_run(scenario, out_dir, models_dir, !no_figures, common);
+    if (*render) return cmd_render(scenario, layout, render_args, common);
     if (*train) return cmd_train(scenario, method, model_out, layout, common);
     if (*localize) return run_localize(map_csv, local_csv, top_k, std::cout);
     if (*bench) return run_bench(bench_options);
@@ -253,6 +346,9 @@ int main(int argc, char** argv) {
   } catch (const LayoutError& e) {
     std::cerr << "amm: " << e.what() << "\n";
     return 2;
+  } catch (const RenderError& e) {
+    std::cerr << "amm: " << e.what() << "\n";
+    return 1;
   } catch (const LocalizeError& e) {
     std::cerr << "amm: " << e.what() << "\n";
     return 2;

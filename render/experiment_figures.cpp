@@ -1,0 +1,98 @@
+#include "render/experiment_figures.h"
+
+#include <algorithm>
+#include <cctype>
+
+#include <filesystem>
+
+#include "core/progress.h"
+#include "eval/method.h"
+#include "render/canvas.h"
+#include "render/image.h"
+#include "render/video.h"
+
+namespace amm {
+
+namespace {
+std::vector<Vec2> points(const PoleMap& map) {
+  std::vector<Vec2> out;
+  out.reserve(map.size());
+  for (const Pole& p : map.poles) out.push_back(p.pos());
+  return out;
+}
+
+std::string upper(std::string s) {
+  for (char& c : s) c = static_cast<char>(std::toupper(static_cast<unsigned char>(c)));
+  return s;
+}
+}  // namespace
+
+EpisodeFigureInput episode_figure_input(const EpisodeRecord& record) {
+  EpisodeFigureInput in;
+  in.poles = points(record.map);
+  in.poses = record.poses;
+  in.detected = record.detected;
+  in.rays = record.rays;
+  in.hypotheses.resize(record.hypotheses.size());
+  for (std::size_t t = 0; t < record.hypotheses.size(); ++t) {
+    for (const RecordedHypothesis& h : record.hypotheses[t]) in.hypotheses[t].push_back({h.pose, h.score});
+  }
+  return in;
+}
+
+ResultFigureInput result_figure_input(const Scenario& s, const ExperimentResult& result) {
+  ResultFigureInput in;
+  for (const LayoutDef& layout : s.layouts) {
+    ResultColumn col;
+    col.title = upper(layout.name);
+    const EnvironmentSet envs = make_environment_set(s, layout);
+    const Box b = envs.prototype().bounds();
+    const Vec2 c{(b.lo.x + b.hi.x) / 2, (b.lo.y + b.hi.y) / 2};
+    const double half = std::min(100.0, std::max(b.hi.x - b.lo.x, b.hi.y - b.lo.y) / 2 + 20.0);
+    col.view = {{c.x - half, c.y - half}, {c.x + half, c.y + half}};
+    const std::vector<int> maps = candidate_maps(s, envs, layout_seed(s, layout), 0);
+    col.map = points(envs.train(maps[0]).map);
+    col.target = points(envs.test(0).map);
+    if (maps.size() > 1) col.dummy1 = points(envs.train(maps[1]).map);
+    if (maps.size() > 2) col.dummy2 = points(envs.train(maps[2]).map);
+    for (const MethodCurve& curve : result.curves) {
+      if (curve.layout != layout.name) continue;
+      const std::string name = method_spec(curve.method).display;
+      col.detected.push_back({name, curve.detected_pct, std::nullopt});
+      col.localized.push_back({name, curve.localization_pct, std::nullopt});
+    }
+    in.columns.push_back(std::move(col));
+  }
+  return in;
+}
+
+RunFigures write_run_figures(const std::string& dir, const Scenario& s, const ExperimentResult& result,
+                             const RunOptions& options) {
+  RunFigures out;
+  auto canvas = make_canvas();
+  write_png(render_result_figure(result_figure_input(s, result), ResultFigureDef{}, canvas.get()), dir + "/fig5.png");
+  out.files.push_back(dir + "/fig5.png");
+  const int episodes = std::min(s.output.episodes, s.domain_shift.test_environments);
+  if (episodes <= 0) return out;
+  std::filesystem::create_directories(dir + "/episodes");
+  ProgressBar bar("figures and videos", s.layouts.size() * s.methods.size() * static_cast<std::size_t>(episodes));
+  for (const LayoutDef& layout : s.layouts) {
+    for (const std::string& method : s.methods) {
+      for (int k = 0; k < episodes; ++k) {
+        const EpisodeRecord record = record_test_episode(s, layout, method, k, options);
+        const EpisodeFigureInput input = episode_figure_input(record);
+        const std::string stem = dir + "/episodes/" + layout.name + "__" + method + "__test" + std::to_string(k);
+        write_png(render_episode_figure(input, EpisodeFigureDef{}, canvas.get()), stem + ".png");
+        out.files.push_back(stem + ".png");
+        const VideoResult video = write_episode_video(stem + ".mp4", input, VideoDef{}, canvas.get());
+        out.files.push_back(video.path);
+        if (video.fallback) out.notes.push_back(video.path + ": codec " + video.fourcc + " (fallback)");
+        bar.advance();
+      }
+    }
+  }
+  bar.finish();
+  return out;
+}
+
+}  // namespace amm
