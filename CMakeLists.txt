@@ -50,8 +50,10 @@ endfunction()
 
 add_subdirectory(core)
 add_subdirectory(sim)
+add_subdirectory(vpr)
 add_subdirectory(agent)
 add_subdirectory(eval)
+add_subdirectory(render)
 add_subdirectory(tools)
 
 if(AMM_BUILD_TESTS)

@@ -1,0 +1,21 @@
+# Off-screen figures and videos (SPEC 8): OSMesa (software GL) behind the Canvas
+# interface, text and image/video files through OpenCV. Neither GL nor OpenCV headers
+# appear in this module's public headers, so both stay PRIVATE.
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(OSMESA REQUIRED IMPORTED_TARGET osmesa)
+find_package(OpenCV REQUIRED COMPONENTS core imgproc imgcodecs videoio)
+
+amm_module(render
+  color.cpp
+  image.cpp
+  canvas.cpp
+  canvas_factory.cpp
+  osmesa_canvas.cpp
+  axes.cpp
+  episode_figure.cpp
+  result_figure.cpp
+  video.cpp
+  experiment_figures.cpp)
+target_link_libraries(amm_render PUBLIC amm::core amm::sim amm::eval
+  PRIVATE PkgConfig::OSMESA opencv_core opencv_imgproc opencv_imgcodecs opencv_videoio)
+target_include_directories(amm_render PRIVATE ${OpenCV_INCLUDE_DIRS})

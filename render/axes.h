@@ -1,0 +1,95 @@
+// Axes of a panel: grid, frame, ticks, tick labels, axis labels, title and legend.
+//
+// Promise: nice_ticks(lo, hi, n) returns every multiple of a 1-2-5 step (1, 2, 2.5, 5 x
+// 10^k) inside [lo, hi] with at most n of them (at least two when the range allows);
+// tick labels print as few decimals as the step needs ("460", "0.5"). An Axes maps a data
+// box onto a plot rectangle (the inside of the frame; equal aspect for maps, free for
+// curves); begin() draws the grid and leaves the canvas viewing the data, clipped to the
+// plot; finish() unclips and draws the frame, the ticks and all labels outside the plot.
+// Labels are placed in the margins that axes_margins() reserves.
+#pragma once
+
+#include <optional>
+#include <span>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "render/canvas.h"
+
+namespace amm {
+
+std::vector<double> nice_ticks(double lo, double hi, int max_ticks = 6);
+// The tick step nice_ticks() uses for that range.
+double nice_step(double lo, double hi, int max_ticks = 6);
+// The smallest value of the form {1, 1.2, 1.5, 2, 2.5, 3, 4, 5, 6, 8} x 10^k that is >= v
+// (v <= 0 gives 0; the list also has 9): a round upper end for a plot's y axis.
+double nice_ceil(double v);
+std::string format_tick(double v, double step);
+
+struct AxesStyle {
+  double scale = 1;       // multiplies font sizes, tick lengths and line widths
+  double font_px = 11;    // cap height of tick labels at scale 1 (labels: x 1.1, title: x 1.35)
+  double legend_font_px = 10;  // cap height of legend text at scale 1
+  int max_x_ticks = 6;    // at most this many ticks per axis (fewer when the panel is small)
+  int max_y_ticks = 6;
+  bool grid = true;       // light grid lines at the ticks
+  std::string title;      // centred above the plot
+  std::string x_label;    // centred below the tick labels
+  std::string y_label;    // vertical, left of the tick labels
+  Color frame_color = colors::black;
+  Color grid_color = {232, 232, 232};
+  // Fill inside the plot; transparent (the default) leaves the canvas background, which
+  // saves a full-panel pass.
+  Color background = {255, 255, 255, 0};
+};
+
+// Margins (px) around a plot rectangle that hold its ticks and labels.
+struct AxesMargins {
+  int left = 0, right = 0, top = 0, bottom = 0;
+};
+AxesMargins axes_margins(const AxesStyle& style);
+
+struct LegendEntry {
+  std::string label;
+  Color color;
+  bool line = true;           // a line sample; false: a marker sample
+  Marker marker = Marker::dot;
+  double marker_size_px = 6;  // at scale 1
+};
+
+enum class Corner { top_left, top_right, bottom_right, bottom_left };
+
+class Axes {
+ public:
+  Axes(Canvas& canvas, const PixelRect& plot, const Box& data, bool equal_aspect, const AxesStyle& style);
+
+  const ViewTransform& view() const { return view_; }
+  const PixelRect& plot() const { return plot_; }
+
+  void begin();
+  void finish();
+  // A legend inside the plot. Without a corner, the corner whose legend box covers the
+  // fewest of the `avoid` points (data coordinates) wins; ties in the order top-left,
+  // top-right, bottom-right, bottom-left. Call between begin() and finish() or after.
+  void legend(std::span<const LegendEntry> entries, std::optional<Corner> corner = std::nullopt,
+              std::span<const Vec2> avoid = {});
+  // The corner legend() would choose and how many `avoid` points its box would cover.
+  std::pair<Corner, std::size_t> legend_corner(std::span<const LegendEntry> entries,
+                                               std::span<const Vec2> avoid) const;
+  // A message centred in the plot (e.g. "no data").
+  void message(const std::string& text);
+
+ private:
+  Canvas& canvas_;
+  PixelRect plot_;
+  ViewTransform view_;
+  AxesStyle style_;
+  PixelPoint legend_size(std::span<const LegendEntry> entries) const;
+  PixelRect legend_box(Corner c, PixelPoint size) const;
+
+  std::vector<double> xt_, yt_;
+  double xstep_ = 1, ystep_ = 1;
+};
+
+}  // namespace amm

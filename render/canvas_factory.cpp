@@ -1,0 +1,12 @@
+// The list of canvas back-ends: add a new one here (see docs/RENDERING.md).
+#include "render/canvas.h"
+#include "render/osmesa_canvas.h"
+
+namespace amm {
+
+std::unique_ptr<Canvas> make_canvas(const CanvasDef& def) {
+  if (def.backend == "osmesa") return make_osmesa_canvas(def);
+  throw RenderError("unknown canvas back-end '" + def.backend + "' (known: osmesa)");
+}
+
+}  // namespace amm

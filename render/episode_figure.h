@@ -1,0 +1,95 @@
+// Episode figures like the paper's Fig. 3: a grid of frames at chosen steps (SPEC 8).
+//
+// Promise: frame t shows, in world coordinates with axes in metres: every pole as a small
+// dot, every pole detected at any step 0..t as a ring ('o'), the true trajectory of steps
+// 0..t, the robot at step t (a disc with a heading line), optionally the rays of step t,
+// and the pose hypotheses of step t whose score exceeds hypothesis_min_score as short
+// segments from the hypothesized position along its heading ('-'); the title is "t=N".
+// Requested steps outside 0..T (T = poses.size() - 1) are skipped; the figure holds the
+// remaining frames in the order asked, `columns` per row, so it is
+// min(columns, frames) * frame_size wide and ceil(frames / columns) * frame_size high.
+// No step inside the episode is an error (RenderError), as are pole ids out of range.
+// Every optional per-step vector may be shorter than the episode (missing steps: none).
+#pragma once
+
+#include <cstdint>
+#include <vector>
+
+#include "render/canvas.h"
+#include "render/image.h"
+#include "sim/geometry.h"
+
+namespace amm {
+
+// A robot pose hypothesis in the world frame with its score in [0, 1]. (A localizer
+// hypothesis H is the local frame's origin in the map; the robot is H.compose(odometry).)
+struct ScoredPose {
+  Pose2 pose;
+  double score = 0;
+};
+
+struct EpisodeFigureInput {
+  std::vector<Vec2> poles;   // the environment's poles (world frame); a pole's id is its index
+  std::vector<Pose2> poses;  // true robot pose at steps 0..T (its size defines the episode)
+  // Per step: ids of the poles hit by at least one ray at that step (drawn cumulatively).
+  std::vector<std::vector<int>> detected;
+  // Per step: ray end points (world frame) in ray order (increasing angle), drawn from the
+  // robot when show_rays is set: the area swept between neighbouring rays is shaded and
+  // outlined (the scan's contour).
+  std::vector<std::vector<Vec2>> rays;
+  // Per step: robot pose hypotheses (any order; drawn when score > hypothesis_min_score).
+  std::vector<std::vector<ScoredPose>> hypotheses;
+};
+
+enum class EpisodeView {
+  follow,  // a window of +-half_width around the robot at that step (default)
+  fit,     // one window for all frames: every pose of the episode, grown by fit_margin
+  fixed,   // fixed_view for all frames
+};
+
+struct EpisodeFigureDef {
+  std::vector<int> steps = {1, 4, 6, 9, 19, 26, 28, 29, 31};  // the paper's Fig. 3
+  int columns = 3;
+  int frame_size = 400;  // px: one frame (plot, ticks, title), square
+  EpisodeView view = EpisodeView::follow;
+  double half_width = 40;  // m: follow window (the paper's frames show 80 m)
+  double fit_margin = 10;  // m: fit window margin (the ORF range)
+  Box fixed_view{{460, 460}, {540, 540}};  // m: used with EpisodeView::fixed
+  bool show_rays = false;
+  bool show_trajectory = true;
+  bool show_counts = true;  // "detected k/N" in the frame's top-left corner
+  double hypothesis_min_score = 0.5;  // strictly greater is drawn
+  int max_hypotheses = 50;            // the best ones by score, per frame
+  double hypothesis_length_px = 12;   // at frame_size 400 (sizes scale with the frame)
+
+  Color background = colors::white;
+  Color pole_color = {90, 90, 90};
+  Color detected_color = colors::blue;
+  Color trajectory_color = {120, 120, 120};
+  Color robot_color = {20, 20, 20};
+  Color hypothesis_color = colors::red;
+  Color ray_color = colors::orange.with_alpha(0.22);  // swept area (its contour: 3x as opaque)
+};
+
+// The steps of def.steps inside the episode, in the order drawn.
+std::vector<int> episode_figure_steps(const EpisodeFigureInput& input, const EpisodeFigureDef& def);
+
+// Draws the frame of `step` into `rect` of the canvas (shapes now, text queued for
+// Canvas::render()). Does not clear the canvas.
+void draw_episode_frame(Canvas& canvas, const PixelRect& rect, const EpisodeFigureInput& input, int step,
+                        const EpisodeFigureDef& def);
+
+// The world-to-pixel mapping of the plot inside the frame of `step` drawn in `rect` (for
+// overlays and tests).
+ViewTransform episode_frame_view(const PixelRect& rect, const EpisodeFigureInput& input, int step,
+                                 const EpisodeFigureDef& def);
+
+// One frame as an image of def.frame_size squared (the canvas is resized to it).
+Image render_episode_frame(Canvas& canvas, const EpisodeFigureInput& input, int step, const EpisodeFigureDef& def);
+
+// The whole grid. Without a canvas, a default one is created for the call (about 40 ms
+// of OSMesa set-up; pass one to draw many figures).
+Image render_episode_figure(const EpisodeFigureInput& input, const EpisodeFigureDef& def = {},
+                            Canvas* canvas = nullptr);
+
+}  // namespace amm
