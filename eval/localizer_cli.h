@@ -1,0 +1,31 @@
+// `amm localize --map MAP.csv --local LOCAL.csv [--top K]`: ranked pose hypotheses of a
+// local landmark map against a map, as CSV (SPEC 9).
+//
+// Promise: both files are `x,y` CSV (header optional, as for the `file` layout). The
+// output is the header `rank,x,y,theta_deg,score` and one row per distinct hypothesis,
+// best first, rank from 1, at most K rows, 6 decimals, theta_deg in (-180, 180]; a
+// local map with fewer than two landmarks gives the header alone. The RANSAC localizer
+// runs with the default RansacDef (max_hypotheses raised to K when K is larger) and
+// the fixed seed kLocalizeCliSeed, so the same files give the same bytes. Bad input
+// throws LayoutError (unreadable or malformed CSV, naming file and line) or
+// LocalizeError (bad K, a map the localizer cannot use).
+#pragma once
+
+#include <cstdint>
+#include <iosfwd>
+#include <string>
+#include <vector>
+
+#include "eval/localizer.h"
+
+namespace amm {
+
+inline constexpr std::uint64_t kLocalizeCliSeed = 20240607;
+
+// Writes the CSV to `out`; returns 0.
+int run_localize(const std::string& map_csv, const std::string& local_csv, int top_k, std::ostream& out);
+
+// The CSV text of ranked hypotheses (the first top_k), as run_localize writes it.
+std::string hypotheses_csv(const std::vector<PoseHypothesis>& hyps, int top_k);
+
+}  // namespace amm

@@ -1,0 +1,49 @@
+// 2-point RANSAC map matching (SPEC 7): the production localizer.
+//
+// Promise: each iteration samples one local pair (uniformly, without replacement, from
+// the pairs of usable length) and hypothesises it against every map pair of matching
+// length in both orientations; scoring, refinement and ranking are those of the
+// exhaustive reference (same MapMatcher engine), so with enough iterations both give
+// the same best hypothesis. Stops adaptively (RansacDef: stop_score, confidence), after
+// max_iterations, or when every local pair has been tried. localize() draws exactly one
+// number from the caller's Rng.
+#pragma once
+
+#include <cstdint>
+#include <vector>
+
+#include "eval/localizer.h"
+#include "eval/map_matcher.h"
+#include "eval/ransac_def.h"
+#include "sim/pole_map.h"
+
+namespace amm {
+
+// The standard RANSAC bound: samples needed to draw, with probability `confidence`, at
+// least one pair of inliers when a fraction w of the landmarks are inliers (>= 1).
+int ransac_iterations(double w, double confidence);
+
+struct RansacStats {
+  int iterations = 0;              // local pairs tried
+  int local_pairs = 0;             // local pairs of usable length
+  std::uint64_t hypotheses = 0;    // poses hypothesised (2 per matching map pair)
+  std::uint64_t tests = 0;         // landmark lookups while scoring them
+};
+
+class RansacLocalizer : public Localizer {
+ public:
+  // Builds the pair table; throws LocalizeError (empty map, bad def, ...).
+  explicit RansacLocalizer(std::vector<Vec2> map, const RansacDef& def = {});
+  explicit RansacLocalizer(const PoleMap& map, const RansacDef& def = {});
+
+  std::vector<PoseHypothesis> localize(const std::vector<Vec2>& local, Rng& rng) const override;
+  // The same, also reporting the work done (for tests and benchmarks).
+  std::vector<PoseHypothesis> localize(const std::vector<Vec2>& local, Rng& rng, RansacStats& stats) const;
+
+  const MapMatcher& matcher() const { return matcher_; }
+
+ private:
+  MapMatcher matcher_;
+};
+
+}  // namespace amm
