@@ -60,3 +60,7 @@ if(AMM_BUILD_TESTS)
   enable_testing()
   add_subdirectory(tests)
 endif()
+
+if(AMM_FUZZ)
+  add_subdirectory(tests/fuzz)
+endif()

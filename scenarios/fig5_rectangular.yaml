@@ -1,0 +1,26 @@
+# Fig. 5, rectangular layout: a parking lot. Poles follow the perimeter of
+# [400, 600] x [400, 600] counter-clockwise from min, each r * spacing after the last
+# (r ~ U[0,1); about 1,600 poles). docs/SCENARIOS.md documents each key.
+name: fig5_rectangular
+seed: 1
+layouts:
+  - type: rectangular
+    min: [400, 400]      # m
+    max: [600, 600]      # m
+    spacing: 1.0         # m
+    pole_radius: 0.1     # m
+domain_shift:
+  train_environments: 1000
+  test_environments: 100
+  train_change_fraction: 0.1
+  test_change_fraction: 0.1
+  appearance_probability: 0.5
+robot:
+  radius: 0.3
+  orf: {rays: 360, resolution_deg: 1.0, max_range: 10.0}
+episode:
+  steps: 100
+actions:
+  translation_steps: [10, 20]
+  rotations_deg: [0]
+methods: [random, lmd_rrt_none, lmd_rrt_axis, lmd_rrt_axis_origin]   # SPEC 7
