@@ -3,7 +3,8 @@
 # AddressSanitizer, UndefinedBehaviorSanitizer) in build-fuzz/ and runs it.
 #
 # Usage: scripts/fuzz.sh [SECONDS]     (default 60)
-# Environment: CXX (default clang++-14, else clang++).
+# Environment: CXX (default clang++-14, else clang++); FUZZ_SEED=N makes the run
+# repeatable (libFuzzer -seed=N; CI uses it so a green run stays green).
 # Seed corpus: scenarios/*.yaml, copied to build-fuzz/corpus (which keeps what the
 # fuzzer adds between runs). Crashes land in build-fuzz/artifacts/; reproduce one with
 #   build-fuzz/tests/fuzz/scenario_fuzz build-fuzz/artifacts/crash-...
@@ -30,13 +31,16 @@ command -v ninja >/dev/null && generator=(-G Ninja)
 cmake -S "$root" -B "$build" "${generator[@]}" \
   -DCMAKE_CXX_COMPILER="$cxx" -DCMAKE_BUILD_TYPE=RelWithDebInfo \
   -DAMM_FUZZ=ON -DAMM_BUILD_TESTS=OFF -DAMM_BUILD_BENCHMARKS=OFF
-cmake --build "$build" --target scenario_fuzz -j "$(nproc)"
+cmake --build "$build" --target scenario_fuzz -j "${JOBS:-2}"
 
 mkdir -p "$build/corpus" "$build/artifacts"
 cp "$root"/scenarios/*.yaml "$build/corpus/"
 
+seed_args=()
+if [[ -n "${FUZZ_SEED:-}" ]]; then seed_args=(-seed="$FUZZ_SEED"); fi
+
 cd "$build"
-exec "$build/tests/fuzz/scenario_fuzz" \
+exec "$build/tests/fuzz/scenario_fuzz" "${seed_args[@]}" \
   -max_total_time="$seconds" \
   -dict="$root/tests/fuzz/scenario.dict" \
   -artifact_prefix="$build/artifacts/" \

@@ -6,6 +6,7 @@
 #include <filesystem>
 #include <fstream>
 #include <sys/wait.h>
+#include <unistd.h>
 
 #include "core/atomic_file.h"
 #include "core/text.h"
@@ -19,10 +20,15 @@ struct Result {
   std::string out;
 };
 
+// Each test process has its own stderr file (ctest runs tests in parallel).
+std::string stderr_path() {
+  return (std::filesystem::temp_directory_path() / ("amm_cli_stderr_" + std::to_string(::getpid()))).string();
+}
+
 Result run(const std::string& args) {
   const char* bin = std::getenv("AMM_BIN");
   if (!bin) return {};
-  const std::string cmd = std::string(bin) + " " + args + " 2>/tmp/amm_cli_test_stderr";
+  const std::string cmd = std::string(bin) + " " + args + " 2>" + stderr_path();
   Result r;
   FILE* p = popen(cmd.c_str(), "r");
   if (!p) return r;
@@ -34,7 +40,7 @@ Result run(const std::string& args) {
   return r;
 }
 
-std::string last_stderr() { return amm::read_file("/tmp/amm_cli_test_stderr"); }
+std::string last_stderr() { return amm::read_file(stderr_path()); }
 
 class Cli : public ::testing::Test {
  protected:
@@ -47,7 +53,10 @@ class Cli : public ::testing::Test {
                                 "domain_shift: {train_environments: 10, test_environments: 6}\n"
                                 "episode: {steps: 20}\n";
   }
-  void TearDown() override { fs::remove_all(dir_); }
+  void TearDown() override {
+    fs::remove_all(dir_);
+    fs::remove(stderr_path());
+  }
   fs::path dir_;
   std::string scenario_;
 };
@@ -135,8 +144,9 @@ TEST_F(Cli, BadArgumentsExitTwoWithOneLine) {
 
 TEST_F(Cli, RunIsByteIdenticalForThreadCountsAndLeavesNoPartialOutput) {
   const std::string a = (dir_ / "a").string(), b = (dir_ / "b").string();
-  ASSERT_EQ(run("run " + scenario_ + " --threads 1 --quiet --out " + a).code, 0) << last_stderr();
+  ASSERT_EQ(run("run " + scenario_ + " --threads 1 --quiet --no-figures --out " + a).code, 0) << last_stderr();
   ASSERT_EQ(run("--threads 2 run " + scenario_ + " --out " + b).code, 0) << last_stderr();
+  EXPECT_TRUE(fs::exists(b + "/fig5.png"));
   const std::string ca = amm::read_file(a + "/curves.csv");
   EXPECT_EQ(ca, amm::read_file(b + "/curves.csv"));
   EXPECT_EQ(lines(ca).size(), 1u + 2 * 21);
@@ -144,7 +154,7 @@ TEST_F(Cli, RunIsByteIdenticalForThreadCountsAndLeavesNoPartialOutput) {
   EXPECT_TRUE(fs::exists(a + "/scenario.yaml"));
   // The resolved scenario runs again to the same curves.
   const std::string c = (dir_ / "c").string();
-  ASSERT_EQ(run("run " + a + "/scenario.yaml --quiet --out " + c).code, 0) << last_stderr();
+  ASSERT_EQ(run("run " + a + "/scenario.yaml --quiet --no-figures --out " + c).code, 0) << last_stderr();
   EXPECT_EQ(ca, amm::read_file(c + "/curves.csv"));
   for (const auto& e : fs::recursive_directory_iterator(dir_)) {
     EXPECT_EQ(e.path().string().find(".tmp-"), std::string::npos) << e.path();
@@ -153,4 +163,75 @@ TEST_F(Cli, RunIsByteIdenticalForThreadCountsAndLeavesNoPartialOutput) {
   const std::string d = (dir_ / "d").string();
   EXPECT_EQ(run("run " + scenario_ + " --set layouts.0.count=0 --out " + d).code, 2);
   EXPECT_FALSE(fs::exists(d + "/curves.csv"));
+}
+
+TEST_F(Cli, DescribePrintsTheDocumentedJson) {
+  const Result r = run("describe " + scenario_ + " --env prototype --pose 540,500,90 --ics axis+origin");
+  ASSERT_EQ(r.code, 0) << last_stderr();
+  EXPECT_EQ(r.out.rfind("{\"origin\":[", 0), 0u) << r.out;
+  EXPECT_NE(r.out.find("\"axis_deg\":"), std::string::npos);
+  EXPECT_NE(r.out.find("\"landmarks\":"), std::string::npos);
+  const auto code = r.out.find("\"code\":\"0x");
+  ASSERT_NE(code, std::string::npos);
+  EXPECT_EQ(r.out.find('"', code + 8) - (code + 8), 18u) << "0x and 16 hex digits: " << r.out;
+  // none: the robot's own frame.
+  const Result none = run("describe " + scenario_ + " --pose 540,500,90 --ics none");
+  EXPECT_NE(none.out.find("\"origin\":[540.000000,500.000000],\"axis_deg\":90.000000"), std::string::npos) << none.out;
+  EXPECT_EQ(run("describe " + scenario_ + " --pose 540,500,90 --ics sideways").code, 2);
+}
+
+TEST_F(Cli, LocalizeFindsAShiftedLocalMap) {
+  const std::string map = (dir_ / "map.csv").string(), local = (dir_ / "local.csv").string();
+  std::ofstream(map) << "x,y\n0,0\n4,1\n7,-2\n3,5\n-2,6\n9,4\n";
+  // The same poles seen from a frame at (10, 20) turned by 90 degrees: local = R(-90)(p - t).
+  std::ofstream lf(local);
+  for (auto [x, y] : std::vector<std::pair<double, double>>{{0, 0}, {4, 1}, {7, -2}, {3, 5}, {-2, 6}}) {
+    lf << (y - 20) << "," << -(x - 10) << "\n";
+  }
+  lf.close();
+  const Result r = run("localize --map " + map + " --local " + local + " --top 3");
+  ASSERT_EQ(r.code, 0) << last_stderr();
+  const auto l = lines(r.out);
+  ASSERT_GE(l.size(), 2u);
+  EXPECT_EQ(l[0], "rank,x,y,theta_deg,score");
+  const auto f = amm::split(l[1], ',');
+  EXPECT_NEAR(*amm::parse_double(f[1]), 10, 0.01);
+  EXPECT_NEAR(*amm::parse_double(f[2]), 20, 0.01);
+  EXPECT_NEAR(*amm::parse_double(f[3]), 90, 0.1);
+  EXPECT_NEAR(*amm::parse_double(f[4]), 1.0, 1e-9);
+  EXPECT_EQ(run("localize --map /nonexistent.csv --local " + local).code, 2);
+  std::ofstream(dir_ / "empty.csv") << "x,y\n";
+  EXPECT_EQ(run("localize --map " + (dir_ / "empty.csv").string() + " --local " + local).code, 2);
+}
+
+TEST_F(Cli, TrainWritesAModelThatRunReusesAndADamagedOneIsRetrained) {
+  const std::string models = (dir_ / "models").string();
+  fs::create_directories(models);
+  const std::string model = models + "/circular__lmd_code.ammmodel";
+  ASSERT_EQ(run("train " + scenario_ + " --method lmd_code --out " + model + " -q").code, 0) << last_stderr();
+  ASSERT_TRUE(fs::exists(model));
+  EXPECT_EQ(run("train " + scenario_ + " --method random --out " + model).code, 2);
+  const std::string set = " --set methods=[random,lmd_code] --set layouts=[circular]";
+  const std::string a = (dir_ / "a").string(), b = (dir_ / "b").string();
+  ASSERT_EQ(run("run " + scenario_ + set + " --models " + models + " --no-figures -q --out " + a).code, 0)
+      << last_stderr();
+  EXPECT_NE(amm::read_file(a + "/summary.json").find("\"reused\": true"), std::string::npos);
+  // Damage the model: the run says so, retrains, and gets the same curves.
+  std::string bytes = amm::read_file(model);
+  bytes[bytes.size() / 2] ^= 0x5a;
+  std::ofstream(model, std::ios::binary) << bytes;
+  ASSERT_EQ(run("run " + scenario_ + set + " --models " + models + " --no-figures -q --out " + b).code, 0);
+  EXPECT_NE(last_stderr().find("checksum mismatch"), std::string::npos) << last_stderr();
+  EXPECT_EQ(amm::read_file(a + "/curves.csv"), amm::read_file(b + "/curves.csv"));
+}
+
+TEST_F(Cli, RenderWritesAFigureAndAVideo) {
+  const std::string png = (dir_ / "ep.png").string(), video = (dir_ / "ep.mp4").string();
+  const Result r = run("render " + scenario_ + " --episode test:1 --method random --steps 1,4,6,9 --png " + png +
+                       " --video " + video + " --size 600x600");
+  ASSERT_EQ(r.code, 0) << last_stderr();
+  EXPECT_TRUE(fs::exists(png));
+  EXPECT_TRUE(fs::exists(video) || fs::exists((dir_ / "ep.avi").string())) << last_stderr();
+  EXPECT_EQ(run("render " + scenario_ + " --episode train:1 --png " + png).code, 2);
+  EXPECT_EQ(run("render " + scenario_ + " --episode test:1").code, 2);  // nothing to write
 }

@@ -136,5 +136,5 @@ TEST(Experiment, LearnedMethodsHaveCurvesAndLocalization) {
 // deliberate change, and say so in the commit.
 TEST(Experiment, FixedSeedRegression) {
   const std::string csv = curves_csv(run_experiment(learned_scenario(), RunOptions{2, "", ""}));
-  EXPECT_EQ(fnv1a64(csv), 0ULL) << "curves hash changed:\n" << csv.substr(0, 600);
+  EXPECT_EQ(fnv1a64(csv), 15862655097820127639ULL) << "curves hash changed:\n" << csv.substr(0, 600);
 }
