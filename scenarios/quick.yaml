@@ -1,6 +1,7 @@
 # The built-in quick scenario: `amm run` with no file runs this (compiled in from this
 # file by eval/CMakeLists.txt; keep it free of at-signs, which CMake would substitute).
-# It takes seconds: the paper's three layouts with fewer environments.
+# It takes well under a minute: the paper's three layouts and every method, with fewer
+# environments and place classes than the paper (scenarios/fig5.yaml is the full scale).
 # Every key is documented in docs/SCENARIOS.md; keys not given keep their defaults.
 name: quick
 seed: 1
@@ -8,3 +9,8 @@ layouts: [circular, road, rectangular]   # each with the paper's default geometr
 domain_shift:
   train_environments: 100   # paper: 1000
   test_environments: 20     # paper: 100
+vpr:
+  classes: 1000             # paper: 10000
+methods: [random, lmd_rrt_none, lmd_rrt_axis, lmd_rrt_axis_origin, lmd_code]
+output:
+  episodes: 1               # episode figure and video per layout and method

@@ -1,0 +1,16 @@
+// Errors of the place-recognition module.
+//
+// Promise: everything vpr/ rejects (a bad configuration, a bad or unreadable place-classes
+// file, an RRF that cannot be built) is reported as a VprError whose message says what was
+// wrong and, for files, names the file. Nothing in vpr/ aborts on bad input.
+#pragma once
+
+#include <stdexcept>
+
+namespace amm {
+
+struct VprError : std::runtime_error {
+  using std::runtime_error::runtime_error;
+};
+
+}  // namespace amm
