@@ -56,7 +56,10 @@ class StepLocalizer final : public EpisodeObserver {
       : maps_(maps), def_(def), rng_(rng), success_(success), record_(record) {}
   void on_step(int, const World&, const Scan& scan, const Perception& perception, const EpisodeStep& step) override {
     local_.clear();
-    for (const Landmark& l : perception.local_map().landmarks()) local_.push_back(l.pos);
+    const double r2 = def_.local_radius * def_.local_radius;
+    for (const Landmark& l : perception.local_map().landmarks()) {
+      if (def_.local_radius <= 0 || (l.pos - step.odometry.p).norm2() <= r2) local_.push_back(l.pos);
+    }
     // The best hypothesis over all candidate maps (score, then lower RMS).
     int best_map = -1;
     bool tied = false;

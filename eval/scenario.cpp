@@ -1013,7 +1013,9 @@ const Fields<NnqlDef>& nnql_fields() {
 
 const Fields<LocalizationDef>& localization_fields() {  // and the section ransac
   static const Fields<LocalizationDef> f = {
-      {"success_radius", &LocalizationDef::success_radius, Range::positive(1000)}};
+      {"success_radius", &LocalizationDef::success_radius, Range::positive(1000)},
+      {"dummy_maps", &LocalizationDef::dummy_maps, Range::closed(0, 100)},
+      {"local_radius", &LocalizationDef::local_radius, Range::closed(0, 100000)}};
   return f;
 }
 

@@ -40,6 +40,11 @@ struct LocalizationDef {
   // hypothesis over all candidates lies on the a-priori map (a tie with a dummy map is
   // ambiguous: not localized) and within success_radius.
   int dummy_maps = 2;
+  // The local map matched at a step: its landmarks within this distance (m) of the
+  // robot's odometry pose; 0 (default): the whole local map, as the paper matches "the
+  // latest local map". The matcher's cost grows with the landmarks it scores; a radius
+  // (e.g. 20 m) is faster but sees less of the map (measured in docs/RESULTS.md).
+  double local_radius = 0.0;
 };
 
 struct Scenario {
