@@ -67,6 +67,9 @@ nnql:
   epochs: 1
 localization:
   success_radius: 1.0    # m: a step is localized below this position error
+  dummy_maps: 2          # candidate maps besides the a-priori map (the paper's dummy environments)
+  local_radius: 20       # m: match the local-map landmarks within 2 x ORF range of the robot
+                         # (0 = the whole local map: ~3x slower on road, docs/RESULTS.md)
 # The paper's four methods (SPEC 7): RANDOM and LMD+RRT without adjustment, with the
 # axis adjusted, and with axis and origin adjusted (the proposed one).
 methods: [random, lmd_rrt_none, lmd_rrt_axis, lmd_rrt_axis_origin]

@@ -26,4 +26,7 @@ episode:
 actions:
   translation_steps: [10, 20]   # x, y in {0, +-10, +-20} m: 24 actions
   rotations_deg: [0]
+localization:
+  dummy_maps: 2          # candidate maps besides the a-priori map (the paper's dummy environments)
+  local_radius: 20       # m: match the local-map landmarks within 2 x ORF range of the robot
 methods: [random, lmd_rrt_none, lmd_rrt_axis, lmd_rrt_axis_origin]   # SPEC 7

@@ -23,4 +23,7 @@ episode:
 actions:
   translation_steps: [10, 20]
   rotations_deg: [0]
+localization:
+  dummy_maps: 2          # candidate maps besides the a-priori map (the paper's dummy environments)
+  local_radius: 20       # m: match the local-map landmarks within 2 x ORF range of the robot
 methods: [random, lmd_rrt_none, lmd_rrt_axis, lmd_rrt_axis_origin]   # SPEC 7

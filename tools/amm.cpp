@@ -16,6 +16,7 @@
 #include "render/experiment_figures.h"
 #include "render/image.h"
 #include "render/video.h"
+#include "vpr/error.h"
 #include "agent/model.h"
 #include "sim/layout.h"
 #include "sim/range_finder.h"
@@ -337,33 +338,14 @@ int main(int argc, char** argv) {
   } catch (const Cancelled&) {
     std::cerr << "amm: interrupted; finished outputs were kept, nothing partial was written\n";
     return 130;
-  } catch (const ScenarioError& e) {
-    std::cerr << "amm: " << e.what() << "\n";
-    return 2;
-  } catch (const UsageError& e) {
-    std::cerr << "amm: " << e.what() << "\n";
-    return 2;
-  } catch (const LayoutError& e) {
-    std::cerr << "amm: " << e.what() << "\n";
-    return 2;
-  } catch (const RenderError& e) {
-    std::cerr << "amm: " << e.what() << "\n";
-    return 1;
-  } catch (const LocalizeError& e) {
-    std::cerr << "amm: " << e.what() << "\n";
-    return 2;
-  } catch (const ModelError& e) {
-    std::cerr << "amm: " << e.what() << "\n";
-    return 2;
-  } catch (const EpisodeError& e) {
-    std::cerr << "amm: " << e.what() << "\n";
-    return 2;
-  } catch (const IoError& e) {
-    std::cerr << "amm: " << e.what() << "\n";
-    return 2;
   } catch (const std::exception& e) {
-    std::cerr << "amm: error: " << e.what() << "\n";
-    return 1;
+    // Bad usage or input: exit 2 with the message; anything else is our failure: 1.
+    const bool input = dynamic_cast<const ScenarioError*>(&e) || dynamic_cast<const UsageError*>(&e) ||
+                       dynamic_cast<const LayoutError*>(&e) || dynamic_cast<const LocalizeError*>(&e) ||
+                       dynamic_cast<const ModelError*>(&e) || dynamic_cast<const EpisodeError*>(&e) ||
+                       dynamic_cast<const IoError*>(&e) || dynamic_cast<const VprError*>(&e);
+    std::cerr << "amm: " << (input || dynamic_cast<const RenderError*>(&e) ? "" : "error: ") << e.what() << "\n";
+    return input ? 2 : 1;
   }
   return 2;
 }

@@ -1,0 +1,115 @@
+// Google Benchmark: exact radius queries of the NNQL memories, fast engine against brute
+// force on the same data in the same run, at 10^5 and 10^6 stored items.
+//
+// Data: codes are 5,000 random base codes with 0-3 random bit flips each (the LMD codes
+// of an experiment repeat and cluster like this); RRFs are the top-10 of rankings over
+// 10,000 classes, each a base ranking (2,000 bases) with a few swaps among its first 12
+// places. Queries are drawn the same way, so most have neighbours within radius 2.
+#include <benchmark/benchmark.h>
+
+#include <algorithm>
+#include <map>
+#include <memory>
+
+#include "agent/state_index.h"
+#include "core/rng.h"
+
+using namespace amm;
+
+namespace {
+
+std::uint64_t near_code(const std::vector<std::uint64_t>& bases, Rng& rng) {
+  std::uint64_t c = bases[rng.below(bases.size())];
+  const int flips = static_cast<int>(rng.below(4));
+  for (int i = 0; i < flips; ++i) c ^= 1ULL << rng.below(64);
+  return c;
+}
+
+Rrf near_rrf(const std::vector<std::vector<std::int32_t>>& bases, Rng& rng) {
+  std::vector<std::int32_t> r = bases[rng.below(bases.size())];
+  const int swaps = static_cast<int>(rng.below(3));
+  for (int s = 0; s < swaps; ++s) std::swap(r[rng.below(12)], r[rng.below(12)]);
+  r.resize(10);
+  return make_rrf(r);
+}
+
+template <class Index>
+Index& code_index(std::size_t n) {
+  static std::map<std::size_t, std::unique_ptr<Index>> cache;
+  auto& slot = cache[n];
+  if (!slot) {
+    slot = std::make_unique<Index>();
+    Rng rng(1);
+    std::vector<std::uint64_t> bases(5000);
+    for (auto& b : bases) b = rng.next_u64();
+    for (std::size_t i = 0; i < n; ++i) slot->add(near_code(bases, rng));
+  }
+  return *slot;
+}
+
+template <class Index>
+void BM_CodeQuery(benchmark::State& state) {
+  const auto n = static_cast<std::size_t>(state.range(0));
+  const Index& index = code_index<Index>(n);
+  Rng rng(1);  // the same bases as the data
+  std::vector<std::uint64_t> bases(5000);
+  for (auto& b : bases) b = rng.next_u64();
+  Rng q(7);
+  std::vector<std::int32_t> out;
+  std::size_t found = 0;
+  for (auto _ : state) {
+    index.query(near_code(bases, q), 2, out);
+    found += out.size();
+  }
+  state.counters["neighbours"] = benchmark::Counter(static_cast<double>(found), benchmark::Counter::kAvgIterations);
+  state.counters["bytes_per_item"] = static_cast<double>(index.bytes()) / static_cast<double>(n);
+}
+
+std::vector<std::vector<std::int32_t>> rrf_bases() {
+  Rng rng(2);
+  std::vector<std::vector<std::int32_t>> bases(2000);
+  for (auto& b : bases) {
+    while (b.size() < 12) {
+      const auto c = static_cast<std::int32_t>(rng.below(10000));
+      if (std::find(b.begin(), b.end(), c) == b.end()) b.push_back(c);
+    }
+  }
+  return bases;
+}
+
+template <class Index>
+Index& rrf_index(std::size_t n) {
+  static std::map<std::size_t, std::unique_ptr<Index>> cache;
+  auto& slot = cache[n];
+  if (!slot) {
+    slot = std::make_unique<Index>();
+    const auto bases = rrf_bases();
+    Rng rng(3);
+    for (std::size_t i = 0; i < n; ++i) slot->add(near_rrf(bases, rng));
+  }
+  return *slot;
+}
+
+template <class Index>
+void BM_RrfQuery(benchmark::State& state) {
+  const auto n = static_cast<std::size_t>(state.range(0));
+  const Index& index = rrf_index<Index>(n);
+  const auto bases = rrf_bases();
+  Rng q(8);
+  std::vector<std::int32_t> out;
+  std::size_t found = 0;
+  for (auto _ : state) {
+    index.query(near_rrf(bases, q), 2 * kRrfUnit, out);
+    found += out.size();
+  }
+  state.counters["neighbours"] = benchmark::Counter(static_cast<double>(found), benchmark::Counter::kAvgIterations);
+  state.counters["bytes_per_item"] = static_cast<double>(index.bytes()) / static_cast<double>(n);
+}
+
+}  // namespace
+
+BENCHMARK(BM_CodeQuery<BruteForceCodeIndex>)->Name("CodeRadius2/BruteForce")->Arg(100000)->Arg(1000000)->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_CodeQuery<MultiIndexCodeIndex>)->Name("CodeRadius2/MultiIndexHash")->Arg(100000)->Arg(1000000)->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_RrfQuery<BruteForceRrfIndex>)->Name("RrfL1le2/BruteForce")->Arg(100000)->Arg(1000000)->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_RrfQuery<InvertedRrfIndex>)->Name("RrfL1le2/InvertedLists")->Arg(100000)->Arg(1000000)->Unit(benchmark::kMicrosecond);
+BENCHMARK_MAIN();
