@@ -71,7 +71,9 @@ class RuleChecker final : public EpisodeObserver {
       }
       EXPECT_EQ(count, step.executable) << "step " << t;
       EXPECT_TRUE(chosen_ok) << "step " << t;
-      if (count == 0) EXPECT_EQ(step.pose, prev_);
+      if (count == 0) {
+        EXPECT_EQ(step.pose, prev_);
+      }
     }
     int fresh = 0;
     for (std::int32_t id : scan.pole) {
@@ -122,7 +124,9 @@ TEST(Episode, RandomPolicyFollowsTheRules) {
     int total = 0;
     for (std::size_t i = 0; i < trace.steps.size(); ++i) {
       total += trace.steps[i].reward;
-      if (i) EXPECT_GE(trace.steps[i].detected, trace.steps[i - 1].detected);
+      if (i) {
+        EXPECT_GE(trace.steps[i].detected, trace.steps[i - 1].detected);
+      }
     }
     EXPECT_EQ(total, trace.steps.back().detected);
     EXPECT_GT(trace.steps.back().detected, trace.steps[0].detected) << layout_type_name(t);

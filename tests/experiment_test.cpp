@@ -30,19 +30,19 @@ Scenario small_scenario() {
 
 TEST(Experiment, CurvesAreIdenticalForAnyThreadCount) {
   const Scenario s = small_scenario();
-  const std::string one = curves_csv(run_experiment(s, RunOptions{1}));
-  const std::string two = curves_csv(run_experiment(s, RunOptions{2}));
-  const std::string five = curves_csv(run_experiment(s, RunOptions{5}));
+  const std::string one = curves_csv(run_experiment(s, RunOptions{1, "", ""}));
+  const std::string two = curves_csv(run_experiment(s, RunOptions{2, "", ""}));
+  const std::string five = curves_csv(run_experiment(s, RunOptions{5, "", ""}));
   EXPECT_EQ(one, two);
   EXPECT_EQ(one, five);
   Scenario other = s;
   other.seed = 4;
-  EXPECT_NE(one, curves_csv(run_experiment(other, RunOptions{2})));
+  EXPECT_NE(one, curves_csv(run_experiment(other, RunOptions{2, "", ""})));
 }
 
 TEST(Experiment, CurvesShape) {
   const Scenario s = small_scenario();
-  const ExperimentResult r = run_experiment(s, RunOptions{2});
+  const ExperimentResult r = run_experiment(s, RunOptions{2, "", ""});
   ASSERT_EQ(r.curves.size(), 2u);
   for (const MethodCurve& c : r.curves) {
     ASSERT_EQ(c.detected_pct.size(), 31u);

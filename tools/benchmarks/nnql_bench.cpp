@@ -1,10 +1,12 @@
 // Google Benchmark: exact radius queries of the NNQL memories, fast engine against brute
 // force on the same data in the same run, at 10^5 and 10^6 stored items.
 //
-// Data: codes are 5,000 random base codes with 0-3 random bit flips each (the LMD codes
-// of an experiment repeat and cluster like this); RRFs are the top-10 of rankings over
-// 10,000 classes, each a base ranking (2,000 bases) with a few swaps among its first 12
-// places. Queries are drawn the same way, so most have neighbours within radius 2.
+// Data: n/20 random base codes, each stored item a base with 0-3 random bit flips (the
+// LMD codes of an experiment cluster like this); RRFs are the top-10 of rankings over
+// 10,000 classes, each a base ranking (n/20 bases) with a few swaps among its first 12
+// places. Queries are drawn the same way, so a query has some tens of neighbours within
+// radius 2 at any n (a memory of distinct states does not hold hundreds of near copies
+// of one state; with a fixed number of bases the answers themselves grow with n).
 #include <benchmark/benchmark.h>
 
 #include <algorithm>
@@ -40,7 +42,7 @@ Index& code_index(std::size_t n) {
   if (!slot) {
     slot = std::make_unique<Index>();
     Rng rng(1);
-    std::vector<std::uint64_t> bases(5000);
+    std::vector<std::uint64_t> bases(n / 20);
     for (auto& b : bases) b = rng.next_u64();
     for (std::size_t i = 0; i < n; ++i) slot->add(near_code(bases, rng));
   }
@@ -52,7 +54,7 @@ void BM_CodeQuery(benchmark::State& state) {
   const auto n = static_cast<std::size_t>(state.range(0));
   const Index& index = code_index<Index>(n);
   Rng rng(1);  // the same bases as the data
-  std::vector<std::uint64_t> bases(5000);
+  std::vector<std::uint64_t> bases(n / 20);
   for (auto& b : bases) b = rng.next_u64();
   Rng q(7);
   std::vector<std::int32_t> out;
@@ -65,9 +67,9 @@ void BM_CodeQuery(benchmark::State& state) {
   state.counters["bytes_per_item"] = static_cast<double>(index.bytes()) / static_cast<double>(n);
 }
 
-std::vector<std::vector<std::int32_t>> rrf_bases() {
+std::vector<std::vector<std::int32_t>> rrf_bases(std::size_t n) {
   Rng rng(2);
-  std::vector<std::vector<std::int32_t>> bases(2000);
+  std::vector<std::vector<std::int32_t>> bases(n / 20);
   for (auto& b : bases) {
     while (b.size() < 12) {
       const auto c = static_cast<std::int32_t>(rng.below(10000));
@@ -83,7 +85,7 @@ Index& rrf_index(std::size_t n) {
   auto& slot = cache[n];
   if (!slot) {
     slot = std::make_unique<Index>();
-    const auto bases = rrf_bases();
+    const auto bases = rrf_bases(n);
     Rng rng(3);
     for (std::size_t i = 0; i < n; ++i) slot->add(near_rrf(bases, rng));
   }
@@ -94,7 +96,7 @@ template <class Index>
 void BM_RrfQuery(benchmark::State& state) {
   const auto n = static_cast<std::size_t>(state.range(0));
   const Index& index = rrf_index<Index>(n);
-  const auto bases = rrf_bases();
+  const auto bases = rrf_bases(n);
   Rng q(8);
   std::vector<std::int32_t> out;
   std::size_t found = 0;
