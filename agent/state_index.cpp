@@ -27,19 +27,39 @@ struct Stamps {
 thread_local Stamps t_stamps;
 }  // namespace
 
-// ---- codes ----
+// ---- stored states ----
 
-std::int32_t BruteForceCodeIndex::add(std::uint64_t code) {
+std::int32_t StoredCodes::store(std::uint64_t code) {
   codes_.push_back(code);
   return static_cast<std::int32_t>(codes_.size() - 1);
 }
 
-void BruteForceCodeIndex::query(std::uint64_t code, int radius, std::vector<std::int32_t>& out) const {
+void StoredCodes::scan(std::uint64_t code, int radius, std::vector<std::int32_t>& out) const {
   out.clear();
   for (std::size_t i = 0; i < codes_.size(); ++i) {
     if (std::popcount(codes_[i] ^ code) <= radius) out.push_back(static_cast<std::int32_t>(i));
   }
 }
+
+std::int32_t StoredRrfs::store(const Rrf& rrf) {
+  states_.push_back(rrf);
+  return static_cast<std::int32_t>(states_.size() - 1);
+}
+
+void StoredRrfs::scan(const Rrf& rrf, std::int64_t radius_units, std::vector<std::int32_t>& out) const {
+  out.clear();
+  for (std::size_t i = 0; i < states_.size(); ++i) {
+    if (l1_units(states_[i], rrf) <= radius_units) out.push_back(static_cast<std::int32_t>(i));
+  }
+}
+
+std::size_t StoredRrfs::stored_bytes() const {
+  std::size_t b = states_.capacity() * sizeof(Rrf);
+  for (const Rrf& r : states_) b += r.entries.capacity() * sizeof(RrfEntry);
+  return b;
+}
+
+// ---- codes ----
 
 std::uint32_t MultiIndexCodeIndex::part(std::uint64_t code, int k) {
   // Substrings of 22, 21 and 21 bits.
@@ -51,8 +71,7 @@ std::uint32_t MultiIndexCodeIndex::part(std::uint64_t code, int k) {
 }
 
 std::int32_t MultiIndexCodeIndex::add(std::uint64_t code) {
-  const auto id = static_cast<std::int32_t>(codes_.size());
-  codes_.push_back(code);
+  const std::int32_t id = store(code);
   for (int k = 0; k < 3; ++k) tables_[k][part(code, k)].push_back(id);
   return id;
 }
@@ -61,9 +80,7 @@ void MultiIndexCodeIndex::query(std::uint64_t code, int radius, std::vector<std:
   out.clear();
   if (radius < 0) return;
   if (radius > 2) {  // pigeonhole needs radius < 3 substrings: scan
-    for (std::size_t i = 0; i < codes_.size(); ++i) {
-      if (std::popcount(codes_[i] ^ code) <= radius) out.push_back(static_cast<std::int32_t>(i));
-    }
+    scan(code, radius, out);
     return;
   }
   t_stamps.begin(codes_.size());
@@ -79,7 +96,7 @@ void MultiIndexCodeIndex::query(std::uint64_t code, int radius, std::vector<std:
 }
 
 std::size_t MultiIndexCodeIndex::bytes() const {
-  std::size_t b = codes_.capacity() * sizeof(std::uint64_t);
+  std::size_t b = stored_bytes();
   for (const auto& t : tables_) {
     b += t.bucket_count() * sizeof(void*);
     for (const auto& [k, v] : t) b += sizeof(k) + sizeof(v) + 2 * sizeof(void*) + v.capacity() * sizeof(std::int32_t);
@@ -95,27 +112,8 @@ std::int64_t rrf_mass_units(const Rrf& rrf) {
   return m;
 }
 
-std::int32_t BruteForceRrfIndex::add(const Rrf& rrf) {
-  states_.push_back(rrf);
-  return static_cast<std::int32_t>(states_.size() - 1);
-}
-
-void BruteForceRrfIndex::query(const Rrf& rrf, std::int64_t radius_units, std::vector<std::int32_t>& out) const {
-  out.clear();
-  for (std::size_t i = 0; i < states_.size(); ++i) {
-    if (l1_units(states_[i], rrf) <= radius_units) out.push_back(static_cast<std::int32_t>(i));
-  }
-}
-
-std::size_t BruteForceRrfIndex::bytes() const {
-  std::size_t b = states_.capacity() * sizeof(Rrf);
-  for (const Rrf& r : states_) b += r.entries.capacity() * sizeof(RrfEntry);
-  return b;
-}
-
 std::int32_t InvertedRrfIndex::add(const Rrf& rrf) {
-  const auto id = static_cast<std::int32_t>(states_.size());
-  states_.push_back(rrf);
+  const std::int32_t id = store(rrf);
   for (const RrfEntry& e : rrf.entries) postings_[e.cls].push_back(id);
   return id;
 }
@@ -132,9 +130,7 @@ void InvertedRrfIndex::query(const Rrf& rrf, std::int64_t radius_units, std::vec
   std::int64_t mass = 0;
   while (m < by_rank.size() && mass <= radius_units) mass += by_rank[m++].units();
   if (mass <= radius_units) {  // too light to need sharing: scan
-    for (std::size_t i = 0; i < states_.size(); ++i) {
-      if (l1_units(states_[i], rrf) <= radius_units) out.push_back(static_cast<std::int32_t>(i));
-    }
+    scan(rrf, radius_units, out);
     return;
   }
   t_stamps.begin(states_.size());
@@ -150,8 +146,7 @@ void InvertedRrfIndex::query(const Rrf& rrf, std::int64_t radius_units, std::vec
 }
 
 std::size_t InvertedRrfIndex::bytes() const {
-  std::size_t b = states_.capacity() * sizeof(Rrf);
-  for (const Rrf& r : states_) b += r.entries.capacity() * sizeof(RrfEntry);
+  std::size_t b = stored_bytes();
   b += postings_.bucket_count() * sizeof(void*);
   for (const auto& [k, v] : postings_) b += sizeof(k) + sizeof(v) + 2 * sizeof(void*) + v.capacity() * sizeof(std::int32_t);
   return b;

@@ -45,54 +45,65 @@ class RrfIndex {
   virtual std::size_t bytes() const = 0;
 };
 
-class BruteForceCodeIndex final : public CodeIndex {
+// The stored states shared by both engines of a kind (ids are indices).
+class StoredCodes : public CodeIndex {
  public:
-  std::int32_t add(std::uint64_t code) override;
-  void query(std::uint64_t code, int radius, std::vector<std::int32_t>& out) const override;
   std::size_t size() const override { return codes_.size(); }
   std::uint64_t state(std::int32_t id) const override { return codes_[static_cast<std::size_t>(id)]; }
-  std::size_t bytes() const override { return codes_.capacity() * sizeof(std::uint64_t); }
 
- private:
+ protected:
+  std::int32_t store(std::uint64_t code);
+  void scan(std::uint64_t code, int radius, std::vector<std::int32_t>& out) const;
+  std::size_t stored_bytes() const { return codes_.capacity() * sizeof(std::uint64_t); }
   std::vector<std::uint64_t> codes_;
 };
 
-class MultiIndexCodeIndex final : public CodeIndex {
+class StoredRrfs : public RrfIndex {
+ public:
+  std::size_t size() const override { return states_.size(); }
+  const Rrf& state(std::int32_t id) const override { return states_[static_cast<std::size_t>(id)]; }
+
+ protected:
+  std::int32_t store(const Rrf& rrf);
+  void scan(const Rrf& rrf, std::int64_t radius_units, std::vector<std::int32_t>& out) const;
+  std::size_t stored_bytes() const;
+  std::vector<Rrf> states_;
+};
+
+class BruteForceCodeIndex final : public StoredCodes {
+ public:
+  std::int32_t add(std::uint64_t code) override { return store(code); }
+  void query(std::uint64_t code, int radius, std::vector<std::int32_t>& out) const override { scan(code, radius, out); }
+  std::size_t bytes() const override { return stored_bytes(); }
+};
+
+class MultiIndexCodeIndex final : public StoredCodes {
  public:
   std::int32_t add(std::uint64_t code) override;
   void query(std::uint64_t code, int radius, std::vector<std::int32_t>& out) const override;
-  std::size_t size() const override { return codes_.size(); }
-  std::uint64_t state(std::int32_t id) const override { return codes_[static_cast<std::size_t>(id)]; }
   std::size_t bytes() const override;
 
  private:
   static std::uint32_t part(std::uint64_t code, int k);
-  std::vector<std::uint64_t> codes_;
   std::unordered_map<std::uint32_t, std::vector<std::int32_t>> tables_[3];
 };
 
-class BruteForceRrfIndex final : public RrfIndex {
+class BruteForceRrfIndex final : public StoredRrfs {
  public:
-  std::int32_t add(const Rrf& rrf) override;
-  void query(const Rrf& rrf, std::int64_t radius_units, std::vector<std::int32_t>& out) const override;
-  std::size_t size() const override { return states_.size(); }
-  const Rrf& state(std::int32_t id) const override { return states_[static_cast<std::size_t>(id)]; }
-  std::size_t bytes() const override;
-
- private:
-  std::vector<Rrf> states_;
+  std::int32_t add(const Rrf& rrf) override { return store(rrf); }
+  void query(const Rrf& rrf, std::int64_t radius_units, std::vector<std::int32_t>& out) const override {
+    scan(rrf, radius_units, out);
+  }
+  std::size_t bytes() const override { return stored_bytes(); }
 };
 
-class InvertedRrfIndex final : public RrfIndex {
+class InvertedRrfIndex final : public StoredRrfs {
  public:
   std::int32_t add(const Rrf& rrf) override;
   void query(const Rrf& rrf, std::int64_t radius_units, std::vector<std::int32_t>& out) const override;
-  std::size_t size() const override { return states_.size(); }
-  const Rrf& state(std::int32_t id) const override { return states_[static_cast<std::size_t>(id)]; }
   std::size_t bytes() const override;
 
  private:
-  std::vector<Rrf> states_;
   std::unordered_map<std::int32_t, std::vector<std::int32_t>> postings_;  // class -> ids
 };
 
