@@ -138,3 +138,21 @@ TEST(Experiment, FixedSeedRegression) {
   const std::string csv = curves_csv(run_experiment(learned_scenario(), RunOptions{2, "", ""}));
   EXPECT_EQ(fnv1a64(csv), 15862655097820127639ULL) << "curves hash changed:\n" << csv.substr(0, 600);
 }
+
+// The built-in quick scenario (scenarios/quick.yaml): every method on the three layouts,
+// its curves and one model pinned. (Thread independence is tested on the smaller
+// scenarios above, which run the same code paths.) Update the numbers only for a
+// deliberate change, and say so in the commit.
+TEST(Experiment, QuickScenarioIsPinned) {
+  const Scenario s = builtin_scenario();
+  const auto dir = std::filesystem::temp_directory_path() / ("amm_exp_quick_" + std::to_string(::getpid()));
+  const std::string out = (dir / "out").string();
+  const std::string csv = curves_csv(run_experiment(s, RunOptions{2, out, ""}));
+  std::size_t models = 0;
+  for (const auto& e : std::filesystem::directory_iterator(out + "/models")) models += e.is_regular_file();
+  EXPECT_EQ(models, 3u * 4u);  // three layouts, four learned methods
+  EXPECT_EQ(fnv1a64(csv), 16112946524557991717ULL) << "quick curves hash changed";
+  EXPECT_EQ(fnv1a64(read_file(out + "/models/circular__lmd_rrt_axis_origin.ammmodel")), 13651067414754900037ULL)
+      << "quick model hash changed";
+  std::filesystem::remove_all(dir);
+}

@@ -1,11 +1,13 @@
 #include "tools/bench.h"
 
+#include <algorithm>
 #include <chrono>
 #include <cstdio>
 #include <filesystem>
 #include <vector>
 
 #include "agent/episode.h"
+#include "agent/training.h"
 #include "sim/environment.h"
 #include "sim/layout.h"
 #include "sim/range_finder.h"
@@ -146,6 +148,26 @@ int run_bench(const BenchOptions& o) {
     const double t_gen = seconds(t0);
     std::printf("| %s | %d | %.0f | %.1f | %.2f |\n", nl.name.c_str(), shift.train_environments,
                 static_cast<double>(poles) / shift.train_environments, bytes / 1e6, t_gen);
+  }
+  std::printf("\n| layout | ICS mode | descriptors (one random episode per environment, every step) | distinct codes | distinct / descriptors |\n");
+  std::printf("|---|---|---:|---:|---:|\n");
+  for (const NamedLayout& nl : bench_layouts(o)) {
+    Rng rng(17);
+    DomainShiftDef few = shift;
+    few.train_environments = std::max(1, std::min(o.episodes, shift.train_environments));
+    const EnvironmentSet envs(make_prototype(nl.def, rng), few, 17, robot.orf.max_range);
+    for (IcsMode mode : {IcsMode::None, IcsMode::Axis, IcsMode::AxisOrigin}) {
+      EpisodeSetup setup;
+      setup.pole_radius = nl.def.pole_radius;
+      setup.perception.local_map.pole_radius = nl.def.pole_radius;
+      setup.perception.ics.mode = mode;
+      std::vector<std::uint64_t> codes = collect_descriptors(envs, setup, 17, 0);
+      const std::size_t total = codes.size();
+      std::sort(codes.begin(), codes.end());
+      const std::size_t distinct = static_cast<std::size_t>(std::unique(codes.begin(), codes.end()) - codes.begin());
+      std::printf("| %s | %s | %zu | %zu | %.3f |\n", nl.name.c_str(), ics_mode_name(mode), total, distinct,
+                  static_cast<double>(distinct) / static_cast<double>(total));
+    }
   }
   return 0;
 }
