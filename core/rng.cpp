@@ -1,5 +1,7 @@
 #include "core/rng.h"
 
+#include "core/binary_io.h"
+
 #include <cmath>
 
 namespace amm {
@@ -11,14 +13,7 @@ std::uint64_t splitmix64(std::uint64_t& state) {
   return z ^ (z >> 31);
 }
 
-std::uint64_t hash_name(std::string_view name) {
-  std::uint64_t h = 0xcbf29ce484222325ULL;
-  for (unsigned char c : name) {
-    h ^= c;
-    h *= 0x100000001b3ULL;
-  }
-  return h;
-}
+std::uint64_t hash_name(std::string_view name) { return fnv1a64(name); }
 
 namespace {
 inline std::uint64_t rotl(std::uint64_t x, int k) { return (x << k) | (x >> (64 - k)); }

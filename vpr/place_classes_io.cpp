@@ -4,6 +4,7 @@
 #include <string>
 
 #include "core/atomic_file.h"
+#include "core/binary_io.h"
 #include "vpr/place_classes.h"
 
 namespace amm {
@@ -22,15 +23,6 @@ std::uint64_t get(std::string_view s, std::size_t at, int bytes) {
   std::uint64_t v = 0;
   for (int b = 0; b < bytes; ++b) v |= std::uint64_t{static_cast<unsigned char>(s[at + static_cast<std::size_t>(b)])} << (8 * b);
   return v;
-}
-
-std::uint64_t fnv1a(std::string_view s) {
-  std::uint64_t h = 0xcbf29ce484222325ULL;
-  for (const char c : s) {
-    h ^= static_cast<unsigned char>(c);
-    h *= 0x100000001b3ULL;
-  }
-  return h;
 }
 
 std::string hex(std::uint64_t v) {
@@ -61,7 +53,7 @@ std::string serialize_place_classes(const PlaceClasses& classes) {
     s.reserve(s.size() + classes.centres.size() * 4 + kChecksumBytes);
     for (const float f : classes.centres) put(s, std::bit_cast<std::uint32_t>(f), 4);
   }
-  put(s, fnv1a(s), 8);
+  put(s, fnv1a64(s), 8);
   return s;
 }
 
@@ -96,7 +88,7 @@ PlaceClasses deserialize_place_classes(std::string_view bytes, const std::string
     fail(name, std::to_string(size - expected) + " unexpected bytes after the checksum (" + have + ", expected " +
                    std::to_string(expected) + ")");
   const std::uint64_t stored = get(bytes, size - kChecksumBytes, 8);
-  const std::uint64_t computed = fnv1a(bytes.substr(0, size - kChecksumBytes));
+  const std::uint64_t computed = fnv1a64(bytes.substr(0, size - kChecksumBytes));
   if (stored != computed)
     fail(name, "checksum mismatch (stored " + hex(stored) + ", computed " + hex(computed) + "): the file is corrupt");
 
