@@ -7,6 +7,7 @@ configure_file(builtin_scenario.cpp.in ${CMAKE_CURRENT_BINARY_DIR}/builtin_scena
 amm_module(eval
   scenario.cpp
   experiment.cpp
+  step_localizer.cpp
   method.cpp
   grid_index.cpp
   rigid_fit.cpp
