@@ -9,5 +9,6 @@ amm_module(agent
   training.cpp
   model.cpp
   random_planner.cpp
+  reference_planners.cpp
   episode.cpp)
 target_link_libraries(amm_agent PUBLIC amm::sim amm::vpr amm::core)

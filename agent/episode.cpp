@@ -112,6 +112,11 @@ EpisodeTrace run_episode(const PoleMap& map, const EpisodeSetup& setup, Planner&
     ctx.executable_count = count;
     ctx.code = perception.code();
     ctx.perception = setup.perceive ? &perception : nullptr;
+    ctx.actions = &actions;
+    ctx.world = &world;
+    ctx.orf = &orf;
+    ctx.destinations = &destinations;
+    ctx.detected = &detected;
     return ctx;
   };
 

@@ -15,6 +15,10 @@
 namespace amm {
 
 class Perception;
+class ActionSet;
+class World;
+class RangeFinder;
+struct Pose2;
 
 // What a planner sees before it chooses the action of step `step`.
 struct PlanContext {
@@ -23,6 +27,14 @@ struct PlanContext {
   int executable_count = 0;
   std::uint64_t code = 0;                 // the local map descriptor (LMD)
   const Perception* perception = nullptr; // local map and ICS (null when not perceiving)
+  const ActionSet* actions = nullptr;     // the action set (translations in the action frame)
+  // Ground truth, for reference policies only (a learned planner must not read it): the
+  // simulator's world, its range finder, the true destination pose of every action,
+  // and which poles (by world id) were detected so far.
+  const World* world = nullptr;
+  const RangeFinder* orf = nullptr;
+  const std::vector<Pose2>* destinations = nullptr;
+  const std::vector<std::uint8_t>* detected = nullptr;
 };
 
 class Planner {

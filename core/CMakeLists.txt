@@ -5,5 +5,6 @@ amm_module(core
   cancel.cpp
   atomic_file.cpp
   text.cpp
-  binary_io.cpp)
+  binary_io.cpp
+  statistics.cpp)
 target_link_libraries(amm_core PUBLIC Threads::Threads)

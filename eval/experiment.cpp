@@ -1,10 +1,12 @@
 #include "eval/experiment.h"
 
 #include <algorithm>
+#include <array>
 #include <chrono>
 #include <cstdio>
 #include <filesystem>
 #include <map>
+#include <optional>
 #include <sstream>
 
 #include "agent/model.h"
@@ -13,6 +15,7 @@
 #include "core/binary_io.h"
 #include "core/parallel.h"
 #include "core/progress.h"
+#include "core/statistics.h"
 #include "core/text.h"
 #include "eval/episode_record.h"
 #include "eval/method.h"
@@ -39,6 +42,7 @@ std::string hex(std::uint64_t v) {
 Scenario reduced(const Scenario& s, const LayoutDef& layout) {
   Scenario r = s;
   r.name = "stage";
+  r.seeds = 1;
   r.layouts = {layout};
   r.output = OutputDef{};
   return r;
@@ -75,17 +79,29 @@ struct TrainedMethod {
   long train_steps = 0;
 };
 
-std::string model_path(const std::string& dir, const LayoutDef& layout, const std::string& method) {
-  return dir + "/" + layout.name + "__" + method + ".ammmodel";
+// models/<layout>__<method>__seed<S>.ammmodel: one folder holds every replicate's.
+std::string model_path(const std::string& dir, const LayoutDef& layout, const std::string& method,
+                       std::uint64_t seed) {
+  return dir + "/" + layout.name + "__" + method + "__seed" + std::to_string(seed) + ".ammmodel";
 }
 
+long planned_train_steps(const Scenario& s) {
+  return static_cast<long>(s.domain_shift.train_environments) * s.nnql.epochs * s.episode.steps;
+}
+
+// `show_progress` false: no bars (models trained side by side share one outer bar).
 TrainedMethod obtain_model(const Scenario& s, const LayoutDef& layout, const MethodSpec& spec,
-                           const EnvironmentSet& envs, const RunOptions& options) {
+                           const EnvironmentSet& envs, const RunOptions& options, bool show_progress = true) {
   const std::uint64_t hash = model_hash(s, layout, spec.name);
   TrainedMethod out;
+  out.train_steps = planned_train_steps(s);
   std::vector<std::string> candidates;
-  if (!options.models_dir.empty()) candidates.push_back(model_path(options.models_dir, layout, spec.name));
-  if (!options.out_dir.empty()) candidates.push_back(model_path(options.out_dir + "/models", layout, spec.name));
+  if (!options.models_dir.empty()) {
+    candidates.push_back(model_path(options.models_dir, layout, spec.name, s.seed));
+    // A model written by `amm train --out DIR/<layout>__<method>.ammmodel`.
+    candidates.push_back(options.models_dir + "/" + layout.name + "__" + spec.name + ".ammmodel");
+  }
+  if (!options.out_dir.empty()) candidates.push_back(model_path(options.out_dir + "/models", layout, spec.name, s.seed));
   for (const std::string& path : candidates) {
     if (!fs::exists(path)) continue;
     try {
@@ -107,16 +123,18 @@ TrainedMethod obtain_model(const Scenario& s, const LayoutDef& layout, const Met
   if (spec.state == StateKind::Rrf) {
     std::vector<std::uint64_t> codes;
     {
-      ProgressBar bar(label + " explore", static_cast<std::size_t>(envs.def().train_environments));
-      codes = collect_descriptors(envs, setup, seed, options.threads, &bar);
-      bar.finish();
+      std::optional<ProgressBar> bar;
+      if (show_progress) bar.emplace(label + " explore", static_cast<std::size_t>(envs.def().train_environments));
+      codes = collect_descriptors(envs, setup, seed, options.threads, bar ? &*bar : nullptr);
+      if (bar) bar->finish();
     }
     out.seconds.explore = seconds_since(t0);
     t0 = std::chrono::steady_clock::now();
-    ProgressBar bar(label + " place classes", static_cast<std::size_t>(s.vpr.iterations));
+    std::optional<ProgressBar> bar;
+    if (show_progress) bar.emplace(label + " place classes", static_cast<std::size_t>(s.vpr.iterations));
     Rng rng = Rng::stream(seed, "place-classes", 0);
-    PlaceClasses classes = build_place_classes(codes, s.vpr, rng, options.threads, nullptr, &bar);
-    bar.finish();
+    PlaceClasses classes = build_place_classes(codes, s.vpr, rng, options.threads, nullptr, bar ? &*bar : nullptr);
+    if (bar) bar->finish();
     out.model.recognizer = std::make_unique<KMeansPlaceRecognizer>(std::move(classes));
     out.seconds.cluster = seconds_since(t0);
   }
@@ -125,62 +143,111 @@ TrainedMethod obtain_model(const Scenario& s, const LayoutDef& layout, const Met
   out.model.planner = std::make_unique<NnqlPlanner>(spec.name, s.nnql, spec.state, actions.size(),
                                                     out.model.recognizer.get(), s.rrf);
   {
-    ProgressBar bar(label + " Q-learning",
-                    static_cast<std::size_t>(envs.def().train_environments) * static_cast<std::size_t>(s.nnql.epochs));
-    const TrainingStats stats = train_q(*out.model.planner, envs, setup, seed, s.nnql.epochs, &bar);
-    bar.finish();
+    std::optional<ProgressBar> bar;
+    if (show_progress) {
+      bar.emplace(label + " Q-learning",
+                  static_cast<std::size_t>(envs.def().train_environments) * static_cast<std::size_t>(s.nnql.epochs));
+    }
+    const TrainingStats stats = train_q(*out.model.planner, envs, setup, seed, s.nnql.epochs, bar ? &*bar : nullptr);
+    if (bar) bar->finish();
     out.train_steps = stats.steps;
   }
   out.seconds.train = seconds_since(t0);
   if (!options.out_dir.empty()) {
     fs::create_directories(options.out_dir + "/models");
-    save_model(model_path(options.out_dir + "/models", layout, spec.name), out.model, hash);
+    save_model(model_path(options.out_dir + "/models", layout, spec.name, s.seed), out.model, hash);
   }
   return out;
 }
 
-// Stage files: the test curves of one layout, exact doubles, behind a hash line.
-std::string stage_path(const RunOptions& o, const LayoutDef& layout) {
-  return o.out_dir + "/stages/" + layout.name + ".test.csv";
+// Stage files (docs/DESIGN.md, "Runs, stages, figures"): the test episodes of one
+// layout in one replicate, every method's per-episode outcomes, behind a header line
+// with the stage hash and a checksum of the body. A file that fails any check is
+// reported and recomputed, never trusted.
+std::string stage_path(const RunOptions& o, const LayoutDef& layout, std::uint64_t seed) {
+  return o.out_dir + "/stages/" + layout.name + "__seed" + std::to_string(seed) + ".test.csv";
 }
 
-std::string encode_stage(std::uint64_t hash, const std::vector<MethodCurve>& curves) {
-  std::ostringstream out;
-  out << "# amm test stage " << hex(hash) << "\n";
-  char buf[64];
-  for (const MethodCurve& c : curves) {
-    out << c.method << ',' << c.detected_pct.size();
-    for (double v : c.detected_pct) {
-      std::snprintf(buf, sizeof buf, ",%a", v);
-      out << buf;
+constexpr const char* kStageMagic = "# amm test stage v2";
+
+std::string encode_stage(std::uint64_t hash, const std::vector<MethodRun>& runs) {
+  std::string body;
+  for (const MethodRun& r : runs) {
+    // The model's sizes travel with the stage, so a resumed run reports what the first
+    // one did without loading the models.
+    body += "model," + r.method + ',' + std::to_string(r.model_items) + ',' + std::to_string(r.model_bytes) + ',' +
+            std::to_string(r.train_steps) + '\n';
+    for (std::size_t e = 0; e < r.episodes.size(); ++e) {
+      const EpisodeOutcome& o = r.episodes[e];
+      body += r.method + ',' + std::to_string(e) + ',' + std::to_string(o.poles) + ',';
+      for (std::size_t t = 0; t < o.detected.size(); ++t) body += (t ? " " : "") + std::to_string(o.detected[t]);
+      body += ',';
+      for (const std::uint8_t l : o.localized) body += l ? '1' : '0';
+      body += '\n';
     }
-    for (double v : c.localization_pct) {
-      std::snprintf(buf, sizeof buf, ",%a", v);
-      out << buf;
-    }
-    out << '\n';
   }
-  return out.str();
+  return std::string(kStageMagic) + " hash=" + hex(hash) + " body=" + hex(fnv1a64(body)) + "\n" + body;
 }
 
-bool decode_stage(const std::string& text, std::uint64_t hash, std::vector<MethodCurve>& curves) {
-  std::istringstream in(text);
-  std::string line;
-  if (!std::getline(in, line) || line != "# amm test stage " + hex(hash)) return false;
-  for (MethodCurve& c : curves) {
-    if (!std::getline(in, line)) return false;
-    const auto f = split(line, ',');
-    if (f.size() < 2 || f[0] != c.method) return false;
-    const auto n = parse_int(f[1]);
-    if (!n || f.size() != 2 + 2 * static_cast<std::size_t>(*n)) return false;
-    c.detected_pct.clear();
-    c.localization_pct.clear();
-    for (std::size_t i = 0; i < 2 * static_cast<std::size_t>(*n); ++i) {
-      const double v = std::strtod(std::string(f[2 + i]).c_str(), nullptr);
-      (i < static_cast<std::size_t>(*n) ? c.detected_pct : c.localization_pct).push_back(v);
+// Fills runs[m].episodes from the stage text; returns an empty string on success, else
+// what was wrong.
+std::string decode_stage(const std::string& text, std::uint64_t hash, int episodes, int steps,
+                         std::vector<MethodRun>& runs) {
+  const std::size_t eol = text.find('\n');
+  if (eol == std::string::npos) return "no header line";
+  const std::string header = text.substr(0, eol);
+  const std::string body = text.substr(eol + 1);
+  if (header.rfind(kStageMagic, 0) != 0) return "not an amm test stage (v2)";
+  if (header != std::string(kStageMagic) + " hash=" + hex(hash) + " body=" + hex(fnv1a64(body))) {
+    return header.find("hash=" + hex(hash)) == std::string::npos ? "made by another scenario"
+                                                                    : "checksum mismatch (the file was changed)";
+  }
+  const auto lines = split(body, '\n');
+  const std::size_t want = runs.size() * (1 + static_cast<std::size_t>(episodes));
+  if (lines.size() != want + 1 || !lines.back().empty()) return "wrong number of lines";
+  std::size_t line = 0;
+  for (MethodRun& r : runs) {
+    {
+      const auto f = split(lines[line], ',');
+      const auto items = f.size() == 5 ? parse_int(f[2]) : std::nullopt;
+      const auto bytes = f.size() == 5 ? parse_int(f[3]) : std::nullopt;
+      const auto train = f.size() == 5 ? parse_int(f[4]) : std::nullopt;
+      if (f.size() != 5 || f[0] != "model" || f[1] != r.method || !items || !bytes || !train || *items < 0 ||
+          *bytes < 0 || *train < 0) {
+        return "line " + std::to_string(line + 2) + ": expected model," + r.method + ",ITEMS,BYTES,STEPS";
+      }
+      r.model_items = static_cast<std::size_t>(*items);
+      r.model_bytes = static_cast<std::size_t>(*bytes);
+      r.train_steps = static_cast<long>(*train);
+      ++line;
+    }
+    r.episodes.assign(static_cast<std::size_t>(episodes), EpisodeOutcome{});
+    for (int e = 0; e < episodes; ++e, ++line) {
+      const auto f = split(lines[line], ',');
+      const std::string where = "line " + std::to_string(line + 2) + ": ";
+      if (f.size() != 5 || f[0] != r.method || parse_int(f[1]) != e) return where + "expected " + r.method + "," + std::to_string(e);
+      const auto poles = parse_int(f[2]);
+      if (!poles || *poles < 0 || *poles > 100'000'000) return where + "bad pole count";
+      EpisodeOutcome& o = r.episodes[static_cast<std::size_t>(e)];
+      o.poles = static_cast<int>(*poles);
+      const auto counts = split(f[3], ' ');
+      if (counts.size() != static_cast<std::size_t>(steps) + 1 || f[4].size() != counts.size()) {
+        return where + "expected " + std::to_string(steps + 1) + " steps";
+      }
+      int last = 0;
+      for (const auto c : counts) {
+        const auto v = parse_int(c);
+        if (!v || *v < last || *v > *poles) return where + "bad detected count";
+        last = static_cast<int>(*v);
+        o.detected.push_back(last);
+      }
+      for (const char ch : f[4]) {
+        if (ch != '0' && ch != '1') return where + "bad localized flags";
+        o.localized.push_back(ch == '1');
+      }
     }
   }
-  return true;
+  return "";
 }
 
 }  // namespace
@@ -222,84 +289,176 @@ std::uint64_t model_hash(const Scenario& s, const LayoutDef& layout, const std::
   return fnv1a64(to_yaml(r));
 }
 
+Scenario replicate_scenario(const Scenario& s, int k) {
+  Scenario r = s;
+  r.seed = s.seed + static_cast<std::uint64_t>(k);
+  r.seeds = 1;
+  return r;
+}
+
+namespace {
+
+// The planner of one test episode: a test copy of the trained model, or a fresh
+// planner for the methods without one.
+std::unique_ptr<Planner> test_planner(const MethodSpec& spec, const TrainedMethod* trained) {
+  if (spec.learned) return trained->model.planner->test_copy();
+  return make_unlearned_planner(spec);
+}
+
+// One (replicate, layout): its scenario, environments and trained models.
+struct LayoutUnit {
+  Scenario scenario;  // the replicate's
+  const LayoutDef* layout = nullptr;
+  std::optional<EnvironmentSet> envs;
+  std::vector<std::unique_ptr<TrainedMethod>> trained;  // per method (null: no model)
+};
+
+// Trains (or loads) every learned model of every unit. Models are independent, so with
+// more models than threads they train side by side, one thread each; otherwise one after
+// another on all threads. Either way every byte is the same.
+void obtain_models(std::vector<LayoutUnit>& units, const RunOptions& options) {
+  struct Job {
+    std::size_t unit, method;
+  };
+  std::vector<Job> jobs;
+  for (std::size_t u = 0; u < units.size(); ++u) {
+    units[u].trained.resize(units[u].scenario.methods.size());
+    for (std::size_t m = 0; m < units[u].scenario.methods.size(); ++m) {
+      if (method_spec(units[u].scenario.methods[m]).learned) jobs.push_back({u, m});
+    }
+  }
+  const int threads = resolve_threads(options.threads);
+  const auto run = [&](const Job& j, const RunOptions& o, bool progress) {
+    LayoutUnit& u = units[j.unit];
+    u.trained[j.method] = std::make_unique<TrainedMethod>(
+        obtain_model(u.scenario, *u.layout, method_spec(u.scenario.methods[j.method]), *u.envs, o, progress));
+  };
+  if (static_cast<int>(jobs.size()) < 2 || threads < 2) {
+    for (const Job& j : jobs) run(j, options, true);
+    return;
+  }
+  RunOptions one = options;
+  one.threads = 1;
+  ProgressBar bar("models (" + std::to_string(jobs.size()) + ", side by side)", jobs.size());
+  parallel_for(jobs.size(), threads, [&](std::size_t i) { run(jobs[i], one, false); }, &bar);
+  bar.finish();
+}
+
+// The test stage of one unit: every method on every test environment.
+std::vector<MethodRun> test_unit(const LayoutUnit& u, const RunOptions& options) {
+  const Scenario& s = u.scenario;
+  const LayoutDef& layout = *u.layout;
+  const std::uint64_t seed = layout_seed(s, layout);
+  const std::size_t methods = s.methods.size();
+  const int n = s.domain_shift.test_environments;
+  const int steps = s.episode.steps;
+  std::vector<MethodRun> runs(methods);
+  for (std::size_t m = 0; m < methods; ++m) {
+    runs[m].seed = s.seed;
+    runs[m].layout = layout.name;
+    runs[m].method = s.methods[m];
+    runs[m].episodes.resize(static_cast<std::size_t>(n));
+  }
+  ProgressBar bar(layout.name + (s.seed != 0 ? " seed " + std::to_string(s.seed) : "") + " test episodes",
+                  static_cast<std::size_t>(n));
+  parallel_for(static_cast<std::size_t>(n), options.threads, [&](std::size_t k) {
+    const Environment env = u.envs->test(static_cast<int>(k));
+    const auto maps = candidate_localizers(s, *u.envs, seed, static_cast<int>(k));
+    for (std::size_t m = 0; m < methods; ++m) {
+      const MethodSpec& spec = method_spec(s.methods[m]);
+      const std::unique_ptr<Planner> planner = test_planner(spec, u.trained[m].get());
+      EpisodeOutcome& o = runs[m].episodes[k];
+      const EpisodeTrace trace =
+          play_test_episode(s, layout, env, maps, *planner, spec.name, seed, k, o.localized, nullptr);
+      o.poles = trace.pole_count;
+      for (int t = 0; t <= steps; ++t) o.detected.push_back(trace.steps[static_cast<std::size_t>(t)].detected);
+    }
+  }, &bar);
+  bar.finish();
+  return runs;
+}
+
+}  // namespace
+
 ExperimentResult run_experiment(const Scenario& s, const RunOptions& options) {
   const auto t_start = std::chrono::steady_clock::now();
   ExperimentResult result;
-  const int steps = s.episode.steps;
-  for (const LayoutDef& layout : s.layouts) {
-    const EnvironmentSet envs = make_environment_set(s, layout);
-    const std::uint64_t seed = layout_seed(s, layout);
-    const std::size_t methods = s.methods.size();
-    std::vector<MethodCurve> curves(methods);
-    for (std::size_t m = 0; m < methods; ++m) curves[m] = MethodCurve{layout.name, s.methods[m], {}, {}, {}, 0, 0, 0};
-
-    // Training, method by method.
-    std::vector<std::unique_ptr<TrainedMethod>> trained(methods);
-    for (std::size_t m = 0; m < methods; ++m) {
-      const MethodSpec& spec = method_spec(s.methods[m]);
-      if (!spec.learned) continue;
-      trained[m] = std::make_unique<TrainedMethod>(obtain_model(s, layout, spec, envs, options));
-      curves[m].seconds = trained[m]->seconds;
-      curves[m].train_steps = trained[m]->train_steps;
-      curves[m].model_items = trained[m]->model.planner->memory().items();
-      curves[m].model_bytes = trained[m]->model.planner->memory().bytes();
+  std::vector<LayoutUnit> units;
+  for (int k = 0; k < s.seeds; ++k) {
+    result.seeds.push_back(s.seed + static_cast<std::uint64_t>(k));
+    for (const LayoutDef& layout : s.layouts) {
+      LayoutUnit u;
+      u.scenario = replicate_scenario(s, k);
+      u.layout = &layout;
+      u.envs.emplace(make_environment_set(u.scenario, layout));
+      units.push_back(std::move(u));
     }
+  }
 
-    // Test episodes: every method on every test environment, localized at every step.
-    const std::uint64_t hash = stage_hash(s, layout);
-    const bool keep = !options.out_dir.empty();
-    if (keep && fs::exists(stage_path(options, layout)) &&
-        decode_stage(read_file(stage_path(options, layout)), hash, curves)) {
-      for (MethodCurve& c : curves) c.seconds.reused = c.seconds.reused || !trained.empty();
-      result.curves.insert(result.curves.end(), curves.begin(), curves.end());
-      continue;
+  // Test stages already finished are read first: their units need no models.
+  const bool keep = !options.out_dir.empty();
+  std::vector<std::optional<std::vector<MethodRun>>> finished(units.size());
+  for (std::size_t i = 0; i < units.size(); ++i) {
+    const LayoutUnit& u = units[i];
+    const std::string path = stage_path(options, *u.layout, u.scenario.seed);
+    if (!keep || !fs::exists(path)) continue;
+    std::vector<MethodRun> runs(u.scenario.methods.size());
+    for (std::size_t m = 0; m < runs.size(); ++m) {
+      runs[m].seed = u.scenario.seed;
+      runs[m].layout = u.layout->name;
+      runs[m].method = u.scenario.methods[m];
     }
+    const std::string why = decode_stage(read_file(path), stage_hash(u.scenario, *u.layout),
+                                         u.scenario.domain_shift.test_environments, u.scenario.episode.steps, runs);
+    if (why.empty()) {
+      for (MethodRun& r : runs) r.seconds.reused = true;
+      finished[i] = std::move(runs);
+    } else {
+      std::fprintf(stderr, "amm: not reusing %s: %s\n", path.c_str(), why.c_str());
+    }
+  }
+
+  // Models of the units still to test (loaded when finished, trained otherwise).
+  std::vector<LayoutUnit> pending;
+  std::vector<std::size_t> pending_index;
+  for (std::size_t i = 0; i < units.size(); ++i) {
+    if (!finished[i]) {
+      pending.push_back(std::move(units[i]));
+      pending_index.push_back(i);
+    }
+  }
+  obtain_models(pending, options);
+
+  for (std::size_t p = 0; p < pending.size(); ++p) {
+    LayoutUnit& u = pending[p];
     const auto t0 = std::chrono::steady_clock::now();
-    const int n = s.domain_shift.test_environments;
-    // detected[m][k][t], localized[m][k][t]
-    std::vector<std::vector<std::vector<double>>> detected(methods, std::vector<std::vector<double>>(static_cast<std::size_t>(n)));
-    std::vector<std::vector<std::vector<std::uint8_t>>> localized(methods, std::vector<std::vector<std::uint8_t>>(static_cast<std::size_t>(n)));
-    {
-      ProgressBar bar(layout.name + " test episodes", static_cast<std::size_t>(n));
-      parallel_for(static_cast<std::size_t>(n), options.threads, [&](std::size_t k) {
-        const Environment env = envs.test(static_cast<int>(k));
-        const auto maps = candidate_localizers(s, envs, seed, static_cast<int>(k));
-        for (std::size_t m = 0; m < methods; ++m) {
-          const std::string& method = s.methods[m];
-          std::unique_ptr<Planner> planner;
-          if (trained[m]) {
-            planner = trained[m]->model.planner->test_copy();
-          } else {
-            planner = std::make_unique<RandomPlanner>();
-          }
-          const EpisodeTrace trace =
-              play_test_episode(s, layout, env, maps, *planner, method, seed, k, localized[m][k], nullptr);
-          for (int t = 0; t <= steps; ++t) detected[m][k].push_back(trace.detected_pct(t));
-        }
-      }, &bar);
-      bar.finish();
-    }
+    std::vector<MethodRun> runs = test_unit(u, options);
     const double test_seconds = seconds_since(t0);
-    for (std::size_t m = 0; m < methods; ++m) {
-      MethodCurve& c = curves[m];
-      c.detected_pct.assign(static_cast<std::size_t>(steps) + 1, 0.0);
-      c.localization_pct.assign(static_cast<std::size_t>(steps) + 1, 0.0);
-      for (int k = 0; k < n; ++k) {
-        for (int t = 0; t <= steps; ++t) {
-          c.detected_pct[static_cast<std::size_t>(t)] += detected[m][static_cast<std::size_t>(k)][static_cast<std::size_t>(t)];
-          c.localization_pct[static_cast<std::size_t>(t)] += localized[m][static_cast<std::size_t>(k)][static_cast<std::size_t>(t)];
-        }
+    for (std::size_t m = 0; m < runs.size(); ++m) {
+      runs[m].seconds.test = test_seconds;
+      if (const TrainedMethod* t = u.trained[m].get()) {
+        runs[m].seconds.explore = t->seconds.explore;
+        runs[m].seconds.cluster = t->seconds.cluster;
+        runs[m].seconds.train = t->seconds.train;
+        runs[m].seconds.reused = t->seconds.reused;
+        runs[m].model_items = t->model.planner->memory().items();
+        runs[m].model_bytes = t->model.planner->memory().bytes();
+        runs[m].train_steps = t->train_steps;
       }
-      for (double& v : c.detected_pct) v /= n;
-      for (double& v : c.localization_pct) v = 100.0 * v / n;
-      c.seconds.test = test_seconds;
     }
     if (keep) {
       fs::create_directories(options.out_dir + "/stages");
-      write_file_atomic(stage_path(options, layout), encode_stage(hash, curves));
+      write_file_atomic(stage_path(options, *u.layout, u.scenario.seed),
+                        encode_stage(stage_hash(u.scenario, *u.layout), runs));
     }
-    result.curves.insert(result.curves.end(), curves.begin(), curves.end());
+    finished[pending_index[p]] = std::move(runs);
+    u.trained.clear();  // free the memories
   }
+
+  for (std::size_t i = 0; i < finished.size(); ++i) {
+    for (MethodRun& r : *finished[i]) result.runs.push_back(std::move(r));
+  }
+  aggregate(s, result, options.threads);
   result.total_seconds = seconds_since(t_start);
   return result;
 }
@@ -310,13 +469,8 @@ EpisodeRecord record_test_episode(const Scenario& s, const LayoutDef& layout, co
   const std::uint64_t seed = layout_seed(s, layout);
   const MethodSpec& spec = method_spec(method);
   std::unique_ptr<TrainedMethod> trained;
-  std::unique_ptr<Planner> planner;
-  if (spec.learned) {
-    trained = std::make_unique<TrainedMethod>(obtain_model(s, layout, spec, envs, options));
-    planner = trained->model.planner->test_copy();
-  } else {
-    planner = std::make_unique<RandomPlanner>();
-  }
+  if (spec.learned) trained = std::make_unique<TrainedMethod>(obtain_model(s, layout, spec, envs, options));
+  const std::unique_ptr<Planner> planner = test_planner(spec, trained.get());
   EpisodeRecord record;
   record.layout = layout.name;
   record.method = method;
@@ -342,49 +496,288 @@ TrainedModelInfo train_and_save(const Scenario& s, const LayoutDef& layout, cons
           seconds_since(t0)};
 }
 
-std::string curves_csv(const ExperimentResult& r) {
-  std::ostringstream out;
-  out << "layout,method,step,detected_pct,localization_pct\n";
-  for (const MethodCurve& c : r.curves) {
-    for (std::size_t t = 0; t < c.detected_pct.size(); ++t) {
-      out << c.layout << ',' << c.method << ',' << t << ',' << format_fixed(c.detected_pct[t]) << ',';
-      if (t < c.localization_pct.size()) out << format_fixed(c.localization_pct[t]);
-      out << '\n';
+std::vector<double> MethodRun::detected_pct() const {
+  std::vector<double> out;
+  if (episodes.empty()) return out;
+  out.assign(episodes.front().detected.size(), 0.0);
+  for (const EpisodeOutcome& o : episodes) {
+    for (std::size_t t = 0; t < out.size(); ++t) out[t] += o.detected_pct(t);
+  }
+  for (double& v : out) v /= static_cast<double>(episodes.size());
+  return out;
+}
+
+std::vector<double> MethodRun::localization_pct() const {
+  std::vector<double> out;
+  if (episodes.empty()) return out;
+  out.assign(episodes.front().localized.size(), 0.0);
+  for (const EpisodeOutcome& o : episodes) {
+    for (std::size_t t = 0; t < out.size(); ++t) out[t] += o.localized[t];
+  }
+  for (double& v : out) v = 100.0 * v / static_cast<double>(episodes.size());
+  return out;
+}
+
+std::vector<double> MethodRun::localized_ever_pct() const {
+  std::vector<double> out;
+  if (episodes.empty()) return out;
+  out.assign(episodes.front().localized.size(), 0.0);
+  for (const EpisodeOutcome& o : episodes) {
+    bool ever = false;
+    for (std::size_t t = 0; t < out.size(); ++t) {
+      ever = ever || o.localized[t];
+      out[t] += ever;
     }
   }
-  return out.str();
+  for (double& v : out) v = 100.0 * v / static_cast<double>(episodes.size());
+  return out;
+}
+
+std::vector<std::string> comparison_baselines(const Scenario& s) {
+  std::vector<std::string> out;
+  if (std::find(s.methods.begin(), s.methods.end(), "random") != s.methods.end()) out.push_back("random");
+  for (const std::string& b : s.output.baselines) {
+    if (std::find(out.begin(), out.end(), b) == out.end()) out.push_back(b);
+  }
+  return out;
 }
 
 namespace {
-std::string json_number_or_null(const std::vector<double>& v, bool last) {
-  if (v.empty()) return "null";
-  if (last) return format_fixed(v.back());
-  double sum = 0;
-  for (double x : v) sum += x;
-  return format_fixed(sum / static_cast<double>(v.size()));
+
+// Per-step means over replicates with their t intervals.
+void interval_series(const std::vector<std::vector<double>>& per_seed, std::vector<double>& mean,
+                     std::vector<double>& lo, std::vector<double>& hi) {
+  mean.clear();
+  lo.clear();
+  hi.clear();
+  if (per_seed.empty()) return;
+  const std::size_t steps = per_seed.front().size();
+  std::vector<double> v(per_seed.size());
+  for (std::size_t t = 0; t < steps; ++t) {
+    for (std::size_t k = 0; k < per_seed.size(); ++k) v[k] = per_seed[k][t];
+    const Interval i = t_interval(v);
+    mean.push_back(i.mean);
+    lo.push_back(i.lo);
+    hi.push_back(i.hi);
+  }
 }
+
+// An episode's value of a metric over a window (docs/DESIGN.md, "Statistics").
+double episode_value(const EpisodeOutcome& o, const std::string& metric, const std::string& window) {
+  const std::size_t n = o.detected.size();
+  const auto at = [&](std::size_t t) { return metric == "detected" ? o.detected_pct(t) : 100.0 * o.localized[t]; };
+  if (window == "final") return at(n - 1);
+  double sum = 0;
+  for (std::size_t t = 0; t < n; ++t) sum += at(t);
+  return sum / static_cast<double>(n);
+}
+
+const MethodRun& run_at(const Scenario& s, const ExperimentResult& r, std::size_t k, std::size_t l, std::size_t m) {
+  return r.runs[(k * s.layouts.size() + l) * s.methods.size() + m];
+}
+
 }  // namespace
 
-std::string summary_json(const Scenario& s, const ExperimentResult& r) {
+void aggregate(const Scenario& s, ExperimentResult& r, int threads) {
+  const std::size_t seeds = r.seeds.size(), layouts = s.layouts.size(), methods = s.methods.size();
+  if (r.runs.size() != seeds * layouts * methods) throw std::logic_error("aggregate: runs do not match the scenario");
+  r.curves.clear();
+  for (std::size_t l = 0; l < layouts; ++l) {
+    for (std::size_t m = 0; m < methods; ++m) {
+      MethodCurve c;
+      c.layout = s.layouts[l].name;
+      c.method = s.methods[m];
+      std::vector<std::vector<double>> det, loc, ever;
+      c.seconds.reused = true;
+      for (std::size_t k = 0; k < seeds; ++k) {
+        const MethodRun& run = run_at(s, r, k, l, m);
+        det.push_back(run.detected_pct());
+        loc.push_back(run.localization_pct());
+        ever.push_back(run.localized_ever_pct());
+        c.seconds.explore += run.seconds.explore;
+        c.seconds.cluster += run.seconds.cluster;
+        c.seconds.train += run.seconds.train;
+        c.seconds.test += run.seconds.test;
+        c.seconds.reused = c.seconds.reused && run.seconds.reused;
+      }
+      interval_series(det, c.detected_pct, c.detected_lo, c.detected_hi);
+      interval_series(loc, c.localization_pct, c.localization_lo, c.localization_hi);
+      interval_series(ever, c.localized_ever_pct, c.localized_ever_lo, c.localized_ever_hi);
+      const MethodRun& first = run_at(s, r, 0, l, m);
+      c.model_items = first.model_items;
+      c.model_bytes = first.model_bytes;
+      c.train_steps = first.train_steps;
+      r.curves.push_back(std::move(c));
+    }
+  }
+
+  // Paired comparisons, each from its own bootstrap stream (any thread count, same bytes).
+  r.comparisons.clear();
+  std::vector<std::array<std::size_t, 2>> pairs;  // (layout, method) x baseline index
+  const std::vector<std::string> baselines = comparison_baselines(s);
+  for (std::size_t l = 0; l < layouts; ++l) {
+    for (const std::string& b : baselines) {
+      const std::size_t bi = static_cast<std::size_t>(std::find(s.methods.begin(), s.methods.end(), b) - s.methods.begin());
+      for (std::size_t m = 0; m < methods; ++m) {
+        if (m == bi) continue;
+        for (const char* metric : {"detected", "localization"}) {
+          for (const char* window : {"final", "mean"}) {
+            Comparison c;
+            c.layout = s.layouts[l].name;
+            c.method = s.methods[m];
+            c.baseline = b;
+            c.metric = metric;
+            c.window = window;
+            r.comparisons.push_back(c);
+            pairs.push_back({l * methods + m, l * methods + bi});
+          }
+        }
+      }
+    }
+  }
+  parallel_for(r.comparisons.size(), threads, [&](std::size_t i) {
+    Comparison& c = r.comparisons[i];
+    const std::size_t l = pairs[i][0] / methods, m = pairs[i][0] % methods, b = pairs[i][1] % methods;
+    std::vector<std::vector<double>> d(seeds);
+    for (std::size_t k = 0; k < seeds; ++k) {
+      const MethodRun& a = run_at(s, r, k, l, m);
+      const MethodRun& z = run_at(s, r, k, l, b);
+      for (std::size_t e = 0; e < a.episodes.size(); ++e) {
+        d[k].push_back(episode_value(a.episodes[e], c.metric, c.window) -
+                       episode_value(z.episodes[e], c.metric, c.window));
+      }
+    }
+    if (d.front().empty()) return;
+    Rng rng = Rng::stream(s.seed, "bootstrap/" + c.layout + "/" + c.method + "/" + c.baseline + "/" + c.metric + "/" + c.window, 0);
+    const Interval iv = paired_bootstrap(d, s.output.bootstrap_resamples, rng);
+    c.diff = iv.mean;
+    c.lo = iv.lo;
+    c.hi = iv.hi;
+  });
+}
+
+std::string curves_csv(const ExperimentResult& r) {
+  std::string out = "layout,method,step,detected_pct,localization_pct,detected_lo,detected_hi,localization_lo,localization_hi\n";
+  for (const MethodCurve& c : r.curves) {
+    for (std::size_t t = 0; t < c.detected_pct.size(); ++t) {
+      out += c.layout + ',' + c.method + ',' + std::to_string(t) + ',' + format_fixed(c.detected_pct[t]) + ',' +
+             format_fixed(c.localization_pct[t]) + ',' + format_fixed(c.detected_lo[t]) + ',' +
+             format_fixed(c.detected_hi[t]) + ',' + format_fixed(c.localization_lo[t]) + ',' +
+             format_fixed(c.localization_hi[t]) + '\n';
+    }
+  }
+  return out;
+}
+
+std::string curves_by_seed_csv(const ExperimentResult& r) {
+  std::string out = "seed,layout,method,step,detected_pct,localization_pct,localized_ever_pct\n";
+  for (const MethodRun& run : r.runs) {
+    const std::vector<double> det = run.detected_pct(), loc = run.localization_pct(), ever = run.localized_ever_pct();
+    for (std::size_t t = 0; t < det.size(); ++t) {
+      out += std::to_string(run.seed) + ',' + run.layout + ',' + run.method + ',' + std::to_string(t) + ',' +
+             format_fixed(det[t]) + ',' + format_fixed(loc[t]) + ',' + format_fixed(ever[t]) + '\n';
+    }
+  }
+  return out;
+}
+
+std::string comparisons_csv(const ExperimentResult& r) {
+  std::string out = "layout,method,baseline,metric,window,diff,lo,hi\n";
+  for (const Comparison& c : r.comparisons) {
+    out += c.layout + ',' + c.method + ',' + c.baseline + ',' + c.metric + ',' + c.window + ',' + format_fixed(c.diff) +
+           ',' + format_fixed(c.lo) + ',' + format_fixed(c.hi) + '\n';
+  }
+  return out;
+}
+
+namespace {
+
+// The mean over steps of each replicate's curve, as an interval over replicates.
+Interval mean_over_steps(const Scenario& s, const ExperimentResult& r, std::size_t l, std::size_t m,
+                         std::vector<double> (MethodRun::*series)() const) {
+  std::vector<double> v;
+  for (std::size_t k = 0; k < r.seeds.size(); ++k) v.push_back(mean_of((run_at(s, r, k, l, m).*series)()));
+  return t_interval(v);
+}
+
+std::string json_interval(const char* key, double mean, double lo, double hi) {
+  return std::string("\"") + key + "\": " + format_fixed(mean) + ", \"" + key + "_lo\": " + format_fixed(lo) + ", \"" +
+         key + "_hi\": " + format_fixed(hi);
+}
+
+}  // namespace
+
+std::string summary_json(const Scenario& s, const ExperimentResult& r, bool with_seconds) {
   std::ostringstream out;
-  out << "{\n  \"scenario\": \"" << json_escape(s.name) << "\",\n  \"seed\": " << s.seed
-      << ",\n  \"steps\": " << s.episode.steps << ",\n  \"train_environments\": " << s.domain_shift.train_environments
-      << ",\n  \"test_environments\": " << s.domain_shift.test_environments << ",\n  \"results\": [";
+  out << "{\n  \"scenario\": \"" << json_escape(s.name) << "\",\n  \"seed\": " << s.seed << ",\n  \"seeds\": [";
+  for (std::size_t k = 0; k < r.seeds.size(); ++k) out << (k ? ", " : "") << r.seeds[k];
+  out << "],\n  \"steps\": " << s.episode.steps << ",\n  \"train_environments\": " << s.domain_shift.train_environments
+      << ",\n  \"test_environments\": " << s.domain_shift.test_environments
+      << ",\n  \"confidence\": 0.95,\n  \"results\": [";
+  const std::size_t methods = s.methods.size();
   for (std::size_t i = 0; i < r.curves.size(); ++i) {
     const MethodCurve& c = r.curves[i];
+    const std::size_t l = i / methods, m = i % methods;
+    const Interval dm = mean_over_steps(s, r, l, m, &MethodRun::detected_pct);
+    const Interval lm = mean_over_steps(s, r, l, m, &MethodRun::localization_pct);
     out << (i ? "," : "") << "\n    {\"layout\": \"" << json_escape(c.layout) << "\", \"method\": \""
-        << json_escape(c.method) << "\", \"detected_pct_final\": " << json_number_or_null(c.detected_pct, true)
-        << ", \"detected_pct_mean\": " << json_number_or_null(c.detected_pct, false)
-        << ", \"localization_pct_final\": " << json_number_or_null(c.localization_pct, true)
-        << ", \"localization_pct_mean\": " << json_number_or_null(c.localization_pct, false)
+        << json_escape(c.method) << "\", \"reference\": " << (method_spec(c.method).reference ? "true" : "false")
+        << ", " << json_interval("detected_pct_final", c.detected_pct.back(), c.detected_lo.back(), c.detected_hi.back())
+        << ", " << json_interval("detected_pct_mean", dm.mean, dm.lo, dm.hi) << ", "
+        << json_interval("localization_pct_final", c.localization_pct.back(), c.localization_lo.back(),
+                         c.localization_hi.back())
+        << ", " << json_interval("localization_pct_mean", lm.mean, lm.lo, lm.hi) << ", "
+        << json_interval("localized_ever_pct_final", c.localized_ever_pct.back(), c.localized_ever_lo.back(),
+                         c.localized_ever_hi.back())
         << ", \"model_items\": " << c.model_items << ", \"model_bytes\": " << c.model_bytes
-        << ", \"train_steps\": " << c.train_steps << ", \"seconds\": {\"explore\": " << format_fixed(c.seconds.explore, 3)
-        << ", \"cluster\": " << format_fixed(c.seconds.cluster, 3) << ", \"train\": " << format_fixed(c.seconds.train, 3)
-        << ", \"test_layout\": " << format_fixed(c.seconds.test, 3) << ", \"reused\": " << (c.seconds.reused ? "true" : "false")
-        << "}}";
+        << ", \"train_steps\": " << c.train_steps;
+    if (with_seconds) {
+      out << ", \"seconds\": {\"explore\": " << format_fixed(c.seconds.explore, 3)
+          << ", \"cluster\": " << format_fixed(c.seconds.cluster, 3) << ", \"train\": " << format_fixed(c.seconds.train, 3)
+          << ", \"test_layout\": " << format_fixed(c.seconds.test, 3)
+          << ", \"reused\": " << (c.seconds.reused ? "true" : "false") << "}";
+    }
+    out << "}";
   }
-  out << "\n  ],\n  \"seconds_total\": " << format_fixed(r.total_seconds, 3) << "\n}\n";
+  out << "\n  ],\n  \"comparisons\": [";
+  for (std::size_t i = 0; i < r.comparisons.size(); ++i) {
+    const Comparison& c = r.comparisons[i];
+    out << (i ? "," : "") << "\n    {\"layout\": \"" << json_escape(c.layout) << "\", \"method\": \""
+        << json_escape(c.method) << "\", \"baseline\": \"" << json_escape(c.baseline) << "\", \"metric\": \""
+        << c.metric << "\", \"window\": \"" << c.window << "\", \"diff\": " << format_fixed(c.diff)
+        << ", \"lo\": " << format_fixed(c.lo) << ", \"hi\": " << format_fixed(c.hi) << "}";
+  }
+  out << "\n  ]";
+  if (with_seconds) out << ",\n  \"seconds_total\": " << format_fixed(r.total_seconds, 3);
+  out << "\n}\n";
   return out.str();
+}
+
+std::string results_table(const ExperimentResult& r) {
+  std::string out;
+  char buf[256];
+  std::snprintf(buf, sizeof buf, "  %-12s %-20s %-26s %-26s\n", "layout", "method", "detected % (t=T) [95% CI]",
+                "localized % (t=T) [95% CI]");
+  out += buf;
+  for (const MethodCurve& c : r.curves) {
+    std::snprintf(buf, sizeof buf, "  %-12s %-20s %6.2f [%6.2f, %6.2f]     %6.2f [%6.2f, %6.2f]\n", c.layout.c_str(),
+                  c.method.c_str(), c.detected_pct.back(), c.detected_lo.back(), c.detected_hi.back(),
+                  c.localization_pct.back(), c.localization_lo.back(), c.localization_hi.back());
+    out += buf;
+  }
+  bool header = false;
+  for (const Comparison& c : r.comparisons) {
+    if (c.window != "final") continue;
+    if (!header) {
+      out += "  paired differences at t=T, method - baseline [95% bootstrap CI] (* excludes 0):\n";
+      header = true;
+    }
+    const bool sig = c.lo > 0 || c.hi < 0;
+    std::snprintf(buf, sizeof buf, "  %-12s %-20s - %-14s %-12s %+7.2f [%+7.2f, %+7.2f]%s\n", c.layout.c_str(),
+                  c.method.c_str(), c.baseline.c_str(), c.metric.c_str(), c.diff, c.lo, c.hi, sig ? " *" : "");
+    out += buf;
+  }
+  return out;
 }
 
 void write_outputs(const std::string& dir, const Scenario& s, const ExperimentResult& r) {
@@ -393,6 +786,8 @@ void write_outputs(const std::string& dir, const Scenario& s, const ExperimentRe
   if (ec) throw IoError("cannot create " + dir + ": " + ec.message());
   write_file_atomic(dir + "/scenario.yaml", to_yaml(s));
   write_file_atomic(dir + "/curves.csv", curves_csv(r));
+  write_file_atomic(dir + "/curves_by_seed.csv", curves_by_seed_csv(r));
+  write_file_atomic(dir + "/comparisons.csv", comparisons_csv(r));
   write_file_atomic(dir + "/summary.json", summary_json(s, r));
 }
 

@@ -2,15 +2,23 @@
 
 #include <stdexcept>
 
+#include "agent/reference_planners.h"
+
 namespace amm {
 
 const std::vector<MethodSpec>& method_specs() {
   static const std::vector<MethodSpec> specs{
-      {"random", "RANDOM", false, StateKind::Rrf, IcsMode::None},
-      {"lmd_rrt_none", "LMD+RRT w/o adjust", true, StateKind::Rrf, IcsMode::None},
-      {"lmd_rrt_axis", "LMD+RRT w/ adjust axis", true, StateKind::Rrf, IcsMode::Axis},
-      {"lmd_rrt_axis_origin", "LMD+RRT w/ adjust axis+origin", true, StateKind::Rrf, IcsMode::AxisOrigin},
-      {"lmd_code", "LMD code (no VPR)", true, StateKind::Code, IcsMode::AxisOrigin},
+      {"random", "RANDOM", false, StateKind::Rrf, IcsMode::None, PlannerKind::Random, false},
+      {"lmd_rrt_none", "LMD+RRT w/o adjust", true, StateKind::Rrf, IcsMode::None, PlannerKind::Nnql, false},
+      {"lmd_rrt_axis", "LMD+RRT w/ adjust axis", true, StateKind::Rrf, IcsMode::Axis, PlannerKind::Nnql, false},
+      {"lmd_rrt_axis_origin", "LMD+RRT w/ adjust axis+origin", true, StateKind::Rrf, IcsMode::AxisOrigin,
+       PlannerKind::Nnql, false},
+      {"lmd_code", "LMD code (no VPR)", true, StateKind::Code, IcsMode::AxisOrigin, PlannerKind::Nnql, false},
+      // Reference policies share the proposed method's action frame (the ICS with axis
+      // and origin), so they bound what a planner with its action set can reach.
+      {"forward", "FORWARD (reference)", false, StateKind::Rrf, IcsMode::AxisOrigin, PlannerKind::Forward, true},
+      {"greedy_oracle", "GREEDY ORACLE (reference)", false, StateKind::Rrf, IcsMode::AxisOrigin,
+       PlannerKind::GreedyOracle, true},
   };
   return specs;
 }
@@ -20,6 +28,16 @@ const MethodSpec& method_spec(const std::string& name) {
     if (m.name == name) return m;
   }
   throw std::invalid_argument("unknown method '" + name + "'");
+}
+
+std::unique_ptr<Planner> make_unlearned_planner(const MethodSpec& spec) {
+  switch (spec.planner) {
+    case PlannerKind::Random: return std::make_unique<RandomPlanner>();
+    case PlannerKind::Forward: return std::make_unique<ForwardPlanner>();
+    case PlannerKind::GreedyOracle: return std::make_unique<GreedyOraclePlanner>();
+    case PlannerKind::Nnql: break;
+  }
+  throw std::logic_error("method '" + spec.name + "' needs a trained model");
 }
 
 }  // namespace amm

@@ -5,24 +5,36 @@
 // (which is also its action frame).
 #pragma once
 
+#include <memory>
 #include <string>
 #include <vector>
 
 #include "agent/ics.h"
 #include "agent/nnql.h"
+#include "agent/planner.h"
 
 namespace amm {
+
+enum class PlannerKind { Random, Nnql, Forward, GreedyOracle };
 
 struct MethodSpec {
   std::string name;     // as in scenario files and curves.csv
   std::string display;  // as in figures (the paper's names)
-  bool learned = false;
+  bool learned = false;  // an NNQL planner with a trained model
   StateKind state = StateKind::Rrf;
   IcsMode ics = IcsMode::None;
+  PlannerKind planner = PlannerKind::Random;
+  // A reference policy (forward, greedy_oracle): drawn dashed, listed apart, never one
+  // of the paper's methods (docs/DESIGN.md, "Reference policies").
+  bool reference = false;
 };
 
 const std::vector<MethodSpec>& method_specs();
 // Throws std::invalid_argument for an unknown name.
 const MethodSpec& method_spec(const std::string& name);
+
+// A fresh planner of a method that needs no model (random and the reference policies);
+// std::logic_error for a learned method.
+std::unique_ptr<Planner> make_unlearned_planner(const MethodSpec& spec);
 
 }  // namespace amm

@@ -55,6 +55,7 @@ constexpr std::size_t kMaxNodes = 100000;        // YAML nodes, aliases expanded
 constexpr std::size_t kMaxNameLength = 64;
 constexpr std::size_t kMaxLayouts = 64;
 constexpr std::size_t kMaxMethods = 64;
+constexpr int kMaxSeeds = 1000;  // replicates of one run
 constexpr double kMaxCoordinate = 1e5;  // m; Box2D works in 32-bit floats
 constexpr double kMaxLength = 1e5;      // m; radius, spacing
 constexpr double kMaxPoleRadius = 100;  // m; pole and robot radius
@@ -1045,11 +1046,12 @@ const Fields<OutputDef>& output_fields() {
   static const Fields<OutputDef> f = {
       {"dir", &OutputDef::dir},
       {"episodes", &OutputDef::episodes, Range::closed(0, 1000)},
+      {"bootstrap_resamples", &OutputDef::bootstrap_resamples, Range::closed(100, 1000000)},
   };
   return f;
 }
 
-const std::vector<std::string> kTopKeys = {"name",    "seed",         "layouts", "domain_shift", "robot", "episode",
+const std::vector<std::string> kTopKeys = {"name",    "seed",    "seeds",         "layouts", "domain_shift", "robot", "episode",
                                            "actions", "local_map",    "ics",     "descriptor",   "vpr",   "rrf",
                                            "nnql",    "localization", "methods", "output"};
 
@@ -1208,6 +1210,7 @@ Scenario parse_scenario(const Node& root, const Reader& r, const std::string& de
 
   if (top.get("name", s.name)) check_name(r, top.loc("name"), "name", s.name);
   top.get("seed", s.seed);
+  top.get("seeds", s.seeds, Range::closed(1, kMaxSeeds));
 
   // layouts
   top.need("layouts", " (a list of layouts, e.g. [circular])");
@@ -1343,8 +1346,19 @@ Scenario parse_scenario(const Node& root, const Reader& r, const std::string& de
   }
 
   // output
-  const MapReader out = top.section("output", keys_of(output_fields()));
+  const MapReader out = top.section("output", keys_of(output_fields(), {"baselines"}));
   read_fields(out, s.output, output_fields());
+  if (const Node* base = out.list("baselines", 0, kMaxMethods)) {
+    s.output.baselines = read<std::vector<std::string>>(r, *base, "output.baselines");
+    for (std::size_t i = 0; i < s.output.baselines.size(); ++i) {
+      if (std::find(s.methods.begin(), s.methods.end(), s.output.baselines[i]) == s.methods.end()) {
+        r.src.fail(base->items[i].loc, "baseline " + in_quotes(s.output.baselines[i]) + " in " +
+                                           in_quotes(child("output.baselines", i)) +
+                                           " is not one of the scenario's methods: " + join(s.methods));
+      }
+    }
+    check_distinct(out, "baselines", s.output.baselines, std::equal_to<>());
+  }
   return s;
 }
 
@@ -1434,6 +1448,7 @@ std::string to_yaml(const Scenario& s) {
   std::string y = "# Resolved scenario: every value explicit (docs/SCENARIOS.md).\n";
   y += "name: " + yaml_string(s.name) + "\n";
   y += "seed: " + std::to_string(s.seed) + "\n";
+  y += "seeds: " + std::to_string(s.seeds) + "\n";
   y += "layouts:\n";
   for (const LayoutDef& l : s.layouts) {
     y += std::string("  - type: ") + type_info(l.type).name + "\n";
@@ -1474,6 +1489,7 @@ std::string to_yaml(const Scenario& s) {
   y += "methods: " + yaml_list(s.methods, [](const std::string& m) { return yaml_string(m); }) + "\n";
   section("output");
   write_fields(y, "  ", s.output, output_fields());
+  y += "  baselines: " + yaml_list(s.output.baselines, [](const std::string& m) { return yaml_string(m); }) + "\n";
   return y;
 }
 

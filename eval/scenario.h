@@ -28,7 +28,13 @@ namespace amm {
 
 struct OutputDef {
   std::string dir;   // default: out/<scenario name>
-  int episodes = 1;  // episode figures/videos per layout and method (render issue)
+  int episodes = 1;  // episode figures/videos per layout and method
+  // Methods every other method is compared against in comparisons.csv, besides
+  // `random` (when it is run). Each must be one of the scenario's methods.
+  std::vector<std::string> baselines;
+  // Resamples of the paired bootstrap behind comparisons.csv (docs/DESIGN.md,
+  // "Statistics").
+  int bootstrap_resamples = 10000;
 };
 
 // How test episodes are localized and scored (SPEC 7).
@@ -50,6 +56,9 @@ struct LocalizationDef {
 struct Scenario {
   std::string name = "quick";
   std::uint64_t seed = 1;
+  // Replicates: replicate k (0-based) runs everything with seed + k (docs/DESIGN.md,
+  // "Statistics"); curves are means over replicates with 95 % t intervals.
+  int seeds = 1;
   std::vector<LayoutDef> layouts;  // at least one; names unique
   DomainShiftDef domain_shift;
   RobotDef robot;

@@ -57,9 +57,11 @@ ResultFigureInput result_figure_input(const Scenario& s, const ExperimentResult&
     if (maps.size() > 2) col.dummy2 = points(envs.train(maps[2]).map);
     for (const MethodCurve& curve : result.curves) {
       if (curve.layout != layout.name) continue;
-      const std::string name = method_spec(curve.method).display;
-      col.detected.push_back({name, curve.detected_pct, std::nullopt});
-      col.localized.push_back({name, curve.localization_pct, std::nullopt});
+      const MethodSpec& spec = method_spec(curve.method);
+      col.detected.push_back({spec.display, curve.detected_pct, std::nullopt, curve.detected_lo, curve.detected_hi,
+                              spec.reference});
+      col.localized.push_back({spec.display, curve.localization_pct, std::nullopt, curve.localization_lo,
+                               curve.localization_hi, spec.reference});
     }
     in.columns.push_back(std::move(col));
   }

@@ -126,6 +126,20 @@ void draw_curves(Canvas& canvas, const PixelRect& plot, const std::vector<Method
   }
   Axes axes(canvas, plot, {{0, 0}, {xmax, ytop}}, false, st);
   axes.begin();
+  // Bands first, so that every line stays on top of every band.
+  std::vector<Vec2> tris;
+  for (std::size_t i = 0; i < series.size(); ++i) {
+    const MethodSeries& ms = series[i];
+    if (ms.lo.size() != ms.values.size() || ms.hi.size() != ms.values.size()) continue;
+    tris.clear();
+    for (std::size_t t = 1; t < ms.values.size(); ++t) {
+      const double l0 = ms.lo[t - 1], h0 = ms.hi[t - 1], l1 = ms.lo[t], h1 = ms.hi[t];
+      if (!std::isfinite(l0) || !std::isfinite(h0) || !std::isfinite(l1) || !std::isfinite(h1)) continue;
+      const double x0 = static_cast<double>(t - 1), x1 = static_cast<double>(t);
+      tris.insert(tris.end(), {{x0, l0}, {x1, l1}, {x1, h1}, {x0, l0}, {x1, h1}, {x0, h0}});
+    }
+    if (!tris.empty()) canvas.fill_triangles(tris, legend[i].color.with_alpha(0.2));
+  }
   std::vector<Vec2> run;
   for (std::size_t i = 0; i < series.size(); ++i) {
     const MethodSeries& ms = series[i];
@@ -141,7 +155,13 @@ void draw_curves(Canvas& canvas, const PixelRect& plot, const std::vector<Method
         flush();
         continue;
       }
+      // Dashed: the stretches from step 4j to 4j + 2 are drawn, 4j + 2 to 4j + 4 not.
+      if (ms.dashed && t % 4 == 3) {
+        flush();
+        continue;
+      }
       run.push_back({static_cast<double>(t), ms.values[t]});
+      if (ms.dashed && t % 4 == 2) flush();
     }
     flush();
   }

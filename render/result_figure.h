@@ -9,7 +9,8 @@
 // panel's largest value (at most 100 unless a value exceeds it), or def.y_max when set. A
 // panel whose series are all empty is drawn with its axes and the message "no data"; an
 // empty series in a panel with data is listed in the legend as "NAME (no data)". Non-finite
-// values leave gaps in a line. With legend_room (default) the environment window may be
+// values leave gaps in a line. A series with a band (lo, hi) has it shaded in its colour
+// at 20 % opacity behind every line; a dashed series is drawn 2 steps on, 2 steps off. With legend_room (default) the environment window may be
 // extended upwards and the y range raised so that the legend hides nothing. The figure is columns * column_width wide and
 // title + environment + 2 plot rows high (see ResultFigureDef).
 #pragma once
@@ -29,6 +30,11 @@ struct MethodSeries {
   std::vector<double> values;  // per step 0..T, in percent
   // Line colour; unset: palette(index of the series in its panel).
   std::optional<Color> color;
+  // A confidence band drawn shaded behind the line: lo[t] <= hi[t] per step (both
+  // empty: no band; otherwise the same length as values).
+  std::vector<double> lo, hi;
+  // Dashed line (reference policies).
+  bool dashed = false;
 };
 
 struct ResultColumn {

@@ -6,6 +6,7 @@
 #include "core/atomic_file.h"
 #include "core/binary_io.h"
 #include "core/rng.h"
+#include "core/text.h"
 #include "eval/experiment.h"
 
 using namespace amm;
@@ -52,7 +53,8 @@ TEST(Experiment, CurvesShape) {
     EXPECT_LE(c.detected_pct.back(), 100.0);
   }
   const std::string csv = curves_csv(r);
-  EXPECT_EQ(csv.substr(0, csv.find('\n')), "layout,method,step,detected_pct,localization_pct");
+  EXPECT_EQ(csv.substr(0, csv.find('\n')),
+            "layout,method,step,detected_pct,localization_pct,detected_lo,detected_hi,localization_lo,localization_hi");
   EXPECT_EQ(std::count(csv.begin(), csv.end(), '\n'), 1 + 2 * 31);
   const std::string json = summary_json(s, r);
   EXPECT_NE(json.find("\"detected_pct_final\""), std::string::npos);
@@ -104,17 +106,21 @@ TEST(Experiment, InterruptedRunResumesToTheSameBytes) {
   s.layouts = small_scenario().layouts;  // two layouts: the second can be "unfinished"
   const auto dir = std::filesystem::temp_directory_path() / ("amm_exp_resume_" + std::to_string(::getpid()));
   const std::string full = (dir / "full").string(), part = (dir / "part").string();
-  const std::string reference = curves_csv(run_experiment(s, RunOptions{2, full, ""}));
+  const ExperimentResult first = run_experiment(s, RunOptions{2, full, ""});
+  const std::string reference = curves_csv(first);
   // Simulate a run stopped after the first layout: its stage and models exist, the
   // second layout's do not.
   run_experiment(s, RunOptions{1, part, ""});
-  std::filesystem::remove(part + "/stages/road.test.csv");
-  std::filesystem::remove(part + "/models/road__lmd_code.ammmodel");
+  std::filesystem::remove(part + "/stages/road__seed3.test.csv");
+  std::filesystem::remove(part + "/models/road__lmd_code__seed3.ammmodel");
   const ExperimentResult resumed = run_experiment(s, RunOptions{2, part, ""});
   EXPECT_EQ(curves_csv(resumed), reference);
   EXPECT_TRUE(resumed.curves[0].seconds.reused);
   EXPECT_FALSE(resumed.curves.back().seconds.reused);
-  EXPECT_TRUE(std::filesystem::exists(part + "/models/road__lmd_code.ammmodel"));
+  EXPECT_TRUE(std::filesystem::exists(part + "/models/road__lmd_code__seed3.ammmodel"));
+  // Every output but the wall times is the same after a resume (train steps and model
+  // sizes included: they travel with the stage).
+  EXPECT_EQ(summary_json(s, resumed, false), summary_json(s, first, false));
   std::filesystem::remove_all(dir);
 }
 
@@ -136,7 +142,7 @@ TEST(Experiment, LearnedMethodsHaveCurvesAndLocalization) {
 // deliberate change, and say so in the commit.
 TEST(Experiment, FixedSeedRegression) {
   const std::string csv = curves_csv(run_experiment(learned_scenario(), RunOptions{2, "", ""}));
-  EXPECT_EQ(fnv1a64(csv), 15862655097820127639ULL) << "curves hash changed:\n" << csv.substr(0, 600);
+  EXPECT_EQ(fnv1a64(csv), 341583718036195367ULL) << "curves hash changed:\n" << csv.substr(0, 600);
 }
 
 // The built-in quick scenario (scenarios/quick.yaml): every method on the three layouts,
@@ -151,8 +157,176 @@ TEST(Experiment, QuickScenarioIsPinned) {
   std::size_t models = 0;
   for (const auto& e : std::filesystem::directory_iterator(out + "/models")) models += e.is_regular_file();
   EXPECT_EQ(models, 3u * 4u);  // three layouts, four learned methods
-  EXPECT_EQ(fnv1a64(csv), 16112946524557991717ULL) << "quick curves hash changed";
-  EXPECT_EQ(fnv1a64(read_file(out + "/models/circular__lmd_rrt_axis_origin.ammmodel")), 13651067414754900037ULL)
+  EXPECT_EQ(fnv1a64(csv), 5386017531904299221ULL) << "quick curves hash changed";
+  EXPECT_EQ(fnv1a64(read_file(out + "/models/circular__lmd_rrt_axis_origin__seed1.ammmodel")), 3357724233931866406ULL)
       << "quick model hash changed";
+  std::filesystem::remove_all(dir);
+}
+
+// ---------------------------------------------------------------------------------
+// Replicates, intervals and paired comparisons (docs/DESIGN.md, "Statistics").
+
+namespace {
+Scenario replicated_scenario() {
+  Scenario s = learned_scenario();
+  s.domain_shift.train_environments = 15;
+  s.domain_shift.test_environments = 5;
+  s.episode.steps = 8;
+  s.vpr.classes = 20;
+  s.methods = {"random", "lmd_rrt_axis_origin", "forward"};
+  s.output.bootstrap_resamples = 300;
+  s.seeds = 3;
+  return s;
+}
+
+std::vector<std::string> rows_of_seed(const std::string& csv, std::uint64_t seed) {
+  std::vector<std::string> out;
+  for (auto line : split(csv, '\n')) {
+    if (line.rfind(std::to_string(seed) + ",", 0) == 0) out.emplace_back(line);
+  }
+  return out;
+}
+}  // namespace
+
+TEST(Replicates, ReplicateKEqualsTheSingleRunWithSeedPlusK) {
+  const Scenario s = replicated_scenario();
+  const ExperimentResult all = run_experiment(s, RunOptions{2, "", ""});
+  ASSERT_EQ(all.seeds, (std::vector<std::uint64_t>{s.seed, s.seed + 1, s.seed + 2}));
+  const std::string by_seed = curves_by_seed_csv(all);
+  for (int k = 0; k < s.seeds; ++k) {
+    Scenario one = s;
+    one.seed = s.seed + static_cast<std::uint64_t>(k);
+    one.seeds = 1;
+    const ExperimentResult single = run_experiment(one, RunOptions{1, "", ""});
+    const auto rows = rows_of_seed(by_seed, one.seed);
+    EXPECT_EQ(rows.size(), 3u * 9u);
+    EXPECT_EQ(rows, rows_of_seed(curves_by_seed_csv(single), one.seed)) << "replicate " << k;
+    EXPECT_EQ(replicate_scenario(s, k).seed, one.seed);
+    // Its curves are that run's per-replicate means (one replicate: lo = hi = mean).
+    EXPECT_EQ(single.curves[1].detected_lo, single.curves[1].detected_pct);
+  }
+  // A different replicate really differs.
+  EXPECT_NE(rows_of_seed(by_seed, s.seed).front().substr(2), rows_of_seed(by_seed, s.seed + 1).front().substr(2));
+}
+
+TEST(Replicates, OutputsAreIdenticalForAnyThreadCount) {
+  const Scenario s = replicated_scenario();
+  const ExperimentResult one = run_experiment(s, RunOptions{1, "", ""});
+  const ExperimentResult two = run_experiment(s, RunOptions{2, "", ""});
+  const ExperimentResult three = run_experiment(s, RunOptions{3, "", ""});
+  for (const ExperimentResult* r : {&two, &three}) {
+    EXPECT_EQ(curves_csv(one), curves_csv(*r));
+    EXPECT_EQ(curves_by_seed_csv(one), curves_by_seed_csv(*r));
+    EXPECT_EQ(comparisons_csv(one), comparisons_csv(*r));
+    EXPECT_EQ(summary_json(s, one, false), summary_json(s, *r, false));
+  }
+}
+
+TEST(Replicates, CurvesAreMeansOverReplicatesWithTIntervals) {
+  const Scenario s = replicated_scenario();
+  const ExperimentResult r = run_experiment(s, RunOptions{2, "", ""});
+  ASSERT_EQ(r.runs.size(), 3u * 1u * 3u);
+  ASSERT_EQ(r.curves.size(), 3u);
+  for (std::size_t m = 0; m < 3; ++m) {
+    const MethodCurve& c = r.curves[m];
+    for (std::size_t t = 0; t < c.detected_pct.size(); ++t) {
+      std::vector<double> det, loc;
+      for (std::size_t k = 0; k < 3; ++k) {
+        det.push_back(r.runs[k * 3 + m].detected_pct()[t]);
+        loc.push_back(r.runs[k * 3 + m].localization_pct()[t]);
+      }
+      // Hand computation: mean, s, t(0.975, 2) = 4.302652729911275.
+      const double mean = (det[0] + det[1] + det[2]) / 3;
+      double ss = 0;
+      for (double v : det) ss += (v - mean) * (v - mean);
+      const double half = 4.302652729911275 * std::sqrt(ss / 2) / std::sqrt(3.0);
+      EXPECT_NEAR(c.detected_pct[t], mean, 1e-9);
+      EXPECT_NEAR(c.detected_lo[t], mean - half, 1e-6);
+      EXPECT_NEAR(c.detected_hi[t], mean + half, 1e-6);
+      EXPECT_NEAR(c.localization_pct[t], (loc[0] + loc[1] + loc[2]) / 3, 1e-9);
+      EXPECT_LE(c.localization_lo[t], c.localization_pct[t]);
+      EXPECT_LE(c.localized_ever_pct[t], 100.0);
+      EXPECT_GE(c.localized_ever_pct[t], c.localization_pct[t] - 1e-9);
+      if (t) EXPECT_GE(c.localized_ever_pct[t], c.localized_ever_pct[t - 1]);
+    }
+  }
+}
+
+TEST(Replicates, ComparisonsArePairedDifferences) {
+  Scenario s = replicated_scenario();
+  s.output.baselines = {"forward"};
+  const ExperimentResult r = run_experiment(s, RunOptions{2, "", ""});
+  // random is a baseline of the other two; forward of the other two: 4 pairs x 2 x 2.
+  ASSERT_EQ(r.comparisons.size(), 16u);
+  const std::string csv = comparisons_csv(r);
+  EXPECT_EQ(csv.substr(0, csv.find('\n')), "layout,method,baseline,metric,window,diff,lo,hi");
+  for (const Comparison& c : r.comparisons) {
+    const auto idx = [&](const std::string& m) {
+      return static_cast<std::size_t>(std::find(s.methods.begin(), s.methods.end(), m) - s.methods.begin());
+    };
+    double diff = 0;
+    for (std::size_t k = 0; k < 3; ++k) {
+      const MethodRun& a = r.runs[k * 3 + idx(c.method)];
+      const MethodRun& b = r.runs[k * 3 + idx(c.baseline)];
+      double sum = 0;
+      for (std::size_t e = 0; e < a.episodes.size(); ++e) {
+        const auto value = [&](const EpisodeOutcome& o) {
+          double v = 0;
+          const std::size_t n = o.detected.size();
+          for (std::size_t t = (c.window == "final" ? n - 1 : 0); t < n; ++t) {
+            v += c.metric == "detected" ? o.detected_pct(t) : 100.0 * o.localized[t];
+          }
+          return c.window == "final" ? v : v / static_cast<double>(n);
+        };
+        sum += value(a.episodes[e]) - value(b.episodes[e]);
+      }
+      diff += sum / static_cast<double>(a.episodes.size()) / 3.0;
+    }
+    EXPECT_NEAR(c.diff, diff, 1e-9) << c.method << " - " << c.baseline << " " << c.metric << " " << c.window;
+    EXPECT_LE(c.lo, c.diff + 1e-9);
+    EXPECT_GE(c.hi, c.diff - 1e-9);
+  }
+  // Forward against random on detection at t=T is a large, certain gain on circular.
+  const auto it = std::find_if(r.comparisons.begin(), r.comparisons.end(), [](const Comparison& c) {
+    return c.method == "forward" && c.baseline == "random" && c.metric == "detected" && c.window == "final";
+  });
+  ASSERT_NE(it, r.comparisons.end());
+  EXPECT_GT(it->lo, 0.0);
+}
+
+TEST(Replicates, AChangedStageFileIsRecomputedNotTrusted) {
+  Scenario s = replicated_scenario();
+  s.seeds = 2;
+  const auto dir = std::filesystem::temp_directory_path() / ("amm_exp_stage_" + std::to_string(::getpid()));
+  const std::string out = (dir / "out").string();
+  const ExperimentResult first = run_experiment(s, RunOptions{2, out, ""});
+  const std::string stage = out + "/stages/circular__seed4.test.csv";
+  ASSERT_TRUE(std::filesystem::exists(stage));
+  ASSERT_TRUE(std::filesystem::exists(out + "/models/circular__lmd_rrt_axis_origin__seed4.ammmodel"));
+  // A re-run reuses every stage and gives the same bytes.
+  const ExperimentResult again = run_experiment(s, RunOptions{2, out, ""});
+  EXPECT_TRUE(again.curves[0].seconds.reused);
+  EXPECT_EQ(curves_by_seed_csv(again), curves_by_seed_csv(first));
+  EXPECT_EQ(summary_json(s, again, false), summary_json(s, first, false));
+  // One changed digit: the checksum no longer matches, the stage is recomputed.
+  std::string text = read_file(stage);
+  const std::size_t pos = text.find(",0,", text.find('\n'));
+  ASSERT_NE(pos, std::string::npos);
+  text[pos + 1] = '7';
+  write_file_atomic(stage, text);
+  testing::internal::CaptureStderr();
+  const ExperimentResult third = run_experiment(s, RunOptions{2, out, ""});
+  const std::string err = testing::internal::GetCapturedStderr();
+  EXPECT_NE(err.find("not reusing " + stage + ": checksum mismatch"), std::string::npos) << err;
+  EXPECT_FALSE(third.runs[3].seconds.reused);  // replicate 1 (seed 4), random: its stage was recomputed
+  EXPECT_TRUE(third.runs[0].seconds.reused);
+  EXPECT_EQ(curves_by_seed_csv(third), curves_by_seed_csv(first));
+  EXPECT_NE(read_file(stage), text);
+  // Garbage in place of a stage is recomputed too.
+  write_file_atomic(stage, "garbage\n");
+  testing::internal::CaptureStderr();
+  const ExperimentResult fourth = run_experiment(s, RunOptions{1, out, ""});
+  EXPECT_NE(testing::internal::GetCapturedStderr().find("not an amm test stage"), std::string::npos);
+  EXPECT_EQ(curves_by_seed_csv(fourth), curves_by_seed_csv(first));
   std::filesystem::remove_all(dir);
 }

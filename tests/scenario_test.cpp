@@ -263,7 +263,7 @@ TEST(Scenario, Fig5HasThePaperValues) {
 // size here. (Not proof: a field can hide in padding. The sizes are those of x86-64 Linux.)
 TEST(Scenario, ConfigStructsAreAllCovered) {
   const char* hint = " changed: update eval/scenario.cpp (its field table), docs/SCENARIOS.md and this size";
-  EXPECT_EQ(sizeof(Scenario), 624u) << "Scenario" << hint;
+  EXPECT_EQ(sizeof(Scenario), 664u) << "Scenario" << hint;
   EXPECT_EQ(sizeof(LayoutDef), 176u) << "LayoutDef" << hint;
   EXPECT_EQ(sizeof(DomainShiftDef), 32u) << "DomainShiftDef" << hint;
   EXPECT_EQ(sizeof(RobotDef), 64u) << "RobotDef" << hint;
@@ -280,7 +280,7 @@ TEST(Scenario, ConfigStructsAreAllCovered) {
   EXPECT_EQ(sizeof(NnqlDef), 64u) << "NnqlDef" << hint;
   EXPECT_EQ(sizeof(LocalizationDef), 136u) << "LocalizationDef" << hint;
   EXPECT_EQ(sizeof(RansacDef), 112u) << "RansacDef" << hint;
-  EXPECT_EQ(sizeof(OutputDef), 40u) << "OutputDef" << hint;
+  EXPECT_EQ(sizeof(OutputDef), 72u) << "OutputDef" << hint;
 }
 
 TEST(Scenario, FileNameIsTheDefaultName) {
@@ -469,7 +469,7 @@ const BadCase kBadCases[] = {
      "unknown key 'robot.orf.zzz'; valid keys: rays, resolution_deg, max_range, range_noise, dropout"},
     {"layouts: [circular]\ndescriptors: {grid: 4}\n", 2, nullptr,
      "unknown key 'descriptors'; did you mean 'descriptor'?"},
-    {"layouts: [circular]\nzzz: 1\n", 2, nullptr, "unknown key 'zzz'; valid keys: name, seed, layouts"},
+    {"layouts: [circular]\nzzz: 1\n", 2, nullptr, "unknown key 'zzz'; valid keys: name, seed, seeds, layouts"},
     {"layouts:\n  - {type: circular, radious: 3}\n", 2, "radious",
      "unknown key 'layouts.0.radious'; did you mean 'radius'?"},
     // wrong types

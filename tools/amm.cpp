@@ -129,14 +129,13 @@ int cmd_run(const std::string& scenario, std::string out_dir, const std::string&
   RunFigures fig;
   if (figures) fig = write_run_figures(out_dir, s, r, options);
   if (!c.quiet) {
-    std::fprintf(stderr, "wrote %s/{scenario.yaml,curves.csv,summary.json%s} in %.2f s\n", out_dir.c_str(),
-                 figures ? ",fig5.png,episodes/" : "", r.total_seconds);
+    std::fprintf(stderr,
+                 "wrote %s/{scenario.yaml,curves.csv,curves_by_seed.csv,comparisons.csv,summary.json%s} in %.2f s "
+                 "(%zu replicate%s)\n",
+                 out_dir.c_str(), figures ? ",fig5.png,episodes/" : "", r.total_seconds, r.seeds.size(),
+                 r.seeds.size() == 1 ? "" : "s");
     for (const std::string& note : fig.notes) std::fprintf(stderr, "  note: %s\n", note.c_str());
-    for (const MethodCurve& curve : r.curves) {
-      std::fprintf(stderr, "  %-12s %-20s t=%zu: detected %6.2f%%, localized %6.2f%%\n", curve.layout.c_str(),
-                   curve.method.c_str(), curve.detected_pct.size() - 1, curve.detected_pct.back(),
-                   curve.localization_pct.empty() ? 0.0 : curve.localization_pct.back());
-    }
+    std::fputs(results_table(r).c_str(), stderr);
   }
   return 0;
 }
@@ -270,6 +269,8 @@ int main(int argc, char** argv) {
   std::string models_dir;
   run->add_option("--models", models_dir, "Reuse trained models from this folder (else OUT/models; trained when missing)");
   add_common(run, common);
+  std::string seeds;
+  run->add_option("--seeds", seeds, "Replicates: replicate k uses seed + k (the same as --set seeds=N)");
 
   bool no_figures = false;
   run->add_flag("--no-figures", no_figures, "Skip fig5.png and the episode figures and videos");
@@ -330,7 +331,10 @@ int main(int argc, char** argv) {
     if (*poles) return cmd_poles(scenario, env, layout, common);
     if (*scan) return cmd_scan(scenario, env, pose, layout, common);
     if (*describe) return cmd_describe(scenario, env, pose, layout, ics, common);
-    if (*run) return cmd_run(scenario, out_dir, models_dir, !no_figures, common);
+    if (*run) {
+      if (!seeds.empty()) common.sets.push_back("seeds=" + seeds);
+      return cmd_run(scenario, out_dir, models_dir, !no_figures, common);
+    }
     if (*render) return cmd_render(scenario, layout, render_args, common);
     if (*train) return cmd_train(scenario, method, model_out, layout, common);
     if (*localize) return run_localize(map_csv, local_csv, top_k, std::cout);
