@@ -60,10 +60,22 @@ NnqlPlanner::NnqlPlanner(std::string name, const NnqlDef& def, StateKind kind, i
   if (kind == StateKind::Rrf && !recognizer_) throw std::invalid_argument("NNQL on RRF states needs a place recognizer");
 }
 
-std::unique_ptr<NnqlPlanner> NnqlPlanner::test_copy() const {
+const char* nnql_unseen_name(NnqlUnseen u) { return u == NnqlUnseen::ActionMean ? "action_mean" : "q0"; }
+
+std::unique_ptr<NnqlPlanner> NnqlPlanner::test_copy(NnqlUnseen unseen) const {
   auto copy = std::make_unique<NnqlPlanner>(*this);
   copy->set_training(false);
   copy->pending_ = false;
+  copy->def_.unseen = unseen;
+  copy->action_mean_.clear();
+  if (unseen == NnqlUnseen::ActionMean) {
+    for (int a = 0; a < memory_->actions(); ++a) {
+      const std::vector<double>& q = memory_->action(a).q;
+      double sum = 0;
+      for (double v : q) sum += v;  // in id order: deterministic
+      copy->action_mean_.push_back(q.empty() ? def_.q0 : sum / static_cast<double>(q.size()));
+    }
+  }
   return copy;
 }
 
@@ -82,7 +94,12 @@ NnqlState NnqlPlanner::state_of(std::uint64_t code) const {
 double NnqlPlanner::q_value(const NnqlState& s, int action) const {
   const ActionMemory& m = memory_->action(action);
   m.neighbours(s, def_.rho, scratch_);
-  if (scratch_.empty()) return def_.q0;
+  if (scratch_.empty()) {
+    if (!training_ && def_.unseen == NnqlUnseen::ActionMean && !action_mean_.empty()) {
+      return action_mean_[static_cast<std::size_t>(action)];
+    }
+    return def_.q0;
+  }
   double sum = 0;
   for (const std::int32_t id : scratch_) sum += m.q[static_cast<std::size_t>(id)];
   return sum / static_cast<double>(scratch_.size());

@@ -25,12 +25,19 @@ namespace amm {
 
 enum class StateKind : std::uint32_t { Rrf = 0, Code = 1 };
 
+// What a greedy (test) planner takes as Q(s, a) when engine a has no item within rho of
+// s (docs/DESIGN.md, "NNQL"): q0 (the paper's rule), or the mean q of every item of
+// engine a (the action's value regardless of state: a back-off to the marginal).
+enum class NnqlUnseen : std::uint32_t { Q0 = 0, ActionMean = 1 };
+const char* nnql_unseen_name(NnqlUnseen u);  // "q0", "action_mean"
+
 struct NnqlDef {
   double alpha = 0.1;
   double gamma = 0.9;
   double rho = 2.0;         // neighbour radius: L1 on RRFs, Hamming bits on codes
   double rho_insert = 0.0;  // insert when no item is this close (0: an exact duplicate)
-  double q0 = 0.0;          // Q of an action with no neighbour
+  double q0 = 0.0;          // Q of an action with no neighbour (training; test with unseen = q0)
+  NnqlUnseen unseen = NnqlUnseen::Q0;  // test time only: not stored in model files
   // Exploration: epsilon = 1 / (epsilon_slope * (episode + 1) + epsilon_offset).
   double epsilon_slope = 0.1;
   double epsilon_offset = 1.0;
@@ -83,8 +90,9 @@ class NnqlPlanner final : public Planner {
   // `recognizer` is required for StateKind::Rrf (and must outlive the planner).
   NnqlPlanner(std::string name, const NnqlDef& def, StateKind kind, int actions,
               const PlaceRecognizer* recognizer, const RrfDef& rrf = {});
-  // A greedy planner sharing this one's memory (read only): one per test thread.
-  std::unique_ptr<NnqlPlanner> test_copy() const;
+  // A greedy planner sharing this one's memory (read only): one per test thread. Its
+  // rule for actions without neighbours is `unseen` (the model's def may predate it).
+  std::unique_ptr<NnqlPlanner> test_copy(NnqlUnseen unseen = NnqlUnseen::Q0) const;
 
   std::string name() const override { return name_; }
   // Training: epsilon-greedy with the schedule at `episode`, TD updates on. Test: greedy.
@@ -126,6 +134,7 @@ class NnqlPlanner final : public Planner {
   long updates_ = 0;
   mutable std::vector<std::int32_t> scratch_;
   std::vector<std::int32_t> top_;
+  std::vector<double> action_mean_;  // per action, for unseen = action_mean (test copies)
 };
 
 }  // namespace amm

@@ -286,6 +286,7 @@ std::uint64_t model_hash(const Scenario& s, const LayoutDef& layout, const std::
   r.methods = {method};
   r.domain_shift.test_environments = DomainShiftDef{}.test_environments;  // test-only
   r.localization = LocalizationDef{};                                     // test-only
+  r.nnql.unseen = NnqlDef{}.unseen;                                       // test-only
   return fnv1a64(to_yaml(r));
 }
 
@@ -300,8 +301,8 @@ namespace {
 
 // The planner of one test episode: a test copy of the trained model, or a fresh
 // planner for the methods without one.
-std::unique_ptr<Planner> test_planner(const MethodSpec& spec, const TrainedMethod* trained) {
-  if (spec.learned) return trained->model.planner->test_copy();
+std::unique_ptr<Planner> test_planner(const Scenario& s, const MethodSpec& spec, const TrainedMethod* trained) {
+  if (spec.learned) return trained->model.planner->test_copy(s.nnql.unseen);
   return make_unlearned_planner(spec);
 }
 
@@ -366,7 +367,7 @@ std::vector<MethodRun> test_unit(const LayoutUnit& u, const RunOptions& options)
     const auto maps = candidate_localizers(s, *u.envs, seed, static_cast<int>(k));
     for (std::size_t m = 0; m < methods; ++m) {
       const MethodSpec& spec = method_spec(s.methods[m]);
-      const std::unique_ptr<Planner> planner = test_planner(spec, u.trained[m].get());
+      const std::unique_ptr<Planner> planner = test_planner(s, spec, u.trained[m].get());
       EpisodeOutcome& o = runs[m].episodes[k];
       const EpisodeTrace trace =
           play_test_episode(s, layout, env, maps, *planner, spec.name, seed, k, o.localized, nullptr);
@@ -470,7 +471,7 @@ EpisodeRecord record_test_episode(const Scenario& s, const LayoutDef& layout, co
   const MethodSpec& spec = method_spec(method);
   std::unique_ptr<TrainedMethod> trained;
   if (spec.learned) trained = std::make_unique<TrainedMethod>(obtain_model(s, layout, spec, envs, options));
-  const std::unique_ptr<Planner> planner = test_planner(spec, trained.get());
+  const std::unique_ptr<Planner> planner = test_planner(s, spec, trained.get());
   EpisodeRecord record;
   record.layout = layout.name;
   record.method = method;

@@ -150,3 +150,39 @@ TEST(Nnql, BruteForceAndFastMemoriesTrainTheSame) {
   EXPECT_EQ(fast, slow);
   EXPECT_GT(fast.size(), 100u);
 }
+
+TEST(Nnql, UnseenActionsBackOffToTheActionMeanOnlyWhenAsked) {
+  NnqlDef def;
+  def.rho = 2;
+  def.q0 = 0.5;
+  NnqlPlanner trained("t", def, StateKind::Code, 3, nullptr);
+  // Action 0: items q = 1 and 3 far from the query; action 1: one item q = 7 near it;
+  // action 2: empty.
+  const std::uint64_t query = 0x0123456789abcdefULL;
+  trained.memory().action(0).insert(trained.state_of(~query), 1.0);
+  trained.memory().action(0).insert(trained.state_of(~query ^ 0xff), 3.0);
+  trained.memory().action(1).insert(trained.state_of(query ^ 1), 7.0);
+  const NnqlState s = trained.state_of(query);
+  const auto paper = trained.test_copy();
+  EXPECT_EQ(paper->q_value(s, 0), 0.5);  // no neighbour: q0
+  EXPECT_EQ(paper->q_value(s, 1), 7.0);
+  EXPECT_EQ(paper->q_value(s, 2), 0.5);
+  const auto backoff = trained.test_copy(NnqlUnseen::ActionMean);
+  EXPECT_EQ(backoff->q_value(s, 0), 2.0);  // the mean of action 0's items
+  EXPECT_EQ(backoff->q_value(s, 1), 7.0);  // neighbours still decide when there are any
+  EXPECT_EQ(backoff->q_value(s, 2), 0.5);  // an empty memory has no mean: q0
+  // It chooses by those values: action 1 (7) over 0 (2) over 2 (0.5); without action 1,
+  // action 0, where the paper's rule ties 0 and 2.
+  std::vector<std::uint8_t> exec{1, 0, 1};
+  PlanContext ctx;
+  ctx.step = 1;
+  ctx.executable = &exec;
+  ctx.executable_count = 2;
+  ctx.code = query;
+  Rng rng(3);
+  EXPECT_EQ(backoff->choose(ctx, rng), 0);
+  // Training never uses the back-off (exploration keeps q0).
+  trained.set_training(true, 0);
+  EXPECT_EQ(trained.q_value(s, 0), 0.5);
+  EXPECT_STREQ(nnql_unseen_name(NnqlUnseen::ActionMean), "action_mean");
+}
