@@ -17,6 +17,44 @@ option(AMM_FUZZ "Build the libFuzzer targets (needs clang)" OFF)
 option(AMM_BUILD_TESTS "Build the GoogleTest suite" ON)
 option(AMM_BUILD_BENCHMARKS "Build the Google Benchmark programs" ON)
 
+# The Python module `amm` (docs/PYTHON.md): on by default when pybind11 and a Python
+# interpreter with its headers are found. Never with the sanitizers or the fuzzer: an
+# ASan-instrumented extension cannot be loaded by an uninstrumented interpreter.
+set(AMM_PYTHON_DEFAULT OFF)
+if(NOT AMM_SANITIZE AND NOT AMM_FUZZ)
+  # The interpreter: the first python3 on PATH that has NumPy (the module needs it at
+  # run time), else Debian's /usr/bin/python3; -DPython3_EXECUTABLE=... overrides.
+  if(NOT DEFINED Python3_EXECUTABLE)
+    find_program(AMM_PYTHON3_ON_PATH NAMES python3)
+    foreach(candidate ${AMM_PYTHON3_ON_PATH} /usr/bin/python3)
+      if(EXISTS "${candidate}")
+        execute_process(COMMAND "${candidate}" -c "import numpy" RESULT_VARIABLE numpy_missing
+                        OUTPUT_QUIET ERROR_QUIET)
+        if(numpy_missing EQUAL 0)
+          set(Python3_EXECUTABLE "${candidate}" CACHE FILEPATH "Python interpreter of the amm module")
+          break()
+        endif()
+      endif()
+    endforeach()
+  endif()
+  find_package(Python3 COMPONENTS Interpreter Development.Module QUIET)
+  if(Python3_FOUND)
+    find_package(pybind11 CONFIG QUIET)
+    if(pybind11_FOUND)
+      set(AMM_PYTHON_DEFAULT ON)
+    endif()
+  endif()
+endif()
+option(AMM_PYTHON "Build the Python module amm into build/python/amm/ (needs pybind11)" ${AMM_PYTHON_DEFAULT})
+if(AMM_PYTHON AND (AMM_SANITIZE OR AMM_FUZZ))
+  message(STATUS "AMM_PYTHON is off with AMM_SANITIZE/AMM_FUZZ (ASan and a Python interpreter do not mix)")
+  set(AMM_PYTHON OFF)
+endif()
+if(AMM_PYTHON)
+  # The module libraries are static and end up inside a shared extension module.
+  set(CMAKE_POSITION_INDEPENDENT_CODE ON)
+endif()
+
 find_program(CCACHE_PROGRAM ccache)
 if(CCACHE_PROGRAM)
   set(CMAKE_CXX_COMPILER_LAUNCHER ${CCACHE_PROGRAM})
@@ -63,4 +101,9 @@ endif()
 
 if(AMM_FUZZ)
   add_subdirectory(tests/fuzz)
+endif()
+
+# After enable_testing(): the module registers its pytest suite with ctest.
+if(AMM_PYTHON)
+  add_subdirectory(python)
 endif()

@@ -3,6 +3,7 @@
 #include <cmath>
 #include <string>
 
+#include "agent/episode_runner.h"
 #include "agent/perception.h"
 #include "sim/odometry.h"
 
@@ -44,103 +45,145 @@ int detect(const Scan& scan, std::vector<std::uint8_t>& detected) {
 
 }  // namespace
 
-EpisodeTrace run_episode(const PoleMap& map, const EpisodeSetup& setup, Planner& planner, Rng& start_rng,
-                         Rng& rng, EpisodeObserver* observer) {
-  World world(map, WorldDef{setup.pole_radius, setup.robot.radius});
-  const RangeFinder orf(setup.robot.orf);
-  const ActionSet actions(setup.actions);
-  const double range = setup.robot.orf.max_range;
-  Perception perception(setup.perception);
+// The stepping episode (agent/episode_runner.h). run_episode() below is a loop over it.
 
-  EpisodeTrace trace;
-  trace.pole_count = world.pole_count();
-  trace.steps.reserve(static_cast<std::size_t>(setup.episode.steps) + 1);
+Episode::Episode(const PoleMap& map, const EpisodeSetup& setup, Rng& rng)
+    : setup_(setup),
+      rng_(rng),
+      world_(map, WorldDef{setup.pole_radius, setup.robot.radius}),
+      orf_(setup.robot.orf),
+      actions_(setup.actions),
+      range_(setup.robot.orf.max_range),
+      perception_(setup.perception),
+      odometry_(setup.robot.odometry),
+      executable_(static_cast<std::size_t>(actions_.size())),
+      destinations_(static_cast<std::size_t>(actions_.size())) {}
 
-  Pose2 pose = sample_start_pose(world, orf, setup.episode, start_rng);
-  world.set_robot(pose);
-  Odometry odometry(setup.robot.odometry);
-  std::vector<std::uint8_t> detected(map.size(), 0);
-  int detected_count = 0;
-  Scan scan;
-  std::vector<std::uint8_t> executable(static_cast<std::size_t>(actions.size()));
-  std::vector<int> near;
-  std::vector<Vec2> near_detected;
-  std::vector<Pose2> destinations(static_cast<std::size_t>(actions.size()));
+const EpisodeStep& Episode::reset(Rng& start_rng) {
+  trace_ = EpisodeTrace{};
+  trace_.pole_count = world_.pole_count();
+  trace_.steps.reserve(static_cast<std::size_t>(setup_.episode.steps) + 1);
+  perception_.clear();
+  ctx_step_ = -1;
 
-  // Observe at the current pose; returns the newly detected poles.
-  auto observe = [&]() {
-    orf.cast(world, pose, scan);
-    orf.corrupt(scan, rng);
-    if (setup.perceive) perception.update(scan, odometry.estimate());
-    const int fresh = detect(scan, detected);
-    detected_count += fresh;
-    return fresh;
-  };
-  // The executable actions from the current pose, in the current action frame.
-  auto plan_context = [&](int t) {
-    // The action frame: the ICS (or the robot's frame), known to the robot relative to
-    // itself, so it is placed in the world through the true pose.
-    Pose2 frame = pose;
-    if (setup.perceive) {
-      const Pose2& odo = odometry.estimate();
-      frame.theta = wrap_angle(pose.theta + perception.frame().theta - odo.theta);
-    }
-    // Detected poles that could be within range of some destination.
-    world.poles_near(pose.p, actions.reach() + range, near, /*sorted=*/false);
-    near_detected.clear();
-    for (const int id : near) {
-      if (detected[static_cast<std::size_t>(id)]) near_detected.push_back(world.pole(id));
-    }
-    int count = 0;
-    for (int a = 0; a < actions.size(); ++a) {
-      const Pose2 dest = actions.destination(pose, frame, a);
-      destinations[static_cast<std::size_t>(a)] = dest;
-      bool sees = false;
-      for (const Vec2& q : near_detected) {
-        if ((q - dest.p).norm2() <= range * range) {
-          sees = true;
-          break;
-        }
-      }
-      const bool ok = sees && world.is_free(dest.p);
-      executable[static_cast<std::size_t>(a)] = ok;
-      count += ok;
-    }
-    PlanContext ctx;
-    ctx.step = t;
-    ctx.executable = &executable;
-    ctx.executable_count = count;
-    ctx.code = perception.code();
-    ctx.perception = setup.perceive ? &perception : nullptr;
-    return ctx;
-  };
+  pose_ = sample_start_pose(world_, orf_, setup_.episode, start_rng);
+  world_.set_robot(pose_);
+  odometry_.reset();
+  detected_.assign(world_.map().size(), 0);
+  detected_count_ = 0;
 
   const int first = observe();
-  trace.steps.push_back({pose, odometry.estimate(), -1, first, detected_count, 0});
-  if (observer) observer->on_step(0, world, scan, perception, trace.steps.back());
+  trace_.steps.push_back({pose_, odometry_.estimate(), -1, first, detected_count_, 0});
+  return trace_.steps.back();
+}
+
+// Observe at the current pose; returns the newly detected poles.
+int Episode::observe() {
+  orf_.cast(world_, pose_, scan_);
+  orf_.corrupt(scan_, rng_);
+  if (setup_.perceive) perception_.update(scan_, odometry_.estimate());
+  const int fresh = detect(scan_, detected_);
+  detected_count_ += fresh;
+  return fresh;
+}
+
+// The executable actions from the current pose, in the current action frame.
+PlanContext Episode::plan_context(int t) {
+  const Pose2& pose = pose_;
+  const double range = range_;
+  // The action frame: the ICS (or the robot's frame), known to the robot relative to
+  // itself, so it is placed in the world through the true pose.
+  Pose2 frame = pose;
+  if (setup_.perceive) {
+    const Pose2& odo = odometry_.estimate();
+    frame.theta = wrap_angle(pose.theta + perception_.frame().theta - odo.theta);
+  }
+  // Detected poles that could be within range of some destination.
+  world_.poles_near(pose.p, actions_.reach() + range, near_, /*sorted=*/false);
+  near_detected_.clear();
+  for (const int id : near_) {
+    if (detected_[static_cast<std::size_t>(id)]) near_detected_.push_back(world_.pole(id));
+  }
+  int count = 0;
+  for (int a = 0; a < actions_.size(); ++a) {
+    const Pose2 dest = actions_.destination(pose, frame, a);
+    destinations_[static_cast<std::size_t>(a)] = dest;
+    bool sees = false;
+    for (const Vec2& q : near_detected_) {
+      if ((q - dest.p).norm2() <= range * range) {
+        sees = true;
+        break;
+      }
+    }
+    const bool ok = sees && world_.is_free(dest.p);
+    executable_[static_cast<std::size_t>(a)] = ok;
+    count += ok;
+  }
+  PlanContext ctx;
+  ctx.step = t;
+  ctx.executable = &executable_;
+  ctx.executable_count = count;
+  ctx.code = perception_.code();
+  ctx.perception = setup_.perceive ? &perception_ : nullptr;
+  return ctx;
+}
+
+const PlanContext& Episode::context() {
+  if (!started()) throw EpisodeError("episode: context() before reset()");
+  const int next = t() + 1;
+  if (ctx_step_ != next) {
+    ctx_ = plan_context(next);
+    ctx_step_ = next;
+  }
+  return ctx_;
+}
+
+const EpisodeStep& Episode::step(int action) {
+  if (!started()) throw EpisodeError("episode: step() before reset()");
+  const PlanContext& ctx = context();
+  const int t = ctx.step;
+  const bool valid = ctx.executable_count > 0
+                         ? action >= 0 && action < actions_.size() && executable_[static_cast<std::size_t>(action)]
+                         : action == -1;
+  if (!valid) {
+    throw EpisodeError("action " + std::to_string(action) + " is not executable at step " + std::to_string(t) +
+                       (ctx.executable_count > 0 ? "" : " (no action is: the robot can only stay, action -1)"));
+  }
+  if (action >= 0) {
+    const Pose2 dest = destinations_[static_cast<std::size_t>(action)];
+    odometry_.move(pose_, dest, rng_);
+    pose_ = dest;
+    world_.set_robot(pose_);
+  }
+  const int reward = observe();
+  trace_.steps.push_back({pose_, odometry_.estimate(), action, reward, detected_count_, ctx.executable_count});
+  ctx_step_ = -1;
+  return trace_.steps.back();
+}
+
+EpisodeTrace run_episode(const PoleMap& map, const EpisodeSetup& setup, Planner& planner, Rng& start_rng,
+                         Rng& rng, EpisodeObserver* observer) {
+  Episode episode(map, setup, rng);
+  episode.reset(start_rng);
+  if (observer) observer->on_step(0, episode.world(), episode.scan(), episode.perception(), episode.last());
 
   planner.begin_episode();
   for (int t = 1; t <= setup.episode.steps; ++t) {
-    const PlanContext ctx = plan_context(t);
+    const PlanContext& ctx = episode.context();
     int chosen = -1;
     if (ctx.executable_count > 0) {
       chosen = planner.choose(ctx, rng);
-      if (chosen < 0 || chosen >= actions.size() || !executable[static_cast<std::size_t>(chosen)]) {
+      if (chosen < 0 || chosen >= episode.actions().size() || !(*ctx.executable)[static_cast<std::size_t>(chosen)]) {
         throw EpisodeError("planner '" + planner.name() + "' chose action " + std::to_string(chosen) +
                            ", which is not executable at step " + std::to_string(t));
       }
-      const Pose2 dest = destinations[static_cast<std::size_t>(chosen)];
-      odometry.move(pose, dest, rng);
-      pose = dest;
-      world.set_robot(pose);
     }
-    const int reward = observe();
-    if (chosen >= 0) planner.observe(chosen, reward);
-    trace.steps.push_back({pose, odometry.estimate(), chosen, reward, detected_count, ctx.executable_count});
-    if (observer) observer->on_step(t, world, scan, perception, trace.steps.back());
+    const EpisodeStep& step = episode.step(chosen);
+    if (chosen >= 0) planner.observe(chosen, step.reward);
+    if (observer) observer->on_step(t, episode.world(), episode.scan(), episode.perception(), step);
   }
   planner.end_episode();
-  return trace;
+  return episode.trace();
 }
 
 }  // namespace amm

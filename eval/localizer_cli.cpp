@@ -35,17 +35,25 @@ std::string hypotheses_csv(const std::vector<PoseHypothesis>& hyps, int top_k) {
   return s;
 }
 
+std::vector<PoseHypothesis> localize_hypotheses(const PoleMap& map, const PoleMap& local, int top_k,
+                                                std::uint64_t seed) {
+  if (top_k < 1 || top_k > 1000) {
+    throw LocalizeError("--top must be in [1, 1000] (got " + std::to_string(top_k) + ")");
+  }
+  RansacDef def;
+  def.max_hypotheses = std::max(def.max_hypotheses, top_k);
+  const RansacLocalizer localizer(map, def);
+  Rng rng(seed);
+  return localizer.localize(pole_positions(local), rng);
+}
+
 int run_localize(const std::string& map_csv, const std::string& local_csv, int top_k, std::ostream& out) {
   if (top_k < 1 || top_k > 1000) {
     throw LocalizeError("--top must be in [1, 1000] (got " + std::to_string(top_k) + ")");
   }
   const PoleMap map = read_pole_csv(map_csv);      // LayoutError naming file:line
   const PoleMap local = read_pole_csv(local_csv);  // an empty file is an error too
-  RansacDef def;
-  def.max_hypotheses = std::max(def.max_hypotheses, top_k);
-  const RansacLocalizer localizer(map, def);
-  Rng rng(kLocalizeCliSeed);
-  const std::vector<PoseHypothesis> hyps = localizer.localize(pole_positions(local), rng);
+  const std::vector<PoseHypothesis> hyps = localize_hypotheses(map, local, top_k);
   out << hypotheses_csv(hyps, top_k);
   out.flush();
   if (!out) throw LocalizeError("could not write the hypotheses");

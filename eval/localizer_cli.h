@@ -17,10 +17,18 @@
 #include <vector>
 
 #include "eval/localizer.h"
+#include "sim/pole_map.h"
 
 namespace amm {
 
 inline constexpr std::uint64_t kLocalizeCliSeed = 20240607;
+
+// The hypotheses `amm localize` ranks (best first; it prints the first top_k): the RANSAC
+// localizer with the default RansacDef (max_hypotheses raised to top_k) on Rng(seed).
+// LocalizeError for a bad top_k or a map the localizer cannot use. The Python
+// amm.localize() calls this (docs/PYTHON.md).
+std::vector<PoseHypothesis> localize_hypotheses(const PoleMap& map, const PoleMap& local, int top_k,
+                                                std::uint64_t seed = kLocalizeCliSeed);
 
 // Writes the CSV to `out`; returns 0.
 int run_localize(const std::string& map_csv, const std::string& local_csv, int top_k, std::ostream& out);

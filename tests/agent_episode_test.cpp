@@ -5,6 +5,7 @@
 
 #include "agent/action_set.h"
 #include "agent/episode.h"
+#include "agent/episode_runner.h"
 #include "agent/planner.h"
 #include "sim/environment.h"
 #include "sim/layout.h"
@@ -202,6 +203,90 @@ TEST(Episode, NonExecutableChoiceIsAnError) {
   BadPlanner planner;
   Rng start(1), rng(2);
   EXPECT_THROW(run_episode(map, setup, planner, start, rng), EpisodeError);
+}
+
+namespace {
+// The LMD code and local map size after every step.
+class CodeRecorder final : public EpisodeObserver {
+ public:
+  void on_step(int, const World&, const Scan& scan, const Perception& perception, const EpisodeStep&) override {
+    codes.push_back(perception.code());
+    landmarks.push_back(perception.local_map().landmarks().size());
+    ranges.push_back(scan.range);
+  }
+  std::vector<std::uint64_t> codes;
+  std::vector<std::size_t> landmarks;
+  std::vector<std::vector<float>> ranges;
+};
+}  // namespace
+
+TEST(Episode, SteppingByHandEqualsRunEpisode) {
+  for (LayoutType t : {LayoutType::Circular, LayoutType::Road, LayoutType::Rectangular})
+  for (IcsMode mode : {IcsMode::None, IcsMode::AxisOrigin}) {
+    const PoleMap map = layout_map(t, 7);
+    EpisodeSetup setup;
+    setup.episode.steps = 30;
+    setup.perception.ics.mode = mode;
+    setup.robot.orf.range_noise = 0.02;
+    setup.robot.orf.dropout = 0.05;
+    setup.robot.odometry.translation_noise = 0.01;
+    setup.robot.odometry.rotation_noise_deg = 0.5;
+    RandomPlanner planner;
+    CodeRecorder recorded;
+    Rng start_a(11), rng_a(12);
+    const EpisodeTrace a = run_episode(map, setup, planner, start_a, rng_a, &recorded);
+
+    Rng start_b(11), rng_b(12);
+    Episode e(map, setup, rng_b);
+    e.reset(start_b);
+    std::vector<std::uint64_t> codes{e.perception().code()};
+    std::vector<std::vector<float>> ranges{e.scan().range};
+    for (int step = 1; step <= setup.episode.steps; ++step) {
+      const PlanContext& ctx = e.context();
+      EXPECT_EQ(ctx.step, step);
+      const int chosen = ctx.executable_count > 0 ? planner.choose(ctx, rng_b) : -1;
+      const EpisodeStep& s = e.step(chosen);
+      EXPECT_EQ(s.action, chosen);
+      codes.push_back(e.perception().code());
+      ranges.push_back(e.scan().range);
+    }
+    const EpisodeTrace& b = e.trace();
+    ASSERT_EQ(a.steps.size(), b.steps.size());
+    EXPECT_EQ(a.pole_count, b.pole_count);
+    for (std::size_t i = 0; i < a.steps.size(); ++i) {
+      EXPECT_EQ(a.steps[i].pose, b.steps[i].pose) << i;
+      EXPECT_EQ(a.steps[i].odometry, b.steps[i].odometry) << i;
+      EXPECT_EQ(a.steps[i].action, b.steps[i].action) << i;
+      EXPECT_EQ(a.steps[i].reward, b.steps[i].reward) << i;
+      EXPECT_EQ(a.steps[i].detected, b.steps[i].detected) << i;
+      EXPECT_EQ(a.steps[i].executable, b.steps[i].executable) << i;
+    }
+    EXPECT_EQ(recorded.codes, codes);
+    EXPECT_EQ(recorded.ranges, ranges);
+    EXPECT_EQ(rng_a.next_u64(), rng_b.next_u64()) << "the same numbers were drawn";
+  }
+}
+
+TEST(Episode, SteppingChecksTheAction) {
+  const PoleMap map = layout_map(LayoutType::Circular, 6);
+  EpisodeSetup setup;
+  Rng start(1), rng(2);
+  Episode e(map, setup, rng);
+  EXPECT_THROW(e.step(0), EpisodeError) << "before reset";
+  e.reset(start);
+  const PlanContext& ctx = e.context();
+  ASSERT_GT(ctx.executable_count, 0);
+  int bad = -1, good = -1;
+  for (int a = 0; a < e.actions().size(); ++a) ((*ctx.executable)[static_cast<std::size_t>(a)] ? good : bad) = a;
+  EXPECT_THROW(e.step(-1), EpisodeError) << "staying while an action is executable";
+  EXPECT_THROW(e.step(e.actions().size()), EpisodeError);
+  if (bad >= 0) {
+    EXPECT_THROW(e.step(bad), EpisodeError);
+  }
+  EXPECT_EQ(e.t(), 0);
+  const Pose2 dest = e.destinations()[static_cast<std::size_t>(good)];
+  EXPECT_EQ(e.step(good).pose, dest);
+  EXPECT_EQ(e.t(), 1);
 }
 
 TEST(RandomPlanner, UniformOverExecutable) {
