@@ -10,6 +10,7 @@ PACKAGES=(
   libfaiss-dev libopenblas0-pthread libopenblas-dev
   libgtest-dev libgmock-dev libbenchmark-dev
   clang libclang-rt-14-dev
+  pybind11-dev python3-dev python3-numpy python3-pytest
 )
 
 missing=()

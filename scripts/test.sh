@@ -8,3 +8,10 @@ shift || true
 scripts/setup.sh
 scripts/build.sh "$dir" "$@"
 ctest --test-dir "$dir" --output-on-failure -j "${JOBS:-2}"
+# The Python suite (tests/python/) is the ctest entry python_pytest when the module is
+# built (AMM_PYTHON, on when pybind11 is found); pytest collecting nothing fails it.
+if ctest --test-dir "$dir" -N -R '^python_pytest$' | grep -q 'Total Tests: 1'; then
+  echo "test: the Python suite ran as ctest's python_pytest"
+else
+  echo "test: the Python module is not built (AMM_PYTHON=OFF): no Python tests ran"
+fi
