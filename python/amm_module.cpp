@@ -48,6 +48,12 @@ Scenario load_scenario(const std::optional<std::string>& path) {
   return path ? load_scenario_file(*path) : builtin_scenario();
 }
 
+// A scenario argument: None (the built-in quick scenario), a str or an os.PathLike.
+std::optional<std::string> scenario_path(const py::object& scenario) {
+  if (scenario.is_none()) return std::nullopt;
+  return py::module_::import("os").attr("fspath")(scenario).cast<std::string>();
+}
+
 // A layout by name ("road") or by index into the scenario's layouts.
 const LayoutDef& layout_of(const Scenario& s, const py::object& layout) {
   if (py::isinstance<py::str>(layout)) return pick_layout(s, layout.cast<std::string>());
@@ -107,18 +113,17 @@ py::array_t<double> pose_array(const Pose2& pose) {
 
 // ---- functions -------------------------------------------------------------------
 
-py::array_t<double> py_poles(const std::optional<std::string>& scenario, const std::string& env,
-                             const py::object& layout) {
-  const Scenario s = load_scenario(scenario);
+py::array_t<double> py_poles(const py::object& scenario, const std::string& env, const py::object& layout) {
+  const Scenario s = load_scenario(scenario_path(scenario));
   const LayoutDef& l = layout_of(s, layout);
   const EnvRef ref = parse_env_ref(env, s.domain_shift);
   return poles_array(resolve_env(make_environment_set(s, l), ref));
 }
 
-py::dict py_scan(const std::optional<std::string>& scenario, const std::string& env, const std::vector<double>& pose,
+py::dict py_scan(const py::object& scenario, const std::string& env, const std::vector<double>& pose,
                  const py::object& layout) {
   if (pose.size() != 3) throw BadInput("pose: expected (x, y, theta_deg), got " + std::to_string(pose.size()) + " numbers");
-  const Scenario s = load_scenario(scenario);
+  const Scenario s = load_scenario(scenario_path(scenario));
   const LayoutDef& l = layout_of(s, layout);
   const EnvRef ref = parse_env_ref(env, s.domain_shift);
   const Pose2 p{{pose[0], pose[1]}, wrap_angle(deg2rad(pose[2]))};
@@ -177,9 +182,9 @@ py::array_t<double> py_localize(const py::array_t<double, py::array::c_style | p
 
 class EnvCore {
  public:
-  EnvCore(const std::optional<std::string>& scenario, const py::object& layout, const std::string& split,
-          const std::string& method, bool record)
-      : scenario_(load_scenario(scenario)),
+  EnvCore(const py::object& scenario, const py::object& layout, const std::string& split, const std::string& method,
+          bool record)
+      : scenario_(load_scenario(scenario_path(scenario))),
         layout_(layout_of(scenario_, layout)),
         envs_(make_environment_set(scenario_, layout_)),
         method_(method),
@@ -487,15 +492,14 @@ PYBIND11_MODULE(_amm, m) {
     for (const MethodSpec& s : method_specs()) names.push_back(s.name);
     return names;
   });
-  m.def("layouts", [](const std::optional<std::string>& scenario) {
+  m.def("layouts", [](const py::object& scenario) {
     std::vector<std::string> names;
-    for (const LayoutDef& l : load_scenario(scenario).layouts) names.push_back(l.name);
+    for (const LayoutDef& l : load_scenario(scenario_path(scenario)).layouts) names.push_back(l.name);
     return names;
   }, py::arg("scenario") = py::none());
 
   py::class_<EnvCore>(m, "EnvCore")
-      .def(py::init<const std::optional<std::string>&, const py::object&, const std::string&, const std::string&,
-                    bool>(),
+      .def(py::init<const py::object&, const py::object&, const std::string&, const std::string&, bool>(),
            py::arg("scenario"), py::arg("layout"), py::arg("split"), py::arg("method"), py::arg("record"))
       .def("attach_model", &EnvCore::attach_model, py::arg("path"))
       .def("reset", &EnvCore::reset, py::arg("seed"), py::arg("env"))

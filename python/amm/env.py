@@ -36,8 +36,6 @@ class Env(_Base):
                  render_mode=None, render_size=400, render_rays=True):
         if render_mode is not None and render_mode not in RENDER_MODES:
             raise ValueError(f"render_mode: expected None or one of {RENDER_MODES}, got {render_mode!r}")
-        if scenario is not None:
-            scenario = str(scenario)
         self._core = _amm.EnvCore(scenario, layout, split, method, render_mode is not None)
         self.render_mode = render_mode
         self.render_size = int(render_size)

@@ -1,5 +1,7 @@
 """amm.poles, amm.scan and amm.localize equal the `amm` subcommands they wrap."""
 
+import pathlib
+
 import numpy as np
 import pytest
 
@@ -21,6 +23,7 @@ def test_poles_defaults_and_layout_index():
     np.testing.assert_array_equal(amm.poles(None, env="test:3", layout=1), amm.poles(QUICK, "test:3", "road"))
     np.testing.assert_array_equal(amm.poles(QUICK), amm.poles(QUICK, env="test:3", layout="circular"))
     assert amm.layouts(QUICK) == ["circular", "road", "rectangular"]
+    np.testing.assert_array_equal(amm.poles(pathlib.Path(QUICK)), amm.poles(QUICK))  # os.PathLike works too
 
 
 @pytest.mark.parametrize("env,pose,layout", [("test:3", (505.0, 462.0, 30.0), "circular"),
