@@ -227,19 +227,20 @@ class EnvCore {
 
   int num_classes() const { return model_ ? model_->recognizer->num_classes() : 0; }
 
-  // The seed of the next reset's streams; `seed` (re)starts the sequence.
+  // A new episode: `seed` (re)starts the stream of episode seeds and environment draws,
+  // none continues it; `env` overrides the drawn environment.
   py::tuple reset(std::optional<std::uint64_t> seed, std::optional<long> env) {
     if (seed) {
       master_ = Rng::stream(*seed, "python/reset", 0);
       seeded_ = true;
     }
     if (!seeded_) throw BadInput("reset: the first reset needs a seed");
-    const std::uint64_t episode_seed = master_.next_u64();
-    const int drawn = static_cast<int>(master_.below(static_cast<std::uint64_t>(count_)));
     if (env && (*env < 0 || *env >= count_)) {
       throw BadInput("reset: options[\"env\"] = " + std::to_string(*env) + " is out of range: the " +
                      (train_ ? "train" : "test") + " split has environments 0.." + std::to_string(count_ - 1));
     }
+    const std::uint64_t episode_seed = master_.next_u64();
+    const int drawn = static_cast<int>(master_.below(static_cast<std::uint64_t>(count_)));
     env_index_ = env ? static_cast<int>(*env) : drawn;
     episode_.reset();
     environment_ = train_ ? envs_.train(env_index_) : envs_.test(env_index_);

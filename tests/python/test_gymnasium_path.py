@@ -4,7 +4,7 @@ gymnasium is optional (this machine's Debian has no package for it), so this che
 wiring with a minimal fake of its interface in a child interpreter: Env subclasses
 gymnasium.Env, reset() calls gymnasium's reset(seed=...) first, and the spaces are built
 from gymnasium.spaces with the documented arguments. With the real gymnasium installed,
-test_real_gymnasium runs its environment checker too.
+test_real_gymnasium checks the real spaces too.
 """
 
 import importlib.util
@@ -63,8 +63,19 @@ def test_gymnasium_branch_with_a_stand_in(tmp_path):
 
 @pytest.mark.skipif(importlib.util.find_spec("gymnasium") is None, reason="gymnasium is not installed")
 def test_real_gymnasium():  # pragma: no cover - not installed here
-    from gymnasium.utils.env_checker import check_env
+    # (gymnasium's check_env steps unmasked random actions, which amm.Env refuses when
+    # they are not executable, so the checks are spelled out.)
+    import gymnasium
+    import numpy as np
 
     import amm
 
-    check_env(amm.Env(), skip_render_check=True)
+    env = amm.Env()
+    assert isinstance(env, gymnasium.Env)
+    assert isinstance(env.action_space, gymnasium.spaces.Discrete)
+    obs, info = env.reset(seed=3)
+    assert env.observation_space.contains(obs)
+    a = env.action_space.sample(mask=info["action_mask"].astype(np.int8))
+    obs, reward, terminated, truncated, info = env.step(a)
+    assert env.observation_space.contains(obs)
+    assert env.np_random is not None
