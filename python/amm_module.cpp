@@ -44,8 +44,9 @@ struct BadInput : std::runtime_error {
   using std::runtime_error::runtime_error;
 };
 
-Scenario load_scenario(const std::optional<std::string>& path) {
-  return path ? load_scenario_file(*path) : builtin_scenario();
+// `overrides`: "key.path=value" strings, as `amm --set` takes them.
+Scenario load_scenario(const std::optional<std::string>& path, const std::vector<std::string>& overrides = {}) {
+  return path ? load_scenario_file(*path, overrides) : builtin_scenario(overrides);
 }
 
 // A scenario argument: None (the built-in quick scenario), a str or an os.PathLike.
@@ -113,17 +114,18 @@ py::array_t<double> pose_array(const Pose2& pose) {
 
 // ---- functions -------------------------------------------------------------------
 
-py::array_t<double> py_poles(const py::object& scenario, const std::string& env, const py::object& layout) {
-  const Scenario s = load_scenario(scenario_path(scenario));
+py::array_t<double> py_poles(const py::object& scenario, const std::string& env, const py::object& layout,
+                             const std::vector<std::string>& overrides) {
+  const Scenario s = load_scenario(scenario_path(scenario), overrides);
   const LayoutDef& l = layout_of(s, layout);
   const EnvRef ref = parse_env_ref(env, s.domain_shift);
   return poles_array(resolve_env(make_environment_set(s, l), ref));
 }
 
 py::dict py_scan(const py::object& scenario, const std::string& env, const std::vector<double>& pose,
-                 const py::object& layout) {
+                 const py::object& layout, const std::vector<std::string>& overrides) {
   if (pose.size() != 3) throw BadInput("pose: expected (x, y, theta_deg), got " + std::to_string(pose.size()) + " numbers");
-  const Scenario s = load_scenario(scenario_path(scenario));
+  const Scenario s = load_scenario(scenario_path(scenario), overrides);
   const LayoutDef& l = layout_of(s, layout);
   const EnvRef ref = parse_env_ref(env, s.domain_shift);
   const Pose2 p{{pose[0], pose[1]}, wrap_angle(deg2rad(pose[2]))};
@@ -183,8 +185,8 @@ py::array_t<double> py_localize(const py::array_t<double, py::array::c_style | p
 class EnvCore {
  public:
   EnvCore(const py::object& scenario, const py::object& layout, const std::string& split, const std::string& method,
-          bool record)
-      : scenario_(load_scenario(scenario_path(scenario))),
+          bool record, const std::vector<std::string>& overrides)
+      : scenario_(load_scenario(scenario_path(scenario), overrides)),
         layout_(layout_of(scenario_, layout)),
         envs_(make_environment_set(scenario_, layout_)),
         method_(method),
@@ -484,8 +486,11 @@ PYBIND11_MODULE(_amm, m) {
 
   m.attr("LOCALIZE_CLI_SEED") = py::int_(kLocalizeCliSeed);
 
-  m.def("poles", &py_poles, py::arg("scenario") = py::none(), py::arg("env") = "test:3", py::arg("layout") = 0);
-  m.def("scan", &py_scan, py::arg("scenario"), py::arg("env"), py::arg("pose"), py::arg("layout") = 0);
+  const std::vector<std::string> none;
+  m.def("poles", &py_poles, py::arg("scenario") = py::none(), py::arg("env") = "test:3", py::arg("layout") = 0,
+        py::kw_only(), py::arg("overrides") = none);
+  m.def("scan", &py_scan, py::arg("scenario"), py::arg("env"), py::arg("pose"), py::arg("layout") = 0, py::kw_only(),
+        py::arg("overrides") = none);
   m.def("localize", &py_localize, py::arg("map_xy"), py::arg("local_xy"), py::arg("top") = 5,
         py::arg("seed") = kLocalizeCliSeed);
   m.def("methods", [] {
@@ -493,15 +498,17 @@ PYBIND11_MODULE(_amm, m) {
     for (const MethodSpec& s : method_specs()) names.push_back(s.name);
     return names;
   });
-  m.def("layouts", [](const py::object& scenario) {
+  m.def("layouts", [](const py::object& scenario, const std::vector<std::string>& overrides) {
     std::vector<std::string> names;
-    for (const LayoutDef& l : load_scenario(scenario_path(scenario)).layouts) names.push_back(l.name);
+    for (const LayoutDef& l : load_scenario(scenario_path(scenario), overrides).layouts) names.push_back(l.name);
     return names;
-  }, py::arg("scenario") = py::none());
+  }, py::arg("scenario") = py::none(), py::kw_only(), py::arg("overrides") = none);
 
   py::class_<EnvCore>(m, "EnvCore")
-      .def(py::init<const py::object&, const py::object&, const std::string&, const std::string&, bool>(),
-           py::arg("scenario"), py::arg("layout"), py::arg("split"), py::arg("method"), py::arg("record"))
+      .def(py::init<const py::object&, const py::object&, const std::string&, const std::string&, bool,
+                    const std::vector<std::string>&>(),
+           py::arg("scenario"), py::arg("layout"), py::arg("split"), py::arg("method"), py::arg("record"),
+           py::arg("overrides"))
       .def("attach_model", &EnvCore::attach_model, py::arg("path"))
       .def("reset", &EnvCore::reset, py::arg("seed"), py::arg("env"))
       .def("step", &EnvCore::step, py::arg("action"))

@@ -28,15 +28,19 @@ class Env(_Base):
     scenario), ``layout`` a layout name or index, ``split`` "train" or "test" (which
     environments episodes run in), ``method`` one of ``amm.methods()``: it sets the ICS
     mode (hence the action frame and the descriptor) and the observation's state kind.
+    ``overrides``: scenario values as ``amm --set`` takes them, e.g.
+    ``["domain_shift.train_environments=20"]``.
     """
 
     metadata = {"render_modes": list(RENDER_MODES), "render_fps": 4}
 
     def __init__(self, scenario=None, layout=0, split="test", method="lmd_rrt_axis_origin",
-                 render_mode=None, render_size=400, render_rays=True):
+                 render_mode=None, *, overrides=(), render_size=400, render_rays=True):
         if render_mode is not None and render_mode not in RENDER_MODES:
             raise ValueError(f"render_mode: expected None or one of {RENDER_MODES}, got {render_mode!r}")
-        self._core = _amm.EnvCore(scenario, layout, split, method, render_mode is not None)
+        if isinstance(overrides, str):
+            overrides = [overrides]
+        self._core = _amm.EnvCore(scenario, layout, split, method, render_mode is not None, list(overrides))
         self.render_mode = render_mode
         self.render_size = int(render_size)
         self.render_rays = bool(render_rays)

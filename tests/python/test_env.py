@@ -98,6 +98,15 @@ def test_options_pick_the_environment():
         env.reset(seed=1, options={"env": 10})
     with pytest.raises(ValueError, match="unknown option"):
         env.reset(seed=1, options={"envs": 1})
+    # A refused reset does not advance the stream: the next reset is the one it would have been.
+    other = amm.Env(split="test")
+    other.reset(seed=1)
+    env.reset(seed=1)
+    with pytest.raises(ValueError):
+        env.reset(options={"env": -1})
+    assert as_bytes(env.reset()) == as_bytes(other.reset())
+    short = amm.Env(overrides=["episode.steps=5"])
+    assert short.max_steps == 5 and len(play(short, seed=1)) == 6
 
 
 def test_bad_actions_raise_value_error_naming_them():
@@ -174,12 +183,8 @@ def test_attached_model_gives_rrf(tmp_path):
             "--set", "domain_shift.train_environments=20", "--set", "vpr.classes=50")
     with pytest.raises(ValueError, match="another scenario"):
         amm.Env(layout="road").attach_model(model)  # trained with other overrides
-    yaml = tmp_path / "s.yaml"
-    yaml.write_text(open(QUICK).read() + "\n")
-    lines = yaml.read_text().replace("train_environments: 100", "train_environments: 20")
-    lines = lines.replace("classes: 1000", "classes: 50")
-    yaml.write_text(lines)
-    env = amm.Env(yaml, layout="road")
+    overrides = ["domain_shift.train_environments=20", "vpr.classes=50"]
+    env = amm.Env(QUICK, layout="road", overrides=overrides)
     env.attach_model(model)
     assert env.num_classes == 50
     obs, _ = env.reset(seed=4)
@@ -189,4 +194,6 @@ def test_attached_model_gives_rrf(tmp_path):
     np.testing.assert_allclose(values, 1.0 / np.arange(1, 11), rtol=1e-7)  # rrf.top = 10
     assert env.observation_space.contains(obs)
     with pytest.raises(ValueError, match="not learned"):
-        amm.Env(yaml, layout="road", method="random").attach_model(model)
+        amm.Env(layout="road", method="random", overrides=overrides).attach_model(model)
+    with pytest.raises(ValueError, match="--set"):
+        amm.Env(overrides=["episode.steps=-3"])

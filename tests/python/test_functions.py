@@ -24,6 +24,12 @@ def test_poles_defaults_and_layout_index():
     np.testing.assert_array_equal(amm.poles(QUICK), amm.poles(QUICK, env="test:3", layout="circular"))
     assert amm.layouts(QUICK) == ["circular", "road", "rectangular"]
     np.testing.assert_array_equal(amm.poles(pathlib.Path(QUICK)), amm.poles(QUICK))  # os.PathLike works too
+    # overrides are `amm --set`'s
+    setting = "layouts.0.count=30"
+    cli = cli_csv("poles", QUICK, "--env", "prototype", "--set", setting)
+    xy = amm.poles(QUICK, env="prototype", overrides=[setting])
+    assert len(xy) == len(cli["pole"])
+    np.testing.assert_array_equal(np.round(xy, 6), np.stack([cli["x"], cli["y"]], axis=1))
 
 
 @pytest.mark.parametrize("env,pose,layout", [("test:3", (505.0, 462.0, 30.0), "circular"),
