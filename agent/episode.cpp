@@ -87,44 +87,56 @@ int Episode::observe() {
   return fresh;
 }
 
-// The executable actions from the current pose, in the current action frame.
+// The executable actions from the current pose, in the current action frame. (The body
+// reads like the lambda run_episode() had: the names below are the episode's members.)
 PlanContext Episode::plan_context(int t) {
+  const EpisodeSetup& setup = setup_;
+  const World& world = world_;
+  const ActionSet& actions = actions_;
+  const Perception& perception = perception_;
+  const Odometry& odometry = odometry_;
   const Pose2& pose = pose_;
   const double range = range_;
+  const std::vector<std::uint8_t>& detected = detected_;
+  std::vector<std::uint8_t>& executable = executable_;
+  std::vector<int>& near = near_;
+  std::vector<Vec2>& near_detected = near_detected_;
+  std::vector<Pose2>& destinations = destinations_;
+
   // The action frame: the ICS (or the robot's frame), known to the robot relative to
   // itself, so it is placed in the world through the true pose.
   Pose2 frame = pose;
-  if (setup_.perceive) {
-    const Pose2& odo = odometry_.estimate();
-    frame.theta = wrap_angle(pose.theta + perception_.frame().theta - odo.theta);
+  if (setup.perceive) {
+    const Pose2& odo = odometry.estimate();
+    frame.theta = wrap_angle(pose.theta + perception.frame().theta - odo.theta);
   }
   // Detected poles that could be within range of some destination.
-  world_.poles_near(pose.p, actions_.reach() + range, near_, /*sorted=*/false);
-  near_detected_.clear();
-  for (const int id : near_) {
-    if (detected_[static_cast<std::size_t>(id)]) near_detected_.push_back(world_.pole(id));
+  world.poles_near(pose.p, actions.reach() + range, near, /*sorted=*/false);
+  near_detected.clear();
+  for (const int id : near) {
+    if (detected[static_cast<std::size_t>(id)]) near_detected.push_back(world.pole(id));
   }
   int count = 0;
-  for (int a = 0; a < actions_.size(); ++a) {
-    const Pose2 dest = actions_.destination(pose, frame, a);
-    destinations_[static_cast<std::size_t>(a)] = dest;
+  for (int a = 0; a < actions.size(); ++a) {
+    const Pose2 dest = actions.destination(pose, frame, a);
+    destinations[static_cast<std::size_t>(a)] = dest;
     bool sees = false;
-    for (const Vec2& q : near_detected_) {
+    for (const Vec2& q : near_detected) {
       if ((q - dest.p).norm2() <= range * range) {
         sees = true;
         break;
       }
     }
-    const bool ok = sees && world_.is_free(dest.p);
-    executable_[static_cast<std::size_t>(a)] = ok;
+    const bool ok = sees && world.is_free(dest.p);
+    executable[static_cast<std::size_t>(a)] = ok;
     count += ok;
   }
   PlanContext ctx;
   ctx.step = t;
-  ctx.executable = &executable_;
+  ctx.executable = &executable;
   ctx.executable_count = count;
-  ctx.code = perception_.code();
-  ctx.perception = setup_.perceive ? &perception_ : nullptr;
+  ctx.code = perception.code();
+  ctx.perception = setup.perceive ? &perception : nullptr;
   return ctx;
 }
 
