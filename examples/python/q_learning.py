@@ -6,9 +6,9 @@
 Trains one episode per training environment (epsilon-greedy over the executable
 actions, reward = newly detected poles), then plays every test environment greedily and
 with the random policy from the same start poses (same seeds) and prints the detected
-poles of both. The state is the first --bits bits of the 64-bit descriptor (the positive
-half of the code: which cells around the ICS hold a landmark), so the table has
-2^bits rows of 24 actions. All the simulation is amm's C++; this file is the learner.
+poles of both. The state is the first --bits bits of the 64-bit descriptor (bits of its
+positive half: signs of random projections of which cells around the ICS hold a
+landmark), so the table has 2^bits rows of 24 actions. All the simulation is amm's C++; this file is the learner.
 """
 
 import argparse
