@@ -301,6 +301,13 @@ class EnvCore {
     return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   }
 
+  // The (obs, info) of the current step again, as reset() or step() built them: what
+  // step() adds to the C++ step, measurable alone (examples/python/bench_step.py).
+  py::tuple observe() {
+    running();
+    return py::make_tuple(observation(), info());
+  }
+
   py::array_t<std::uint8_t> render(int size, bool rays) {
     Episode& e = running();
     if (!record_) throw std::runtime_error("render: the environment was made without render_mode=\"rgb_array\"");
@@ -513,6 +520,7 @@ PYBIND11_MODULE(_amm, m) {
       .def("reset", &EnvCore::reset, py::arg("seed"), py::arg("env"))
       .def("step", &EnvCore::step, py::arg("action"))
       .def("render", &EnvCore::render, py::arg("size"), py::arg("rays"))
+      .def("observe", &EnvCore::observe)
       .def("native_seconds", &EnvCore::native_seconds, py::arg("seed"), py::arg("env"), py::arg("actions"))
       .def_property_readonly("num_classes", &EnvCore::num_classes)
       .def_property_readonly("n_actions", &EnvCore::n_actions)

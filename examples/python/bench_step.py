@@ -9,6 +9,11 @@ For each episode: a random policy's actions are recorded once; then the same epi
 C++ without the GIL). The difference per step is the cost of the Python layer: the
 argument check and building the observation and info dicts of NumPy arrays. Best of
 --repeat runs of each, so other processes on the machine disturb it less.
+
+That difference of two ~100 us numbers is noisy on a loaded machine, so the script also
+times the Python layer alone: building the same (obs, info) again one step before the
+end of an episode (EnvCore.observe(): a call into C++ that does what step() does after
+the C++ step; step() adds only the Python method around it and the integer check).
 """
 
 import argparse
@@ -42,6 +47,13 @@ def python_seconds(env, seed, k, actions):
     return time.perf_counter() - t0
 
 
+def timed(fn, n):
+    t0 = time.perf_counter()
+    for _ in range(n):
+        fn()
+    return time.perf_counter() - t0
+
+
 def main():
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--scenario", default=None)
@@ -63,10 +75,19 @@ def main():
         native_total += native
         steps += len(actions)
     py_us, native_us = 1e6 * py_total / steps, 1e6 * native_total / steps
+
+    # The layer alone: observe() rebuilds obs and info (and is a call into C++ like step()).
+    n = 500
+    core = env._core
+    env.reset(seed=seed, options={"env": k})
+    for a in actions[:-1]:  # one step before the end: a full local map, still running
+        env.step(a)
+    build = min(timed(core.observe, n) for _ in range(4 * args.repeat)) / n
     print(f"{args.method} on {env.layout}, {steps} steps over {args.episodes} episodes (best of {args.repeat}):")
     print(f"  env.step() from Python  {py_us:8.2f} us/step")
     print(f"  C++ Episode alone       {native_us:8.2f} us/step")
-    print(f"  overhead of env.step()  {py_us - native_us:8.2f} us/step")
+    print(f"  overhead of env.step()  {py_us - native_us:8.2f} us/step (the difference)")
+    print(f"  building obs + info     {1e6 * build:8.2f} us/step (measured alone, with the call into C++)")
 
 
 if __name__ == "__main__":
