@@ -266,9 +266,12 @@ class EnvCore {
       throw BadInput("step: action must be an integer in [0, " + std::to_string(n_actions_) + "), got " +
                      py::repr(action).cast<std::string>());
     }
-    const long a = py::int_(py::reinterpret_borrow<py::object>(action)).cast<long>();
-    if (a < 0 || a >= n_actions_) {
-      throw BadInput("step: action " + std::to_string(a) + " is out of range [0, " + std::to_string(n_actions_) + ")");
+    const py::int_ index(py::reinterpret_borrow<py::object>(action));
+    int overflow = 0;
+    const long long a = PyLong_AsLongLongAndOverflow(index.ptr(), &overflow);
+    if (overflow != 0 || a < 0 || a >= n_actions_) {
+      throw BadInput("step: action " + py::repr(index).cast<std::string>() + " is out of range [0, " +
+                     std::to_string(n_actions_) + ")");
     }
     const PlanContext& ctx = e.context();
     int chosen = static_cast<int>(a);
@@ -311,6 +314,7 @@ class EnvCore {
   py::array_t<std::uint8_t> render(int size, bool rays) {
     Episode& e = running();
     if (!record_) throw std::runtime_error("render: the environment was made without render_mode=\"rgb_array\"");
+    if (size < 64 || size > 8192) throw BadInput("render: size must be in [64, 8192] pixels, got " + std::to_string(size));
     if (!canvas_) canvas_ = make_canvas();
     EpisodeFigureInput in;
     in.poles.reserve(environment_.map.size());

@@ -42,6 +42,8 @@ class Env(_Base):
             overrides = [overrides]
         self._core = _amm.EnvCore(scenario, layout, split, method, render_mode is not None, list(overrides))
         self.render_mode = render_mode
+        if not 64 <= int(render_size) <= 8192:
+            raise ValueError(f"render_size: expected 64..8192 pixels, got {render_size!r}")
         self.render_size = int(render_size)
         self.render_rays = bool(render_rays)
         self.split = split

@@ -114,7 +114,7 @@ def test_bad_actions_raise_value_error_naming_them():
     obs, info = env.reset(seed=8)
     mask = info["action_mask"]
     assert mask.any()
-    for bad in (24, -1, 1000):
+    for bad in (24, -1, 1000, 10**30, -10**30):
         with pytest.raises(ValueError, match=f"action {bad} is out of range"):
             env.step(bad)
     for bad in (1.5, "3", None, True):
@@ -175,6 +175,8 @@ def test_render_rgb_array():
     assert frame2.shape == frame.shape and not np.array_equal(frame, frame2)
     with pytest.raises(ValueError, match="render_mode"):
         amm.Env().render()
+    with pytest.raises(ValueError, match="render_size"):
+        amm.Env(render_mode="rgb_array", render_size=10)
 
 
 def test_attached_model_gives_rrf(tmp_path):
