@@ -1,6 +1,9 @@
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <bit>
 #include <cmath>
+#include <cstdio>
 
 #include "agent/descriptor.h"
 #include "agent/ics.h"
@@ -282,4 +285,210 @@ TEST(Descriptor, InvarianceRates) {
   EXPECT_GT(rate_adjusted, 4 * rate_none + 0.05);
   EXPECT_LT(pos_none, 0.15);
   EXPECT_GT(pos_adjusted, 0.45);  // measured 0.568 with seed 11
+}
+
+// ---- Exactness of the fast perception paths (docs/PERFORMANCE.md, "Perception per step") ----
+
+namespace {
+
+// The axis search written as the obvious loop (docs/DESIGN.md, "ICS axis"): every angle,
+// every phase, every bin, a histogram and its entropy; no tables, no windows, no
+// pruning. The production max_entropy_axis() must return exactly this (bit for bit).
+double reference_entropy_axis(const std::vector<Vec2>& points, Vec2 center, const IcsDef& def) {
+  const std::size_t n = points.size();
+  if (n < 2) return -1;
+  const int steps = std::max(1, static_cast<int>(std::lround(180.0 / def.axis_step_deg)));
+  const int phases = std::max(1, def.bin_phases);
+  std::vector<double> xs(n), ys(n);
+  double mx = 0, my = 0;
+  for (std::size_t i = 0; i < n; ++i) {
+    xs[i] = points[i].x - center.x;
+    ys[i] = points[i].y - center.y;
+    mx += xs[i];
+    my += ys[i];
+  }
+  mx /= static_cast<double>(n);
+  my /= static_cast<double>(n);
+  double sxx = 0, sxy = 0, syy = 0;
+  for (std::size_t i = 0; i < n; ++i) {
+    sxx += (xs[i] - mx) * (xs[i] - mx);
+    sxy += (xs[i] - mx) * (ys[i] - my);
+    syy += (ys[i] - my) * (ys[i] - my);
+  }
+  auto clogc = [](int c) { return c ? static_cast<double>(c) * std::log(static_cast<double>(c)) : 0.0; };
+  const double scale = phases / def.bin_size;
+  std::vector<double> entropy(static_cast<std::size_t>(steps));
+  for (int s = 0; s < steps; ++s) {
+    const double c = std::cos(deg2rad(s * def.axis_step_deg)), si = std::sin(deg2rad(s * def.axis_step_deg));
+    std::vector<double> proj(n);
+    double lo = 1e300, hi = -1e300;
+    for (std::size_t i = 0; i < n; ++i) {
+      proj[i] = (xs[i] * c + ys[i] * si) * scale;  // in sub-bins (1/phases of a bin)
+      lo = std::min(lo, proj[i]);
+      hi = std::max(hi, proj[i]);
+    }
+    // Sub-bin j = floor(proj - lo); bin k of phase p holds sub-bins p + (k-1)P + 1 .. p + kP.
+    const int top = static_cast<int>(hi - lo);
+    double acc[16] = {};
+    for (int p = 0; p < phases; ++p) {
+      for (int k = 0; k * phases + p <= top + phases; ++k) {
+        int count = 0;
+        for (std::size_t i = 0; i < n; ++i) {
+          const int j = static_cast<int>(proj[i] - lo);
+          if (j >= p + (k - 1) * phases + 1 && j <= p + k * phases) ++count;
+        }
+        acc[p] += clogc(count);
+      }
+    }
+    double sum = 0;
+    for (int p = 0; p < phases; ++p) sum += acc[p];
+    entropy[static_cast<std::size_t>(s)] = std::log(static_cast<double>(n)) - sum / (static_cast<double>(n) * phases);
+  }
+  const double h_max = *std::max_element(entropy.begin(), entropy.end());
+  double best_var = -1;
+  int best = 0;
+  for (int s = 0; s < steps; ++s) {
+    if (entropy[static_cast<std::size_t>(s)] < h_max - def.entropy_tolerance) continue;
+    const double c = std::cos(deg2rad(s * def.axis_step_deg)), si = std::sin(deg2rad(s * def.axis_step_deg));
+    const double var = sxx * c * c + 2 * sxy * c * si + syy * si * si;
+    if (var > best_var * (1 + 1e-12) + 1e-15) {
+      best_var = var;
+      best = s;
+    }
+  }
+  const double chosen = deg2rad(best * def.axis_step_deg);
+  if (def.refine_axis && sxx + syy > 0) {
+    double pca = 0.5 * std::atan2(2 * sxy, sxx - syy);
+    if (pca < 0) pca += M_PI;
+    double d = std::fabs(pca - chosen);
+    d = std::min(d, M_PI - d);
+    if (d <= deg2rad(def.axis_step_deg)) return pca;
+  }
+  return chosen;
+}
+
+std::uint64_t mix(std::uint64_t h, std::uint64_t v) {
+  for (int b = 0; b < 8; ++b) h = (h ^ ((v >> (8 * b)) & 0xff)) * 0x100000001b3ULL;
+  return h;
+}
+std::uint64_t mix(std::uint64_t h, double v) { return mix(h, std::bit_cast<std::uint64_t>(v)); }
+
+// Random walks through a layout: teleports of up to 3 m, odometry = truth, range noise.
+struct Walk {
+  std::vector<Scan> scans;
+  std::vector<Pose2> poses;
+};
+std::vector<Walk> random_walks(LayoutType t, int walks, int steps, std::uint64_t seed) {
+  LayoutDef d;
+  d.type = t;
+  Rng lr(1);
+  const PoleMap map = make_prototype(d, lr);
+  World world(map, WorldDef{});
+  const RangeFinder orf(RangeFinderDef{});
+  Rng rng(seed);
+  std::vector<Walk> out;
+  for (int w = 0; w < walks; ++w) {
+    Walk walk;
+    Pose2 pose{map.poles[rng.below(map.size())].pos() + Vec2{0.5, 0.3}, rng.uniform(-M_PI, M_PI)};
+    for (int s = 0; s < steps; ++s) {
+      if (world.is_free(pose.p)) {
+        Scan scan;
+        orf.cast(world, pose, scan);
+        orf.corrupt(scan, rng);
+        walk.scans.push_back(scan);
+        walk.poses.push_back(pose);
+      }
+      pose = {pose.p + rotate({rng.uniform(0, 3), 0}, rng.uniform(-M_PI, M_PI)), rng.uniform(-M_PI, M_PI)};
+    }
+    out.push_back(std::move(walk));
+  }
+  return out;
+}
+
+}  // namespace
+
+// The production axis search equals the obvious loop on the landmark sets of random
+// walks (every step of every walk, several settings) and on synthetic point sets with
+// exact ties (points on a lattice, duplicates, collinear points).
+TEST(Ics, FastAxisSearchEqualsTheReferenceLoop) {
+  std::vector<IcsDef> defs(5);
+  defs[1].bin_phases = 1;
+  defs[2].bin_phases = 3;
+  defs[2].axis_step_deg = 2.5;
+  defs[3].bin_size = 0.5;
+  defs[3].entropy_tolerance = 0.0;
+  defs[4].refine_axis = false;
+  defs[4].entropy_tolerance = 0.3;
+  defs[4].bin_phases = 16;
+  long compared = 0;
+  for (LayoutType t : {LayoutType::Circular, LayoutType::Road, LayoutType::Rectangular}) {
+    for (const Walk& walk : random_walks(t, 3, 25, 17)) {
+      LocalMap lm;
+      for (std::size_t k = 0; k < walk.scans.size(); ++k) {
+        lm.add_scan(walk.scans[k], walk.poses[k]);
+        std::vector<Vec2> pts;
+        for (const Landmark& l : lm.landmarks()) {
+          if ((l.pos - walk.poses[k].p).norm2() <= 100.0) pts.push_back(l.pos);
+        }
+        for (const IcsDef& def : defs) {
+          const Vec2 c = walk.poses[k].p;
+          ASSERT_EQ(std::bit_cast<std::uint64_t>(max_entropy_axis(pts, c, def)),
+                    std::bit_cast<std::uint64_t>(reference_entropy_axis(pts, c, def)))
+              << layout_type_name(t) << " step " << k << " points " << pts.size();
+          ++compared;
+        }
+      }
+    }
+  }
+  Rng rng(23);
+  for (int trial = 0; trial < 400; ++trial) {
+    std::vector<Vec2> pts;
+    const int n = 2 + static_cast<int>(rng.below(50));
+    const int kind = trial % 4;
+    for (int i = 0; i < n; ++i) {
+      if (kind == 0) pts.push_back({rng.uniform(-10, 10), rng.uniform(-10, 10)});
+      if (kind == 1) pts.push_back({std::floor(rng.uniform(-6, 6)), std::floor(rng.uniform(-6, 6))});  // lattice
+      if (kind == 2) pts.push_back({rng.uniform(-10, 10), 0.5});                                      // a line
+      if (kind == 3) pts.push_back(i % 3 ? Vec2{1, 2} : Vec2{rng.uniform(-3, 3), rng.uniform(-3, 3)});  // duplicates
+    }
+    for (const IcsDef& def : defs) {
+      const Vec2 c{rng.uniform(-1, 1), rng.uniform(-1, 1)};
+      ASSERT_EQ(std::bit_cast<std::uint64_t>(max_entropy_axis(pts, c, def)),
+                std::bit_cast<std::uint64_t>(reference_entropy_axis(pts, c, def)))
+          << "trial " << trial << " kind " << kind;
+      ++compared;
+    }
+  }
+  EXPECT_GT(compared, 3000);
+}
+
+// The whole pipeline (local map, ICS frame, LMD code; all three ICS modes) on random
+// walks of every layout, hashed bit for bit. The pinned value was measured with the
+// straightforward implementation before the per-step speed-ups: any change of a frame
+// or a code changes it.
+TEST(Perception, PipelineOutputsArePinned) {
+  std::uint64_t h = 0xcbf29ce484222325ULL;
+  long steps = 0;
+  for (LayoutType t : {LayoutType::Circular, LayoutType::Road, LayoutType::Rectangular}) {
+    const auto walks = random_walks(t, 4, 40, 29);
+    for (IcsMode mode : {IcsMode::None, IcsMode::Axis, IcsMode::AxisOrigin}) {
+      PerceptionDef def;
+      def.ics.mode = mode;
+      Perception p(def);
+      for (const Walk& walk : walks) {
+        p.clear();
+        for (std::size_t k = 0; k < walk.scans.size(); ++k) {
+          p.update(walk.scans[k], walk.poses[k]);
+          h = mix(h, p.frame().p.x);
+          h = mix(h, p.frame().p.y);
+          h = mix(h, p.frame().theta);
+          h = mix(h, p.code());
+          ++steps;
+        }
+      }
+    }
+  }
+  std::printf("perception pipeline hash %016llx over %ld steps\n", static_cast<unsigned long long>(h), steps);
+  EXPECT_GT(steps, 1000);
+  EXPECT_EQ(h, 0x9aa43b6430d03fc2ULL);
 }
