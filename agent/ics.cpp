@@ -2,7 +2,11 @@
 
 #include <algorithm>
 #include <cmath>
-#include <unordered_map>
+#include <vector>
+
+#if defined(__x86_64__) || defined(__i386__)
+#include <immintrin.h>
+#endif
 
 namespace amm {
 
@@ -15,91 +19,309 @@ const char* ics_mode_name(IcsMode m) {
   return "?";
 }
 
+// Axis search (docs/DESIGN.md "ICS axis"; how it is made fast: docs/PERFORMANCE.md,
+// "Perception per step"). The result equals the obvious loop over every angle bit for
+// bit (tests/agent_perception_test.cpp keeps that loop and compares): the speed comes
+// from computing exact entropies only for the angles that can matter, and from cheaper
+// exact entropies, never from approximating one.
+namespace {
+
+// Everything one search needs, reused between calls on the same thread.
+struct AxisSearch {
+  int steps = 0;
+  double step_deg = 0;
+  std::vector<double> cos_t, sin_t;     // direction table, rebuilt when the step changes
+  std::vector<double> clogc;            // c log c for c = 0, 1, ..., grown on demand
+  std::vector<double> xs, ys;           // points relative to the centre
+  std::vector<double> lo, hi;           // per angle: smallest / largest projection (sub-bins)
+  std::vector<double> var, bound, entropy, least;
+  std::vector<unsigned char> known;     // entropy[s] computed
+  std::vector<int> counts;
+
+  void prepare(int new_steps, double new_step_deg, std::size_t n) {
+    if (steps != new_steps || step_deg != new_step_deg) {
+      steps = new_steps;
+      step_deg = new_step_deg;
+      cos_t.resize(static_cast<std::size_t>(steps));
+      sin_t.resize(static_cast<std::size_t>(steps));
+      for (int s = 0; s < steps; ++s) {
+        cos_t[static_cast<std::size_t>(s)] = std::cos(deg2rad(s * step_deg));
+        sin_t[static_cast<std::size_t>(s)] = std::sin(deg2rad(s * step_deg));
+      }
+    }
+    for (std::size_t c = clogc.size(); c <= n; ++c) {
+      clogc.push_back(c ? static_cast<double>(c) * std::log(static_cast<double>(c)) : 0.0);
+    }
+    xs.resize(n);
+    ys.resize(n);
+    const auto S = static_cast<std::size_t>(steps);
+    lo.resize(S);
+    hi.resize(S);
+    var.resize(S);
+    bound.resize(S);
+    entropy.resize(S);
+    known.assign(S, 0);
+  }
+};
+
+// Sum over the bins of phase p of c log c, for every phase (acc[p]), from the sub-bin
+// counts: counts[0..P-1] are zero padding, window q (P <= q < used) holds the sub-bins
+// q-P+1..q and belongs to phase (q - P) mod P. Adds in the order of the plain sliding
+// window (the padding's zero terms left out: adding +0.0 to +0.0 changes nothing).
+template <int P>
+void window_sums(const int* counts, std::size_t used, const double* clogc, double* acc_out) {
+  double acc[P] = {};
+  int w = 0;
+  std::size_t q = P;
+  for (; q + P <= used; q += P) {
+    for (int p = 0; p < P; ++p) {
+      w += counts[q + static_cast<std::size_t>(p)] - counts[q + static_cast<std::size_t>(p) - P];
+      acc[p] += clogc[w];
+    }
+  }
+  for (int p = 0; q < used; ++q, ++p) {
+    w += counts[q] - counts[q - P];
+    acc[p] += clogc[w];
+  }
+  for (int p = 0; p < P; ++p) acc_out[p] = acc[p];
+}
+
+void window_sums_any(const int* counts, std::size_t used, std::size_t P, const double* clogc, double* acc) {
+  for (std::size_t p = 0; p < P; ++p) acc[p] = 0;
+  int w = 0;
+  for (std::size_t q = P, phase = 0; q < used; ++q) {
+    w += counts[q] - counts[q - P];
+    acc[phase] += clogc[static_cast<std::size_t>(w)];
+    if (++phase == P) phase = 0;
+  }
+}
+
+
+// lo[s] / hi[s] = min / max over i of (x_i cos_s + y_i sin_s) * scale, with min and max
+// as `v < lo ? v : lo` and `hi < v ? v : hi` (what the lanes of MINPD / MAXPD do).
+void projection_ranges_scalar(const double* xs, const double* ys, std::size_t n, const double* cs,
+                              const double* sn, std::size_t S, double scale, double* lo, double* hi) {
+  for (std::size_t s = 0; s < S; ++s) {
+    double l = 1e300, h = -1e300;
+    for (std::size_t i = 0; i < n; ++i) {
+      const double v = (xs[i] * cs[s] + ys[i] * sn[s]) * scale;
+      l = v < l ? v : l;
+      h = h < v ? v : h;
+    }
+    lo[s] = l;
+    hi[s] = h;
+  }
+}
+
+#if defined(__x86_64__) || defined(__i386__)
+// Four angles at a time in two SSE2 registers (part of every x86-64 CPU).
+void projection_ranges_sse2(const double* xs, const double* ys, std::size_t n, const double* cs,
+                            const double* sn, std::size_t S, double scale, double* lo, double* hi) {
+  const __m128d sc = _mm_set1_pd(scale);
+  std::size_t s = 0;
+  for (; s + 4 <= S; s += 4) {
+    const __m128d c0 = _mm_loadu_pd(cs + s), c1 = _mm_loadu_pd(cs + s + 2);
+    const __m128d s0 = _mm_loadu_pd(sn + s), s1 = _mm_loadu_pd(sn + s + 2);
+    __m128d l0 = _mm_set1_pd(1e300), l1 = l0, h0 = _mm_set1_pd(-1e300), h1 = h0;
+    for (std::size_t i = 0; i < n; ++i) {
+      const __m128d x = _mm_set1_pd(xs[i]), y = _mm_set1_pd(ys[i]);
+      const __m128d v0 = _mm_mul_pd(_mm_add_pd(_mm_mul_pd(x, c0), _mm_mul_pd(y, s0)), sc);
+      const __m128d v1 = _mm_mul_pd(_mm_add_pd(_mm_mul_pd(x, c1), _mm_mul_pd(y, s1)), sc);
+      l0 = _mm_min_pd(v0, l0);
+      l1 = _mm_min_pd(v1, l1);
+      h0 = _mm_max_pd(v0, h0);
+      h1 = _mm_max_pd(v1, h1);
+    }
+    _mm_storeu_pd(lo + s, l0);
+    _mm_storeu_pd(lo + s + 2, l1);
+    _mm_storeu_pd(hi + s, h0);
+    _mm_storeu_pd(hi + s + 2, h1);
+  }
+  projection_ranges_scalar(xs, ys, n, cs + s, sn + s, S - s, scale, lo + s, hi + s);
+}
+
+// Eight angles at a time in two AVX registers, for CPUs that have AVX (chosen at run
+// time; the default build has no -march=native). No FMA: the products are rounded as in
+// the scalar code.
+__attribute__((target("avx"))) void projection_ranges_avx(const double* xs, const double* ys, std::size_t n,
+                                                          const double* cs, const double* sn, std::size_t S,
+                                                          double scale, double* lo, double* hi) {
+  const __m256d sc = _mm256_set1_pd(scale);
+  std::size_t s = 0;
+  for (; s + 8 <= S; s += 8) {
+    const __m256d c0 = _mm256_loadu_pd(cs + s), c1 = _mm256_loadu_pd(cs + s + 4);
+    const __m256d s0 = _mm256_loadu_pd(sn + s), s1 = _mm256_loadu_pd(sn + s + 4);
+    __m256d l0 = _mm256_set1_pd(1e300), l1 = l0, h0 = _mm256_set1_pd(-1e300), h1 = h0;
+    for (std::size_t i = 0; i < n; ++i) {
+      const __m256d x = _mm256_set1_pd(xs[i]), y = _mm256_set1_pd(ys[i]);
+      const __m256d v0 = _mm256_mul_pd(_mm256_add_pd(_mm256_mul_pd(x, c0), _mm256_mul_pd(y, s0)), sc);
+      const __m256d v1 = _mm256_mul_pd(_mm256_add_pd(_mm256_mul_pd(x, c1), _mm256_mul_pd(y, s1)), sc);
+      l0 = _mm256_min_pd(v0, l0);
+      l1 = _mm256_min_pd(v1, l1);
+      h0 = _mm256_max_pd(v0, h0);
+      h1 = _mm256_max_pd(v1, h1);
+    }
+    _mm256_storeu_pd(lo + s, l0);
+    _mm256_storeu_pd(lo + s + 4, l1);
+    _mm256_storeu_pd(hi + s, h0);
+    _mm256_storeu_pd(hi + s + 4, h1);
+  }
+  projection_ranges_sse2(xs, ys, n, cs + s, sn + s, S - s, scale, lo + s, hi + s);
+}
+#endif
+
+void projection_ranges(const double* xs, const double* ys, std::size_t n, const double* cs, const double* sn,
+                       std::size_t S, double scale, double* lo, double* hi) {
+#if defined(__x86_64__) || defined(__i386__)
+  static const bool avx = [] {
+    __builtin_cpu_init();
+    return __builtin_cpu_supports("avx") != 0;
+  }();
+  if (avx) return projection_ranges_avx(xs, ys, n, cs, sn, S, scale, lo, hi);
+  return projection_ranges_sse2(xs, ys, n, cs, sn, S, scale, lo, hi);
+#else
+  return projection_ranges_scalar(xs, ys, n, cs, sn, S, scale, lo, hi);
+#endif
+}
+
+}  // namespace
+
 double max_entropy_axis(const std::vector<Vec2>& points, Vec2 center, const IcsDef& def) {
   const std::size_t n = points.size();
   if (n < 2) return -1;
   const int steps = std::max(1, static_cast<int>(std::lround(180.0 / def.axis_step_deg)));
   const int phases = std::max(1, def.bin_phases);
-  // Direction table, rebuilt only when the step changes.
-  thread_local int table_steps = 0;
-  thread_local std::vector<double> cos_t, sin_t;
-  if (table_steps != steps) {
-    cos_t.resize(static_cast<std::size_t>(steps));
-    sin_t.resize(static_cast<std::size_t>(steps));
-    for (int s = 0; s < steps; ++s) {
-      cos_t[static_cast<std::size_t>(s)] = std::cos(deg2rad(s * def.axis_step_deg));
-      sin_t[static_cast<std::size_t>(s)] = std::sin(deg2rad(s * def.axis_step_deg));
-    }
-    table_steps = steps;
-  }
-  thread_local std::vector<double> xs, ys, proj, clogc;
-  thread_local std::vector<int> counts;
-  xs.resize(n);
-  ys.resize(n);
-  proj.resize(n);
+  thread_local AxisSearch a;
+  a.prepare(steps, def.axis_step_deg, n);
   double mx = 0, my = 0;
   for (std::size_t i = 0; i < n; ++i) {
-    xs[i] = points[i].x - center.x;
-    ys[i] = points[i].y - center.y;
-    mx += xs[i];
-    my += ys[i];
+    a.xs[i] = points[i].x - center.x;
+    a.ys[i] = points[i].y - center.y;
+    mx += a.xs[i];
+    my += a.ys[i];
   }
   mx /= static_cast<double>(n);
   my /= static_cast<double>(n);
   double sxx = 0, sxy = 0, syy = 0;
   for (std::size_t i = 0; i < n; ++i) {
-    sxx += (xs[i] - mx) * (xs[i] - mx);
-    sxy += (xs[i] - mx) * (ys[i] - my);
-    syy += (ys[i] - my) * (ys[i] - my);
+    sxx += (a.xs[i] - mx) * (a.xs[i] - mx);
+    sxy += (a.xs[i] - mx) * (a.ys[i] - my);
+    syy += (a.ys[i] - my) * (a.ys[i] - my);
   }
-  // H = log n - (1/n) sum c log c over bins: a table of c log c.
-  clogc.resize(n + 1);
-  for (std::size_t c = 0; c <= n; ++c) clogc[c] = c ? static_cast<double>(c) * std::log(static_cast<double>(c)) : 0.0;
+  // H = log n - (1/(n P)) sum over phases and bins of c log c.
   const double scale = phases / def.bin_size;  // coordinates in sub-bins
   const double log_n = std::log(static_cast<double>(n));
+  const auto S = static_cast<std::size_t>(steps);
+  const auto P = static_cast<std::size_t>(phases);
+  const double* cos_t = a.cos_t.data();
+  const double* sin_t = a.sin_t.data();
+  double* lo = a.lo.data();
+  double* hi = a.hi.data();
 
-  std::vector<double> entropy(static_cast<std::size_t>(steps));
-  for (int s = 0; s < steps; ++s) {
-    const double c = cos_t[static_cast<std::size_t>(s)], si = sin_t[static_cast<std::size_t>(s)];
-    double lo = 1e300, hi = -1e300;
+  // 1. Every angle's projection range, the same arithmetic as the exact pass below (so
+  //    the same lo and hi; SIMD lanes do the same IEEE multiplications, additions, min
+  //    and max as the scalar code, and ISO C++ mode does not contract to FMA).
+  projection_ranges(a.xs.data(), a.ys.data(), n, cos_t, sin_t, S, scale, lo, hi);
+  // 2. An upper bound of each angle's entropy from its range alone: phase p has at most
+  //    B_p = ceil((top - p) / P) + 1 occupied bins (top = the largest sub-bin), and
+  //    spreading n points as evenly as possible over B bins minimizes the sum of c log c
+  //    (it is convex). The margin covers the rounding of both sums.
+  constexpr double kMargin = 1e-9;
+  a.least.resize(n);  // least[B]: the smallest sum of c log c of n points in B < n bins
+  for (std::size_t bins = 1; bins < n; ++bins) {
+    const std::size_t q = n / bins, r = n % bins;
+    a.least[bins] = static_cast<double>(r) * a.clogc[q + 1] + static_cast<double>(bins - r) * a.clogc[q];
+  }
+  for (std::size_t s = 0; s < S; ++s) {
+    const auto top = static_cast<std::size_t>(hi[s] - lo[s]);
+    double least = 0;
+    for (std::size_t p = 0; p < P; ++p) {
+      const std::size_t bins = (top >= p ? (top - p + P - 1) / P : 0) + 1;
+      if (bins < n) least += a.least[bins];  // else every count can be 0 or 1: c log c = 0
+    }
+    a.bound[s] = log_n - least / (static_cast<double>(n) * phases) + kMargin;
+    const double c = cos_t[s], si = sin_t[s];
+    a.var[s] = sxx * c * c + 2 * sxy * c * si + syy * si * si;
+  }
+  // The exact entropy of one angle (the plain sub-bin histogram and sliding window).
+  auto exact = [&](std::size_t s) -> double {
+    if (a.known[s]) return a.entropy[s];
+    const double c = cos_t[s], si = sin_t[s], l = lo[s];
+    const std::size_t used = static_cast<std::size_t>(hi[s] - l) + 1 + 2 * P;
+    if (a.counts.size() < used) a.counts.resize(used);
+    int* counts = a.counts.data();
+    std::fill(counts, counts + used, 0);
     for (std::size_t i = 0; i < n; ++i) {
-      proj[i] = (xs[i] * c + ys[i] * si) * scale;
-      lo = std::min(lo, proj[i]);
-      hi = std::max(hi, proj[i]);
+      const double v = (a.xs[i] * c + a.ys[i] * si) * scale;
+      ++counts[static_cast<std::size_t>(static_cast<int>(v - l)) + P];
     }
-    // Sub-bin counts, edges from the smallest coordinate (the origin does not matter).
-    const std::size_t P = static_cast<std::size_t>(phases);
-    const std::size_t used = static_cast<std::size_t>(hi - lo) + 1 + 2 * P;
-    if (counts.size() < used) counts.resize(used);
-    std::fill(counts.begin(), counts.begin() + static_cast<std::ptrdiff_t>(used), 0);
-    for (std::size_t i = 0; i < n; ++i) ++counts[static_cast<std::size_t>(static_cast<int>(proj[i] - lo)) + P];
-    // The bins of phase p are the windows of P sub-bins starting at p mod P: one sliding
-    // window gives every phase's sum of c log c.
-    double acc[16] = {};
-    int w = 0;
-    for (std::size_t q = 0; q < P; ++q) {
-      w += counts[q];
-      acc[q] += clogc[static_cast<std::size_t>(w)];
-    }
-    for (std::size_t q = P, phase = 0; q < used; ++q) {
-      w += counts[q] - counts[q - P];
-      acc[phase] += clogc[static_cast<std::size_t>(w)];
-      if (++phase == P) phase = 0;
+    double acc[16];
+    switch (phases) {
+      case 1: window_sums<1>(counts, used, a.clogc.data(), acc); break;
+      case 2: window_sums<2>(counts, used, a.clogc.data(), acc); break;
+      case 3: window_sums<3>(counts, used, a.clogc.data(), acc); break;
+      case 4: window_sums<4>(counts, used, a.clogc.data(), acc); break;
+      default: window_sums_any(counts, used, P, a.clogc.data(), acc); break;
     }
     double sum = 0;
-    for (int p = 0; p < phases; ++p) sum += acc[p];
-    entropy[static_cast<std::size_t>(s)] = log_n - sum / (static_cast<double>(n) * phases);
+    for (std::size_t p = 0; p < P; ++p) sum += acc[p];
+    a.known[s] = 1;
+    return a.entropy[s] = log_n - sum / (static_cast<double>(n) * phases);
+  };
+
+  // 3. The maximum entropy, exactly: an angle whose bound is at most the best entropy
+  //    found so far cannot exceed it. Start from the angles most likely to be high (the
+  //    largest bound, the largest variance) so the running maximum rises early.
+  std::size_t s_var = 0, s_bound = 0;
+  for (std::size_t s = 1; s < S; ++s) {
+    if (a.var[s] > a.var[s_var]) s_var = s;
+    if (a.bound[s] > a.bound[s_bound]) s_bound = s;
   }
-  const double h_max = *std::max_element(entropy.begin(), entropy.end());
-  double best_var = -1;
-  int best = 0;
-  for (int s = 0; s < steps; ++s) {
-    if (entropy[static_cast<std::size_t>(s)] < h_max - def.entropy_tolerance) continue;
-    const double c = cos_t[static_cast<std::size_t>(s)], si = sin_t[static_cast<std::size_t>(s)];
-    const double var = sxx * c * c + 2 * sxy * c * si + syy * si * si;
-    if (var > best_var * (1 + 1e-12) + 1e-15) {
-      best_var = var;
-      best = s;
+  double h_max = std::max(exact(s_var), exact(s_bound));
+  for (std::size_t s = 0; s < S; ++s) {
+    if (a.bound[s] > h_max) h_max = std::max(h_max, exact(s));
+  }
+  const double floor_h = h_max - def.entropy_tolerance;
+  // A candidate: entropy within the tolerance of the maximum (a bound below it rules an
+  // angle out without its entropy).
+  auto candidate = [&](std::size_t s) { return a.bound[s] >= floor_h && !(exact(s) < floor_h); };
+
+  // 4. The winner of the plain rule "scan the angles in order; a candidate whose variance
+  //    exceeds the best so far by the relative slack replaces it". Fast path: the
+  //    candidate V* of largest variance (first of exact equals) wins outright when no
+  //    angle before it has a variance within 1e-9 of V* (then nothing before it can stop
+  //    its update, and nothing after it can beat V* by the slack). Otherwise, replay the
+  //    rule, asking for an entropy only where a candidate would change the best.
+  int best = -1;
+  {
+    thread_local std::vector<unsigned char> rejected;
+    rejected.assign(S, 0);
+    for (;;) {
+      std::size_t top = S;
+      for (std::size_t s = 0; s < S; ++s) {
+        if (!rejected[s] && (top == S || a.var[s] > a.var[top])) top = s;
+      }
+      if (top == S) break;  // no candidate at all cannot happen (the maximum is one)
+      if (!candidate(top)) {
+        rejected[top] = 1;
+        continue;
+      }
+      const double v_star = a.var[top];
+      bool near_tie = !(v_star > 1e-9);
+      for (std::size_t s = 0; s < top && !near_tie; ++s) near_tie = a.var[s] >= v_star * (1 - 1e-9) - 1e-14;
+      if (!near_tie) best = static_cast<int>(top);
+      break;
+    }
+  }
+  if (best < 0) {
+    double best_var = -1;
+    best = 0;
+    for (std::size_t s = 0; s < S; ++s) {
+      const double v = a.var[s];
+      if (!(v > best_var * (1 + 1e-12) + 1e-15)) continue;
+      if (!candidate(s)) continue;
+      best_var = v;
+      best = static_cast<int>(s);
     }
   }
   // Sub-step refinement: the landmarks' principal direction, when it lies within a step
