@@ -49,13 +49,19 @@ DescriptorGrids DescriptorEncoder::grids(const LocalMap& map, const Pose2& ics) 
   DescriptorGrids out{std::vector<std::uint8_t>(static_cast<std::size_t>(n_), 0),
                       std::vector<std::uint8_t>(static_cast<std::size_t>(n_), 0)};
   const double reach2 = 2.0 * (half * def_.cell) * (half * def_.cell);  // the grid's corner
+  // Pose2::apply / inverse_apply with their rotations computed once (the same values,
+  // so the same points): a step asks for up to 9 g^2 points.
+  const double ci = std::cos(-ics.theta), si = std::sin(-ics.theta);
+  const double ca = std::cos(ics.theta), sa = std::sin(ics.theta);
   for (const Landmark& l : map.landmarks()) {
     if ((l.pos - ics.p).norm2() > reach2) continue;
-    const Vec2 q = ics.inverse_apply(l.pos);
+    const Vec2 d = l.pos - ics.p;
+    const Vec2 q{ci * d.x - si * d.y, si * d.x + ci * d.y};
     const double col = std::floor(q.x / def_.cell + half), row = std::floor(q.y / def_.cell + half);
     if (col < 0 || row < 0 || col >= g || row >= g) continue;
     out.positive[static_cast<std::size_t>(row * g + col)] = 1;
   }
+  FreeGrid::Reader free_space(map.free_space());
   for (int row = 0; row < g; ++row) {
     for (int col = 0; col < g; ++col) {
       const auto i = static_cast<std::size_t>(row * g + col);
@@ -67,7 +73,7 @@ DescriptorGrids DescriptorEncoder::grids(const LocalMap& map, const Pose2& ics) 
       for (int a = 0; a < 3 && !free; ++a) {
         for (int b = 0; b < 3 && !free; ++b) {
           const Vec2 q{(col - half + (1 + 2 * a) / 6.0) * def_.cell, (row - half + (1 + 2 * b) / 6.0) * def_.cell};
-          free = map.free_space().is_free(ics.apply(q));
+          free = free_space.is_free(ics.p + Vec2{ca * q.x - sa * q.y, sa * q.x + ca * q.y});
         }
       }
       out.negative[i] = free;

@@ -233,12 +233,12 @@ double max_entropy_axis(const std::vector<Vec2>& points, Vec2 center, const IcsD
     a.least[bins] = static_cast<double>(r) * a.clogc[q + 1] + static_cast<double>(bins - r) * a.clogc[q];
   }
   for (std::size_t s = 0; s < S; ++s) {
+    // With top = k P + b: phases p < b have k + 2 bins, the others k + 1.
     const auto top = static_cast<std::size_t>(hi[s] - lo[s]);
-    double least = 0;
-    for (std::size_t p = 0; p < P; ++p) {
-      const std::size_t bins = (top >= p ? (top - p + P - 1) / P : 0) + 1;
-      if (bins < n) least += a.least[bins];  // else every count can be 0 or 1: c log c = 0
-    }
+    const std::size_t k = top / P, b = top % P;
+    double least = 0;  // a bin count of n or more: every count can be 0 or 1, c log c = 0
+    if (k + 2 < n) least += static_cast<double>(b) * a.least[k + 2];
+    if (k + 1 < n) least += static_cast<double>(P - b) * a.least[k + 1];
     a.bound[s] = log_n - least / (static_cast<double>(n) * phases) + kMargin;
     const double c = cos_t[s], si = sin_t[s];
     a.var[s] = sxx * c * c + 2 * sxy * c * si + syy * si * si;

@@ -33,6 +33,17 @@ bool FreeGrid::is_free(Vec2 p) const {
   return (it->second.rows[cy & 63] >> (cx & 63)) & 1ULL;
 }
 
+bool FreeGrid::Reader::is_free(Vec2 p) {
+  const std::int64_t cx = cell_floor(p.x * g_.inv_), cy = cell_floor(p.y * g_.inv_);
+  const std::int64_t k = key(cx >> 6, cy >> 6);
+  if (k != key_) {
+    const auto it = g_.tiles_.find(k);
+    tile_ = it == g_.tiles_.end() ? nullptr : &it->second;
+    key_ = k;
+  }
+  return tile_ && ((tile_->rows[cy & 63] >> (cx & 63)) & 1ULL);
+}
+
 std::size_t FreeGrid::count() const {
   std::size_t n = 0;
   for (const auto& [k, tile] : tiles_) {

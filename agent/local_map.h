@@ -61,6 +61,19 @@ class FreeGrid {
   std::unordered_map<std::int64_t, Tile> tiles_;
   std::int64_t last_key_ = kNoTile;  // one-entry cache: consecutive marks hit the same tile
   Tile* last_ = nullptr;
+
+ public:
+  // is_free() for many nearby points: remembers the last tile it found.
+  class Reader {
+   public:
+    explicit Reader(const FreeGrid& g) : g_(g) {}
+    bool is_free(Vec2 p);
+
+   private:
+    const FreeGrid& g_;
+    std::int64_t key_ = kNoTile;
+    const Tile* tile_ = nullptr;
+  };
 };
 
 class LocalMap {
