@@ -2,6 +2,9 @@
 
 #include <algorithm>
 #include <bit>
+#include <limits>
+#include <map>
+#include <tuple>
 
 namespace amm {
 
@@ -112,13 +115,13 @@ std::int64_t rrf_mass_units(const Rrf& rrf) {
   return m;
 }
 
-std::int32_t InvertedRrfIndex::add(const Rrf& rrf) {
+std::int32_t ClassListRrfIndex::add(const Rrf& rrf) {
   const std::int32_t id = store(rrf);
   for (const RrfEntry& e : rrf.entries) postings_[e.cls].push_back(id);
   return id;
 }
 
-void InvertedRrfIndex::query(const Rrf& rrf, std::int64_t radius_units, std::vector<std::int32_t>& out) const {
+void ClassListRrfIndex::query(const Rrf& rrf, std::int64_t radius_units, std::vector<std::int32_t>& out) const {
   out.clear();
   if (radius_units < 0) return;
   // A state sharing none of the query's classes of ranks 1..m is at least their mass
@@ -145,10 +148,266 @@ void InvertedRrfIndex::query(const Rrf& rrf, std::int64_t radius_units, std::vec
   std::sort(out.begin(), out.end());
 }
 
-std::size_t InvertedRrfIndex::bytes() const {
+std::size_t ClassListRrfIndex::bytes() const {
   std::size_t b = stored_bytes();
   b += postings_.bucket_count() * sizeof(void*);
   for (const auto& [k, v] : postings_) b += sizeof(k) + sizeof(v) + 2 * sizeof(void*) + v.capacity() * sizeof(std::int32_t);
+  return b;
+}
+
+
+// ---- RRFs by (class, rank) ----
+//
+// L1 in units between a query of ranks 1..kq and an item of ranks 1..k is
+// Mq + Mk - 2 S, Mq and Mk their masses and S the sum over shared classes of
+// min(U/j, U/r) = U / max(j, r) (j the class's rank in the query, r in the item): for a
+// shared class |U/j - U/r| = U/j + U/r - 2 min(U/j, U/r), every term a whole number of
+// units. The shared classes pair query ranks with item ranks one to one (a matching).
+// An item found in none of the posting lists (c_j, r) of a set V of pairs has all its
+// pairs outside V, so S is at most the best matching that avoids V; when twice that is
+// below Mq + Mk - radius, no such item is within the radius.
+
+std::int64_t rrf_matching_bound(int query_size, int item_size, const std::vector<unsigned char>& visited) {
+  // Maximum-weight assignment on the square matrix of side max(kq, k), a visited or
+  // padding pair weighing 0 (leaving both unmatched), by the Hungarian method on
+  // cost = -weight (exact in int64: at most 40 terms of at most kRrfUnit).
+  const int n = std::max(query_size, item_size);
+  if (n == 0) return 0;
+  auto weight = [&](int j, int r) -> std::int64_t {  // 1-based
+    if (j > query_size || r > item_size) return 0;
+    if (visited[static_cast<std::size_t>((j - 1) * item_size + (r - 1))]) return 0;
+    return kRrfUnit / std::max(j, r);
+  };
+  constexpr std::int64_t kInf = std::numeric_limits<std::int64_t>::max() / 4;
+  std::vector<std::int64_t> u(static_cast<std::size_t>(n) + 1, 0), v(static_cast<std::size_t>(n) + 1, 0);
+  std::vector<int> match(static_cast<std::size_t>(n) + 1, 0), way(static_cast<std::size_t>(n) + 1, 0);
+  for (int i = 1; i <= n; ++i) {
+    match[0] = i;
+    int j0 = 0;
+    std::vector<std::int64_t> minv(static_cast<std::size_t>(n) + 1, kInf);
+    std::vector<char> used(static_cast<std::size_t>(n) + 1, 0);
+    do {
+      used[static_cast<std::size_t>(j0)] = 1;
+      const int i0 = match[static_cast<std::size_t>(j0)];
+      std::int64_t delta = kInf;
+      int j1 = 0;
+      for (int j = 1; j <= n; ++j) {
+        if (used[static_cast<std::size_t>(j)]) continue;
+        const std::int64_t cur = -weight(i0, j) - u[static_cast<std::size_t>(i0)] - v[static_cast<std::size_t>(j)];
+        if (cur < minv[static_cast<std::size_t>(j)]) {
+          minv[static_cast<std::size_t>(j)] = cur;
+          way[static_cast<std::size_t>(j)] = j0;
+        }
+        if (minv[static_cast<std::size_t>(j)] < delta) {
+          delta = minv[static_cast<std::size_t>(j)];
+          j1 = j;
+        }
+      }
+      for (int j = 0; j <= n; ++j) {
+        if (used[static_cast<std::size_t>(j)]) {
+          u[static_cast<std::size_t>(match[static_cast<std::size_t>(j)])] += delta;
+          v[static_cast<std::size_t>(j)] -= delta;
+        } else {
+          minv[static_cast<std::size_t>(j)] -= delta;
+        }
+      }
+      j0 = j1;
+    } while (match[static_cast<std::size_t>(j0)] != 0);
+    do {
+      const int j1 = way[static_cast<std::size_t>(j0)];
+      match[static_cast<std::size_t>(j0)] = match[static_cast<std::size_t>(j1)];
+      j0 = j1;
+    } while (j0);
+  }
+  std::int64_t total = 0;
+  for (int j = 1; j <= n; ++j) total += weight(match[static_cast<std::size_t>(j)], j);
+  return total;
+}
+
+RrfVisitPlan plan_rrf_visits(int query_size, int item_size, std::int64_t radius_units) {
+  RrfVisitPlan plan;
+  std::int64_t mq = 0, mk = 0;
+  for (int j = 1; j <= query_size; ++j) mq += kRrfUnit / j;
+  for (int r = 1; r <= item_size; ++r) mk += kRrfUnit / r;
+  const std::int64_t need = mq + mk - radius_units;  // inside iff 2 S >= need
+  if (need <= 0) {  // S = 0 is inside: sharing nothing does not rule an item out
+    plan.scan_all = true;
+    return plan;
+  }
+  const auto cells = static_cast<std::size_t>(query_size) * static_cast<std::size_t>(item_size);
+  std::vector<unsigned char> visited(cells, 0);
+  auto safe = [&](std::int64_t* bound) {
+    const std::int64_t b = rrf_matching_bound(query_size, item_size, visited);
+    if (bound) *bound = b;
+    return 2 * b < need;
+  };
+  // Greedy: the heaviest pairs first (a pair (j, r) is worth 1/max(j, r)), near the
+  // diagonal first among equals; then drop every pair the proof does not need.
+  std::vector<std::pair<std::int32_t, std::int32_t>> order;
+  for (int j = 1; j <= query_size; ++j) {
+    for (int r = 1; r <= item_size; ++r) order.emplace_back(j, r);
+  }
+  std::sort(order.begin(), order.end(), [](const auto& a, const auto& b) {
+    const int ma = std::max(a.first, a.second), mb = std::max(b.first, b.second);
+    if (ma != mb) return ma < mb;
+    const int da = std::abs(a.first - a.second), db = std::abs(b.first - b.second);
+    if (da != db) return da < db;
+    return a < b;
+  });
+  // Whole shells (pairs of equal worth) at a time: at most 40 assignment problems.
+  std::size_t taken = 0, shell_start = 0;
+  while (!safe(nullptr)) {  // all pairs visited is safe (need > 0), so this ends
+    shell_start = taken;
+    const int m = std::max(order[taken].first, order[taken].second);
+    while (taken < order.size() && std::max(order[taken].first, order[taken].second) == m) {
+      const auto [j, r] = order[taken++];
+      visited[static_cast<std::size_t>((j - 1) * item_size + (r - 1))] = 1;
+    }
+  }
+  // Pruning tries every taken pair when there are few, else the last shell's.
+  const std::size_t prune_from = taken <= 100 ? 0 : shell_start;
+  for (std::size_t t = taken; t-- > prune_from;) {
+    const auto [j, r] = order[t];
+    unsigned char& cell = visited[static_cast<std::size_t>((j - 1) * item_size + (r - 1))];
+    cell = 0;
+    if (!safe(nullptr)) cell = 1;
+  }
+  for (int j = 1; j <= query_size; ++j) {
+    for (int r = 1; r <= item_size; ++r) {
+      if (visited[static_cast<std::size_t>((j - 1) * item_size + (r - 1))]) plan.pairs.emplace_back(j, r);
+    }
+  }
+  safe(&plan.bound_units);
+  return plan;
+}
+
+namespace {
+
+// The size k when the entries' ranks are exactly 1..k, else -1.
+int ranks_one_to_k(const Rrf& rrf) {
+  const auto k = static_cast<int>(rrf.entries.size());
+  std::uint64_t seen = 0;
+  for (const RrfEntry& e : rrf.entries) {
+    if (e.rank < 1 || e.rank > k || e.rank > kMaxRrfRank) return -1;
+    const std::uint64_t bit = 1ULL << (e.rank - 1);
+    if (seen & bit) return -1;
+    seen |= bit;
+  }
+  return k;
+}
+
+std::uint64_t posting_key(std::int32_t cls, std::int32_t rank) {
+  return (static_cast<std::uint64_t>(static_cast<std::uint32_t>(cls)) << 8) | static_cast<std::uint64_t>(rank);
+}
+
+// The query's classes by rank and a small open-addressing table class -> rank.
+struct QueryTable {
+  static constexpr int kSlots = 128;  // > 2 x kMaxRrfRank: short probes
+  std::int32_t cls[kSlots];
+  std::int32_t rank[kSlots];
+  std::int32_t by_rank[kMaxRrfRank + 1];
+  void build(const Rrf& q) {
+    std::fill(cls, cls + kSlots, -1);
+    for (const RrfEntry& e : q.entries) {
+      by_rank[e.rank] = e.cls;
+      std::uint32_t h = slot(e.cls);
+      while (cls[h] >= 0) h = (h + 1) & (kSlots - 1);
+      cls[h] = e.cls;
+      rank[h] = e.rank;
+    }
+  }
+  static std::uint32_t slot(std::int32_t c) {
+    return (static_cast<std::uint32_t>(c) * 2654435761u) >> 25;  // top 7 bits
+  }
+  std::int32_t find(std::int32_t c) const {  // rank, or 0
+    for (std::uint32_t h = slot(c);; h = (h + 1) & (kSlots - 1)) {
+      if (cls[h] == c) return rank[h];
+      if (cls[h] < 0) return 0;
+    }
+  }
+};
+
+using PlanKey = std::tuple<int, int, std::int64_t>;
+
+}  // namespace
+
+std::int32_t InvertedRrfIndex::add(const Rrf& rrf) {
+  const std::int32_t id = store(rrf);
+  const int k = ranks_one_to_k(rrf);
+  if (k < 0) {
+    irregular_.push_back(id);
+    return id;
+  }
+  if (groups_.size() <= static_cast<std::size_t>(k)) groups_.resize(static_cast<std::size_t>(k) + 1);
+  Group& g = groups_[static_cast<std::size_t>(k)];
+  const auto row = static_cast<std::int32_t>(g.ids.size());
+  g.ids.push_back(id);
+  const std::size_t base = g.classes.size();
+  g.classes.resize(base + static_cast<std::size_t>(k));
+  for (const RrfEntry& e : rrf.entries) {
+    g.classes[base + static_cast<std::size_t>(e.rank - 1)] = e.cls;
+    g.postings[posting_key(e.cls, e.rank)].push_back(row);
+  }
+  return id;
+}
+
+void InvertedRrfIndex::query(const Rrf& rrf, std::int64_t radius_units, std::vector<std::int32_t>& out) const {
+  out.clear();
+  if (radius_units < 0) return;
+  const int kq = ranks_one_to_k(rrf);
+  if (kq < 0) {  // not ranks 1..k (make_rrf never gives one): no plan applies
+    scan(rrf, radius_units, out);
+    return;
+  }
+  thread_local QueryTable table;
+  table.build(rrf);
+  const std::int64_t mq = rrf_mass_units(rrf);
+  thread_local std::map<PlanKey, RrfVisitPlan> plans;
+  t_stamps.begin(states_.size());
+  for (std::size_t k = 0; k < groups_.size(); ++k) {
+    const Group& g = groups_[k];
+    if (g.ids.empty()) continue;
+    const PlanKey key{kq, static_cast<int>(k), radius_units};
+    auto it = plans.find(key);
+    if (it == plans.end()) it = plans.emplace(key, plan_rrf_visits(kq, static_cast<int>(k), radius_units)).first;
+    const RrfVisitPlan& plan = it->second;
+    std::int64_t mk = 0;
+    for (std::size_t r = 1; r <= k; ++r) mk += kRrfUnit / static_cast<std::int64_t>(r);
+    const std::int64_t need = mq + mk - radius_units;  // inside iff 2 S >= need
+    auto verify = [&](std::int32_t row) {
+      const std::int32_t* cls = g.classes.data() + static_cast<std::size_t>(row) * k;
+      std::int64_t shared = 0;
+      for (std::size_t r = 0; r < k; ++r) {
+        const std::int32_t j = table.find(cls[r]);
+        if (j) shared += kRrfUnit / std::max<std::int64_t>(j, static_cast<std::int64_t>(r) + 1);
+      }
+      if (2 * shared >= need) out.push_back(g.ids[static_cast<std::size_t>(row)]);
+    };
+    if (plan.scan_all) {
+      for (std::size_t row = 0; row < g.ids.size(); ++row) verify(static_cast<std::int32_t>(row));
+      continue;
+    }
+    for (const auto& [j, r] : plan.pairs) {
+      const auto p = g.postings.find(posting_key(table.by_rank[j], r));
+      if (p == g.postings.end()) continue;
+      for (const std::int32_t row : p->second) {
+        if (t_stamps.first_visit(g.ids[static_cast<std::size_t>(row)])) verify(row);
+      }
+    }
+  }
+  for (const std::int32_t id : irregular_) {
+    if (l1_units(states_[static_cast<std::size_t>(id)], rrf) <= radius_units) out.push_back(id);
+  }
+  std::sort(out.begin(), out.end());
+}
+
+std::size_t InvertedRrfIndex::bytes() const {
+  std::size_t b = stored_bytes() + irregular_.capacity() * sizeof(std::int32_t) + groups_.capacity() * sizeof(Group);
+  for (const Group& g : groups_) {
+    b += (g.ids.capacity() + g.classes.capacity()) * sizeof(std::int32_t);
+    b += g.postings.bucket_count() * sizeof(void*);
+    for (const auto& [k, v] : g.postings) b += sizeof(k) + sizeof(v) + 2 * sizeof(void*) + v.capacity() * sizeof(std::int32_t);
+  }
   return b;
 }
 

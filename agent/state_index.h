@@ -9,9 +9,12 @@
 //     (3 disjoint substrings hashed: any code within distance 2 equals the query on one
 //     of them, by pigeonhole; radius > 2 falls back to a scan, still exact);
 //   sparse RRFs under L1 (in exact units, vpr/rrf.h): BruteForceRrfIndex,
-//     InvertedRrfIndex (posting lists per class: a state within the radius must share
-//     one of the query's best classes whose reciprocal ranks add up past the radius;
-//     a query lighter than the radius falls back to a scan).
+//     InvertedRrfIndex (posting lists per (class, rank): only the (query rank, item
+//     rank) pairs without which no state can be within the radius are read; the proof
+//     is a maximum-weight matching, docs/VPR.md "Radius index"), and ClassListRrfIndex,
+//     its predecessor kept as a baseline (posting lists per class: a state within the
+//     radius must share one of the query's best classes whose reciprocal ranks add up
+//     past the radius; a query lighter than the radius falls back to a scan).
 #pragma once
 
 #include <cstdint>
@@ -97,7 +100,8 @@ class BruteForceRrfIndex final : public StoredRrfs {
   std::size_t bytes() const override { return stored_bytes(); }
 };
 
-class InvertedRrfIndex final : public StoredRrfs {
+// Posting lists per class (the engine before InvertedRrfIndex; benchmarks and tests).
+class ClassListRrfIndex final : public StoredRrfs {
  public:
   std::int32_t add(const Rrf& rrf) override;
   void query(const Rrf& rrf, std::int64_t radius_units, std::vector<std::int32_t>& out) const override;
@@ -105,6 +109,39 @@ class InvertedRrfIndex final : public StoredRrfs {
 
  private:
   std::unordered_map<std::int32_t, std::vector<std::int32_t>> postings_;  // class -> ids
+};
+
+// Which (query rank, item rank) posting lists a query of ranks 1..query_size must read
+// so that every item of ranks 1..item_size within `radius_units` is in one of them
+// (docs/VPR.md "Radius index"). `scan_all`: no such set exists (an item sharing no
+// class can be inside), read every item.
+struct RrfVisitPlan {
+  bool scan_all = false;
+  std::vector<std::pair<std::int32_t, std::int32_t>> pairs;  // (query rank, item rank), from 1
+  std::int64_t bound_units = 0;  // the largest sum of min(1/j, 1/r) over matchings avoiding `pairs`
+};
+RrfVisitPlan plan_rrf_visits(int query_size, int item_size, std::int64_t radius_units);
+// The maximum over matchings of query ranks 1..query_size with item ranks 1..item_size,
+// avoiding the pairs marked in `visited` (row-major, query_size x item_size), of the sum
+// of min(1/j, 1/r), in units (an exact assignment problem; for tests and plans).
+std::int64_t rrf_matching_bound(int query_size, int item_size, const std::vector<unsigned char>& visited);
+
+// Posting lists per (class, rank) for the states whose ranks are 1..k (what make_rrf
+// gives), grouped by k; any other state is scanned.
+class InvertedRrfIndex final : public StoredRrfs {
+ public:
+  std::int32_t add(const Rrf& rrf) override;
+  void query(const Rrf& rrf, std::int64_t radius_units, std::vector<std::int32_t>& out) const override;
+  std::size_t bytes() const override;
+
+ private:
+  struct Group {
+    std::vector<std::int32_t> ids;  // state ids of the group, ascending
+    std::vector<std::int32_t> classes;  // k per state: the class at rank 1, 2, ..., k
+    std::unordered_map<std::uint64_t, std::vector<std::int32_t>> postings;  // (class, rank) -> group rows
+  };
+  std::vector<Group> groups_;            // index k (1..kMaxRrfRank); empty groups unused
+  std::vector<std::int32_t> irregular_;  // ids of states that are not ranks 1..k
 };
 
 // Total reciprocal-rank mass of an RRF, in units.
