@@ -296,6 +296,9 @@ int ranks_one_to_k(const Rrf& rrf) {
   return k;
 }
 
+// One of 32 bits for a class (a Fibonacci hash's top 5 bits).
+std::uint32_t class_bit(std::int32_t cls) { return 1u << ((static_cast<std::uint32_t>(cls) * 2654435761u) >> 27); }
+
 std::uint64_t posting_key(std::int32_t cls, std::int32_t rank) {
   return (static_cast<std::uint64_t>(static_cast<std::uint32_t>(cls)) << 8) | static_cast<std::uint64_t>(rank);
 }
@@ -306,10 +309,12 @@ struct QueryTable {
   std::int32_t cls[kSlots];
   std::int32_t rank[kSlots];
   std::int32_t by_rank[kMaxRrfRank + 1];
+  std::uint32_t bit[kMaxRrfRank + 1];  // class_bit of the class at each rank
   void build(const Rrf& q) {
     std::fill(cls, cls + kSlots, -1);
     for (const RrfEntry& e : q.entries) {
       by_rank[e.rank] = e.cls;
+      bit[e.rank] = class_bit(e.cls);
       std::uint32_t h = slot(e.cls);
       while (cls[h] >= 0) h = (h + 1) & (kSlots - 1);
       cls[h] = e.cls;
@@ -329,6 +334,15 @@ struct QueryTable {
 
 using PlanKey = std::tuple<int, int, std::int64_t>;
 
+// kRrfUnit / m for m = 0 (unused), 1, ..., kMaxRrfRank: no 64-bit division per shared class.
+struct UnitTable {
+  std::int64_t of[kMaxRrfRank + 1] = {};
+  constexpr UnitTable() {
+    for (int m = 1; m <= kMaxRrfRank; ++m) of[m] = kRrfUnit / m;
+  }
+};
+constexpr UnitTable kUnits;
+
 }  // namespace
 
 std::int32_t InvertedRrfIndex::add(const Rrf& rrf) {
@@ -344,9 +358,11 @@ std::int32_t InvertedRrfIndex::add(const Rrf& rrf) {
   g.ids.push_back(id);
   const std::size_t base = g.classes.size();
   g.classes.resize(base + static_cast<std::size_t>(k));
+  std::uint32_t signature = 0;
+  for (const RrfEntry& e : rrf.entries) signature |= class_bit(e.cls);
   for (const RrfEntry& e : rrf.entries) {
     g.classes[base + static_cast<std::size_t>(e.rank - 1)] = e.cls;
-    g.postings[posting_key(e.cls, e.rank)].push_back(row);
+    g.postings[posting_key(e.cls, e.rank)].emplace_back(row, signature);
   }
   return id;
 }
@@ -363,7 +379,6 @@ void InvertedRrfIndex::query(const Rrf& rrf, std::int64_t radius_units, std::vec
   table.build(rrf);
   const std::int64_t mq = rrf_mass_units(rrf);
   thread_local std::map<PlanKey, RrfVisitPlan> plans;
-  t_stamps.begin(states_.size());
   for (std::size_t k = 0; k < groups_.size(); ++k) {
     const Group& g = groups_[k];
     if (g.ids.empty()) continue;
@@ -372,14 +387,14 @@ void InvertedRrfIndex::query(const Rrf& rrf, std::int64_t radius_units, std::vec
     if (it == plans.end()) it = plans.emplace(key, plan_rrf_visits(kq, static_cast<int>(k), radius_units)).first;
     const RrfVisitPlan& plan = it->second;
     std::int64_t mk = 0;
-    for (std::size_t r = 1; r <= k; ++r) mk += kRrfUnit / static_cast<std::int64_t>(r);
+    for (std::size_t r = 1; r <= k; ++r) mk += kUnits.of[r];
     const std::int64_t need = mq + mk - radius_units;  // inside iff 2 S >= need
     auto verify = [&](std::int32_t row) {
       const std::int32_t* cls = g.classes.data() + static_cast<std::size_t>(row) * k;
       std::int64_t shared = 0;
       for (std::size_t r = 0; r < k; ++r) {
         const std::int32_t j = table.find(cls[r]);
-        if (j) shared += kRrfUnit / std::max<std::int64_t>(j, static_cast<std::int64_t>(r) + 1);
+        if (j) shared += kUnits.of[std::max<std::size_t>(static_cast<std::size_t>(j), r + 1)];
       }
       if (2 * shared >= need) out.push_back(g.ids[static_cast<std::size_t>(row)]);
     };
@@ -387,13 +402,33 @@ void InvertedRrfIndex::query(const Rrf& rrf, std::int64_t radius_units, std::vec
       for (std::size_t row = 0; row < g.ids.size(); ++row) verify(static_cast<std::int32_t>(row));
       continue;
     }
+    // Before reading a row, its signature bounds S: the pair of the list itself, plus
+    // 1/j for every other query rank j whose class's bit the row has (a shared class
+    // always has its bit; min(1/j, 1/r) <= 1/j). Most rows that share only the list's
+    // class fail it. The rows that pass are collected and prefetched first, then
+    // deduplicated (a row in several lists) and verified, so their cache misses overlap.
+    thread_local std::vector<std::int32_t> passed;
+    passed.clear();
     for (const auto& [j, r] : plan.pairs) {
       const auto p = g.postings.find(posting_key(table.by_rank[j], r));
       if (p == g.postings.end()) continue;
-      for (const std::int32_t row : p->second) {
-        if (t_stamps.first_visit(g.ids[static_cast<std::size_t>(row)])) verify(row);
+      const std::int64_t own = kUnits.of[std::max(j, r)];
+      for (const auto& [row, signature] : p->second) {
+        std::int64_t bound = own;
+        for (int jj = 1; jj <= kq; ++jj) {
+          if (jj != j && (signature & table.bit[jj])) bound += kUnits.of[jj];
+        }
+        if (2 * bound >= need) {
+          const std::int32_t* cls = g.classes.data() + static_cast<std::size_t>(row) * k;
+          __builtin_prefetch(cls);
+          __builtin_prefetch(cls + k - 1);
+          passed.push_back(row);
+        }
       }
     }
+    std::sort(passed.begin(), passed.end());
+    passed.erase(std::unique(passed.begin(), passed.end()), passed.end());
+    for (const std::int32_t row : passed) verify(row);
   }
   for (const std::int32_t id : irregular_) {
     if (l1_units(states_[static_cast<std::size_t>(id)], rrf) <= radius_units) out.push_back(id);
@@ -406,7 +441,7 @@ std::size_t InvertedRrfIndex::bytes() const {
   for (const Group& g : groups_) {
     b += (g.ids.capacity() + g.classes.capacity()) * sizeof(std::int32_t);
     b += g.postings.bucket_count() * sizeof(void*);
-    for (const auto& [k, v] : g.postings) b += sizeof(k) + sizeof(v) + 2 * sizeof(void*) + v.capacity() * sizeof(std::int32_t);
+    for (const auto& [k, v] : g.postings) b += sizeof(k) + sizeof(v) + 2 * sizeof(void*) + v.capacity() * sizeof(v[0]);
   }
   return b;
 }

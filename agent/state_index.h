@@ -138,7 +138,8 @@ class InvertedRrfIndex final : public StoredRrfs {
   struct Group {
     std::vector<std::int32_t> ids;  // state ids of the group, ascending
     std::vector<std::int32_t> classes;  // k per state: the class at rank 1, 2, ..., k
-    std::unordered_map<std::uint64_t, std::vector<std::int32_t>> postings;  // (class, rank) -> group rows
+    // (class, rank) -> (group row, the row's class signature: bit h(c) for each class c).
+    std::unordered_map<std::uint64_t, std::vector<std::pair<std::int32_t, std::uint32_t>>> postings;
   };
   std::vector<Group> groups_;            // index k (1..kMaxRrfRank); empty groups unused
   std::vector<std::int32_t> irregular_;  // ids of states that are not ranks 1..k

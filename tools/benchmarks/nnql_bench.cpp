@@ -10,6 +10,7 @@
 #include <benchmark/benchmark.h>
 
 #include <algorithm>
+#include <ctime>
 #include <map>
 #include <memory>
 
@@ -108,10 +109,56 @@ void BM_RrfQuery(benchmark::State& state) {
   state.counters["bytes_per_item"] = static_cast<double>(index.bytes()) / static_cast<double>(n);
 }
 
+// The three RRF engines on the same queries in the same run: each engine answers the
+// whole query set in turn (so one engine's reads do not evict another's working set
+// within a query), timed in thread CPU time; the counters give the mean per query, the
+// ratios, and the run fails if the engines disagree on any answer.
+double thread_cpu_us() {
+  timespec t{};
+  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &t);
+  return static_cast<double>(t.tv_sec) * 1e6 + static_cast<double>(t.tv_nsec) * 1e-3;
+}
+
+void BM_RrfCompare(benchmark::State& state) {
+  const auto n = static_cast<std::size_t>(state.range(0));
+  const auto& brute = rrf_index<BruteForceRrfIndex>(n);
+  const auto& lists = rrf_index<ClassListRrfIndex>(n);
+  const auto& inv = rrf_index<InvertedRrfIndex>(n);
+  const auto bases = rrf_bases(n);
+  Rng q(8);
+  std::vector<Rrf> queries;
+  for (int i = 0; i < 50; ++i) queries.push_back(near_rrf(bases, q));
+  std::vector<std::vector<std::int32_t>> a(queries.size()), b(queries.size()), c(queries.size());
+  double t_brute = 0, t_lists = 0, t_inv = 0;
+  auto run = [&](const RrfIndex& index, std::vector<std::vector<std::int32_t>>& out) {
+    const double t0 = thread_cpu_us();
+    for (std::size_t i = 0; i < queries.size(); ++i) index.query(queries[i], 2 * kRrfUnit, out[i]);
+    return thread_cpu_us() - t0;
+  };
+  std::size_t runs = 0;
+  for (auto _ : state) {
+    t_brute += run(brute, a);
+    for (int rep = 0; rep < 10; ++rep) t_lists += run(lists, b);
+    for (int rep = 0; rep < 10; ++rep) t_inv += run(inv, c);
+    if (a != b || a != c) state.SkipWithError("engines disagree");
+    runs += queries.size();
+  }
+  const double r = static_cast<double>(runs);
+  state.counters["brute_us"] = t_brute / r;
+  state.counters["classlists_us"] = t_lists / (10 * r);
+  state.counters["rank_pairs_us"] = t_inv / (10 * r);
+  state.counters["x_vs_brute"] = t_brute * 10 / t_inv;
+  state.counters["x_vs_classlists"] = t_lists / t_inv;
+  state.counters["bytes_item_classlists"] = static_cast<double>(lists.bytes()) / static_cast<double>(n);
+  state.counters["bytes_item_rank_pairs"] = static_cast<double>(inv.bytes()) / static_cast<double>(n);
+}
+
 }  // namespace
 
 BENCHMARK(BM_CodeQuery<BruteForceCodeIndex>)->Name("CodeRadius2/BruteForce")->Arg(100000)->Arg(1000000)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_CodeQuery<MultiIndexCodeIndex>)->Name("CodeRadius2/MultiIndexHash")->Arg(100000)->Arg(1000000)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_RrfQuery<BruteForceRrfIndex>)->Name("RrfL1le2/BruteForce")->Arg(100000)->Arg(1000000)->Unit(benchmark::kMicrosecond);
-BENCHMARK(BM_RrfQuery<InvertedRrfIndex>)->Name("RrfL1le2/InvertedLists")->Arg(100000)->Arg(1000000)->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_RrfQuery<ClassListRrfIndex>)->Name("RrfL1le2/ClassLists")->Arg(100000)->Arg(1000000)->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_RrfQuery<InvertedRrfIndex>)->Name("RrfL1le2/RankPairLists")->Arg(100000)->Arg(1000000)->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_RrfCompare)->Name("RrfL1le2/SameQueries")->Arg(100000)->Arg(1000000)->Iterations(1)->Unit(benchmark::kMicrosecond);
 BENCHMARK_MAIN();
