@@ -2,6 +2,8 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
+#include <limits>
 #include <vector>
 
 #if defined(__x86_64__) || defined(__i386__)
@@ -269,22 +271,42 @@ double max_entropy_axis(const std::vector<Vec2>& points, Vec2 center, const IcsD
     return a.entropy[s] = log_n - sum / (static_cast<double>(n) * phases);
   };
 
-  // 3. The maximum entropy, exactly: an angle whose bound is at most the best entropy
-  //    found so far cannot exceed it. Start from the angles most likely to be high (the
-  //    largest bound, the largest variance) so the running maximum rises early.
-  std::size_t s_var = 0, s_bound = 0;
-  for (std::size_t s = 1; s < S; ++s) {
-    if (a.var[s] > a.var[s_var]) s_var = s;
-    if (a.bound[s] > a.bound[s_bound]) s_bound = s;
-  }
-  double h_max = std::max(exact(s_var), exact(s_bound));
-  for (std::size_t s = 0; s < S; ++s) {
-    if (a.bound[s] > h_max) h_max = std::max(h_max, exact(s));
-  }
-  const double floor_h = h_max - def.entropy_tolerance;
-  // A candidate: entropy within the tolerance of the maximum (a bound below it rules an
-  // angle out without its entropy).
-  auto candidate = [&](std::size_t s) { return a.bound[s] >= floor_h && !(exact(s) < floor_h); };
+  // 3. Candidates: angles whose entropy is within the tolerance of the maximum. The
+  //    maximum is pinned down only as far as a question needs: h_lo = the largest entropy
+  //    computed so far, h_hi = the larger of h_lo and the largest bound among the angles
+  //    not computed, so h_lo <= h_max <= h_hi. An entropy below h_lo - tol is out, one
+  //    at or above h_hi - tol is in (rounding is monotone, so these are the plain rule's
+  //    answers against h_max - tol); otherwise the uncomputed angle of largest bound is
+  //    computed and the question asked again.
+  // The uncomputed angles in a max-heap by bound (building it is linear; most calls
+  // pop only a few).
+  thread_local std::vector<std::pair<double, std::uint32_t>> heap;
+  heap.resize(S);
+  for (std::size_t s = 0; s < S; ++s) heap[s] = {a.bound[s], static_cast<std::uint32_t>(s)};
+  std::make_heap(heap.begin(), heap.end());
+  double h_lo = -std::numeric_limits<double>::infinity();
+  auto entropy_of = [&](std::size_t s) {
+    const double e = exact(s);
+    h_lo = std::max(h_lo, e);
+    return e;
+  };
+  auto h_hi = [&] {
+    while (!heap.empty() && a.known[heap.front().second]) {
+      std::pop_heap(heap.begin(), heap.end());
+      heap.pop_back();
+    }
+    return heap.empty() ? h_lo : std::max(h_lo, heap.front().first);
+  };
+  const double tol = def.entropy_tolerance;
+  auto candidate = [&](std::size_t s) {
+    if (a.bound[s] < h_lo - tol) return false;
+    const double e = entropy_of(s);
+    for (;;) {
+      if (e < h_lo - tol) return false;
+      if (!(e < h_hi() - tol)) return true;
+      entropy_of(heap.front().second);  // h_hi() > h_lo: an uncomputed angle is left
+    }
+  };
 
   // 4. The winner of the plain rule "scan the angles in order; a candidate whose variance
   //    exceeds the best so far by the relative slack replaces it". Fast path: the
