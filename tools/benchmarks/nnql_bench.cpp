@@ -160,5 +160,5 @@ BENCHMARK(BM_CodeQuery<MultiIndexCodeIndex>)->Name("CodeRadius2/MultiIndexHash")
 BENCHMARK(BM_RrfQuery<BruteForceRrfIndex>)->Name("RrfL1le2/BruteForce")->Arg(100000)->Arg(1000000)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_RrfQuery<ClassListRrfIndex>)->Name("RrfL1le2/ClassLists")->Arg(100000)->Arg(1000000)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_RrfQuery<InvertedRrfIndex>)->Name("RrfL1le2/RankPairLists")->Arg(100000)->Arg(1000000)->Unit(benchmark::kMicrosecond);
-BENCHMARK(BM_RrfCompare)->Name("RrfL1le2/SameQueries")->Arg(100000)->Arg(1000000)->Iterations(1)->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_RrfCompare)->Name("RrfL1le2/SameQueries")->Arg(10000)->Arg(100000)->Arg(1000000)->Iterations(1)->Unit(benchmark::kMicrosecond);
 BENCHMARK_MAIN();
