@@ -384,7 +384,10 @@ void InvertedRrfIndex::query(const Rrf& rrf, std::int64_t radius_units, std::vec
     if (g.ids.empty()) continue;
     const PlanKey key{kq, static_cast<int>(k), radius_units};
     auto it = plans.find(key);
-    if (it == plans.end()) it = plans.emplace(key, plan_rrf_visits(kq, static_cast<int>(k), radius_units)).first;
+    if (it == plans.end()) {
+      if (plans.size() >= 4096) plans.clear();  // many different radii: keep the cache bounded
+      it = plans.emplace(key, plan_rrf_visits(kq, static_cast<int>(k), radius_units)).first;
+    }
     const RrfVisitPlan& plan = it->second;
     std::int64_t mk = 0;
     for (std::size_t r = 1; r <= k; ++r) mk += kUnits.of[r];
