@@ -309,12 +309,17 @@ struct QueryTable {
   std::int32_t cls[kSlots];
   std::int32_t rank[kSlots];
   std::int32_t by_rank[kMaxRrfRank + 1];
-  std::uint32_t bit[kMaxRrfRank + 1];  // class_bit of the class at each rank
+  std::uint32_t mask = 0;              // the bits of the query's classes
+  std::int64_t weight[32];             // per bit: the sum of 1/j (units) of the query ranks j on it
   void build(const Rrf& q) {
     std::fill(cls, cls + kSlots, -1);
+    std::fill(weight, weight + 32, 0);
+    mask = 0;
     for (const RrfEntry& e : q.entries) {
       by_rank[e.rank] = e.cls;
-      bit[e.rank] = class_bit(e.cls);
+      const std::uint32_t b = class_bit(e.cls);
+      mask |= b;
+      weight[std::countr_zero(b)] += kRrfUnit / e.rank;
       std::uint32_t h = slot(e.cls);
       while (cls[h] >= 0) h = (h + 1) & (kSlots - 1);
       cls[h] = e.cls;
@@ -415,12 +420,11 @@ void InvertedRrfIndex::query(const Rrf& rrf, std::int64_t radius_units, std::vec
     for (const auto& [j, r] : plan.pairs) {
       const auto p = g.postings.find(posting_key(table.by_rank[j], r));
       if (p == g.postings.end()) continue;
-      const std::int64_t own = kUnits.of[std::max(j, r)];
+      // The list's own class has its bit in every row here: its 1/j is taken out once.
+      const std::int64_t own = kUnits.of[std::max(j, r)] - kUnits.of[j];
       for (const auto& [row, signature] : p->second) {
         std::int64_t bound = own;
-        for (int jj = 1; jj <= kq; ++jj) {
-          if (jj != j && (signature & table.bit[jj])) bound += kUnits.of[jj];
-        }
+        for (std::uint32_t bits = signature & table.mask; bits; bits &= bits - 1) bound += table.weight[std::countr_zero(bits)];
         if (2 * bound >= need) {
           const std::int32_t* cls = g.classes.data() + static_cast<std::size_t>(row) * k;
           __builtin_prefetch(cls);

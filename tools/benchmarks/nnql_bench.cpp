@@ -135,6 +135,8 @@ void BM_RrfCompare(benchmark::State& state) {
     for (std::size_t i = 0; i < queries.size(); ++i) index.query(queries[i], 2 * kRrfUnit, out[i]);
     return thread_cpu_us() - t0;
   };
+  run(lists, b);  // warm-up, untimed (the first query on a thread also builds its plan)
+  run(inv, c);
   std::size_t runs = 0;
   for (auto _ : state) {
     t_brute += run(brute, a);
