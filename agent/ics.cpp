@@ -232,7 +232,7 @@ double max_entropy_axis(const std::vector<Vec2>& points, Vec2 center, const IcsD
   a.least.resize(n);  // least[B]: the smallest sum of c log c of n points in B < n bins
   for (std::size_t bins = 1; bins < n; ++bins) {
     const std::size_t q = n / bins, r = n % bins;
-    a.least[bins] = static_cast<double>(r) * a.clogc[q + 1] + static_cast<double>(bins - r) * a.clogc[q];
+    a.least[bins] = static_cast<double>(bins - r) * a.clogc[q] + (r ? static_cast<double>(r) * a.clogc[q + 1] : 0.0);
   }
   for (std::size_t s = 0; s < S; ++s) {
     // With top = k P + b: phases p < b have k + 2 bins, the others k + 1.
