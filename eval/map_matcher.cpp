@@ -343,6 +343,17 @@ std::vector<PoseHypothesis> HypothesisSearch::finish() const {
     const Pose2 raw{{r.tx, r.ty}, std::atan2(r.s, r.c)};
     all.push_back(m_.refine(raw, local_));
   }
+  return rank_hypotheses(std::move(all), local_, m_.def());
+}
+
+int contender_floor(const RansacDef& d, int best, std::size_t n) {
+  const int min_inliers = static_cast<int>(std::ceil(d.min_score * static_cast<double>(n) - 1e-9));
+  const int contender = std::min(static_cast<int>(std::ceil(d.relative_score * best - 1e-9)), best - d.score_slack);
+  return std::max(min_inliers, contender);
+}
+
+std::vector<PoseHypothesis> rank_hypotheses(std::vector<PoseHypothesis> all, const std::vector<Vec2>& local,
+                                            const RansacDef& d) {
   std::sort(all.begin(), all.end(), [](const PoseHypothesis& a, const PoseHypothesis& b) {
     if (a.inliers != b.inliers) return a.inliers > b.inliers;
     if (a.rms != b.rms) return a.rms < b.rms;
@@ -350,15 +361,19 @@ std::vector<PoseHypothesis> HypothesisSearch::finish() const {
     if (a.pose.p.y != b.pose.p.y) return a.pose.p.y < b.pose.p.y;
     return a.pose.theta < b.pose.theta;
   });
+  Vec2 centroid;
+  for (const Vec2& p : local) centroid = centroid + p;
+  if (!local.empty()) centroid = centroid * (1.0 / static_cast<double>(local.size()));
+  const double merge_d2 = d.merge_distance * d.merge_distance;
+  const double merge_cos = std::cos(deg2rad(d.merge_angle_deg));
   std::vector<PoseHypothesis> out;
-  const int floor = all.empty() ? 0 : std::max(min_inliers_, contender_floor(all[0].inliers));
+  const int floor = all.empty() ? 0 : contender_floor(d, all[0].inliers, local.size());
   for (const PoseHypothesis& h : all) {
     if (h.inliers < floor || h.inliers == 0) continue;
-    const Vec2 img = h.pose.apply(centroid_);
+    const Vec2 img = h.pose.apply(centroid);
     bool dup = false;
     for (const PoseHypothesis& k : out) {
-      if ((k.pose.apply(centroid_) - img).norm2() <= merge_d2_ &&
-          std::cos(k.pose.theta - h.pose.theta) >= merge_cos_) {
+      if ((k.pose.apply(centroid) - img).norm2() <= merge_d2 && std::cos(k.pose.theta - h.pose.theta) >= merge_cos) {
         dup = true;
         break;
       }

@@ -64,6 +64,16 @@ class MapMatcher {
   std::vector<MapPair> pairs_;
 };
 
+// Fewest inliers a contender of a best hypothesis with `best` inliers has, for n local
+// landmarks (RansacDef: min_score, relative_score, score_slack).
+int contender_floor(const RansacDef& def, int best, std::size_t n);
+
+// Ranks refined hypotheses as HypothesisSearch::finish() does: more inliers first, then
+// lower RMS, then (x, y, theta); drops those below contender_floor of the best (or with
+// no inliers) and those that place the centroid of `local` where a better one does.
+std::vector<PoseHypothesis> rank_hypotheses(std::vector<PoseHypothesis> all, const std::vector<Vec2>& local,
+                                            const RansacDef& def);
+
 class HypothesisSearch {
  public:
   // `local` must outlive the search; throws LocalizeError for a non-finite or huge
@@ -79,6 +89,10 @@ class HypothesisSearch {
   int local_count() const { return static_cast<int>(local_.size()); }
   // Inliers of the best raw hypothesis so far (0 before any).
   int best_inliers() const { return best_; }
+  // Inliers a new raw hypothesis needs to change the list. Never decreases; every raw
+  // hypothesis tried and not kept had fewer (the step localizer's tracking bound,
+  // docs/LOCALIZATION.md).
+  int threshold() const { return threshold_; }
   std::uint64_t hypotheses_tried() const { return tried_; }
   // Landmark lookups made while scoring hypotheses.
   std::uint64_t tests() const { return tests_; }

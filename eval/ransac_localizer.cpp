@@ -44,6 +44,7 @@ std::vector<PoseHypothesis> RansacLocalizer::localize(const std::vector<Vec2>& l
   }
   stats.hypotheses = search.hypotheses_tried();
   stats.tests = search.tests();
+  stats.threshold = search.threshold();
   return search.finish();
 }
 

@@ -28,6 +28,7 @@ struct RansacStats {
   int local_pairs = 0;             // local pairs of usable length
   std::uint64_t hypotheses = 0;    // poses hypothesised (2 per matching map pair)
   std::uint64_t tests = 0;         // landmark lookups while scoring them
+  int threshold = 0;               // inliers a raw hypothesis needed at the end to be kept
 };
 
 class RansacLocalizer : public Localizer {

@@ -1015,7 +1015,8 @@ const Fields<LocalizationDef>& localization_fields() {  // and the section ransa
   static const Fields<LocalizationDef> f = {
       {"success_radius", &LocalizationDef::success_radius, Range::positive(1000)},
       {"dummy_maps", &LocalizationDef::dummy_maps, Range::closed(0, 100)},
-      {"local_radius", &LocalizationDef::local_radius, Range::closed(0, 100000)}};
+      {"local_radius", &LocalizationDef::local_radius, Range::closed(0, 100000)},
+      {"tracking", &LocalizationDef::tracking}};
   return f;
 }
 

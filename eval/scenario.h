@@ -45,6 +45,11 @@ struct LocalizationDef {
   // latest local map". The matcher's cost grows with the landmarks it scores; a radius
   // (e.g. 20 m) is faster but sees less of the map (measured in docs/RESULTS.md).
   double local_radius = 0.0;
+  // Tracking (the fast path, eval/step_localizer.h): a candidate map is searched afresh
+  // only when the hypotheses carried from its last search, re-refined on today's local
+  // map, could have been caught up by one that search did not keep; false: every map
+  // is searched at every step (the reference). docs/LOCALIZATION.md, "Tracking".
+  bool tracking = true;
 };
 
 struct Scenario {

@@ -1,44 +1,107 @@
 #include "eval/step_localizer.h"
 
 #include <algorithm>
+#include <cmath>
+#include <limits>
+
+#include "eval/map_matcher.h"
 
 namespace amm {
 
 StepLocalizer::StepLocalizer(const std::vector<std::unique_ptr<RansacLocalizer>>& maps, const LocalizationDef& def,
                              Rng rng, std::vector<std::uint8_t>& success, EpisodeRecord* record)
-    : maps_(maps), def_(def), rng_(rng), success_(success), record_(record) {}
+    : maps_(maps), def_(def), rng_(rng), success_(success), record_(record), tracks_(maps.size()) {}
+
+bool StepLocalizer::track(std::size_t m, std::vector<PoseHypothesis>& out) {
+  Track& tr = tracks_[m];
+  if (!tr.valid) return false;
+  // Landmarks a hypothesis the last search did not keep may have gained since: the new
+  // ones and those that moved.
+  const double tol2 = kTrackingMoveTolerance * kTrackingMoveTolerance;
+  int changed = 0;
+  for (std::size_t k = 0; k < local_.size(); ++k) {
+    const std::size_t id = static_cast<std::size_t>(ids_[k]);
+    changed += id >= tr.snapshot.size() || std::isnan(tr.snapshot[id].x) || (local_[k] - tr.snapshot[id]).norm2() > tol2;
+  }
+  const MapMatcher& matcher = maps_[m]->matcher();
+  std::vector<PoseHypothesis> refined;
+  refined.reserve(tr.hyps.size());
+  int best = 0;
+  for (const PoseHypothesis& h : tr.hyps) {
+    refined.push_back(matcher.refine(h.pose, local_));
+    best = std::max(best, refined.back().inliers);
+  }
+  // Strictly above the bound: no hypothesis outside the list can even tie the best.
+  if (!(best > tr.unlisted + changed)) return false;
+  tr.hyps = refined;
+  out = rank_hypotheses(std::move(refined), local_, matcher.def());
+  return true;
+}
+
+std::vector<PoseHypothesis> StepLocalizer::localize_map(std::size_t m, int& searched) {
+  if (!def_.tracking) {
+    ++searched;
+    return maps_[m]->localize(local_, rng_);
+  }
+  std::vector<PoseHypothesis> hyps;
+  if (local_.size() >= 2 && track(m, hyps)) {
+    rng_.next_u64();  // the draw the full search would have taken: the stream stays aligned
+    return hyps;
+  }
+  ++searched;
+  RansacStats stats;
+  hyps = maps_[m]->localize(local_, rng_, stats);
+  Track& tr = tracks_[m];
+  tr.valid = !hyps.empty();
+  if (tr.valid) {
+    tr.hyps = hyps;
+    // Every raw hypothesis not kept had fewer than the search's final threshold; every
+    // refined one dropped had fewer than the contender floor of the refined best.
+    const int floor = contender_floor(maps_[m]->matcher().def(), hyps.front().inliers, local_.size());
+    tr.unlisted = std::max(stats.threshold, floor) - 1;
+    const Vec2 none{std::numeric_limits<double>::quiet_NaN(), 0.0};
+    const int count = ids_.empty() ? 0 : *std::max_element(ids_.begin(), ids_.end()) + 1;
+    tr.snapshot.assign(static_cast<std::size_t>(count), none);
+    for (std::size_t k = 0; k < local_.size(); ++k) tr.snapshot[static_cast<std::size_t>(ids_[k])] = local_[k];
+  }
+  return hyps;
+}
 
 void StepLocalizer::on_step(int, const World&, const Scan& scan, const Perception& perception, const EpisodeStep& step) {
   local_.clear();
+  ids_.clear();
   const double r2 = def_.local_radius * def_.local_radius;
-  for (const Landmark& l : perception.local_map().landmarks()) {
-    if (def_.local_radius <= 0 || (l.pos - step.odometry.p).norm2() <= r2) local_.push_back(l.pos);
+  const std::vector<Landmark>& landmarks = perception.local_map().landmarks();
+  for (std::size_t i = 0; i < landmarks.size(); ++i) {
+    const Landmark& l = landmarks[i];
+    if (def_.local_radius <= 0 || (l.pos - step.odometry.p).norm2() <= r2) {
+      local_.push_back(l.pos);
+      ids_.push_back(static_cast<int>(i));
+    }
   }
   // The best hypothesis over all candidate maps (score, then lower RMS).
-  int best_map = -1;
-  bool tied = false;
-  PoseHypothesis best;
+  StepOutcome o;
+  o.local = static_cast<int>(local_.size());
   std::vector<RecordedHypothesis> on_prior;
   for (std::size_t m = 0; m < maps_.size(); ++m) {
-    const std::vector<PoseHypothesis> hyps = maps_[m]->localize(local_, rng_);
+    const std::vector<PoseHypothesis> hyps = localize_map(m, o.searched);
     if (m == 0 && record_) {
       for (const PoseHypothesis& h : hyps) on_prior.push_back({h.pose.compose(step.odometry), h.score});
     }
     if (hyps.empty()) continue;
     const PoseHypothesis& h = hyps.front();
-    if (best_map < 0 || h.score > best.score || (h.score == best.score && h.rms < best.rms)) {
-      tied = best_map >= 0 && h.score == best.score && h.rms == best.rms;
-      best = h;
-      best_map = static_cast<int>(m);
-    } else if (h.score == best.score && h.rms == best.rms) {
-      tied = true;
+    if (o.best_map < 0 || h.score > o.best.score || (h.score == o.best.score && h.rms < o.best.rms)) {
+      o.tied = o.best_map >= 0 && h.score == o.best.score && h.rms == o.best.rms;
+      o.best = h;
+      o.best_map = static_cast<int>(m);
+    } else if (h.score == o.best.score && h.rms == o.best.rms) {
+      o.tied = true;
     }
   }
-  bool ok = false;
-  if (best_map == 0 && !tied) {
-    const Pose2 estimate = best.pose.compose(step.odometry);
-    ok = (estimate.p - step.pose.p).norm() < def_.success_radius;
-  }
+  if (o.best_map >= 0) o.estimate = o.best.pose.compose(step.odometry);
+  if (o.best_map == 0 && !o.tied) o.localized = (o.estimate.p - step.pose.p).norm() < def_.success_radius;
+  const bool ok = o.localized;
+  outcomes_.push_back(o);
   success_.push_back(ok);
   if (record_) {
     record_->poses.push_back(step.pose);

@@ -1,13 +1,24 @@
 // Localization at every step of a test episode (docs/DESIGN.md, "Localization and
-// metrics").
+// metrics"; the tracking fast path: docs/LOCALIZATION.md, "Tracking").
 //
 // Promise: at each step the local map's landmarks (odometry frame; within
 // LocalizationDef::local_radius of the robot when that is > 0) are matched against every
 // candidate map (index 0: the a-priori map). The step is localized when the best
 // hypothesis over all maps (score, then lower RMS; an exact tie between maps is not a
 // success) lies on the a-priori map and puts the robot within success_radius of its true
-// pose. Every random draw comes from the Rng given at construction, so an episode's
-// localization is a pure function of (maps, episode, that stream).
+// pose. Every random draw comes from the Rng given at construction, one per candidate map
+// and step whether that map is searched or tracked, so an episode's localization is a
+// pure function of (maps, episode, that stream), and a map searched at step t is searched
+// with the very draw the reference (tracking off) uses at step t.
+//
+// Tracking (LocalizationDef::tracking, the default): each map carries the hypotheses of
+// its last full search, re-refined on every step's local map, and a bound on the inliers
+// of every hypothesis that search did not keep (its keep threshold, plus one for each
+// local landmark that is new or has moved since). While the best carried hypothesis
+// beats that bound the map is not searched; otherwise it is searched afresh
+// (RansacLocalizer, the production full search). Nothing in this rule assumes a fixed
+// odometry frame: with odometry noise the landmarks move and arrive misplaced, the
+// bound grows and the map is searched more often.
 #pragma once
 
 #include <cstdint>
@@ -21,6 +32,21 @@
 
 namespace amm {
 
+// A landmark that moved less than this (m) since a map's last search counts as
+// unchanged in the tracking bound (docs/LOCALIZATION.md, "Tracking").
+inline constexpr double kTrackingMoveTolerance = 0.01;
+
+// What one step decided (for tests and benchmarks).
+struct StepOutcome {
+  int best_map = -1;     // candidate map of the best hypothesis; -1: no hypothesis at all
+  bool tied = false;     // another map's best has the same score and RMS
+  bool localized = false;
+  PoseHypothesis best;   // that hypothesis (the local frame in map best_map)
+  Pose2 estimate;        // the robot pose it implies: best.pose.compose(odometry)
+  int local = 0;         // local landmarks matched
+  int searched = 0;      // candidate maps searched afresh at this step (the others tracked)
+};
+
 class StepLocalizer final : public EpisodeObserver {
  public:
   // `maps`, `def`, `success` and `record` must outlive the observer; `record` may be null.
@@ -29,13 +55,29 @@ class StepLocalizer final : public EpisodeObserver {
   void on_step(int t, const World& world, const Scan& scan, const Perception& perception,
                const EpisodeStep& step) override;
 
+  // One entry per step seen so far.
+  const std::vector<StepOutcome>& outcomes() const { return outcomes_; }
+
  private:
+  // A candidate map's state between its full searches.
+  struct Track {
+    bool valid = false;
+    std::vector<PoseHypothesis> hyps;  // the last search's list, each re-refined every step since
+    int unlisted = 0;                  // inliers bound, at that search, of every hypothesis not in hyps
+    std::vector<Vec2> snapshot;        // by local-map index: the landmark as matched then (NaN: not matched)
+  };
+  std::vector<PoseHypothesis> localize_map(std::size_t m, int& searched);
+  bool track(std::size_t m, std::vector<PoseHypothesis>& out);
+
   const std::vector<std::unique_ptr<RansacLocalizer>>& maps_;
   const LocalizationDef& def_;
   Rng rng_;
   std::vector<std::uint8_t>& success_;
   EpisodeRecord* record_;
   std::vector<Vec2> local_;
+  std::vector<int> ids_;  // local-map index of each entry of local_
+  std::vector<Track> tracks_;
+  std::vector<StepOutcome> outcomes_;
 };
 
 }  // namespace amm

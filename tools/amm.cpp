@@ -309,6 +309,11 @@ int main(int argc, char** argv) {
       ->check(CLI::Range(1, 10000000));
   bench->add_option("--episodes", bench_options.episodes, "Random-policy episodes")->check(CLI::Range(1, 1000000));
   bench->add_option("--poles-csv", bench_options.pole_csv, "Also measure a real pole map (x,y CSV)");
+  bench->add_flag("--localization", bench_options.localization,
+                  "Instead: the step localizer's tracking against the full search on --episodes road test episodes");
+  bench->add_option("--noisy-episodes", bench_options.noisy_episodes,
+                    "--localization: also this many episodes with odometry noise")
+      ->check(CLI::Range(0, 1000000));
 
   try {
     app.parse(argc, argv);
@@ -334,7 +339,10 @@ int main(int argc, char** argv) {
     if (*render) return cmd_render(scenario, layout, render_args, common);
     if (*train) return cmd_train(scenario, method, model_out, layout, common);
     if (*localize) return run_localize(map_csv, local_csv, top_k, std::cout);
-    if (*bench) return run_bench(bench_options);
+    if (*bench) {
+      bench_options.threads = common.threads;
+      return bench_options.localization ? run_localization_bench(bench_options) : run_bench(bench_options);
+    }
   } catch (const Cancelled&) {
     std::cerr << "amm: interrupted; finished outputs were kept, nothing partial was written\n";
     return 130;
