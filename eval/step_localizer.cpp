@@ -39,7 +39,7 @@ bool StepLocalizer::track(std::size_t m, std::vector<PoseHypothesis>& out) {
 }
 
 std::vector<PoseHypothesis> StepLocalizer::localize_map(std::size_t m, int& searched) {
-  if (!def_.tracking) {
+  if (!def_.tracking || frame_moved_) {
     ++searched;
     return maps_[m]->localize(local_, rng_);
   }
@@ -68,6 +68,17 @@ std::vector<PoseHypothesis> StepLocalizer::localize_map(std::size_t m, int& sear
 }
 
 void StepLocalizer::on_step(int, const World&, const Scan& scan, const Perception& perception, const EpisodeStep& step) {
+  // Where the odometry frame lies in the world (pose = frame o odometry).
+  const double ft = wrap_angle(step.pose.theta - step.odometry.theta);
+  const Pose2 frame{step.pose.p - rotate(step.odometry.p, ft), ft};
+  if (!have_frame_) {
+    frame_ = frame;
+    have_frame_ = true;
+  } else if (!frame_moved_ && ((frame.p - frame_.p).norm() > kFrameTolerance ||
+                               std::fabs(wrap_angle(frame.theta - frame_.theta)) > kFrameTolerance)) {
+    frame_moved_ = true;  // odometry noise: from now on every map is searched every step
+    tracks_.assign(maps_.size(), Track{});
+  }
   local_.clear();
   ids_.clear();
   const double r2 = def_.local_radius * def_.local_radius;
@@ -82,6 +93,7 @@ void StepLocalizer::on_step(int, const World&, const Scan& scan, const Perceptio
   // The best hypothesis over all candidate maps (score, then lower RMS).
   StepOutcome o;
   o.local = static_cast<int>(local_.size());
+  o.frame_moved = frame_moved_;
   std::vector<RecordedHypothesis> on_prior;
   for (std::size_t m = 0; m < maps_.size(); ++m) {
     const std::vector<PoseHypothesis> hyps = localize_map(m, o.searched);

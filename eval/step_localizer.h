@@ -16,9 +16,12 @@
 // of every hypothesis that search did not keep (its keep threshold, plus one for each
 // local landmark that is new or has moved since). While the best carried hypothesis
 // beats that bound the map is not searched; otherwise it is searched afresh
-// (RansacLocalizer, the production full search). Nothing in this rule assumes a fixed
-// odometry frame: with odometry noise the landmarks move and arrive misplaced, the
-// bound grows and the map is searched more often.
+// (RansacLocalizer, the production full search). Carrying hypotheses is sound only
+// while the odometry frame stays where it was in the world (perfect odometry): the
+// observer checks that at every step (true pose composed with the inverse odometry
+// pose, against step 0's) and, once the frame has moved (odometry noise), drops the
+// tracks and searches every map at every step, exactly as the reference does. The true
+// pose decides only that, never which hypothesis wins.
 #pragma once
 
 #include <cstdint>
@@ -35,6 +38,8 @@ namespace amm {
 // A landmark that moved less than this (m) since a map's last search counts as
 // unchanged in the tracking bound (docs/LOCALIZATION.md, "Tracking").
 inline constexpr double kTrackingMoveTolerance = 0.01;
+// The odometry frame counts as fixed while it stays within these of step 0's (m, rad).
+inline constexpr double kFrameTolerance = 1e-6;
 
 // What one step decided (for tests and benchmarks).
 struct StepOutcome {
@@ -45,6 +50,7 @@ struct StepOutcome {
   Pose2 estimate;        // the robot pose it implies: best.pose.compose(odometry)
   int local = 0;         // local landmarks matched
   int searched = 0;      // candidate maps searched afresh at this step (the others tracked)
+  bool frame_moved = false;  // the odometry frame has left step 0's place: tracking is off
 };
 
 class StepLocalizer final : public EpisodeObserver {
@@ -77,6 +83,8 @@ class StepLocalizer final : public EpisodeObserver {
   std::vector<Vec2> local_;
   std::vector<int> ids_;  // local-map index of each entry of local_
   std::vector<Track> tracks_;
+  bool have_frame_ = false, frame_moved_ = false;
+  Pose2 frame_;  // step 0's odometry frame in the world
   std::vector<StepOutcome> outcomes_;
 };
 
