@@ -288,7 +288,7 @@ int run_localization_bench(const BenchOptions& o) {
   s.episode.steps = 100;
   s.domain_shift.test_environments = std::max(o.episodes, o.noisy_episodes);
   s.localization.local_radius = 0;  // the whole local map
-  std::printf("# amm bench --localization: road (SPEC 3, %d training environments), random policy, %d steps, "
+  std::printf("# amm bench --localization: road layout (defaults, %d training environments), random policy, %d steps, "
               "whole local map, %d dummy maps, %d thread(s)\n\n",
               s.domain_shift.train_environments, s.episode.steps, s.localization.dummy_maps, o.threads);
   std::printf("| odometry | episodes | step-localizations (maps) | full search (s) | tracking (s) | speed-up | "

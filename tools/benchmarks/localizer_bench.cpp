@@ -1,7 +1,9 @@
 // Google Benchmark: one localization of a 30-landmark local map with the RANSAC
 // localizer against the exhaustive reference, on the same inputs in the same run, on a
 // road-like map (SPEC 3 road layout, ~2,000 poles, plus 10% random poles) and on the
-// real NCLT map; and the per-map pair-table build. Each benchmark also reports the
+// real NCLT map, and of a 300-landmark local map on the road (RANSAC only); the tracking
+// fast path's work for one map and step on the same inputs (TrackedStep); and the
+// per-map pair-table build. Each benchmark also reports the
 // median time of one call (median_us), the fraction of calls whose best hypothesis is
 // within 0.1 m / 1 degree of the truth (success), and the mean number of local pairs
 // tried (iterations). Numbers: docs/PERFORMANCE.md, "Localization".
@@ -33,9 +35,10 @@ struct Scene {
   bool ok = false;
 };
 
-// The 27 map poles nearest to a random point near a random pole, with 5 cm noise, plus
-// 3 outliers (10%), in a random local frame.
-std::vector<Case> make_cases(const std::vector<Vec2>& map, int count, std::uint64_t seed) {
+// The 0.9 x `size` map poles nearest to a random point near a random pole, with 5 cm
+// noise, plus 0.1 x `size` outliers, in a random local frame.
+std::vector<Case> make_cases(const std::vector<Vec2>& map, int count, std::uint64_t seed, int size = 30) {
+  const int inliers = size * 9 / 10;
   Rng rng(seed);
   std::vector<Case> out;
   std::vector<std::pair<double, int>> by_dist(map.size());
@@ -43,14 +46,14 @@ std::vector<Case> make_cases(const std::vector<Vec2>& map, int count, std::uint6
     const Vec2 at = map[rng.below(map.size())] + Vec2{rng.uniform(-2, 2), rng.uniform(-2, 2)};
     const Pose2 truth{at, rng.uniform(-M_PI, M_PI)};
     for (std::size_t i = 0; i < map.size(); ++i) by_dist[i] = {(map[i] - at).norm2(), static_cast<int>(i)};
-    std::partial_sort(by_dist.begin(), by_dist.begin() + 27, by_dist.end());
+    std::partial_sort(by_dist.begin(), by_dist.begin() + inliers, by_dist.end());
     Case k{truth, {}};
-    for (int i = 0; i < 27; ++i) {
+    for (int i = 0; i < inliers; ++i) {
       const Vec2 l = truth.inverse_apply(map[static_cast<std::size_t>(by_dist[static_cast<std::size_t>(i)].second)]);
       k.local.push_back({l.x + rng.normal(0, 0.05), l.y + rng.normal(0, 0.05)});
     }
-    const double reach = std::sqrt(by_dist[26].first);
-    while (k.local.size() < 30) {
+    const double reach = std::sqrt(by_dist[static_cast<std::size_t>(inliers - 1)].first);
+    while (static_cast<int>(k.local.size()) < size) {
       const double a = rng.uniform(0, 2 * M_PI), r = reach * std::sqrt(rng.uniform());
       const Vec2 w = at + Vec2{r * std::cos(a), r * std::sin(a)};
       bool near = false;
@@ -63,18 +66,34 @@ std::vector<Case> make_cases(const std::vector<Vec2>& map, int count, std::uint6
   return out;
 }
 
+std::vector<Vec2> road_map() {
+  LayoutDef d;
+  d.type = LayoutType::Road;
+  Rng rng(7);
+  std::vector<Vec2> map = pole_positions(make_prototype(d, rng));
+  const Box box = Box{{0, 500}, {1000, 500}}.grown(10.0);  // ORF range, as domain shift does
+  const std::size_t extra = map.size() / 10;
+  for (std::size_t i = 0; i < extra; ++i) map.push_back({rng.uniform(box.lo.x, box.hi.x), rng.uniform(box.lo.y, box.hi.y)});
+  return map;
+}
+
+// The road+10% map with 300-landmark local maps (270 poles over ~150 m of road, 30
+// outliers): a whole local map after a long episode.
+const Scene& road300_scene() {
+  static const Scene s = [] {
+    Scene sc;
+    sc.map = road_map();
+    sc.cases = make_cases(sc.map, 16, 17, 300);
+    sc.ok = true;
+    return sc;
+  }();
+  return s;
+}
+
 const Scene& road_scene() {
   static const Scene s = [] {
     Scene sc;
-    LayoutDef d;
-    d.type = LayoutType::Road;
-    Rng rng(7);
-    sc.map = pole_positions(make_prototype(d, rng));
-    const Box box = Box{{0, 500}, {1000, 500}}.grown(10.0);  // ORF range, as domain shift does
-    const std::size_t extra = sc.map.size() / 10;
-    for (std::size_t i = 0; i < extra; ++i) {
-      sc.map.push_back({rng.uniform(box.lo.x, box.hi.x), rng.uniform(box.lo.y, box.hi.y)});
-    }
+    sc.map = road_map();
     sc.cases = make_cases(sc.map, 64, 11);
     sc.ok = true;
     return sc;
@@ -95,8 +114,8 @@ const Scene& nclt_scene() {
   return s;
 }
 
-const Scene& scene(int which) { return which == 0 ? road_scene() : nclt_scene(); }
-const char* scene_name(int which) { return which == 0 ? "road+10%" : "nclt"; }
+const Scene& scene(int which) { return which == 0 ? road_scene() : which == 1 ? nclt_scene() : road300_scene(); }
+const char* scene_name(int which) { return which == 0 ? "road+10%" : which == 1 ? "nclt" : "road+10%, 300 landmarks"; }
 
 template <class L>
 void BM_Localize(benchmark::State& state) {
@@ -137,6 +156,46 @@ void BM_Localize(benchmark::State& state) {
                  " poles");
 }
 
+// The tracking fast path's work for one map and step (eval/step_localizer.cpp): the
+// hypotheses of a full search on the local map without its last 10% of landmarks (the
+// previous step's), re-refined on the whole local map and ranked.
+void BM_TrackedStep(benchmark::State& state) {
+  const Scene& sc = scene(static_cast<int>(state.range(0)));
+  if (!sc.ok) {
+    state.SkipWithError("NCLT map not found in ../shared/data");
+    return;
+  }
+  const RansacLocalizer loc(sc.map);
+  std::vector<std::vector<PoseHypothesis>> carried;
+  Rng rng(5);
+  for (const Case& c : sc.cases) {
+    const std::vector<Vec2> before(c.local.begin(), c.local.begin() + static_cast<std::ptrdiff_t>(c.local.size() * 9 / 10));
+    carried.push_back(loc.localize(before, rng));
+  }
+  std::vector<double> us;
+  std::size_t i = 0, success = 0, hyps = 0;
+  for (auto _ : state) {
+    const std::size_t k = i++ % sc.cases.size();
+    const Case& c = sc.cases[k];
+    const auto t0 = std::chrono::steady_clock::now();
+    std::vector<PoseHypothesis> refined;
+    for (const PoseHypothesis& h : carried[k]) refined.push_back(loc.matcher().refine(h.pose, c.local));
+    hyps += refined.size();
+    const std::vector<PoseHypothesis> h = rank_hypotheses(std::move(refined), c.local, loc.matcher().def());
+    us.push_back(std::chrono::duration<double, std::micro>(std::chrono::steady_clock::now() - t0).count());
+    benchmark::DoNotOptimize(h.data());
+    if (!h.empty() && (h[0].pose.p - c.truth.p).norm() < 0.1 &&
+        std::fabs(wrap_angle(h[0].pose.theta - c.truth.theta)) < deg2rad(1.0)) {
+      ++success;
+    }
+  }
+  std::nth_element(us.begin(), us.begin() + static_cast<std::ptrdiff_t>(us.size() / 2), us.end());
+  state.counters["median_us"] = us[us.size() / 2];
+  state.counters["success"] = static_cast<double>(success) / static_cast<double>(us.size());
+  state.counters["carried"] = static_cast<double>(hyps) / static_cast<double>(us.size());
+  state.SetLabel(scene_name(static_cast<int>(state.range(0))));
+}
+
 void BM_BuildPairTable(benchmark::State& state) {
   const Scene& sc = scene(static_cast<int>(state.range(0)));
   if (!sc.ok) {
@@ -155,7 +214,8 @@ void BM_BuildPairTable(benchmark::State& state) {
 
 }  // namespace
 
-BENCHMARK(BM_Localize<RansacLocalizer>)->Name("LocalizeRansac")->DenseRange(0, 1)->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_Localize<RansacLocalizer>)->Name("LocalizeRansac")->DenseRange(0, 2)->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_TrackedStep)->Name("TrackedStep")->DenseRange(0, 2)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_Localize<ExhaustiveLocalizer>)
     ->Name("LocalizeExhaustive")
     ->DenseRange(0, 1)
