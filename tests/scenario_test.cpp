@@ -121,6 +121,7 @@ void expect_same(const Scenario& a, const Scenario& b) {
   EXPECT_EQ(a.nnql.fast_index, b.nnql.fast_index);
   const RansacDef &ra = a.localization.ransac, &rb = b.localization.ransac;
   EXPECT_EQ(a.localization.success_radius, b.localization.success_radius);
+  EXPECT_EQ(a.localization.tracking, b.localization.tracking);
   EXPECT_EQ(ra.inlier_radius, rb.inlier_radius);
   EXPECT_EQ(ra.max_pair_length, rb.max_pair_length);
   EXPECT_EQ(ra.min_pair_length, rb.min_pair_length);
@@ -263,7 +264,7 @@ TEST(Scenario, Fig5HasThePaperValues) {
 // size here. (Not proof: a field can hide in padding. The sizes are those of x86-64 Linux.)
 TEST(Scenario, ConfigStructsAreAllCovered) {
   const char* hint = " changed: update eval/scenario.cpp (its field table), docs/SCENARIOS.md and this size";
-  EXPECT_EQ(sizeof(Scenario), 624u) << "Scenario" << hint;
+  EXPECT_EQ(sizeof(Scenario), 632u) << "Scenario" << hint;
   EXPECT_EQ(sizeof(LayoutDef), 176u) << "LayoutDef" << hint;
   EXPECT_EQ(sizeof(DomainShiftDef), 32u) << "DomainShiftDef" << hint;
   EXPECT_EQ(sizeof(RobotDef), 64u) << "RobotDef" << hint;
@@ -278,7 +279,7 @@ TEST(Scenario, ConfigStructsAreAllCovered) {
   EXPECT_EQ(sizeof(PlaceClassesDef), 20u) << "PlaceClassesDef" << hint;
   EXPECT_EQ(sizeof(RrfDef), 4u) << "RrfDef" << hint;
   EXPECT_EQ(sizeof(NnqlDef), 64u) << "NnqlDef" << hint;
-  EXPECT_EQ(sizeof(LocalizationDef), 136u) << "LocalizationDef" << hint;
+  EXPECT_EQ(sizeof(LocalizationDef), 144u) << "LocalizationDef" << hint;
   EXPECT_EQ(sizeof(RansacDef), 112u) << "RansacDef" << hint;
   EXPECT_EQ(sizeof(OutputDef), 40u) << "OutputDef" << hint;
 }
