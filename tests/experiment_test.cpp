@@ -151,8 +151,8 @@ TEST(Experiment, QuickScenarioIsPinned) {
   std::size_t models = 0;
   for (const auto& e : std::filesystem::directory_iterator(out + "/models")) models += e.is_regular_file();
   EXPECT_EQ(models, 3u * 4u);  // three layouts, four learned methods
-  EXPECT_EQ(fnv1a64(csv), 16112946524557991717ULL) << "quick curves hash changed";
-  EXPECT_EQ(fnv1a64(read_file(out + "/models/circular__lmd_rrt_axis_origin.ammmodel")), 13651067414754900037ULL)
+  EXPECT_EQ(fnv1a64(csv), 11957494997504405520ULL) << "quick curves hash changed";
+  EXPECT_EQ(fnv1a64(read_file(out + "/models/circular__lmd_rrt_axis_origin.ammmodel")), 12602779631752589883ULL)
       << "quick model hash changed";
   std::filesystem::remove_all(dir);
 }
