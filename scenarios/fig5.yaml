@@ -1,6 +1,9 @@
-# Fig. 5: the paper's whole experiment, methods x the three layouts, with the paper's
-# values written out. Run it with `amm run scenarios/fig5.yaml`; docs/SCENARIOS.md
-# documents each key. The single-layout files fig5_*.yaml split it up.
+# Fig. 5: the paper's whole experiment, methods x the three layouts, in the configuration
+# that learns: `amm run scenarios/fig5.yaml --seeds 5`. Two values differ from the
+# paper's (fig5_literal.yaml keeps those), chosen on validation seeds 101-102
+# (docs/EXPERIMENTS.md): 50 place classes instead of 10,000, and at test time an action
+# without neighbours scores its mean q instead of q0. docs/SCENARIOS.md documents each
+# key; the single-layout files fig5_*.yaml split it up.
 name: fig5
 seed: 1
 layouts:
@@ -53,7 +56,7 @@ descriptor:              # local map descriptor (LMD)
   projection_rows: 64    # D
   fold: 32               # Z
 vpr:
-  classes: 10000         # K place classes
+  classes: 50            # K place classes (the paper: 10,000; see the header)
 rrf:
   top: 10                # T ranked classes in the reciprocal-rank feature
 nnql:
@@ -65,14 +68,16 @@ nnql:
   epsilon_slope: 0.1     # epsilon = 1 / (0.1 (episode + 1) + 1)
   epsilon_offset: 1.0
   epochs: 1
+  unseen: action_mean    # Q of an action with no neighbour at test time (the paper: q0)
 localization:
   success_radius: 1.0    # m: a step is localized below this position error
   dummy_maps: 2          # candidate maps besides the a-priori map (the paper's dummy environments)
-  local_radius: 20       # m: match the local-map landmarks within 2 x ORF range of the robot
-                         # (0 = the whole local map: ~3x slower on road, docs/RESULTS.md)
-# The paper's four methods (SPEC 7): RANDOM and LMD+RRT without adjustment, with the
-# axis adjusted, and with axis and origin adjusted (the proposed one).
-methods: [random, lmd_rrt_none, lmd_rrt_axis, lmd_rrt_axis_origin]
+  local_radius: 0        # the whole local map ("the latest ego-centric local map")
+  tracking: true         # verify the previous step's hypotheses first (docs/LOCALIZATION.md)
+# The paper's four methods: RANDOM and LMD+RRT without adjustment, with the axis
+# adjusted, and with axis and origin adjusted (the proposed one); then the two
+# reference policies (drawn dashed, never counted as the paper's methods).
+methods: [random, lmd_rrt_none, lmd_rrt_axis, lmd_rrt_axis_origin, forward, greedy_oracle]
 output:
   dir: ""                # "" means out/<name>
   episodes: 1            # episode figures/videos per layout and method

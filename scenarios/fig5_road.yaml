@@ -25,5 +25,9 @@ actions:
   rotations_deg: [0]
 localization:
   dummy_maps: 2          # candidate maps besides the a-priori map (the paper's dummy environments)
-  local_radius: 20       # m: match the local-map landmarks within 2 x ORF range of the robot
-methods: [random, lmd_rrt_none, lmd_rrt_axis, lmd_rrt_axis_origin]   # SPEC 7
+  local_radius: 0        # the whole local map (the paper's "latest local map")
+vpr:
+  classes: 50            # the paper: 10,000; fig5.yaml's header and docs/EXPERIMENTS.md say why
+nnql:
+  unseen: action_mean    # the paper: q0
+methods: [random, lmd_rrt_none, lmd_rrt_axis, lmd_rrt_axis_origin, forward, greedy_oracle]

@@ -12,9 +12,11 @@ domain_shift:
 episode:
   steps: 50                 # paper: 100
 vpr:
-  classes: 1000             # paper: 10000
-methods: [random, lmd_rrt_none, lmd_rrt_axis, lmd_rrt_axis_origin, lmd_code]
+  classes: 50               # as fig5.yaml (the paper: 10000)
+nnql:
+  unseen: action_mean       # as fig5.yaml (the paper: q0)
+methods: [random, lmd_rrt_none, lmd_rrt_axis, lmd_rrt_axis_origin, lmd_code, forward, greedy_oracle]
 output:
   episodes: 1               # episode figure and video per layout and method
 localization:
-  local_radius: 20          # m: match the landmarks near the robot (speed); paper scale uses the whole local map
+  local_radius: 0           # the whole local map, as at paper scale

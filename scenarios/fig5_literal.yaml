@@ -1,0 +1,81 @@
+# Fig. 5 with the paper's values as written (K = 10,000 place classes, an action without
+# neighbours scores q0): `amm run scenarios/fig5_literal.yaml --seeds 5`. fig5.yaml is
+# the configuration that learns (docs/EXPERIMENTS.md says why); docs/SCENARIOS.md
+# documents each key.
+name: fig5_literal
+seed: 1
+layouts:
+  - type: circular       # a park: poles on a circle, one per sector, jittered
+    center: [500, 500]
+    radius: 40
+    count: 100
+  - type: road           # a road: poles along x, increments r * spacing
+    start: [0, 500]
+    end_x: 1000
+    spacing: 1.0
+  - type: rectangular    # a parking lot: poles along the perimeter
+    min: [400, 400]
+    max: [600, 600]
+    spacing: 1.0
+domain_shift:
+  train_environments: 1000
+  test_environments: 100
+  train_change_fraction: 0.1
+  test_change_fraction: 0.1
+  appearance_probability: 0.5
+robot:
+  radius: 0.3
+  orf:
+    rays: 360
+    resolution_deg: 1.0
+    max_range: 10.0
+    range_noise: 0.0     # m, std dev on hit ranges
+    dropout: 0.0         # probability a ray returns nothing
+  odometry:
+    translation_noise: 0.0    # std dev per metre moved
+    rotation_noise_deg: 0.0   # std dev per move
+episode:
+  steps: 100
+  start_attempts: 10000
+actions:
+  translation_steps: [10, 20]
+  rotations_deg: [0]
+local_map:               # the agent's local map (odometry frame)
+  merge_radius: 0.25     # m: a new landmark estimate this close updates a landmark
+  cluster_gap: 0.3       # m: adjacent ray hits closer than this are one pole
+  free_resolution: 0.25  # m: free-space grid cell
+ics:                     # invariant coordinate system
+  axis_step_deg: 1.0     # candidate axis angles, 1 degree apart
+  bin_size: 1.0          # m: entropy histogram bins
+  origin_snap: 1.0       # m: Td
+descriptor:              # local map descriptor (LMD)
+  grid: 8                # 8 x 8 cells
+  cell: 1.0              # m
+  projection_rows: 64    # D
+  fold: 32               # Z
+vpr:
+  classes: 10000         # K place classes
+rrf:
+  top: 10                # T ranked classes in the reciprocal-rank feature
+nnql:
+  alpha: 0.1
+  gamma: 0.9
+  rho: 2.0               # neighbour radius (L1 on RRFs)
+  rho_insert: 0.0
+  q0: 0.0
+  epsilon_slope: 0.1     # epsilon = 1 / (0.1 (episode + 1) + 1)
+  epsilon_offset: 1.0
+  epochs: 1
+  unseen: q0             # Q of an action with no neighbour at test time: q0 (the paper's rule)
+localization:
+  success_radius: 1.0    # m: a step is localized below this position error
+  dummy_maps: 2          # candidate maps besides the a-priori map (the paper's dummy environments)
+  local_radius: 0        # the whole local map ("the latest ego-centric local map")
+  tracking: true         # verify the previous step's hypotheses first (docs/LOCALIZATION.md)
+# The paper's four methods: RANDOM and LMD+RRT without adjustment, with the axis
+# adjusted, and with axis and origin adjusted (the proposed one); then the two
+# reference policies (drawn dashed, never counted as the paper's methods).
+methods: [random, lmd_rrt_none, lmd_rrt_axis, lmd_rrt_axis_origin, forward, greedy_oracle]
+output:
+  dir: ""                # "" means out/<name>
+  episodes: 1            # episode figures/videos per layout and method
