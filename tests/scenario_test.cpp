@@ -235,22 +235,32 @@ TEST(Scenario, EveryShippedScenarioLoads) {
   }
 }
 
+// fig5_literal.yaml is the paper's values as written; fig5.yaml and the single-layout
+// files differ from it in exactly the two documented values (docs/EXPERIMENTS.md).
 TEST(Scenario, Fig5HasThePaperValues) {
-  const Scenario s = load_scenario_file((kSource / "scenarios" / "fig5.yaml").string());
+  const Scenario s = load_scenario_file((kSource / "scenarios" / "fig5_literal.yaml").string());
   Scenario expected;
-  expected.name = "fig5";
+  expected.name = "fig5_literal";
   for (LayoutType t : {LayoutType::Circular, LayoutType::Road, LayoutType::Rectangular}) {
     LayoutDef d;
     d.type = t;
     d.name = t == LayoutType::Circular ? "circular" : t == LayoutType::Road ? "road" : "rectangular";
     expected.layouts.push_back(d);
   }
-  expected.methods = {"random", "lmd_rrt_none", "lmd_rrt_axis", "lmd_rrt_axis_origin"};
+  expected.methods = {"random", "lmd_rrt_none", "lmd_rrt_axis", "lmd_rrt_axis_origin", "forward", "greedy_oracle"};
   expect_same(s, expected);  // the struct defaults are the paper's values
+  Scenario working = expected;
+  working.name = "fig5";
+  working.vpr.classes = 50;
+  working.nnql.unseen = NnqlUnseen::ActionMean;
+  expect_same(load_scenario_file((kSource / "scenarios" / "fig5.yaml").string()), working);
   for (const char* one : {"fig5_circular", "fig5_road", "fig5_rectangular"}) {
     const Scenario single = load_scenario_file((kSource / "scenarios" / (std::string(one) + ".yaml")).string());
     ASSERT_EQ(single.layouts.size(), 1u);
     EXPECT_EQ(single.methods, expected.methods);
+    EXPECT_EQ(single.vpr.classes, 50);
+    EXPECT_EQ(single.nnql.unseen, NnqlUnseen::ActionMean);
+    EXPECT_EQ(single.localization.local_radius, 0.0);
     const LayoutDef& l = single.layouts[0];
     const auto it =
         std::find_if(s.layouts.begin(), s.layouts.end(), [&](const LayoutDef& d) { return d.type == l.type; });
