@@ -40,6 +40,14 @@ find_package(box2d REQUIRED)
 find_package(yaml-cpp REQUIRED)
 find_package(CLI11 REQUIRED)
 
+# MPI: on when found (docs/SCALING.md); without it `amm` runs on one process, as always.
+find_package(MPI COMPONENTS CXX QUIET)
+option(AMM_MPI "Split runs over MPI ranks (mpirun -n N amm run ...)" ${MPI_CXX_FOUND})
+if(AMM_MPI AND NOT MPI_CXX_FOUND)
+  message(FATAL_ERROR "AMM_MPI is ON but no MPI was found (Debian: libopenmpi-dev)")
+endif()
+message(STATUS "amm: MPI ${AMM_MPI}")
+
 # Every module is a library; the include root is the repository, so headers are
 # named by module: #include "sim/world.h".
 function(amm_module name)

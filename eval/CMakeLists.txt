@@ -15,7 +15,15 @@ amm_module(eval
   ransac_localizer.cpp
   exhaustive_localizer.cpp
   localizer_cli.cpp
+  work_split.cpp
+  sweep.cpp
   ${CMAKE_CURRENT_BINARY_DIR}/builtin_scenario.cpp)
 target_link_libraries(amm_eval PUBLIC amm::agent PRIVATE yaml-cpp)
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 target_link_libraries(amm_eval PRIVATE Eigen3::Eigen)
+
+# MPI (docs/SCALING.md): the same program splits a run over the ranks of `mpirun`.
+if(AMM_MPI)
+  target_compile_definitions(amm_eval PRIVATE AMM_MPI=1)
+  target_link_libraries(amm_eval PRIVATE MPI::MPI_CXX)
+endif()

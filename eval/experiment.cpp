@@ -21,6 +21,7 @@
 #include "eval/method.h"
 #include "eval/ransac_localizer.h"
 #include "eval/step_localizer.h"
+#include "eval/work_split.h"
 
 namespace amm {
 
@@ -77,6 +78,9 @@ struct TrainedMethod {
   NnqlModel model;
   StageSeconds seconds;
   long train_steps = 0;
+  // The memory's size as trained or loaded here (a model moved between ranks reports
+  // the sizes of the one it was made from).
+  std::size_t items = 0, bytes = 0;
 };
 
 // models/<layout>__<method>__seed<S>.ammmodel: one folder holds every replicate's.
@@ -89,12 +93,16 @@ long planned_train_steps(const Scenario& s) {
   return static_cast<long>(s.domain_shift.train_environments) * s.nnql.epochs * s.episode.steps;
 }
 
-// `show_progress` false: no bars (models trained side by side share one outer bar).
-TrainedMethod obtain_model(const Scenario& s, const LayoutDef& layout, const MethodSpec& spec,
-                           const EnvironmentSet& envs, const RunOptions& options, bool show_progress = true) {
+void note_sizes(TrainedMethod& t) {
+  t.items = t.model.planner->memory().items();
+  t.bytes = t.model.planner->memory().bytes();
+}
+
+// A finished model from options' folders (models_dir first, then out_dir/models), if one
+// matches the scenario.
+std::optional<TrainedMethod> find_model(const Scenario& s, const LayoutDef& layout, const MethodSpec& spec,
+                                        const RunOptions& options) {
   const std::uint64_t hash = model_hash(s, layout, spec.name);
-  TrainedMethod out;
-  out.train_steps = planned_train_steps(s);
   std::vector<std::string> candidates;
   if (!options.models_dir.empty()) {
     candidates.push_back(model_path(options.models_dir, layout, spec.name, s.seed));
@@ -105,14 +113,26 @@ TrainedMethod obtain_model(const Scenario& s, const LayoutDef& layout, const Met
   for (const std::string& path : candidates) {
     if (!fs::exists(path)) continue;
     try {
+      TrainedMethod out;
+      out.train_steps = planned_train_steps(s);
       out.model = load_model(path, hash);
       out.seconds.reused = true;
+      note_sizes(out);
       return out;
     } catch (const ModelError& e) {
       // A stale model (another scenario) is retrained; a damaged one too, said aloud.
       std::fprintf(stderr, "amm: not reusing %s: %s\n", path.c_str(), e.what());
     }
   }
+  return std::nullopt;
+}
+
+// `show_progress` false: no bars (models trained side by side share one outer bar).
+TrainedMethod obtain_model(const Scenario& s, const LayoutDef& layout, const MethodSpec& spec,
+                           const EnvironmentSet& envs, const RunOptions& options, bool show_progress = true) {
+  if (std::optional<TrainedMethod> found = find_model(s, layout, spec, options)) return std::move(*found);
+  const std::uint64_t hash = model_hash(s, layout, spec.name);
+  TrainedMethod out;
 
   const std::uint64_t seed = layout_seed(s, layout) ^ hash_name(spec.name);
   const EpisodeSetup setup = method_setup(s, layout, spec.name);
@@ -153,6 +173,7 @@ TrainedMethod obtain_model(const Scenario& s, const LayoutDef& layout, const Met
     out.train_steps = stats.steps;
   }
   out.seconds.train = seconds_since(t0);
+  note_sizes(out);
   if (!options.out_dir.empty()) {
     fs::create_directories(options.out_dir + "/models");
     save_model(model_path(options.out_dir + "/models", layout, spec.name, s.seed), out.model, hash);
@@ -313,28 +334,34 @@ struct LayoutUnit {
   std::vector<std::unique_ptr<TrainedMethod>> trained;  // per method (null: no model)
 };
 
-// Trains (or loads) every learned model of every unit. Models are independent, so with
-// more models than threads they train side by side, one thread each; otherwise one after
-// another on all threads. Either way every byte is the same.
-void obtain_models(std::vector<LayoutUnit>& units, const RunOptions& options) {
-  struct Job {
-    std::size_t unit, method;
-  };
-  std::vector<Job> jobs;
+// A learned model of one unit.
+struct ModelJob {
+  std::size_t unit, method;
+};
+
+std::vector<ModelJob> model_jobs(std::vector<LayoutUnit>& units) {
+  std::vector<ModelJob> jobs;
   for (std::size_t u = 0; u < units.size(); ++u) {
     units[u].trained.resize(units[u].scenario.methods.size());
     for (std::size_t m = 0; m < units[u].scenario.methods.size(); ++m) {
       if (method_spec(units[u].scenario.methods[m]).learned) jobs.push_back({u, m});
     }
   }
+  return jobs;
+}
+
+// Trains (or loads) the models of `jobs`. Models are independent, so with more models
+// than threads they train side by side, one thread each; otherwise one after another on
+// all threads. Either way every byte is the same.
+void obtain_models(std::vector<LayoutUnit>& units, const std::vector<ModelJob>& jobs, const RunOptions& options) {
   const int threads = resolve_threads(options.threads);
-  const auto run = [&](const Job& j, const RunOptions& o, bool progress) {
+  const auto run = [&](const ModelJob& j, const RunOptions& o, bool progress) {
     LayoutUnit& u = units[j.unit];
     u.trained[j.method] = std::make_unique<TrainedMethod>(
         obtain_model(u.scenario, *u.layout, method_spec(u.scenario.methods[j.method]), *u.envs, o, progress));
   };
   if (static_cast<int>(jobs.size()) < 2 || threads < 2) {
-    for (const Job& j : jobs) run(j, options, true);
+    for (const ModelJob& j : jobs) run(j, options, true);
     return;
   }
   RunOptions one = options;
@@ -344,24 +371,141 @@ void obtain_models(std::vector<LayoutUnit>& units, const RunOptions& options) {
   bar.finish();
 }
 
-// The test stage of one unit: every method on every test environment.
-std::vector<MethodRun> test_unit(const LayoutUnit& u, const RunOptions& options) {
+// A model as it travels between ranks: what the stage reports of it, then its bytes.
+void encode_model(ByteWriter& w, const TrainedMethod& t, const std::string& bytes) {
+  w.u8(t.seconds.reused ? 1 : 0);
+  w.f64(t.seconds.explore);
+  w.f64(t.seconds.cluster);
+  w.f64(t.seconds.train);
+  w.u64(static_cast<std::uint64_t>(t.train_steps));
+  w.u64(t.items);
+  w.u64(t.bytes);
+  w.u64(bytes.size());
+  w.bytes(bytes);
+}
+
+// Reads one model written by encode_model(); returns its bytes, fills the rest of `t`.
+std::string_view decode_model(ByteReader& r, TrainedMethod& t) {
+  t.seconds.reused = r.u8() != 0;
+  t.seconds.explore = r.f64();
+  t.seconds.cluster = r.f64();
+  t.seconds.train = r.f64();
+  t.train_steps = static_cast<long>(r.u64());
+  t.items = r.u64();
+  t.bytes = r.u64();
+  return r.bytes(r.u64());
+}
+
+// The models of every unit on every rank of a cluster of two or more (docs/SCALING.md):
+// rank 0 loads the finished ones; the i-th model still to train is trained by rank
+// owner(i, ranks) without touching any file; rank 0 writes the new model files and sends
+// every model to every rank, which rebuilds it from its bytes.
+void obtain_models_across(Cluster& cluster, std::vector<LayoutUnit>& units, const RunOptions& options) {
+  const std::vector<ModelJob> jobs = model_jobs(units);
+  const auto spec_of = [&](const ModelJob& j) -> const MethodSpec& {
+    return method_spec(units[j.unit].scenario.methods[j.method]);
+  };
+  const auto hash_of = [&](const ModelJob& j) {
+    return model_hash(units[j.unit].scenario, *units[j.unit].layout, spec_of(j).name);
+  };
+  const std::string todo_bytes = checked_broadcast(cluster, [&] {
+    ByteWriter w;
+    for (std::size_t j = 0; j < jobs.size(); ++j) {
+      LayoutUnit& u = units[jobs[j].unit];
+      if (auto found = find_model(u.scenario, *u.layout, spec_of(jobs[j]), options)) {
+        u.trained[jobs[j].method] = std::make_unique<TrainedMethod>(std::move(*found));
+      } else {
+        w.u32(static_cast<std::uint32_t>(j));
+      }
+    }
+    return w.data();
+  });
+  ByteReader todo_reader(todo_bytes);
+  std::vector<std::size_t> todo;  // indices into jobs
+  while (todo_reader.remaining() > 0) todo.push_back(todo_reader.u32());
+  const auto share = [&](int rank) {
+    std::vector<ModelJob> out;
+    for (std::size_t i = 0; i < todo.size(); ++i) {
+      if (owner(i, cluster.size()) == rank) out.push_back(jobs[todo[i]]);
+    }
+    return out;
+  };
+
+  RunOptions bare = options;  // train only: no file is read or written here
+  bare.out_dir.clear();
+  bare.models_dir.clear();
+  const std::vector<std::string> trained = checked_gather(cluster, [&] {
+    const std::vector<ModelJob> mine = share(cluster.rank());
+    obtain_models(units, mine, bare);
+    ByteWriter w;
+    for (const ModelJob& j : mine) {
+      const TrainedMethod& t = *units[j.unit].trained[j.method];
+      encode_model(w, t, serialize_model(t.model, hash_of(j)));
+    }
+    return w.data();
+  });
+
+  const std::string all = checked_broadcast(cluster, [&] {
+    // The models trained on the other ranks, by job.
+    std::vector<std::unique_ptr<TrainedMethod>> remote(jobs.size());
+    std::vector<std::string> remote_bytes(jobs.size());
+    for (int r = 1; r < cluster.size(); ++r) {
+      ByteReader in(trained[static_cast<std::size_t>(r)]);
+      for (std::size_t i = 0; i < todo.size(); ++i) {
+        if (owner(i, cluster.size()) != r) continue;
+        remote[todo[i]] = std::make_unique<TrainedMethod>();
+        remote_bytes[todo[i]] = std::string(decode_model(in, *remote[todo[i]]));
+      }
+    }
+    ByteWriter w;
+    for (std::size_t j = 0; j < jobs.size(); ++j) {
+      const LayoutUnit& u = units[jobs[j].unit];
+      const TrainedMethod* here = u.trained[jobs[j].method].get();  // found, or trained here
+      const std::string bytes = here ? serialize_model(here->model, hash_of(jobs[j])) : remote_bytes[j];
+      encode_model(w, here ? *here : *remote[j], bytes);
+      if (!options.out_dir.empty() && !(here && here->seconds.reused)) {
+        fs::create_directories(options.out_dir + "/models");
+        write_file_atomic(model_path(options.out_dir + "/models", *u.layout, spec_of(jobs[j]).name, u.scenario.seed),
+                          bytes);
+      }
+    }
+    return w.data();
+  });
+
+  ByteReader in(all);
+  for (const ModelJob& j : jobs) {
+    LayoutUnit& u = units[j.unit];
+    auto t = std::make_unique<TrainedMethod>();
+    const std::string_view b = decode_model(in, *t);
+    if (u.trained[j.method]) continue;  // found or trained on this rank
+    t->model = deserialize_model(b, u.layout->name + "/" + spec_of(j).name, hash_of(j));
+    u.trained[j.method] = std::move(t);
+  }
+}
+
+// Empty runs of every method of one unit, for its n test episodes.
+std::vector<MethodRun> unit_runs(const LayoutUnit& u) {
+  std::vector<MethodRun> runs(u.scenario.methods.size());
+  for (std::size_t m = 0; m < runs.size(); ++m) {
+    runs[m].seed = u.scenario.seed;
+    runs[m].layout = u.layout->name;
+    runs[m].method = u.scenario.methods[m];
+    runs[m].episodes.resize(static_cast<std::size_t>(u.scenario.domain_shift.test_environments));
+  }
+  return runs;
+}
+
+// Test episodes `ks` of one unit, every method on each, into their slots of `runs`.
+void test_unit(const LayoutUnit& u, const std::vector<std::size_t>& ks, const RunOptions& options,
+               std::vector<MethodRun>& runs) {
   const Scenario& s = u.scenario;
   const LayoutDef& layout = *u.layout;
   const std::uint64_t seed = layout_seed(s, layout);
   const std::size_t methods = s.methods.size();
-  const int n = s.domain_shift.test_environments;
   const int steps = s.episode.steps;
-  std::vector<MethodRun> runs(methods);
-  for (std::size_t m = 0; m < methods; ++m) {
-    runs[m].seed = s.seed;
-    runs[m].layout = layout.name;
-    runs[m].method = s.methods[m];
-    runs[m].episodes.resize(static_cast<std::size_t>(n));
-  }
-  ProgressBar bar(layout.name + (s.seed != 0 ? " seed " + std::to_string(s.seed) : "") + " test episodes",
-                  static_cast<std::size_t>(n));
-  parallel_for(static_cast<std::size_t>(n), options.threads, [&](std::size_t k) {
+  ProgressBar bar(layout.name + (s.seed != 0 ? " seed " + std::to_string(s.seed) : "") + " test episodes", ks.size());
+  parallel_for(ks.size(), options.threads, [&](std::size_t i) {
+    const std::size_t k = ks[i];
     const Environment env = u.envs->test(static_cast<int>(k));
     const auto maps = candidate_localizers(s, *u.envs, seed, static_cast<int>(k));
     for (std::size_t m = 0; m < methods; ++m) {
@@ -375,13 +519,46 @@ std::vector<MethodRun> test_unit(const LayoutUnit& u, const RunOptions& options)
     }
   }, &bar);
   bar.finish();
-  return runs;
+}
+
+// Episodes `ks` of every method, as they travel to rank 0.
+std::string encode_episodes(const std::vector<MethodRun>& runs, const std::vector<std::size_t>& ks) {
+  ByteWriter w;
+  for (const std::size_t k : ks) {
+    for (const MethodRun& r : runs) {
+      const EpisodeOutcome& o = r.episodes[k];
+      w.i32(o.poles);
+      w.u32(static_cast<std::uint32_t>(o.detected.size()));
+      for (std::size_t t = 0; t < o.detected.size(); ++t) {
+        w.i32(o.detected[t]);
+        w.u8(o.localized[t]);
+      }
+    }
+  }
+  return w.data();
+}
+
+void decode_episodes(const std::string& bytes, const std::vector<std::size_t>& ks, std::vector<MethodRun>& runs) {
+  ByteReader in(bytes);
+  for (const std::size_t k : ks) {
+    for (MethodRun& r : runs) {
+      EpisodeOutcome& o = r.episodes[k];
+      o.poles = in.i32();
+      const std::uint32_t n = in.u32();
+      for (std::uint32_t t = 0; t < n; ++t) {
+        o.detected.push_back(in.i32());
+        o.localized.push_back(in.u8());
+      }
+    }
+  }
 }
 
 }  // namespace
 
 ExperimentResult run_experiment(const Scenario& s, const RunOptions& options) {
   const auto t_start = std::chrono::steady_clock::now();
+  LocalCluster local;
+  Cluster& cluster = options.cluster ? *options.cluster : local;
   ExperimentResult result;
   std::vector<LayoutUnit> units;
   for (int k = 0; k < s.seeds; ++k) {
@@ -395,44 +572,74 @@ ExperimentResult run_experiment(const Scenario& s, const RunOptions& options) {
     }
   }
 
-  // Test stages already finished are read first: their units need no models.
+  // Test stages already finished are read first (on rank 0, which alone keeps files):
+  // their units need no models. Every rank learns which units are still to test.
   const bool keep = !options.out_dir.empty();
   std::vector<std::optional<std::vector<MethodRun>>> finished(units.size());
-  for (std::size_t i = 0; i < units.size(); ++i) {
-    const LayoutUnit& u = units[i];
-    const std::string path = stage_path(options, *u.layout, u.scenario.seed);
-    if (!keep || !fs::exists(path)) continue;
-    std::vector<MethodRun> runs(u.scenario.methods.size());
-    for (std::size_t m = 0; m < runs.size(); ++m) {
-      runs[m].seed = u.scenario.seed;
-      runs[m].layout = u.layout->name;
-      runs[m].method = u.scenario.methods[m];
+  const std::string pending_bytes = checked_broadcast(cluster, [&] {
+    ByteWriter w;
+    for (std::size_t i = 0; i < units.size(); ++i) {
+      const LayoutUnit& u = units[i];
+      const std::string path = stage_path(options, *u.layout, u.scenario.seed);
+      if (keep && fs::exists(path)) {
+        std::vector<MethodRun> runs(u.scenario.methods.size());
+        for (std::size_t m = 0; m < runs.size(); ++m) {
+          runs[m].seed = u.scenario.seed;
+          runs[m].layout = u.layout->name;
+          runs[m].method = u.scenario.methods[m];
+        }
+        const std::string why = decode_stage(read_file(path), stage_hash(u.scenario, *u.layout),
+                                             u.scenario.domain_shift.test_environments, u.scenario.episode.steps, runs);
+        if (why.empty()) {
+          for (MethodRun& r : runs) r.seconds.reused = true;
+          finished[i] = std::move(runs);
+          continue;
+        }
+        std::fprintf(stderr, "amm: not reusing %s: %s\n", path.c_str(), why.c_str());
+      }
+      w.u32(static_cast<std::uint32_t>(i));
     }
-    const std::string why = decode_stage(read_file(path), stage_hash(u.scenario, *u.layout),
-                                         u.scenario.domain_shift.test_environments, u.scenario.episode.steps, runs);
-    if (why.empty()) {
-      for (MethodRun& r : runs) r.seconds.reused = true;
-      finished[i] = std::move(runs);
-    } else {
-      std::fprintf(stderr, "amm: not reusing %s: %s\n", path.c_str(), why.c_str());
-    }
-  }
+    return w.data();
+  });
 
   // Models of the units still to test (loaded when finished, trained otherwise).
   std::vector<LayoutUnit> pending;
   std::vector<std::size_t> pending_index;
-  for (std::size_t i = 0; i < units.size(); ++i) {
-    if (!finished[i]) {
-      pending.push_back(std::move(units[i]));
-      pending_index.push_back(i);
-    }
+  ByteReader pending_reader(pending_bytes);
+  while (pending_reader.remaining() > 0) {
+    pending_index.push_back(pending_reader.u32());
+    pending.push_back(std::move(units[pending_index.back()]));
   }
-  obtain_models(pending, options);
+  if (cluster.size() == 1) {
+    obtain_models(pending, model_jobs(pending), options);
+  } else {
+    obtain_models_across(cluster, pending, options);
+  }
 
+  // Test episodes: episode k of the p-th pending unit is the (n_0 + ... + n_{p-1} + k)-th
+  // of the run, done by its owner(); rank 0 collects each unit's and writes its stage.
+  std::size_t first_episode = 0;
   for (std::size_t p = 0; p < pending.size(); ++p) {
     LayoutUnit& u = pending[p];
     const auto t0 = std::chrono::steady_clock::now();
-    std::vector<MethodRun> runs = test_unit(u, options);
+    const std::size_t n = static_cast<std::size_t>(u.scenario.domain_shift.test_environments);
+    const auto share = [&](int rank) {
+      std::vector<std::size_t> ks;
+      for (std::size_t k = 0; k < n; ++k) {
+        if (owner(first_episode + k, cluster.size()) == rank) ks.push_back(k);
+      }
+      return ks;
+    };
+    first_episode += n;
+    std::vector<MethodRun> runs = unit_runs(u);
+    const std::vector<std::string> shards = checked_gather(cluster, [&] {
+      const std::vector<std::size_t> mine = share(cluster.rank());
+      test_unit(u, mine, options, runs);
+      return cluster.root() ? std::string() : encode_episodes(runs, mine);
+    });
+    for (int r = 1; r < static_cast<int>(shards.size()); ++r) {
+      decode_episodes(shards[static_cast<std::size_t>(r)], share(r), runs);
+    }
     const double test_seconds = seconds_since(t0);
     for (std::size_t m = 0; m < runs.size(); ++m) {
       runs[m].seconds.test = test_seconds;
@@ -441,20 +648,25 @@ ExperimentResult run_experiment(const Scenario& s, const RunOptions& options) {
         runs[m].seconds.cluster = t->seconds.cluster;
         runs[m].seconds.train = t->seconds.train;
         runs[m].seconds.reused = t->seconds.reused;
-        runs[m].model_items = t->model.planner->memory().items();
-        runs[m].model_bytes = t->model.planner->memory().bytes();
+        runs[m].model_items = t->items;
+        runs[m].model_bytes = t->bytes;
         runs[m].train_steps = t->train_steps;
       }
     }
-    if (keep) {
-      fs::create_directories(options.out_dir + "/stages");
-      write_file_atomic(stage_path(options, *u.layout, u.scenario.seed),
-                        encode_stage(stage_hash(u.scenario, *u.layout), runs));
-    }
+    checked_broadcast(cluster, [&] {
+      if (keep) {
+        fs::create_directories(options.out_dir + "/stages");
+        write_file_atomic(stage_path(options, *u.layout, u.scenario.seed),
+                          encode_stage(stage_hash(u.scenario, *u.layout), runs));
+      }
+      return std::string();
+    });
     finished[pending_index[p]] = std::move(runs);
     u.trained.clear();  // free the memories
   }
 
+  // Only rank 0 has every episode: the others return the replicate seeds alone.
+  if (!cluster.root()) return result;
   for (std::size_t i = 0; i < finished.size(); ++i) {
     for (MethodRun& r : *finished[i]) result.runs.push_back(std::move(r));
   }

@@ -1419,8 +1419,10 @@ Scenario load_scenario_text(const std::string& text, const std::string& origin,
   return load(text, origin, overrides, "quick", fs::path(origin).parent_path());
 }
 
-Scenario load_scenario_file(const std::string& path, const std::vector<std::string>& overrides) {
-  const Source src(path, overrides);
+namespace {
+
+// A whole file of at most kMaxInputBytes.
+std::string read_input_file(const std::string& path, const Source& src) {
   errno = 0;
   std::FILE* f = std::fopen(path.c_str(), "rb");
   if (!f) src.fail_file(std::string("cannot read: ") + std::strerror(errno));
@@ -1437,8 +1439,44 @@ Scenario load_scenario_file(const std::string& path, const std::vector<std::stri
   const int err = std::ferror(f) ? errno : 0;
   std::fclose(f);
   if (err) src.fail_file(std::string("cannot read: ") + std::strerror(err));
+  return text;
+}
+
+YamlNode public_node(const Node& n) {
+  YamlNode out;
+  out.kind = static_cast<YamlNode::Kind>(n.kind);
+  out.plain = n.plain;
+  out.scalar = n.scalar;
+  out.line = n.loc.line;
+  out.col = n.loc.col;
+  for (const Node& i : n.items) out.items.push_back(public_node(i));
+  for (const Node::Entry& e : n.entries) out.entries.push_back({e.key, e.key_loc.line, e.key_loc.col, public_node(e.value)});
+  return out;
+}
+
+}  // namespace
+
+Scenario load_scenario_file(const std::string& path, const std::vector<std::string>& overrides) {
+  const Source src(path, overrides);
+  const std::string text = read_input_file(path, src);
   return load(text, path, overrides, name_from_path(path), fs::path(path).parent_path());
 }
+
+const std::vector<std::string> kNoOverrides;
+
+YamlNode read_yaml_file(const std::string& path) {
+  const Source src(path, kNoOverrides);
+  return public_node(parse_yaml(read_input_file(path, src), src, -1, ""));
+}
+
+void fail_at(const std::string& origin, int line, int col, const std::string& msg) {
+  Loc loc;
+  loc.line = line;
+  loc.col = col;
+  Source(origin, kNoOverrides).fail(loc, msg);
+}
+
+std::string yaml_quoted(std::string_view s) { return in_quotes(s); }
 
 Scenario builtin_scenario(const std::vector<std::string>& overrides) {
   return load_scenario_text(builtin_scenario_text(), "<builtin>", overrides);

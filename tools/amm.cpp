@@ -3,6 +3,8 @@
 #include <cstdio>
 #include <filesystem>
 #include <iostream>
+#include <memory>
+#include <optional>
 
 #include "core/atomic_file.h"
 #include "core/cancel.h"
@@ -13,6 +15,8 @@
 #include "eval/localizer.h"
 #include "eval/localizer_cli.h"
 #include "eval/method.h"
+#include "eval/sweep.h"
+#include "eval/work_split.h"
 #include "render/experiment_figures.h"
 #include "render/image.h"
 #include "render/video.h"
@@ -119,12 +123,25 @@ int cmd_describe(const std::string& scenario, const std::string& env, const std:
   return 0;
 }
 
+// Under MPI rank 0 reads the scenario and the others get its resolved text, so only
+// rank 0 needs the file (docs/SCALING.md).
+Scenario load_shared(const std::string& path, const Common& c, Cluster& cluster) {
+  std::optional<Scenario> here;
+  const std::string text = checked_broadcast(cluster, [&] {
+    here = load(path, c);
+    return cluster.size() > 1 ? to_yaml(*here) : std::string();
+  });
+  return here ? std::move(*here) : load_scenario_text(text, "<scenario from rank 0>");
+}
+
 int cmd_run(const std::string& scenario, std::string out_dir, const std::string& models_dir, bool figures,
-            const Common& c) {
-  const Scenario s = load(scenario, c);
+            const Common& c, Cluster& cluster) {
+  const Scenario s = load_shared(scenario, c, cluster);
   if (out_dir.empty()) out_dir = s.output.dir.empty() ? "out/" + s.name : s.output.dir;
-  const RunOptions options{c.threads, out_dir, models_dir};
+  RunOptions options{c.threads, out_dir, models_dir, &cluster};
   const ExperimentResult r = run_experiment(s, options);
+  if (!cluster.root()) return 0;  // rank 0 writes every output
+  options.cluster = nullptr;
   write_outputs(out_dir, s, r);
   RunFigures fig;
   if (figures) fig = write_run_figures(out_dir, s, r, options);
@@ -137,6 +154,23 @@ int cmd_run(const std::string& scenario, std::string out_dir, const std::string&
     for (const std::string& note : fig.notes) std::fprintf(stderr, "  note: %s\n", note.c_str());
     std::fputs(results_table(r).c_str(), stderr);
   }
+  return 0;
+}
+
+int cmd_sweep(const std::string& file, std::string out_dir, const Common& c, Cluster& cluster) {
+  // Rank 0 reads and checks the sweep and its scenarios; the others get them as bytes.
+  std::optional<Sweep> here;
+  const std::string bytes = checked_broadcast(cluster, [&] {
+    here = load_sweep_file(file, c.sets);
+    return cluster.size() > 1 ? encode_sweep(*here) : std::string();
+  });
+  const Sweep sweep = here ? std::move(*here) : decode_sweep(bytes);
+  if (out_dir.empty()) out_dir = "out/" + sweep.name;
+  const RunOptions options{c.threads, "", "", &cluster};
+  const std::vector<ExperimentResult> results = run_sweep(sweep, out_dir, options, !c.quiet);
+  if (!cluster.root()) return 0;
+  write_file_atomic(out_dir + "/sweep.csv", sweep_csv(sweep, results));
+  if (!c.quiet) std::fprintf(stderr, "wrote %s/sweep.csv (%zu points)\n", out_dir.c_str(), sweep.points.size());
   return 0;
 }
 
@@ -304,6 +338,13 @@ int main(int argc, char** argv) {
   localize->add_option("--local", local_csv, "Local landmarks CSV (x,y per line, header optional)")->required();
   localize->add_option("--top", top_k, "Hypotheses to print")->check(CLI::Range(1, 1000))->capture_default_str();
 
+  std::string sweep_file, sweep_out, sweep_seeds;
+  auto* sweep = app.add_subcommand("sweep", "Run every point of a sweep file (a base scenario and --set overrides); writes sweep.csv");
+  sweep->add_option("sweep", sweep_file, "Sweep file (docs/SWEEPS.md)")->required();
+  sweep->add_option("--out", sweep_out, "Output folder (default: out/<sweep name>); point K runs in OUT/pointK");
+  sweep->add_option("--seeds", sweep_seeds, "Replicates of every point (the same as --set seeds=N)");
+  add_common(sweep, common);
+
   BenchOptions bench_options;
   auto* bench = app.add_subcommand("bench", "Measure the simulator against its baselines (same run)");
   bench->add_option("--scans", bench_options.scans, "Scans per layout and implementation")
@@ -326,6 +367,10 @@ int main(int argc, char** argv) {
 
   install_interrupt_handler();
   if (common.quiet) set_progress_mode(ProgressMode::Off);
+  // Under mpirun or srun the run and sweep commands split their work over the ranks.
+  std::unique_ptr<Cluster> cluster =
+      (*run || *sweep) ? make_cluster(argc, argv) : std::unique_ptr<Cluster>(std::make_unique<LocalCluster>());
+  if (!cluster->root()) set_progress_mode(ProgressMode::Off);  // rank 0 speaks for the run
   try {
     if (*validate) return cmd_validate(validate_files, common);
     if (*poles) return cmd_poles(scenario, env, layout, common);
@@ -333,21 +378,34 @@ int main(int argc, char** argv) {
     if (*describe) return cmd_describe(scenario, env, pose, layout, ics, common);
     if (*run) {
       if (!seeds.empty()) common.sets.push_back("seeds=" + seeds);
-      return cmd_run(scenario, out_dir, models_dir, !no_figures, common);
+      return cmd_run(scenario, out_dir, models_dir, !no_figures, common, *cluster);
+    }
+    if (*sweep) {
+      if (!sweep_seeds.empty()) common.sets.push_back("seeds=" + sweep_seeds);
+      return cmd_sweep(sweep_file, sweep_out, common, *cluster);
     }
     if (*render) return cmd_render(scenario, layout, render_args, common);
     if (*train) return cmd_train(scenario, method, model_out, layout, common);
     if (*localize) return run_localize(map_csv, local_csv, top_k, std::cout);
     if (*bench) return run_bench(bench_options);
   } catch (const Cancelled&) {
-    std::cerr << "amm: interrupted; finished outputs were kept, nothing partial was written\n";
+    if (cluster->root()) std::cerr << "amm: interrupted; finished outputs were kept, nothing partial was written\n";
     return 130;
+  } catch (const RankFailed& e) {
+    // Every rank stops together; rank 0 prints the failing rank's message.
+    if (cluster->root()) std::cerr << "amm: " << (e.input ? "" : "error: ") << e.what() << "\n";
+    return e.input ? 2 : 1;
   } catch (const std::exception& e) {
     // Bad usage or input: exit 2 with the message; anything else is our failure: 1.
     const bool input = dynamic_cast<const ScenarioError*>(&e) || dynamic_cast<const UsageError*>(&e) ||
                        dynamic_cast<const LayoutError*>(&e) || dynamic_cast<const LocalizeError*>(&e) ||
                        dynamic_cast<const ModelError*>(&e) || dynamic_cast<const EpisodeError*>(&e) ||
                        dynamic_cast<const IoError*>(&e) || dynamic_cast<const VprError*>(&e);
+    if (!cluster->root()) {
+      // Not a failure the ranks settled together: end them all.
+      std::cerr << "amm: rank " << cluster->rank() << ": " << e.what() << "\n";
+      cluster->abort(input ? 2 : 1);
+    }
     std::cerr << "amm: " << (input || dynamic_cast<const RenderError*>(&e) ? "" : "error: ") << e.what() << "\n";
     return input ? 2 : 1;
   }
