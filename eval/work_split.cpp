@@ -75,7 +75,13 @@ void settle(Cluster& cluster, const std::string& verdict_at_root, const Attempt&
 }  // namespace
 
 std::vector<std::string> checked_gather(Cluster& cluster, const std::function<std::string()>& work) {
-  const Attempt mine = attempt(work);
+  // Test hook (tests/mpi/mpi_test.sh): the rank named by AMM_FAIL_RANK fails its first
+  // gathered phase, as a rank that ran out of memory would.
+  const char* fail_rank = cluster.size() > 1 ? std::getenv("AMM_FAIL_RANK") : nullptr;
+  const bool inject = fail_rank && std::atoi(fail_rank) == cluster.rank();
+  const Attempt mine = attempt(inject ? std::function<std::string()>([]() -> std::string {
+    throw std::runtime_error("injected failure (AMM_FAIL_RANK)");
+  }) : work);
   std::vector<std::string> records = cluster.gather(mine.record);
   std::string verdict;
   for (std::size_t r = 0; r < records.size() && verdict.empty(); ++r) {

@@ -26,3 +26,17 @@ amm_test(experiment_test SOURCES experiment_test.cpp cli_test.cpp LIBS amm::eval
 amm_test(localizer_test SOURCES localizer_test.cpp LIBS amm::eval)
 amm_test(vpr_test SOURCES vpr_test.cpp LIBS amm::vpr)
 amm_test(render_test SOURCES render_test.cpp LIBS amm::render)
+
+# MPI: `mpirun -n N amm run` and `amm sweep` against one process, byte for byte, and a
+# failing rank (docs/SCALING.md). Not under the sanitizers: Open MPI's own allocations
+# at init and finalize are reported as leaks there, and the MPI code path is the same.
+find_program(MPIRUN_PROGRAM NAMES mpirun mpiexec)
+if(AMM_MPI AND MPIRUN_PROGRAM AND NOT AMM_SANITIZE)
+  foreach(mode IN ITEMS "run;2" "run;3" "sweep;2" "fail;3" "interrupt;2")
+    list(GET mode 0 m)
+    list(GET mode 1 n)
+    add_test(NAME mpi.${m}.${n}
+             COMMAND ${PROJECT_SOURCE_DIR}/tests/mpi/mpi_test.sh $<TARGET_FILE:amm> ${MPIRUN_PROGRAM} ${m} ${n})
+    set_tests_properties(mpi.${m}.${n} PROPERTIES TIMEOUT 600 LABELS mpi)
+  endforeach()
+endif()
