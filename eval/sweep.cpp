@@ -178,9 +178,7 @@ Sweep load_sweep_file(const std::string& path, const std::vector<std::string>& e
     }
   }
   for (std::size_t i = 0; i < wanted.size(); ++i) {
-    std::vector<std::string> own = common;
-    own.insert(own.end(), wanted[i].first.begin(), wanted[i].first.end());
-    sweep.points.push_back({own, loads(wanted[i].first, *wanted[i].second, "point " + std::to_string(i))});
+    sweep.points.push_back({wanted[i].first, loads(wanted[i].first, *wanted[i].second, "point " + std::to_string(i))});
   }
   return sweep;
 }

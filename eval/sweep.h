@@ -18,7 +18,7 @@
 namespace amm {
 
 struct SweepPoint {
-  std::vector<std::string> overrides;  // the point's own (the sweep's `set` first)
+  std::vector<std::string> overrides;  // the point's own (the sweep's `set` applies to every point)
   Scenario scenario;
 };
 
