@@ -31,7 +31,8 @@ struct SweepFiles : ::testing::Test {
     try {
       load_sweep_file(path);
     } catch (const ScenarioError& e) {
-      return std::string(e.what()).substr(path.size());
+      const std::string what = e.what();
+      return what.rfind(path, 0) == 0 ? what.substr(path.size()) : what;
     }
     return "no error";
   }
