@@ -96,6 +96,14 @@ TEST_F(SweepFiles, ErrorsNameLineAndColumn) {
   EXPECT_NE(error("scenario: bad.yaml\npoints: [seed=1]\n").find("bad.yaml:2:18: expected an integer"), std::string::npos);
 }
 
+TEST(Sweeps, TheShippedExampleLoads) {
+  const Sweep s = load_sweep_file(std::string(AMM_SOURCE_DIR) + "/scenarios/sweeps/example.yaml");
+  EXPECT_EQ(s.name, "sweep_example");
+  ASSERT_EQ(s.points.size(), 4u);
+  EXPECT_EQ(s.points[3].overrides, (std::vector<std::string>{"nnql.epochs=3", "localization.dummy_maps=2"}));
+  EXPECT_EQ(s.points[3].scenario.seeds, 2);
+}
+
 TEST(WorkSplit, OwnerIsRoundRobin) {
   EXPECT_EQ(owner(0, 1), 0);
   EXPECT_EQ(owner(5, 1), 0);

@@ -1,11 +1,11 @@
 # A small sweep (docs/SWEEPS.md): the quick scenario's circular layout, reduced, at every
 # combination of two Q-learning epoch counts and two numbers of dummy maps.
-#   amm sweep scenarios/sweep_example.yaml --out out/sweep_example
-#   mpirun -n 2 amm sweep scenarios/sweep_example.yaml --out out/sweep_example --threads 1
+#   amm sweep scenarios/sweeps/example.yaml --out out/sweep_example
+#   mpirun -n 2 amm sweep scenarios/sweeps/example.yaml --out out/sweep_example --threads 1
 # writes out/sweep_example/sweep.csv (a row per point, layout and method, with 95 %
 # intervals) and each point's own run folder, out/sweep_example/pointK/.
 name: sweep_example
-scenario: quick.yaml
+scenario: ../quick.yaml
 set:
   - layouts=[circular]
   - domain_shift.train_environments=40
