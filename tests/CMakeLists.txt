@@ -28,8 +28,8 @@ amm_test(vpr_test SOURCES vpr_test.cpp LIBS amm::vpr)
 amm_test(render_test SOURCES render_test.cpp LIBS amm::render)
 
 # MPI: `mpirun -n N amm run` and `amm sweep` against one process, byte for byte, and a
-# failing rank (docs/SCALING.md). Not under the sanitizers: Open MPI's own allocations
-# at init and finalize are reported as leaks there, and the MPI code path is the same.
+# failing rank (docs/SCALING.md). Not under the sanitizers: Open MPI is not built with
+# them and LeakSanitizer reports its internal allocations (docs/SCALING.md, "Tests").
 find_program(MPIRUN_PROGRAM NAMES mpirun mpiexec)
 if(AMM_MPI AND MPIRUN_PROGRAM AND NOT AMM_SANITIZE)
   foreach(mode IN ITEMS "run;2" "run;3" "sweep;2" "fail;3" "interrupt;2")
