@@ -82,10 +82,15 @@ case "$mode" in
       { cat "$work/err4"; fail "sweep message"; }
     ;;
   interrupt)
-    setsid "${mpi[@]}" -n 2 "$amm" run "$here/tiny.yaml" --seeds 2 --out "$work/int" --threads 1 --quiet \
-      --no-figures 2> "$work/err" &
+    long=(--set domain_shift.test_environments=60)  # units long enough to be interrupted
+    setsid "${mpi[@]}" -n 2 "$amm" run "$here/tiny.yaml" "${long[@]}" --seeds 2 --out "$work/int" --threads 1 \
+      --quiet --no-figures 2> "$work/err" &
     pid=$!
-    sleep 3
+    # Interrupt once the first unit's stage is written (three units remain).
+    for _ in $(seq 1200); do
+      compgen -G "$work/int/stages/*.test.csv" > /dev/null && break
+      sleep 0.1
+    done
     kill -INT -- "-$pid"  # Ctrl-C: the foreground process group (mpirun; its ranks have their own)
     wait "$pid"
     status=$?
@@ -93,9 +98,11 @@ case "$mode" in
     # (it cannot forward one), srun passes the 130 on (docs/SCALING.md).
     [ "$status" -eq 130 ] || [ "$status" -eq 1 ] || { cat "$work/err"; fail "Ctrl-C: exit status $status"; }
     grep -q '^amm: interrupted' "$work/err" || { cat "$work/err"; fail "Ctrl-C: rank 0 was not interrupted"; }
-    "${mpi[@]}" -n 2 "$amm" run "$here/tiny.yaml" --seeds 2 --out "$work/int" --threads 1 --quiet --no-figures ||
-      fail "resume after Ctrl-C"
-    "$amm" run "$here/tiny.yaml" --seeds 2 --out "$work/one" --threads 2 --quiet --no-figures || fail "one-process run"
+    [ -n "$(ls "$work/int/stages")" ] && [ ! -f "$work/int/summary.json" ] || fail "Ctrl-C: expected a half-finished run"
+    "${mpi[@]}" -n 2 "$amm" run "$here/tiny.yaml" "${long[@]}" --seeds 2 --out "$work/int" --threads 1 --quiet \
+      --no-figures || fail "resume after Ctrl-C"
+    "$amm" run "$here/tiny.yaml" "${long[@]}" --seeds 2 --out "$work/one" --threads 2 --quiet --no-figures ||
+      fail "one-process run"
     same_outputs "$work/one" "$work/int"
     ;;
   *) fail "unknown mode $mode" ;;
