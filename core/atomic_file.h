@@ -1,11 +1,21 @@
-// Outputs that are never half-written.
+// Outputs that are never half-written, inputs that are never unbounded.
 //
 // Promise: write_file_atomic() writes to "<path>.tmp-<pid>" in the same directory and
 // renames it over `path` only when everything was written and flushed; on any failure
 // the temporary file is removed and an amm::IoError is thrown. A reader never sees a
-// partial file under the final name.
+// partial file under the final name. Only a regular file or a new path is replaced; a
+// symlink is followed (its target is replaced, the link stays); a character device or
+// FIFO (/dev/null, /dev/stdout, a pipe with a reader) is written through, never
+// replaced; anything else (a directory, a socket, a block device, a FIFO without a
+// reader) is refused with IoError. The temporary file is removed even when a second
+// Ctrl-C ends the program (core/cancel.h).
+//
+// read_file() reads only regular files (symlinks followed) of at most `max_bytes`
+// bytes; a device, FIFO, directory or larger file is an IoError naming the file
+// (docs/RELIABILITY.md lists the caps per file type).
 #pragma once
 
+#include <cstddef>
 #include <stdexcept>
 #include <string>
 #include <string_view>
@@ -16,8 +26,26 @@ struct IoError : std::runtime_error {
   using std::runtime_error::runtime_error;
 };
 
+// Caps on what the readers accept (docs/RELIABILITY.md).
+inline constexpr std::size_t kMaxReadBytes = std::size_t{1} << 30;      // default: 1 GiB
+inline constexpr std::size_t kMaxPoleCsvBytes = std::size_t{256} << 20;  // pole/map CSV: 256 MiB
+inline constexpr std::size_t kMaxModelBytes = std::size_t{4} << 30;     // model files: 4 GiB
+
 void write_file_atomic(const std::string& path, std::string_view content);
-// Reads a whole file; throws IoError naming the file when it cannot be read.
-std::string read_file(const std::string& path);
+// Reads a whole file; throws IoError naming the file when it cannot be read, is not a
+// regular file or is larger than max_bytes.
+std::string read_file(const std::string& path, std::size_t max_bytes = kMaxReadBytes);
+
+// How an output path will be written.
+enum class OutputKind {
+  Replace,       // a regular file or a new path: written atomically
+  WriteThrough,  // a character device or FIFO: written in place
+};
+// Checks that `path` can be an output before any work is done: its folder exists (or
+// can be created when create_dirs) and is a folder, and the path is a new path, a
+// regular file, or (when allow_devices) a character device or FIFO. Symlinks are
+// followed. Returns the path to write (the symlink's target) through `target` when
+// given. Throws IoError naming the path otherwise.
+OutputKind check_output_path(const std::string& path, bool allow_devices = true, std::string* target = nullptr);
 
 }  // namespace amm

@@ -67,6 +67,11 @@ constexpr std::size_t kMaxRotations = 360;
 constexpr double kMaxActions = 100000;
 constexpr double kMinBytesPerCsvPole = 4;  // "x,y\n": upper bound on a CSV's poles
 constexpr double kMaxTrainingSteps = 1e8;  // learned methods: each step may add a memory item
+// Work budgets (docs/SCENARIOS.md, "Size limits"; docs/RELIABILITY.md).
+constexpr double kMaxFreeSamplesPerScan = 1e7;  // rays * max_range / free_resolution
+constexpr double kMaxRunSteps = 1e8;            // episode steps of a whole run
+constexpr double kMaxRunFreeSamples = 1e12;     // free-space samples of a whole run
+constexpr double kMaxCsvBytes = 256.0 * 1024 * 1024;  // a file layout (core/atomic_file.h)
 
 // ----------------------------------------------------------------------------------
 // Text helpers.
@@ -1094,6 +1099,14 @@ std::string resolve_layout_file(const MapReader& m) {
   abs = abs.lexically_normal();
   const std::string shown = in_quotes(abs.string());
   if (fs::is_directory(abs, ec)) m.fail(n.loc, "cannot read layout file " + shown + ": " + std::strerror(EISDIR));
+  const fs::file_status st = fs::status(abs, ec);  // symlinks followed
+  if (!ec && fs::exists(st) && !fs::is_regular_file(st))
+    m.fail(n.loc, "cannot read layout file " + shown + ": not a regular file (a device, FIFO or socket)");
+  if (!ec && fs::is_regular_file(st)) {
+    const auto bytes = fs::file_size(abs, ec);
+    if (!ec && static_cast<double>(bytes) > kMaxCsvBytes)
+      m.fail(n.loc, "layout file " + shown + " is larger than " + format_number(kMaxCsvBytes) + " bytes");
+  }
   errno = 0;
   std::FILE* f = std::fopen(abs.c_str(), "rb");
   if (!f) m.fail(n.loc, "cannot read layout file " + shown + ": " + std::strerror(errno));

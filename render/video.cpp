@@ -8,6 +8,7 @@
 #include <system_error>
 
 #include "core/atomic_file.h"
+#include "core/cancel.h"
 
 namespace amm {
 
@@ -18,6 +19,7 @@ std::vector<VideoCodec> default_video_codecs() { return {{"mp4v", "mp4"}, {"avc1
 struct VideoWriter::Impl {
   cv::VideoWriter writer;
   std::string tmp, final_path, fourcc;
+  std::unique_ptr<TempFileGuard> guard;  // a second Ctrl-C removes the temporary file
   bool fallback = false;
   std::vector<std::string> failed;
   int w = 0, h = 0, frames = 0;
@@ -50,7 +52,14 @@ VideoWriter::VideoWriter(const std::string& path, int width, int height, double 
     if (c.fourcc.size() != 4) throw RenderError("video " + path + ": codec '" + c.fourcc + "' is not four characters");
     fs::path final_path = base;
     final_path.replace_extension(c.extension);
-    fs::path tmp = base.parent_path() / (base.stem().string() + ".tmp-" + std::to_string(::getpid()) + "." + c.extension);
+    // Only a regular file or a new path is replaced (a symlink: its target); a device
+    // or FIFO is refused, since the encoder writes a temporary file that is renamed.
+    std::string target;
+    check_output_path(final_path.string(), false, &target);  // IoError: bad input (exit 2)
+    final_path = target;
+    const fs::path tmp = final_path.parent_path() /
+                         (final_path.stem().string() + ".tmp-" + std::to_string(::getpid()) + "." + c.extension);
+    m.guard = std::make_unique<TempFileGuard>(tmp.string());
     const int cc = cv::VideoWriter::fourcc(c.fourcc[0], c.fourcc[1], c.fourcc[2], c.fourcc[3]);
     // The default back-end (FFmpeg when OpenCV has it); for Motion-JPEG also OpenCV's own
     // encoder, which needs no external library.
@@ -73,6 +82,7 @@ VideoWriter::VideoWriter(const std::string& path, int width, int height, double 
       m.fallback = i > 0;
       return;
     }
+    m.guard.reset();
     m.failed.push_back(c.fourcc + "/." + c.extension);
   }
   std::string tried;
@@ -143,7 +153,10 @@ VideoResult write_episode_video(const std::string& path, const EpisodeFigureInpu
     canvas = own.get();
   }
   VideoWriter writer(path, size, size, def.fps, def.codecs);
-  for (int t = 0; t < static_cast<int>(input.poses.size()); ++t) writer.write(render_episode_frame(*canvas, input, t, fd));
+  for (int t = 0; t < static_cast<int>(input.poses.size()); ++t) {
+    throw_if_cancelled();  // the writer's destructor removes the temporary file
+    writer.write(render_episode_frame(*canvas, input, t, fd));
+  }
   return writer.finish();
 }
 

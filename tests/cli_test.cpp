@@ -1,15 +1,30 @@
 // End-to-end tests of the `amm` program (the binary is passed in AMM_BIN by CTest).
 #include <gtest/gtest.h>
 
-#include <cstdio>
-#include <cstdlib>
-#include <filesystem>
-#include <fstream>
+#include <sys/stat.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <chrono>
+#include <cmath>
+#include <csignal>
+#include <cstdio>
+#include <cstdlib>
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+#include <thread>
+
+#include "agent/local_map.h"
+#include "agent/model.h"
 #include "core/atomic_file.h"
+#include "core/binary_io.h"
+#include "core/cancel.h"
 #include "core/text.h"
+#include "eval/experiment.h"
+#include "eval/method.h"
+#include "eval/scenario.h"
+#include "sim/layout.h"
 
 namespace fs = std::filesystem;
 
@@ -61,6 +76,48 @@ class Cli : public ::testing::Test {
   std::string scenario_;
 };
 
+// The amm program started in the background (stdout to /dev/null, stderr to the test's
+// file), for tests that send it signals.
+pid_t spawn(const std::string& args) {
+  const std::string cmd = "exec " + std::string(std::getenv("AMM_BIN")) + " " + args + " >/dev/null 2>" + stderr_path();
+  const pid_t pid = fork();
+  if (pid == 0) {
+    execl("/bin/sh", "sh", "-c", cmd.c_str(), static_cast<char*>(nullptr));
+    _exit(127);
+  }
+  return pid;
+}
+
+// Exit status of `pid` within `seconds` (-1: killed by a signal, -2: still running, so killed).
+int wait_exit(pid_t pid, double seconds) {
+  const auto end = std::chrono::steady_clock::now() + std::chrono::duration<double>(seconds);
+  int status = 0;
+  while (std::chrono::steady_clock::now() < end) {
+    if (waitpid(pid, &status, WNOHANG) == pid) return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  }
+  kill(pid, SIGKILL);
+  waitpid(pid, &status, 0);
+  return -2;
+}
+
+// Waits until `pid` catches SIGINT (its handler is installed), at most `seconds`.
+bool catches_sigint(pid_t pid, double seconds) {
+  const auto end = std::chrono::steady_clock::now() + std::chrono::duration<double>(seconds);
+  while (std::chrono::steady_clock::now() < end) {
+    std::ifstream in("/proc/" + std::to_string(pid) + "/status");
+    std::string line;
+    while (std::getline(in, line)) {
+      if (line.rfind("SigCgt:", 0) == 0 && (std::stoull(line.substr(7), nullptr, 16) & (1ULL << (SIGINT - 1))))
+        return true;
+    }
+    std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  }
+  return false;
+}
+
+bool is_fifo_path(const fs::path& p) { return fs::is_fifo(fs::symlink_status(p)); }
+
 std::vector<std::string> lines(const std::string& s) {
   std::vector<std::string> out;
   for (auto v : amm::split(s, '\n')) {
@@ -68,6 +125,9 @@ std::vector<std::string> lines(const std::string& s) {
   }
   return out;
 }
+
+// The hardening tests (docs/RELIABILITY.md): one per defect class.
+using Hardening = Cli;
 
 }  // namespace
 
@@ -235,3 +295,87 @@ TEST_F(Cli, RenderWritesAFigureAndAVideo) {
   EXPECT_EQ(run("render " + scenario_ + " --episode train:1 --png " + png).code, 2);
   EXPECT_EQ(run("render " + scenario_ + " --episode test:1").code, 2);  // nothing to write
 }
+
+// ------------------------------------------------------------------------------------
+// Hardening (docs/RELIABILITY.md): every input bounded, every output safe, every file
+// checked, Ctrl-C everywhere. One test per defect class.
+
+namespace {
+
+std::string one_err() {
+  const std::string err = last_stderr();
+  return err;
+}
+
+void expect_one_line(const std::string& err, const std::string& what) {
+  EXPECT_EQ(std::count(err.begin(), err.end(), '\n'), 1) << what << ": " << err;
+}
+
+// Rewrites a model file's scenario hash (bytes 12..19), optionally patches bytes, and
+// recomputes the checksum: a file whose envelope is valid and whose contents are not.
+void forge_model(const std::string& path, std::uint64_t hash, std::size_t at = 0, const std::string& patch = "") {
+  std::string b = amm::read_file(path);
+  for (int i = 0; i < 8; ++i) b[12 + i] = static_cast<char>((hash >> (8 * i)) & 0xff);
+  if (!patch.empty()) b.replace(at, patch.size(), patch);
+  const std::uint64_t sum = amm::fnv1a64(std::string_view(b).substr(0, b.size() - 8));
+  for (int i = 0; i < 8; ++i) b[b.size() - 8 + i] = static_cast<char>((sum >> (8 * i)) & 0xff);
+  std::ofstream(path, std::ios::binary | std::ios::trunc) << b;
+}
+
+}  // namespace
+
+TEST_F(Hardening, UnboundedReadsAreRefused) {
+  // A file layout that is a device: refused by validate (it said ok) and by the reader.
+  const std::string yaml = (dir_ / "dev.yaml").string();
+  std::ofstream(yaml) << "layouts: [{type: file, path: /dev/zero}]\n";
+  EXPECT_EQ(run("validate " + yaml).code, 2);
+  EXPECT_NE(one_err().find("not a regular file"), std::string::npos) << one_err();
+  EXPECT_THROW(amm::read_file("/dev/zero"), amm::IoError);
+  // A FIFO without a writer: refused at once, not waited on.
+  const fs::path fifo = dir_ / "fifo";
+  ASSERT_EQ(mkfifo(fifo.c_str(), 0600), 0);
+  EXPECT_THROW(amm::read_file(fifo.string()), amm::IoError);
+  EXPECT_THROW(amm::load_model(fifo.string(), 0), amm::ModelError);
+  EXPECT_THROW(amm::read_pole_csv(fifo.string()), amm::LayoutError);
+  EXPECT_EQ(run("localize --map " + fifo.string() + " --local " + fifo.string()).code, 2);
+  // Caps by type.
+  const std::string big = (dir_ / "big.csv").string();
+  std::ofstream(big) << std::string(4096, '#') << "\n1,2\n";
+  EXPECT_EQ(amm::read_file(big).size(), 4101u);
+  EXPECT_THROW(amm::read_file(big, 4096), amm::IoError);
+  EXPECT_EQ(amm::read_file(big, 4101).size(), 4101u);
+}
+
+TEST_F(Hardening, SpecialFilesAreNotReplaced) {
+  // A FIFO without a reader: an error, and it stays a FIFO (it was renamed over).
+  const fs::path fifo = dir_ / "out.fifo";
+  ASSERT_EQ(mkfifo(fifo.c_str(), 0600), 0);
+  EXPECT_THROW(amm::write_file_atomic(fifo.string(), "x"), amm::IoError);
+  EXPECT_TRUE(is_fifo_path(fifo));
+  // A symlink to a character device: written through; the link and the device stay.
+  const fs::path dev_link = dir_ / "null.png";
+  fs::create_symlink("/dev/null", dev_link);
+  amm::write_file_atomic(dev_link.string(), "png bytes");
+  EXPECT_TRUE(fs::is_symlink(fs::symlink_status(dev_link)));
+  EXPECT_TRUE(fs::is_character_file("/dev/null"));
+  // A symlink to a regular file: the target is replaced, the link stays a link.
+  const fs::path target = dir_ / "target.txt", link = dir_ / "link.txt";
+  std::ofstream(target) << "old";
+  fs::create_symlink(target, link);
+  amm::write_file_atomic(link.string(), "new");
+  EXPECT_TRUE(fs::is_symlink(fs::symlink_status(link)));
+  EXPECT_EQ(amm::read_file(target.string()), "new");
+  // A folder is refused; nothing is left behind.
+  EXPECT_THROW(amm::write_file_atomic(dir_.string(), "x"), amm::IoError);
+  for (const auto& e : fs::directory_iterator(dir_)) EXPECT_EQ(e.path().string().find(".tmp-"), std::string::npos);
+  // The CLI refuses a FIFO as a figure before it replays anything, and a video over a
+  // device (the encoder's temporary file would be renamed over it).
+  EXPECT_EQ(run("render " + scenario_ + " --method random --png " + fifo.string()).code, 2);
+  EXPECT_TRUE(is_fifo_path(fifo));
+  const fs::path vlink = dir_ / "v.mp4";
+  fs::create_symlink("/dev/null", vlink);
+  EXPECT_EQ(run("render " + scenario_ + " --method random --video " + vlink.string()).code, 2);
+  EXPECT_TRUE(fs::is_symlink(fs::symlink_status(vlink)));
+  EXPECT_TRUE(fs::is_character_file("/dev/null"));
+}
+
