@@ -49,10 +49,20 @@ void LocalMap::clear() {
   free_.clear();
 }
 
+namespace {
+// floor(v) as an integer, saturated to +-2^40 (and NaN to -2^40): a merge cell index
+// never overflows, whatever the odometry drifted to.
+std::int64_t merge_cell(double v) {
+  constexpr double kLimit = 1099511627776.0;  // 2^40
+  v = v >= -kLimit ? v : -kLimit;
+  v = v <= kLimit ? v : kLimit;
+  return static_cast<std::int64_t>(std::floor(v));
+}
+}  // namespace
+
 std::int64_t LocalMap::cell_key(Vec2 p) const {
-  const auto cx = static_cast<std::int64_t>(std::floor(p.x / def_.merge_radius));
-  const auto cy = static_cast<std::int64_t>(std::floor(p.y / def_.merge_radius));
-  return (cx << 32) ^ (cy & 0xffffffff);
+  const std::int64_t cx = merge_cell(p.x / def_.merge_radius), cy = merge_cell(p.y / def_.merge_radius);
+  return static_cast<std::int64_t>((static_cast<std::uint64_t>(cx) << 32) ^ (static_cast<std::uint64_t>(cy) & 0xffffffff));
 }
 
 int LocalMap::nearest(Vec2 p) const {
@@ -70,13 +80,13 @@ int LocalMap::nearest(Vec2 p) const {
 
 void LocalMap::add_estimate(Vec2 p, int hits) {
   // The merge partner is the nearest landmark within merge_radius: search the 3x3 cells.
-  const auto cx = static_cast<std::int64_t>(std::floor(p.x / def_.merge_radius));
-  const auto cy = static_cast<std::int64_t>(std::floor(p.y / def_.merge_radius));
+  const std::int64_t cx = merge_cell(p.x / def_.merge_radius), cy = merge_cell(p.y / def_.merge_radius);
   int best = -1;
   double best_d = def_.merge_radius * def_.merge_radius;
   for (std::int64_t dx = -1; dx <= 1; ++dx) {
     for (std::int64_t dy = -1; dy <= 1; ++dy) {
-      const auto it = by_cell_.find(((cx + dx) << 32) ^ ((cy + dy) & 0xffffffff));
+      const auto it = by_cell_.find(static_cast<std::int64_t>((static_cast<std::uint64_t>(cx + dx) << 32) ^
+                                                              (static_cast<std::uint64_t>(cy + dy) & 0xffffffff)));
       if (it == by_cell_.end()) continue;
       for (const int id : it->second) {
         const double d = (landmarks_[static_cast<std::size_t>(id)].pos - p).norm2();

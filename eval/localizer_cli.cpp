@@ -2,7 +2,9 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
 #include <ostream>
+#include <unordered_map>
 
 #include "core/rng.h"
 #include "core/text.h"
@@ -13,6 +15,48 @@
 namespace amm {
 
 namespace {
+
+// Pairs of points closer than `reach`, counted through a hash grid of `reach` cells;
+// the count stops just past `limit` (so the work is bounded by the budget, not by n^2).
+std::size_t count_pairs(const std::vector<Vec2>& pts, double reach, std::size_t limit) {
+  std::unordered_map<std::uint64_t, std::vector<int>> cells;
+  const auto cell = [&](Vec2 p) {
+    return std::pair<std::int64_t, std::int64_t>(static_cast<std::int64_t>(std::floor(p.x / reach)),
+                                                 static_cast<std::int64_t>(std::floor(p.y / reach)));
+  };
+  const auto key = [](std::int64_t cx, std::int64_t cy) {
+    return (static_cast<std::uint64_t>(cx) << 32) ^ (static_cast<std::uint64_t>(cy) & 0xffffffffULL);
+  };
+  for (std::size_t i = 0; i < pts.size(); ++i) {
+    const auto [cx, cy] = cell(pts[i]);
+    cells[key(cx, cy)].push_back(static_cast<int>(i));
+  }
+  std::size_t n = 0;
+  const double r2 = reach * reach;
+  for (std::size_t i = 0; i < pts.size(); ++i) {
+    const auto [cx, cy] = cell(pts[i]);
+    for (std::int64_t dx = -1; dx <= 1; ++dx) {
+      for (std::int64_t dy = -1; dy <= 1; ++dy) {
+        const auto it = cells.find(key(cx + dx, cy + dy));
+        if (it == cells.end()) continue;
+        for (const int j : it->second) {
+          if (static_cast<std::size_t>(j) > i && (pts[static_cast<std::size_t>(j)] - pts[i]).norm2() <= r2 && ++n > limit)
+            return n;
+        }
+      }
+    }
+  }
+  return n;
+}
+
+void check_pairs(const std::vector<Vec2>& pts, double reach, std::size_t limit, const std::string& file,
+                 const char* what) {
+  if (count_pairs(pts, reach, limit) > limit) {
+    throw LocalizeError(one_line(file, 400) + ": the " + what + " has more than " + std::to_string(limit) +
+                        " landmark pairs within " + format_fixed(reach, 2) +
+                        " m of each other, the budget of amm localize (docs/RELIABILITY.md); use a sparser file");
+  }
+}
 
 // Degrees in (-180, 180] after rounding to 6 decimals.
 std::string theta_deg(double theta) {
@@ -43,9 +87,13 @@ int run_localize(const std::string& map_csv, const std::string& local_csv, int t
   const PoleMap local = read_pole_csv(local_csv);  // an empty file is an error too
   RansacDef def;
   def.max_hypotheses = std::max(def.max_hypotheses, top_k);
+  // The pair tables drive memory and time: refused before they are built.
+  const std::vector<Vec2> local_points = pole_positions(local);
+  check_pairs(pole_positions(map), def.max_pair_length + def.pair_tolerance, def.max_pairs, map_csv, "map");
+  check_pairs(local_points, def.max_pair_length, kMaxLocalizeLocalPairs, local_csv, "local map");
   const RansacLocalizer localizer(map, def);
   Rng rng(kLocalizeCliSeed);
-  const std::vector<PoseHypothesis> hyps = localizer.localize(pole_positions(local), rng);
+  const std::vector<PoseHypothesis> hyps = localizer.localize(local_points, rng);
   out << hypotheses_csv(hyps, top_k);
   out.flush();
   if (!out) throw LocalizeError("could not write the hypotheses");

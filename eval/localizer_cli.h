@@ -8,7 +8,9 @@
 // runs with the default RansacDef (max_hypotheses raised to K when K is larger) and
 // the fixed seed kLocalizeCliSeed, so the same files give the same bytes. Bad input
 // throws LayoutError (unreadable or malformed CSV, naming file and line) or
-// LocalizeError (bad K, a map the localizer cannot use).
+// LocalizeError (bad K, a map the localizer cannot use). Budgets, checked before the
+// localizer is built: the map at most RansacDef::max_pairs landmark pairs within
+// max_pair_length, the local map at most kMaxLocalizeLocalPairs (docs/RELIABILITY.md).
 #pragma once
 
 #include <cstdint>
@@ -21,6 +23,7 @@
 namespace amm {
 
 inline constexpr std::uint64_t kLocalizeCliSeed = 20240607;
+inline constexpr std::size_t kMaxLocalizeLocalPairs = 1'000'000;
 
 // Writes the CSV to `out`; returns 0.
 int run_localize(const std::string& map_csv, const std::string& local_csv, int top_k, std::ostream& out);

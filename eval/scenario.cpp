@@ -929,7 +929,7 @@ const Fields<RangeFinderDef>& orf_fields() {
       {"rays", &RangeFinderDef::rays, Range::closed(1, 36000)},
       {"resolution_deg", &RangeFinderDef::resolution_deg, Range{0, 360, true, false}},
       {"max_range", &RangeFinderDef::max_range, Range::positive(kMaxRange)},
-      {"range_noise", &RangeFinderDef::range_noise, kNonNegative},
+      {"range_noise", &RangeFinderDef::range_noise, Range::closed(0, kMaxRange)},
       {"dropout", &RangeFinderDef::dropout, Range::half_open(0, 1)},
   };
   return f;
@@ -937,8 +937,8 @@ const Fields<RangeFinderDef>& orf_fields() {
 
 const Fields<OdometryDef>& odometry_fields() {
   static const Fields<OdometryDef> f = {
-      {"translation_noise", &OdometryDef::translation_noise, kNonNegative},
-      {"rotation_noise_deg", &OdometryDef::rotation_noise_deg, kNonNegative},
+      {"translation_noise", &OdometryDef::translation_noise, Range::closed(0, 10)},
+      {"rotation_noise_deg", &OdometryDef::rotation_noise_deg, Range::closed(0, 360)},
   };
   return f;
 }
@@ -955,7 +955,7 @@ const Fields<EpisodeDef>& episode_fields() {
 // ORF's) and the ICS mode (the method's); Scenario::episode_setup() fills them in.
 const Fields<LocalMapDef>& local_map_fields() {
   static const Fields<LocalMapDef> f = {
-      {"merge_radius", &LocalMapDef::merge_radius, Range::positive(100)},
+      {"merge_radius", &LocalMapDef::merge_radius, Range::closed(0.001, 100)},
       {"cluster_gap", &LocalMapDef::cluster_gap, Range::positive(100)},
       {"free_resolution", &LocalMapDef::free_resolution, Range::closed(0.01, 10)},
   };
@@ -1027,7 +1027,7 @@ const Fields<LocalizationDef>& localization_fields() {  // and the section ransa
 const Fields<RansacDef>& ransac_fields() {
   static_assert(std::is_same_v<std::size_t, std::uint64_t>, "max_pairs is read as a 64-bit integer");
   static const Fields<RansacDef> f = {
-      {"inlier_radius", &RansacDef::inlier_radius, Range::positive(100)},
+      {"inlier_radius", &RansacDef::inlier_radius, Range::closed(0.001, 100)},
       {"max_pair_length", &RansacDef::max_pair_length, Range::positive(10000)},
       {"min_pair_length", &RansacDef::min_pair_length, Range::positive(10000)},
       {"pair_tolerance", &RansacDef::pair_tolerance, Range::closed(0, 100)},
@@ -1306,6 +1306,16 @@ Scenario parse_scenario(const Node& root, const Reader& r, const std::string& de
   // perception
   const MapReader lm = top.section("local_map", keys_of(local_map_fields()));
   read_fields(lm, s.perception.local_map, local_map_fields());
+  // Every valid ray of every scan marks one free-space cell per free_resolution of its
+  // length: the product sets the memory and time of each step.
+  const double free_samples =
+      o.rays * std::ceil(o.max_range / s.perception.local_map.free_resolution);
+  if (free_samples > kMaxFreeSamplesPerScan)
+    r.src.fail(blame({orf.loc("rays"), orf.loc("max_range"), lm.loc("free_resolution")}),
+               "a scan would mark " + format_number(free_samples) +
+                   " free-space cells (robot.orf.rays * robot.orf.max_range / local_map.free_resolution); the "
+                   "limit is " + format_number(kMaxFreeSamplesPerScan) +
+                   " (fewer rays, a shorter range or a coarser free_resolution)");
   const MapReader ics = top.section("ics", keys_of(ics_fields()));
   read_fields(ics, s.perception.ics, ics_fields());
   const MapReader desc = top.section("descriptor", keys_of(descriptor_fields()));
@@ -1333,6 +1343,27 @@ Scenario parse_scenario(const Node& root, const Reader& r, const std::string& de
                 " steps (domain_shift.train_environments * episode.steps * nnql.epochs), each of which may add a "
                 "memory item; the limit is " +
                 format_number(kMaxTrainingSteps));
+  // Every episode step of the run: exploration (RRF methods), training and tests.
+  double run_steps = 0;
+  for (const std::string& m : s.methods) {
+    const MethodSpec& spec = method_spec(m);
+    run_steps += static_cast<double>(s.domain_shift.test_environments);
+    if (spec.learned) run_steps += static_cast<double>(s.domain_shift.train_environments) * s.nnql.epochs;
+    if (spec.learned && spec.state == StateKind::Rrf) run_steps += s.domain_shift.train_environments;
+  }
+  run_steps *= static_cast<double>(s.episode.steps + 1) * static_cast<double>(s.layouts.size());
+  const Loc run_blame = blame({ep.loc("steps"), ds.loc("train_environments"), ds.loc("test_environments"),
+                               nn.loc("epochs"), top.loc("methods"), top.loc("layouts")});
+  if (run_steps > kMaxRunSteps)
+    r.src.fail(run_blame, "the run would take " + format_number(run_steps) +
+                              " episode steps (layouts * (episode.steps + 1) * episodes of every method: "
+                              "domain_shift.test_environments, and for learned methods "
+                              "domain_shift.train_environments * (nnql.epochs + 1)); the limit is " +
+                              format_number(kMaxRunSteps));
+  if (run_steps * free_samples > kMaxRunFreeSamples)
+    r.src.fail(run_blame, "the run would mark " + format_number(run_steps * free_samples) +
+                              " free-space cells (episode steps * robot.orf.rays * robot.orf.max_range / "
+                              "local_map.free_resolution); the limit is " + format_number(kMaxRunFreeSamples));
 
   // localization
   const MapReader loc = top.section("localization", keys_of(localization_fields(), {"ransac"}));

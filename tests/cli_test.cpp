@@ -324,6 +324,62 @@ void forge_model(const std::string& path, std::uint64_t hash, std::size_t at = 0
 
 }  // namespace
 
+TEST_F(Hardening, UnboundedWorkIsRefused) {
+  // In-range values whose product would take gigabytes: refused before anything runs,
+  // naming the keys.
+  Result r = run("validate " + scenario_ + " --set robot.orf.max_range=10000 --set local_map.free_resolution=0.01");
+  EXPECT_EQ(r.code, 2);
+  std::string err = one_err();
+  EXPECT_NE(err.find("free_resolution"), std::string::npos) << err;
+  EXPECT_NE(err.find("robot.orf.rays"), std::string::npos) << err;
+  expect_one_line(err, "free space");
+  r = run("validate " + scenario_ + " --set episode.steps=100000 --set domain_shift.test_environments=100000");
+  EXPECT_EQ(r.code, 2);
+  err = one_err();
+  EXPECT_NE(err.find("episode steps"), std::string::npos) << err;
+  // A dense local file (20,000 points in a 10 m square): refused before the pair table.
+  const std::string map = (dir_ / "map.csv").string(), local = (dir_ / "dense.csv").string();
+  std::ofstream(map) << "x,y\n0,0\n4,1\n7,-2\n3,5\n-2,6\n9,4\n";
+  {
+    std::ofstream f(local);
+    for (int i = 0; i < 20000; ++i) f << (i % 141) * 0.0707 << "," << (i / 141) * 0.0707 << "\n";
+  }
+  const auto t0 = std::chrono::steady_clock::now();
+  r = run("localize --map " + map + " --local " + local);
+  EXPECT_EQ(r.code, 2);
+  err = one_err();
+  EXPECT_NE(err.find("pairs"), std::string::npos) << err;
+  EXPECT_NE(err.find(local), std::string::npos) << err;
+  EXPECT_LT(std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count(), 20.0);
+}
+
+TEST_F(Hardening, ExtremeNumbersAreRefusedOrCarried) {
+  for (const char* set : {"robot.odometry.translation_noise=1e18", "local_map.merge_radius=1e-300",
+                                 "robot.odometry.rotation_noise_deg=1e300", "robot.orf.range_noise=1e300",
+                                 "localization.ransac.inlier_radius=1e-300"}) {
+    EXPECT_EQ(run("validate " + scenario_ + " --set " + set).code, 2) << set;
+    expect_one_line(one_err(), set);
+  }
+  // The extremes that are allowed run (under the sanitizers: without a report).
+  const Result r = run("run " + scenario_ + " --quiet --no-figures --out " + (dir_ / "x").string() +
+                       " --set layouts=[circular] --set domain_shift.train_environments=2 --set domain_shift.test_environments=2"
+                       " --set episode.steps=5 --set robot.odometry.translation_noise=10"
+                       " --set robot.odometry.rotation_noise_deg=360 --set local_map.merge_radius=0.001");
+  EXPECT_EQ(r.code, 0) << last_stderr();
+  // The local map's integer cells saturate instead of overflowing, whatever the pose.
+  amm::LocalMap lm(amm::LocalMapDef{0.001, 0.3, 0.01, 0.1});
+  amm::Scan scan;
+  scan.resolution = 2 * M_PI / 8;
+  scan.range.assign(8, 5.0);
+  scan.pole.assign(8, -1);
+  scan.pole[0] = 0;  // one hit: a landmark estimate, a merge cell
+  scan.valid.assign(8, 1);
+  scan.max_range = 5.0;
+  for (double v : {1e18, -1e300, 1e300}) lm.add_scan(scan, amm::Pose2{{v, -v}, 0.3});
+  EXPECT_GT(lm.free_space().count(), 0u);
+  EXPECT_EQ(lm.landmarks().size(), 3u);
+}
+
 TEST_F(Hardening, UnboundedReadsAreRefused) {
   // A file layout that is a device: refused by validate (it said ok) and by the reader.
   const std::string yaml = (dir_ / "dev.yaml").string();
