@@ -1,5 +1,8 @@
 #include "agent/model.h"
 
+#include <cmath>
+#include <cstdio>
+
 #include "core/atomic_file.h"
 #include "core/binary_io.h"
 
@@ -29,9 +32,34 @@ NnqlDef read_def(ByteReader& r) {
   d.q0 = r.f64();
   d.epsilon_slope = r.f64();
   d.epsilon_offset = r.f64();
-  d.epochs = static_cast<int>(r.u32());
-  d.fast_index = r.u8() != 0;
+  const std::uint32_t epochs = r.u32();
+  if (epochs < 1 || epochs > 1000) throw FormatError("epochs " + std::to_string(epochs) + " outside [1, 1000]");
+  d.epochs = static_cast<int>(epochs);
+  const std::uint8_t fast = r.u8();
+  if (fast > 1) throw FormatError("fast index flag " + std::to_string(fast) + " is neither 0 nor 1");
+  d.fast_index = fast != 0;
+  // The scenario loader's ranges (docs/SCENARIOS.md, nnql); NaN fails every test.
+  const auto in = [](const char* what, double v, double lo, double hi, bool open_lo = false) {
+    if (!(open_lo ? v > lo : v >= lo) || !(v <= hi)) {
+      char buf[160];
+      std::snprintf(buf, sizeof buf, "NNQL parameter %s = %g outside %c%g, %g]", what, v, open_lo ? '(' : '[', lo, hi);
+      throw FormatError(buf);
+    }
+  };
+  in("alpha", d.alpha, 0, 1);
+  in("gamma", d.gamma, 0, 1);
+  in("rho", d.rho, 0, 64);
+  in("rho_insert", d.rho_insert, 0, 64);
+  in("q0", d.q0, -1e9, 1e9);
+  in("epsilon_slope", d.epsilon_slope, 0, 1e9);
+  in("epsilon_offset", d.epsilon_offset, 0, 1e9, true);
   return d;
+}
+
+bool same(const NnqlDef& a, const NnqlDef& b) {
+  return a.alpha == b.alpha && a.gamma == b.gamma && a.rho == b.rho && a.rho_insert == b.rho_insert &&
+         a.q0 == b.q0 && a.epsilon_slope == b.epsilon_slope && a.epsilon_offset == b.epsilon_offset &&
+         a.epochs == b.epochs && a.fast_index == b.fast_index;
 }
 }  // namespace
 
@@ -73,7 +101,8 @@ std::string serialize_model(const NnqlModel& model, std::uint64_t scenario_hash)
   return std::move(w.data());
 }
 
-NnqlModel deserialize_model(std::string_view bytes, const std::string& name, std::uint64_t scenario_hash) {
+NnqlModel deserialize_model(std::string_view bytes, const std::string& name, std::uint64_t scenario_hash,
+                            const ModelExpectation* expect) {
   auto fail = [&](const std::string& what) -> ModelError { return ModelError("model file " + name + ": " + what); };
   if (bytes.size() < kMagic.size() || bytes.substr(0, kMagic.size()) != kMagic) {
     throw fail("not an amm model (bad magic; expected \"AMMMODEL\")");
@@ -97,17 +126,31 @@ NnqlModel deserialize_model(std::string_view bytes, const std::string& name, std
     }
     NnqlModel model;
     model.method = r.str(256);
+    if (model.method.empty() || model.method.find_first_not_of("abcdefghijklmnopqrstuvwxyz0123456789_") != std::string::npos)
+      throw fail("the method name is not a method name");
     const std::uint32_t kind = r.u32();
     if (kind > 1) throw fail("unknown state kind " + std::to_string(kind));
     const std::uint32_t ics = r.u32();
     if (ics > 2) throw fail("unknown ICS mode " + std::to_string(ics));
     model.ics = static_cast<IcsMode>(ics);
     const NnqlDef def = read_def(r);
+    const std::uint32_t top = r.u32();
+    if (top < 1 || top > static_cast<std::uint32_t>(kMaxRrfRank)) throw fail("bad RRF top " + std::to_string(top));
     RrfDef rrf;
-    rrf.top = static_cast<int>(r.u32());
-    if (rrf.top < 1 || rrf.top > kMaxRrfRank) throw fail("bad RRF top " + std::to_string(rrf.top));
+    rrf.top = static_cast<int>(top);
+    if (expect) {
+      if (model.method != expect->method)
+        throw fail("holds method '" + model.method + "', the scenario asks for '" + expect->method + "'");
+      if (static_cast<StateKind>(kind) != expect->kind)
+        throw fail("state kind " + std::to_string(kind) + " does not match method '" + expect->method + "'");
+      if (model.ics != expect->ics)
+        throw fail("ICS mode " + std::to_string(ics) + " does not match method '" + expect->method + "'");
+      if (!same(def, expect->nnql)) throw fail("its NNQL parameters differ from the scenario's");
+      if (rrf.top != expect->rrf.top) throw fail("its RRF top differs from the scenario's");
+    }
     const std::uint64_t classes_len = r.u64();
     if (classes_len > r.remaining()) throw fail("truncated place classes");
+    if (static_cast<StateKind>(kind) == StateKind::Code && classes_len > 0) throw fail("place classes in a code-state model");
     if (classes_len > 0) {
       model.recognizer = std::make_unique<KMeansPlaceRecognizer>(
           deserialize_place_classes(r.bytes(static_cast<std::size_t>(classes_len)), name));
@@ -115,6 +158,9 @@ NnqlModel deserialize_model(std::string_view bytes, const std::string& name, std
     if (static_cast<StateKind>(kind) == StateKind::Rrf && !model.recognizer) throw fail("RRF states without place classes");
     const std::uint32_t actions = r.u32();
     if (actions == 0 || actions > 100000) throw fail("bad action count " + std::to_string(actions));
+    if (expect && static_cast<int>(actions) != expect->actions)
+      throw fail("has " + std::to_string(actions) + " action memories, the scenario's action set has " +
+                 std::to_string(expect->actions));
     model.planner = std::make_unique<NnqlPlanner>(model.method, def, static_cast<StateKind>(kind),
                                                   static_cast<int>(actions), model.recognizer.get(), rrf);
     const int classes = model.recognizer ? model.recognizer->num_classes() : 0;
@@ -140,7 +186,9 @@ NnqlModel deserialize_model(std::string_view bytes, const std::string& name, std
             s.rrf.entries.push_back(entry);
           }
         }
-        m.insert(s, r.f64());
+        const double q = r.f64();
+        if (!std::isfinite(q)) throw fail("a q value that is not finite");
+        m.insert(s, q);
       }
     }
     if (r.remaining() != 8) throw fail("unexpected bytes after the memories");
@@ -156,14 +204,14 @@ void save_model(const std::string& path, const NnqlModel& model, std::uint64_t s
   write_file_atomic(path, serialize_model(model, scenario_hash));
 }
 
-NnqlModel load_model(const std::string& path, std::uint64_t scenario_hash) {
+NnqlModel load_model(const std::string& path, std::uint64_t scenario_hash, const ModelExpectation* expect) {
   std::string bytes;
   try {
-    bytes = read_file(path);
+    bytes = read_file(path, kMaxModelBytes);
   } catch (const IoError& e) {
     throw ModelError(e.what());
   }
-  return deserialize_model(bytes, path, scenario_hash);
+  return deserialize_model(bytes, path, scenario_hash, expect);
 }
 
 }  // namespace amm

@@ -6,7 +6,10 @@
 // per action: item count, then (state, q) per item in id order | u64 FNV-1a of every
 // byte before it. load_model() checks magic, version, checksum and the scenario hash
 // before it builds anything, and reports any defect as one ModelError naming the file;
-// a loaded model equals the saved one (same bytes when saved again).
+// a loaded model equals the saved one (same bytes when saved again). A model is data
+// from outside: every parameter is range-checked (the scenario loader's ranges), every
+// q value must be finite, and with a ModelExpectation the method, state kind, ICS mode,
+// action count, NNQL parameters and RRF top must be the ones the scenario asks for.
 #pragma once
 
 #include <cstdint>
@@ -36,9 +39,20 @@ struct NnqlModel {
   std::unique_ptr<NnqlPlanner> planner;
 };
 
+// What the scenario asks of a model; a loaded model that differs is a ModelError.
+struct ModelExpectation {
+  std::string method;
+  StateKind kind = StateKind::Rrf;
+  IcsMode ics = IcsMode::AxisOrigin;
+  int actions = 0;
+  NnqlDef nnql;
+  RrfDef rrf;
+};
+
 std::string serialize_model(const NnqlModel& model, std::uint64_t scenario_hash);
-NnqlModel deserialize_model(std::string_view bytes, const std::string& name, std::uint64_t scenario_hash);
+NnqlModel deserialize_model(std::string_view bytes, const std::string& name, std::uint64_t scenario_hash,
+                            const ModelExpectation* expect = nullptr);
 void save_model(const std::string& path, const NnqlModel& model, std::uint64_t scenario_hash);
-NnqlModel load_model(const std::string& path, std::uint64_t scenario_hash);
+NnqlModel load_model(const std::string& path, std::uint64_t scenario_hash, const ModelExpectation* expect = nullptr);
 
 }  // namespace amm

@@ -89,7 +89,8 @@ TrainedMethod obtain_model(const Scenario& s, const LayoutDef& layout, const Met
   for (const std::string& path : candidates) {
     if (!fs::exists(path)) continue;
     try {
-      out.model = load_model(path, hash);
+      const ModelExpectation expect = model_expectation(s, spec.name);
+      out.model = load_model(path, hash, &expect);
       out.seconds.reused = true;
       return out;
     } catch (const ModelError& e) {

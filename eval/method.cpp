@@ -2,6 +2,9 @@
 
 #include <stdexcept>
 
+#include "agent/action_set.h"
+#include "eval/scenario.h"
+
 namespace amm {
 
 const std::vector<MethodSpec>& method_specs() {
@@ -20,6 +23,18 @@ const MethodSpec& method_spec(const std::string& name) {
     if (m.name == name) return m;
   }
   throw std::invalid_argument("unknown method '" + name + "'");
+}
+
+ModelExpectation model_expectation(const Scenario& s, const std::string& method) {
+  const MethodSpec& spec = method_spec(method);
+  ModelExpectation e;
+  e.method = spec.name;
+  e.kind = spec.state;
+  e.ics = spec.ics;
+  e.actions = ActionSet(s.actions).size();
+  e.nnql = s.nnql;
+  e.rrf = s.rrf;
+  return e;
 }
 
 }  // namespace amm

@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "agent/ics.h"
+#include "agent/model.h"
 #include "agent/nnql.h"
 
 namespace amm {
@@ -24,5 +25,10 @@ struct MethodSpec {
 const std::vector<MethodSpec>& method_specs();
 // Throws std::invalid_argument for an unknown name.
 const MethodSpec& method_spec(const std::string& name);
+
+struct Scenario;
+// What a model file of learned method `method` must hold for scenario `s` (its state
+// kind, ICS mode, action count, NNQL and RRF parameters): a model is data from outside.
+ModelExpectation model_expectation(const Scenario& s, const std::string& method);
 
 }  // namespace amm

@@ -435,3 +435,47 @@ TEST_F(Hardening, SpecialFilesAreNotReplaced) {
   EXPECT_TRUE(fs::is_character_file("/dev/null"));
 }
 
+TEST_F(Hardening, ModelContentsAreValidated) {
+  const std::string models = (dir_ / "models").string();
+  fs::create_directories(models);
+  const std::string model = models + "/circular__lmd_code.ammmodel";
+  const std::string set = " --set methods=[lmd_code] --set layouts=[circular]";
+  const amm::Scenario s = amm::load_scenario_file(scenario_, {"methods=[lmd_code]", "layouts=[circular]"});
+  const std::uint64_t hash = amm::model_hash(s, s.layouts[0], "lmd_code");
+  // Trained with 8 actions, its hash made this scenario's (24 actions): it used to
+  // crash (use-after-free); now it is reported and retrained.
+  ASSERT_EQ(run("train " + scenario_ + set + " --set actions.translation_steps=[10] --method lmd_code -q --out " +
+                model).code, 0)
+      << last_stderr();
+  forge_model(model, hash);
+  const std::string a = (dir_ / "a").string();
+  Result r = run("run " + scenario_ + set + " --models " + models + " --no-figures -q --out " + a);
+  EXPECT_EQ(r.code, 0) << last_stderr();
+  EXPECT_NE(last_stderr().find("action memories"), std::string::npos) << last_stderr();
+  // A right-sized model whose ICS mode disagrees with its method: not used.
+  ASSERT_EQ(run("train " + scenario_ + set + " --method lmd_code -q --out " + model).code, 0) << last_stderr();
+  const std::size_t ics_at = 20 + 4 + 8 + 4;  // after hash, method ("lmd_code"), state kind
+  forge_model(model, hash, ics_at, std::string("\0\0\0\0", 4));
+  r = run("run " + scenario_ + set + " --models " + models + " --no-figures -q --out " + (dir_ / "b").string());
+  EXPECT_EQ(r.code, 0) << last_stderr();
+  EXPECT_NE(last_stderr().find("ICS mode"), std::string::npos) << last_stderr();
+  EXPECT_NE(amm::read_file((dir_ / "b").string() + "/summary.json").find("\"reused\": false"), std::string::npos);
+  // NaN parameters and q values: refused even without an expectation.
+  ASSERT_EQ(run("train " + scenario_ + set + " --method lmd_code -q --out " + model).code, 0) << last_stderr();
+  const std::string good = amm::read_file(model);
+  const double nan = std::nan("");
+  std::string nan_bytes(8, '\0');
+  std::memcpy(nan_bytes.data(), &nan, 8);
+  forge_model(model, hash, ics_at + 4, nan_bytes);  // alpha
+  EXPECT_THROW(amm::load_model(model, hash), amm::ModelError);
+  std::ofstream(model, std::ios::binary | std::ios::trunc) << good;
+  forge_model(model, hash, good.size() - 16, nan_bytes);  // the last q value
+  EXPECT_THROW(amm::load_model(model, hash), amm::ModelError);
+  std::ofstream(model, std::ios::binary | std::ios::trunc) << good;
+  const amm::ModelExpectation expect = amm::model_expectation(s, "lmd_code");
+  EXPECT_NO_THROW(amm::load_model(model, hash, &expect));
+  amm::ModelExpectation other = expect;
+  other.method = "lmd_rrt_axis_origin";
+  EXPECT_THROW(amm::load_model(model, hash, &other), amm::ModelError);
+}
+
