@@ -1,6 +1,9 @@
 #include "sim/layout.h"
 
+#include <algorithm>
+#include <cctype>
 #include <cmath>
+#include <optional>
 #include <string_view>
 
 #include "core/atomic_file.h"
@@ -68,7 +71,7 @@ PoleMap make_prototype(const LayoutDef& def, Rng& rng) {
 PoleMap read_pole_csv(const std::string& path) {
   std::string text;
   try {
-    text = read_file(path);
+    text = read_file(path, kMaxPoleCsvBytes);
   } catch (const IoError& e) {
     throw LayoutError(e.what());
   }
@@ -78,30 +81,68 @@ PoleMap read_pole_csv(const std::string& path) {
 PoleMap parse_pole_csv(const std::string& text, const std::string& name) {
   PoleMap m;
   int line_no = 0;
-  bool first_data_or_header = true;
-  for (std::string_view line : split(text, '\n')) {
+  bool first = true;
+  std::size_t ix = 0, iy = 1;  // columns of x and y
+  const auto at = [&](std::size_t col) {
+    return one_line(name, 400) + ":" + std::to_string(line_no) + ":" + std::to_string(col + 1) + ": ";
+  };
+  for (std::string_view raw : split(text, '\n')) {
     ++line_no;
-    line = trim(line);
+    const std::string_view line = trim(raw);
     if (line.empty() || line.front() == '#') continue;
+    const std::size_t indent = static_cast<std::size_t>(line.data() - raw.data());
     const auto fields = split(line, ',');
-    const bool first = first_data_or_header;
-    first_data_or_header = false;
-    if (fields.size() < 2) {
-      throw LayoutError(name + ":" + std::to_string(line_no) + ": expected 'x,y', got '" + std::string(line) + "'");
+    // Column (0-based, in the raw line) where field k starts.
+    const auto column = [&](std::size_t k) {
+      std::size_t c = indent;
+      for (std::size_t i = 0; i < k && i < fields.size(); ++i) c += fields[i].size() + 1;
+      return c;
+    };
+    const bool header = first && std::none_of(fields.begin(), fields.end(),
+                                              [](std::string_view f) { return parse_double(f).has_value(); });
+    first = false;
+    if (header) {
+      std::optional<std::size_t> hx, hy;
+      for (std::size_t k = 0; k < fields.size(); ++k) {
+        std::string f(trim(fields[k]));
+        if (f.size() >= 2 && f.front() == '"' && f.back() == '"') f = f.substr(1, f.size() - 2);
+        std::transform(f.begin(), f.end(), f.begin(), [](unsigned char c) { return std::tolower(c); });
+        auto& slot = f == "x" ? hx : f == "y" ? hy : hx;
+        if (f != "x" && f != "y") continue;
+        if (slot) throw LayoutError(at(column(k)) + "column '" + f + "' is named twice in the header");
+        slot = k;
+      }
+      if (!hx || !hy)
+        throw LayoutError(at(indent) + "the header must name the columns x and y (e.g. 'x,y' or 'pole,x,y'), got '" +
+                          one_line(line, 80) + "'");
+      ix = *hx;
+      iy = *hy;
+      continue;
     }
-    const auto x = parse_double(fields[0]);
-    const auto y = parse_double(fields[1]);
-    if (!x || !y) {
-      if (first && !parse_double(fields[0]) && !parse_double(fields[1])) continue;  // a header line
-      throw LayoutError(name + ":" + std::to_string(line_no) + ": expected two numbers 'x,y', got '" +
-                        std::string(line) + "'");
+    const std::size_t need = std::max(ix, iy) + 1;
+    if (fields.size() < need) {
+      throw LayoutError(at(indent) + "expected " + std::to_string(need) + " fields (" +
+                        (need == 2 ? std::string("x,y") : "x in column " + std::to_string(ix + 1) + ", y in column " +
+                                                              std::to_string(iy + 1)) +
+                        "), got '" + one_line(line, 80) + "'");
     }
-    if (std::fabs(*x) > 1e7 || std::fabs(*y) > 1e7) {
-      throw LayoutError(name + ":" + std::to_string(line_no) + ": coordinate out of range (|v| <= 1e7 m)");
+    double v[2];
+    const std::size_t cols[2] = {ix, iy};
+    for (int a = 0; a < 2; ++a) {
+      const auto d = parse_double(fields[cols[a]]);
+      if (!d)
+        throw LayoutError(at(column(cols[a])) + "expected a number for " + (a == 0 ? "x" : "y") + ", got '" +
+                          one_line(trim(fields[cols[a]]), 80) + "'");
+      if (std::fabs(*d) > kMaxPoleCoordinate)
+        throw LayoutError(at(column(cols[a])) + "coordinate " + one_line(trim(fields[cols[a]]), 40) +
+                          " out of range (|v| <= 100000 m: poles are stored as floats, which carry that to 4 mm)");
+      v[a] = *d;
     }
-    add(m, {*x, *y});
+    if (m.size() >= kMaxFilePoles)
+      throw LayoutError(at(indent) + "more than " + std::to_string(kMaxFilePoles) + " poles");
+    add(m, {v[0], v[1]});
   }
-  if (m.empty()) throw LayoutError(name + ": no poles (expected 'x,y' lines)");
+  if (m.empty()) throw LayoutError(one_line(name, 400) + ": no poles (expected 'x,y' lines)");
   return m;
 }
 

@@ -52,8 +52,19 @@ struct LayoutError : std::runtime_error {
 // Builds the prototype. Throws LayoutError (naming file and line) for a bad CSV.
 PoleMap make_prototype(const LayoutDef& def, Rng& rng);
 
-// Reads `x,y` lines (an optional header line of non-numbers first; blank lines and
-// lines starting with '#' skipped). Throws LayoutError "FILE:LINE: ..." on bad input.
+// Coordinates a pole file may hold: poles are stored as floats, which carry |v| <= 1e5 m
+// to within 4 mm (half of 2^-7 m); the same limit as generated layouts
+// (docs/SCENARIOS.md, docs/RELIABILITY.md).
+inline constexpr double kMaxPoleCoordinate = 1e5;
+inline constexpr std::size_t kMaxFilePoles = 10'000'000;
+
+// Reads a pole CSV (blank lines and lines starting with '#' skipped). With a header
+// (a first line of non-numbers) the columns are found by name: `x` and `y` must be
+// among them (`x,y`, `pole,x,y` as `amm poles` prints, any order, case-insensitive);
+// without one, x and y are the first two fields. Throws LayoutError
+// "FILE:LINE:COL: ..." on bad input, coordinates beyond kMaxPoleCoordinate or more than
+// kMaxFilePoles poles; read_pole_csv() also for an unreadable, non-regular or too large
+// file (core/atomic_file.h).
 PoleMap read_pole_csv(const std::string& path);
 PoleMap parse_pole_csv(const std::string& text, const std::string& name);
 

@@ -479,3 +479,71 @@ TEST_F(Hardening, ModelContentsAreValidated) {
   EXPECT_THROW(amm::load_model(model, hash, &other), amm::ModelError);
 }
 
+TEST_F(Hardening, CsvColumnsAreReadByName) {
+  // `amm poles` output (pole,x,y) goes into localize as it is, and into a file layout.
+  const Result poles = run("poles " + scenario_ + " --env test:2");
+  ASSERT_EQ(poles.code, 0) << last_stderr();
+  const std::string map = (dir_ / "poles.csv").string(), local = (dir_ / "local.csv").string();
+  std::ofstream(map) << poles.out;
+  const auto pl = lines(poles.out);
+  std::ofstream lf(local);
+  lf << "pole,x,y\n";
+  for (std::size_t i = 1; i <= 8; ++i) lf << pl[i] << "\n";  // the map's first poles, same frame
+  lf.close();
+  const Result r = run("localize --map " + map + " --local " + local + " --top 1");
+  ASSERT_EQ(r.code, 0) << last_stderr();
+  const std::string best = lines(r.out).at(1);
+  const auto f = amm::split(best, ',');
+  EXPECT_NEAR(*amm::parse_double(f[1]), 0, 1e-3) << r.out;
+  EXPECT_NEAR(*amm::parse_double(f[2]), 0, 1e-3) << r.out;
+  EXPECT_NEAR(*amm::parse_double(f[4]), 1.0, 1e-9) << r.out;
+  const std::string yaml = (dir_ / "file.yaml").string();
+  std::ofstream(yaml) << "layouts: [{type: file, path: poles.csv}]\n";
+  const Result back = run("poles " + yaml);
+  ASSERT_EQ(back.code, 0) << last_stderr();
+  EXPECT_EQ(back.out, poles.out);
+  // By name in any order; by position without a header; a header without x and y is an error.
+  const amm::PoleMap yx = amm::parse_pole_csv("id,Y,X\n7,2,1\n", "t");
+  ASSERT_EQ(yx.size(), 1u);
+  EXPECT_EQ(yx.poles[0].x, 1.0f);
+  EXPECT_EQ(yx.poles[0].y, 2.0f);
+  EXPECT_EQ(amm::parse_pole_csv("3,4\n", "t").poles[0].x, 3.0f);
+  EXPECT_THROW(amm::parse_pole_csv("a,b\n1,2\n", "t"), amm::LayoutError);
+  try {
+    amm::parse_pole_csv("pole,x,y\n0,1,2\n1,3\n", "m.csv");
+    FAIL();
+  } catch (const amm::LayoutError& e) {
+    EXPECT_EQ(std::string(e.what()).rfind("m.csv:3:1: ", 0), 0u) << e.what();
+  }
+}
+
+TEST_F(Hardening, CoordinatesAreCarriedExactlyEnough) {
+  // Poles are floats: coordinates beyond 1e5 m (float spacing 7.8 mm there) are refused,
+  // as for generated layouts; within, a shifted map localizes with a perfect score.
+  EXPECT_THROW(amm::parse_pole_csv("x,y\n100000.5,0\n", "t"), amm::LayoutError);
+  EXPECT_THROW(amm::parse_pole_csv("5e6,0\n", "t"), amm::LayoutError);
+  EXPECT_NO_THROW(amm::parse_pole_csv("-100000,100000\n", "t"));
+  const std::string map = (dir_ / "map.csv").string(), local = (dir_ / "local.csv").string();
+  const std::vector<std::pair<double, double>> pts{{0, 0}, {4, 1}, {7, -2}, {3, 5}, {-2, 6}, {9, 4}, {1.3, -4.1}};
+  const double shift = 99990;
+  {
+    std::ofstream mf(map), lf(local);
+    mf << "x,y\n";
+    lf << "x,y\n";
+    for (auto [x, y] : pts) {
+      mf << amm::format_fixed(x + shift, 6) << "," << amm::format_fixed(y - shift, 6) << "\n";
+      lf << x << "," << y << "\n";
+    }
+  }
+  const Result r = run("localize --map " + map + " --local " + local + " --top 1");
+  ASSERT_EQ(r.code, 0) << last_stderr();
+  const std::string best = lines(r.out).at(1);
+  const auto f = amm::split(best, ',');
+  EXPECT_NEAR(*amm::parse_double(f[1]), shift, 0.01) << r.out;
+  EXPECT_NEAR(*amm::parse_double(f[2]), -shift, 0.01) << r.out;
+  EXPECT_EQ(f[4], "1.000000") << r.out;
+  std::ofstream(map) << "x,y\n5000000,0\n5000004,1\n";
+  EXPECT_EQ(run("localize --map " + map + " --local " + local).code, 2);
+  EXPECT_NE(one_err().find(map + ":2:1: "), std::string::npos) << one_err();
+}
+
