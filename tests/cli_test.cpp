@@ -547,3 +547,47 @@ TEST_F(Hardening, CoordinatesAreCarriedExactlyEnough) {
   EXPECT_NE(one_err().find(map + ":2:1: "), std::string::npos) << one_err();
 }
 
+TEST_F(Hardening, ErrorLinesAreOneSafeLine) {
+  EXPECT_EQ(amm::one_line("a\x1b[31mb\n\xff\xc3\xa9"), "a\\x1b[31mb\\x0a\\xff\xc3\xa9");
+  EXPECT_LE(amm::one_line(std::string(2 << 20, 'x')).size(), 1003u);
+  Result r = run("poles " + scenario_ + " --env \"$(printf '\\033[2Jbad\\377')\"");
+  EXPECT_EQ(r.code, 2);
+  std::string err = one_err();
+  expect_one_line(err, "--env");
+  EXPECT_EQ(err.find('\x1b'), std::string::npos) << err;
+  EXPECT_EQ(err.find('\xff'), std::string::npos) << err;
+  // A 2 MB line in a CSV is cut, not echoed.
+  const std::string map = (dir_ / "long.csv").string();
+  std::ofstream(map) << "x,y\n1," << std::string(2 << 20, 'z') << "\x07\n";
+  r = run("localize --map " + map + " --local " + map);
+  EXPECT_EQ(r.code, 2);
+  err = one_err();
+  expect_one_line(err, "long line");
+  EXPECT_LT(err.size(), 2000u);
+  EXPECT_EQ(err.find('\x07'), std::string::npos);
+}
+
+TEST_F(Hardening, OutputsAndArgumentsAreCheckedBeforeWork) {
+  const std::string png = (dir_ / "ep.png").string();
+  // A step past T (it was dropped silently, or exit 1 after the replay).
+  EXPECT_EQ(run("render " + scenario_ + " --method random --steps 1,999 --png " + png).code, 2);
+  EXPECT_NE(one_err().find("--steps"), std::string::npos) << one_err();
+  EXPECT_FALSE(fs::exists(png));
+  // --episode errors name --episode.
+  EXPECT_EQ(run("render " + scenario_ + " --method random --episode test:99 --png " + png).code, 2);
+  EXPECT_NE(one_err().find("--episode"), std::string::npos) << one_err();
+  // Bad output paths are refused before any training.
+  const std::string file = (dir_ / "plain").string();
+  std::ofstream(file) << "x";
+  const auto t0 = std::chrono::steady_clock::now();
+  EXPECT_EQ(run("run " + scenario_ + " --set methods=[lmd_code] --out " + file).code, 2);
+  expect_one_line(one_err(), "--out a file");
+  EXPECT_EQ(run("run " + scenario_ + " --set methods=[lmd_code] --out " + file + "/sub").code, 2);
+  EXPECT_EQ(run("train " + scenario_ + " --method lmd_code --out " + (dir_ / "no/such/m.ammmodel").string()).code, 2);
+  EXPECT_EQ(run("render " + scenario_ + " --png " + (dir_ / "no/such/x.png").string()).code, 2);
+  EXPECT_LT(std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count(), 10.0);
+  // --models must be a folder.
+  EXPECT_EQ(run("run " + scenario_ + " --models " + file + " --out " + (dir_ / "o").string()).code, 2);
+  EXPECT_NE(one_err().find("--models"), std::string::npos) << one_err();
+  EXPECT_EQ(run("run " + scenario_ + " --models " + (dir_ / "missing").string()).code, 2);
+}

@@ -1,8 +1,14 @@
 // The `amm` command-line program: argument parsing and calls into eval/ (SPEC 9).
 #include <CLI/CLI.hpp>
+#include <unistd.h>
+
 #include <cstdio>
+#include <cerrno>
+#include <cstdlib>
+#include <cstring>
 #include <filesystem>
 #include <iostream>
+#include <new>
 
 #include "core/atomic_file.h"
 #include "core/cancel.h"
@@ -27,6 +33,31 @@
 namespace {
 
 using namespace amm;
+namespace fs = std::filesystem;
+
+// Output folders are checked before any work: an existing folder we may write into, or
+// a new path whose nearest existing ancestor is one.
+void check_out_dir(const std::string& dir, const std::string& flag) {
+  std::error_code ec;
+  const fs::path p = fs::absolute(fs::path(dir), ec);
+  if (ec) throw UsageError(flag + " " + dir + ": " + ec.message());
+  fs::path a = p;
+  while (!a.empty() && !fs::exists(a, ec)) {
+    if (a == a.parent_path()) break;
+    a = a.parent_path();
+  }
+  if (!fs::is_directory(a, ec)) throw UsageError(flag + " " + dir + ": " + a.string() + " is not a folder");
+  if (::access(a.c_str(), W_OK | X_OK) != 0)
+    throw UsageError(flag + " " + dir + ": cannot write in " + a.string() + ": " + std::strerror(errno));
+}
+
+// --models: an existing folder (a file or a missing folder is an error, not ignored).
+void check_models_dir(const std::string& dir) {
+  if (dir.empty()) return;
+  std::error_code ec;
+  if (!fs::exists(dir, ec)) throw UsageError("--models " + dir + ": no such folder");
+  if (!fs::is_directory(dir, ec)) throw UsageError("--models " + dir + ": not a folder");
+}
 
 struct Common {
   std::vector<std::string> sets;
@@ -49,7 +80,7 @@ int cmd_validate(const std::vector<std::string>& files, const Common& c) {
       load_scenario_file(f, c.sets);
       std::cout << "ok " << f << "\n";
     } catch (const ScenarioError& e) {
-      std::cerr << "amm: " << e.what() << "\n";
+      std::cerr << "amm: " << one_line(e.what()) << "\n";
       status = 2;
     }
   }
@@ -123,6 +154,8 @@ int cmd_run(const std::string& scenario, std::string out_dir, const std::string&
             const Common& c) {
   const Scenario s = load(scenario, c);
   if (out_dir.empty()) out_dir = s.output.dir.empty() ? "out/" + s.name : s.output.dir;
+  check_out_dir(out_dir, "--out");
+  check_models_dir(models_dir);
   const RunOptions options{c.threads, out_dir, models_dir};
   const ExperimentResult r = run_experiment(s, options);
   write_outputs(out_dir, s, r);
@@ -159,7 +192,7 @@ struct RenderArgs {
 int cmd_render(const std::string& scenario, const std::string& layout, const RenderArgs& a, const Common& c) {
   const Scenario s = load(scenario, c);
   const LayoutDef& l = pick_layout(s, layout);
-  const EnvRef ref = parse_env_ref(a.episode, s.domain_shift);
+  const EnvRef ref = parse_env_ref(a.episode, s.domain_shift, "--episode");
   if (ref.kind != EnvRef::Test) throw UsageError("--episode: expected test:K, got '" + a.episode + "'");
   try {
     method_spec(a.method);
@@ -167,8 +200,19 @@ int cmd_render(const std::string& scenario, const std::string& layout, const Ren
     throw UsageError("--method: unknown method '" + a.method + "'");
   }
   if (a.png.empty() && a.video.empty()) throw UsageError("nothing to write: give --png FILE and/or --video FILE");
+  check_models_dir(a.models);
+  // Outputs are checked before the episode is replayed (which may train a model).
+  if (!a.png.empty()) check_output_path(a.png, true);
+  if (!a.video.empty()) check_output_path(a.video, false);
   EpisodeFigureDef fig;
-  if (!a.steps.empty()) fig.steps = parse_steps(a.steps);
+  if (!a.steps.empty()) {
+    fig.steps = parse_steps(a.steps);
+    for (const int t : fig.steps) {
+      if (t > s.episode.steps)
+        throw UsageError("--steps: step " + std::to_string(t) + " is past the episode's last step (episode.steps = " +
+                         std::to_string(s.episode.steps) + ")");
+    }
+  }
   fig.show_rays = a.rays;
   int width = 0, height = 0;
   if (!a.size.empty()) {
@@ -216,6 +260,7 @@ int cmd_train(const std::string& scenario, const std::string& method, const std:
     throw UsageError("--method: '" + method + "' is not a learned method (lmd_rrt_none, lmd_rrt_axis, "
                      "lmd_rrt_axis_origin, lmd_code)");
   }
+  check_output_path(out, true);  // before training, not after
   const TrainedModelInfo info = train_and_save(s, l, method, out, RunOptions{c.threads, "", ""});
   if (!c.quiet) {
     std::fprintf(stderr, "wrote %s: %zu memory items, %zu bytes in memory, %ld training steps in %.2f s\n",
@@ -338,13 +383,19 @@ int main(int argc, char** argv) {
   } catch (const Cancelled&) {
     std::cerr << "amm: interrupted; finished outputs were kept, nothing partial was written\n";
     return 130;
+  } catch (const std::bad_alloc&) {
+    std::cerr << "amm: error: out of memory\n";
+    return 1;
   } catch (const std::exception& e) {
-    // Bad usage or input: exit 2 with the message; anything else is our failure: 1.
+    // Bad usage or input (a file, a path, a value): exit 2 with the message; anything
+    // else is our failure: 1. The message is one line, escaped and cut (docs/RELIABILITY.md).
     const bool input = dynamic_cast<const ScenarioError*>(&e) || dynamic_cast<const UsageError*>(&e) ||
                        dynamic_cast<const LayoutError*>(&e) || dynamic_cast<const LocalizeError*>(&e) ||
                        dynamic_cast<const ModelError*>(&e) || dynamic_cast<const EpisodeError*>(&e) ||
-                       dynamic_cast<const IoError*>(&e) || dynamic_cast<const VprError*>(&e);
-    std::cerr << "amm: " << (input || dynamic_cast<const RenderError*>(&e) ? "" : "error: ") << e.what() << "\n";
+                       dynamic_cast<const IoError*>(&e) || dynamic_cast<const VprError*>(&e) ||
+                       dynamic_cast<const fs::filesystem_error*>(&e);
+    std::cerr << "amm: " << (input || dynamic_cast<const RenderError*>(&e) ? "" : "error: ") << one_line(e.what())
+              << "\n";
     return input ? 2 : 1;
   }
   return 2;

@@ -5,7 +5,7 @@
 
 namespace amm {
 
-EnvRef parse_env_ref(const std::string& text, const DomainShiftDef& def) {
+EnvRef parse_env_ref(const std::string& text, const DomainShiftDef& def, const std::string& flag) {
   if (text == "prototype") return {EnvRef::Prototype, 0};
   const auto colon = text.find(':');
   const std::string kind = text.substr(0, colon);
@@ -18,11 +18,11 @@ EnvRef parse_env_ref(const std::string& text, const DomainShiftDef& def) {
     ref.kind = kind == "test" ? EnvRef::Test : EnvRef::Source;
     limit = def.test_environments;
   } else {
-    throw UsageError("--env: expected prototype, train:K, test:K or source:K, got '" + text + "'");
+    throw UsageError(flag + ": expected prototype, train:K, test:K or source:K, got '" + one_line(text, 200) + "'");
   }
   const auto k = colon == std::string::npos ? std::nullopt : parse_int(text.substr(colon + 1));
   if (!k || *k < 0 || *k >= limit) {
-    throw UsageError("--env " + text + ": K must be an integer in [0, " + std::to_string(limit - 1) + "]");
+    throw UsageError(flag + " " + one_line(text, 200) + ": K must be an integer in [0, " + std::to_string(limit - 1) + "]");
   }
   ref.index = static_cast<int>(*k);
   return ref;

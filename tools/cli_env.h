@@ -18,7 +18,8 @@ struct EnvRef {
   enum Kind { Prototype, Train, Test, Source } kind = Prototype;
   int index = 0;
 };
-EnvRef parse_env_ref(const std::string& text, const DomainShiftDef& def);
+// `flag` names the option in messages.
+EnvRef parse_env_ref(const std::string& text, const DomainShiftDef& def, const std::string& flag = "--env");
 PoleMap resolve_env(const EnvironmentSet& set, const EnvRef& ref);
 
 // "X,Y,THETA_DEG" (theta in degrees).
