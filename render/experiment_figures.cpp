@@ -5,6 +5,7 @@
 
 #include <filesystem>
 
+#include "core/cancel.h"
 #include "core/progress.h"
 #include "eval/method.h"
 #include "render/canvas.h"
@@ -79,6 +80,7 @@ RunFigures write_run_figures(const std::string& dir, const Scenario& s, const Ex
   for (const LayoutDef& layout : s.layouts) {
     for (const std::string& method : s.methods) {
       for (int k = 0; k < episodes; ++k) {
+        throw_if_cancelled();
         const EpisodeRecord record = record_test_episode(s, layout, method, k, options);
         const EpisodeFigureInput input = episode_figure_input(record);
         const std::string stem = dir + "/episodes/" + layout.name + "__" + method + "__test" + std::to_string(k);

@@ -547,6 +547,45 @@ TEST_F(Hardening, CoordinatesAreCarriedExactlyEnough) {
   EXPECT_NE(one_err().find(map + ":2:1: "), std::string::npos) << one_err();
 }
 
+TEST_F(Hardening, CtrlCStopsEveryCommand) {
+  // A second Ctrl-C removes the registered temporary files before it exits.
+  const fs::path tmp = dir_ / "half.tmp-1.mp4";
+  std::ofstream(tmp) << "half";
+  const pid_t pid = fork();
+  if (pid == 0) {
+    amm::install_interrupt_handler();
+    const amm::TempFileGuard guard(tmp.string());
+    raise(SIGINT);
+    raise(SIGINT);
+    _exit(0);
+  }
+  EXPECT_EQ(wait_exit(pid, 10), 130);
+  EXPECT_FALSE(fs::exists(tmp));
+  // describe and localize stop at the first Ctrl-C (a million poles take seconds).
+  const std::string slow = " --set layouts.0.count=1000000 --set layouts.0.radius=20000";
+  for (const std::string& args : {"describe " + scenario_ + slow + " --pose 0,0,0",
+                                  "poles " + scenario_ + slow}) {
+    const pid_t p = spawn(args);
+    EXPECT_TRUE(catches_sigint(p, 30)) << args;
+    std::this_thread::sleep_for(std::chrono::milliseconds(200));
+    kill(p, SIGINT);
+    EXPECT_EQ(wait_exit(p, 5), 130) << args << ": " << last_stderr();
+  }
+  // The figures phase of a run stops too, and leaves no temporary file.
+  const std::string out = (dir_ / "fig").string();
+  const pid_t p = spawn("run " + scenario_ + " -q --out " + out +
+                        " --set output.episodes=6 --set episode.steps=60 --set methods=[random]");
+  const auto end = std::chrono::steady_clock::now() + std::chrono::seconds(120);
+  while (!fs::exists(out + "/fig5.png") && std::chrono::steady_clock::now() < end)
+    std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  ASSERT_TRUE(fs::exists(out + "/fig5.png"));
+  std::this_thread::sleep_for(std::chrono::milliseconds(300));
+  kill(p, SIGINT);
+  EXPECT_EQ(wait_exit(p, 20), 130) << last_stderr();
+  for (const auto& e : fs::recursive_directory_iterator(out))
+    EXPECT_EQ(e.path().string().find(".tmp-"), std::string::npos) << e.path();
+}
+
 TEST_F(Hardening, ErrorLinesAreOneSafeLine) {
   EXPECT_EQ(amm::one_line("a\x1b[31mb\n\xff\xc3\xa9"), "a\\x1b[31mb\\x0a\\xff\xc3\xa9");
   EXPECT_LE(amm::one_line(std::string(2 << 20, 'x')).size(), 1003u);

@@ -272,6 +272,11 @@ int cmd_train(const std::string& scenario, const std::string& method, const std:
 }  // namespace
 
 int main(int argc, char** argv) {
+  // OpenCV's and GStreamer's own messages are not ours to print (a user's setting wins).
+  ::setenv("OPENCV_LOG_LEVEL", "ERROR", 0);
+  ::setenv("OPENCV_VIDEOIO_PRIORITY_GSTREAMER", "0", 0);
+  ::setenv("OPENCV_FFMPEG_LOGLEVEL", "-8", 0);
+  install_interrupt_handler();  // first thing: Ctrl-C is 130 from here on
   CLI::App app{"amm: active map-matching simulator and learning engine"};
   app.set_version_flag("--version", std::string("amm ") + AMM_VERSION);
   app.require_subcommand(1);
@@ -364,11 +369,12 @@ int main(int argc, char** argv) {
   } catch (const CLI::CallForVersion& e) {
     return app.exit(e);
   } catch (const CLI::ParseError& e) {
-    std::cerr << "amm: " << e.what() << " (see amm --help)\n";
+    std::cerr << "amm: " << one_line(e.what()) << " (see amm --help)\n";
     return 2;
   }
 
-  install_interrupt_handler();
+  // Commands that print their result only when it is complete stop at the first Ctrl-C.
+  set_interrupt_exits(*validate || *poles || *scan || *describe || *localize);
   if (common.quiet) set_progress_mode(ProgressMode::Off);
   try {
     if (*validate) return cmd_validate(validate_files, common);
