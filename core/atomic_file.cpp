@@ -46,10 +46,15 @@ OutputKind check_output_path(const std::string& path, bool allow_devices, std::s
   std::string t = path;
   struct stat st {};
   if (::lstat(path.c_str(), &st) == 0 && S_ISLNK(st.st_mode)) {
-    std::error_code ec;
-    const fs::path resolved = fs::weakly_canonical(fs::path(path), ec);
-    if (ec) throw IoError("cannot write " + path + ": cannot follow the symlink: " + ec.message());
-    t = resolved.string();
+    // A device or FIFO behind the link (/dev/stdout) is written through the link; a
+    // regular file or a dangling link's target is replaced at the target's path.
+    const bool exists = ::stat(path.c_str(), &st) == 0;
+    if (!exists || S_ISREG(st.st_mode)) {
+      std::error_code ec;
+      const fs::path resolved = exists ? fs::canonical(fs::path(path), ec) : fs::weakly_canonical(fs::path(path), ec);
+      if (ec) throw IoError("cannot write " + path + ": cannot follow the symlink: " + ec.message());
+      t = resolved.string();
+    }
   }
   if (target) *target = t;
   if (::stat(t.c_str(), &st) != 0) {

@@ -36,6 +36,7 @@
 #include <utility>
 #include <variant>
 
+#include "core/atomic_file.h"
 #include "core/text.h"
 #include "eval/method.h"
 #include "eval/ransac_def.h"
@@ -71,7 +72,7 @@ constexpr double kMaxTrainingSteps = 1e8;  // learned methods: each step may add
 constexpr double kMaxFreeSamplesPerScan = 1e7;  // rays * max_range / free_resolution
 constexpr double kMaxRunSteps = 1e8;            // episode steps of a whole run
 constexpr double kMaxRunFreeSamples = 1e12;     // free-space samples of a whole run
-constexpr double kMaxCsvBytes = 256.0 * 1024 * 1024;  // a file layout (core/atomic_file.h)
+constexpr double kMaxCsvBytes = static_cast<double>(kMaxPoleCsvBytes);  // a file layout
 
 // ----------------------------------------------------------------------------------
 // Text helpers.
@@ -361,7 +362,7 @@ class TreeBuilder final : public YAML::EventHandler {
       f.node.items.push_back(std::move(n));
     } else if (!f.have_key) {
       const std::string path = f.path;
-      if (n.kind != Node::Kind::Scalar)
+      if (n.kind != Node::Kind::Scalar || !n.plain)  // docs: map keys are plain scalars
         src_.fail(n.loc, "a key in " + (path.empty() ? std::string("the scenario") : in_quotes(path)) +
                              " must be a plain name, got " + describe(n));
       if (const auto seen = f.keys.find(n.scalar); seen != f.keys.end()) {
@@ -1451,6 +1452,12 @@ Scenario load_scenario_text(const std::string& text, const std::string& origin,
 
 Scenario load_scenario_file(const std::string& path, const std::vector<std::string>& overrides) {
   const Source src(path, overrides);
+  {
+    std::error_code ec;  // a FIFO would block, a device never end: regular files only
+    const fs::file_status st = fs::status(path, ec);
+    if (!ec && fs::exists(st) && !fs::is_regular_file(st))
+      src.fail_file(fs::is_directory(st) ? "cannot read: Is a directory" : "cannot read: not a regular file");
+  }
   errno = 0;
   std::FILE* f = std::fopen(path.c_str(), "rb");
   if (!f) src.fail_file(std::string("cannot read: ") + std::strerror(errno));

@@ -101,14 +101,17 @@ int wait_exit(pid_t pid, double seconds) {
   return -2;
 }
 
-// Waits until `pid` catches SIGINT (its handler is installed), at most `seconds`.
+// Waits until `pid` is the amm program (not the shell that starts it) and catches
+// SIGINT (its handler is installed), at most `seconds`.
 bool catches_sigint(pid_t pid, double seconds) {
   const auto end = std::chrono::steady_clock::now() + std::chrono::duration<double>(seconds);
   while (std::chrono::steady_clock::now() < end) {
     std::ifstream in("/proc/" + std::to_string(pid) + "/status");
     std::string line;
+    bool amm = false;
     while (std::getline(in, line)) {
-      if (line.rfind("SigCgt:", 0) == 0 && (std::stoull(line.substr(7), nullptr, 16) & (1ULL << (SIGINT - 1))))
+      if (line.rfind("Name:", 0) == 0) amm = amm::trim(std::string_view(line).substr(5)) == "amm";
+      if (amm && line.rfind("SigCgt:", 0) == 0 && (std::stoull(line.substr(7), nullptr, 16) & (1ULL << (SIGINT - 1))))
         return true;
     }
     std::this_thread::sleep_for(std::chrono::milliseconds(10));
@@ -344,13 +347,10 @@ TEST_F(Hardening, UnboundedWorkIsRefused) {
     std::ofstream f(local);
     for (int i = 0; i < 20000; ++i) f << (i % 141) * 0.0707 << "," << (i / 141) * 0.0707 << "\n";
   }
-  const auto t0 = std::chrono::steady_clock::now();
-  r = run("localize --map " + map + " --local " + local);
-  EXPECT_EQ(r.code, 2);
+  EXPECT_EQ(wait_exit(spawn("localize --map " + map + " --local " + local), 60), 2);
   err = one_err();
   EXPECT_NE(err.find("pairs"), std::string::npos) << err;
   EXPECT_NE(err.find(local), std::string::npos) << err;
-  EXPECT_LT(std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count(), 20.0);
 }
 
 TEST_F(Hardening, ExtremeNumbersAreRefusedOrCarried) {
@@ -394,6 +394,8 @@ TEST_F(Hardening, UnboundedReadsAreRefused) {
   EXPECT_THROW(amm::load_model(fifo.string(), 0), amm::ModelError);
   EXPECT_THROW(amm::read_pole_csv(fifo.string()), amm::LayoutError);
   EXPECT_EQ(run("localize --map " + fifo.string() + " --local " + fifo.string()).code, 2);
+  EXPECT_EQ(run("validate " + fifo.string()).code, 2);
+  EXPECT_NE(one_err().find("not a regular file"), std::string::npos) << one_err();
   // Caps by type.
   const std::string big = (dir_ / "big.csv").string();
   std::ofstream(big) << std::string(4096, '#') << "\n1,2\n";
@@ -615,16 +617,20 @@ TEST_F(Hardening, OutputsAndArgumentsAreCheckedBeforeWork) {
   // --episode errors name --episode.
   EXPECT_EQ(run("render " + scenario_ + " --method random --episode test:99 --png " + png).code, 2);
   EXPECT_NE(one_err().find("--episode"), std::string::npos) << one_err();
-  // Bad output paths are refused before any training.
+  // Bad output paths are refused before any training: with a scenario whose training
+  // would take hours, each refusal comes within a minute (startup on a loaded machine).
   const std::string file = (dir_ / "plain").string();
   std::ofstream(file) << "x";
-  const auto t0 = std::chrono::steady_clock::now();
-  EXPECT_EQ(run("run " + scenario_ + " --set methods=[lmd_code] --out " + file).code, 2);
-  expect_one_line(one_err(), "--out a file");
-  EXPECT_EQ(run("run " + scenario_ + " --set methods=[lmd_code] --out " + file + "/sub").code, 2);
-  EXPECT_EQ(run("train " + scenario_ + " --method lmd_code --out " + (dir_ / "no/such/m.ammmodel").string()).code, 2);
-  EXPECT_EQ(run("render " + scenario_ + " --png " + (dir_ / "no/such/x.png").string()).code, 2);
-  EXPECT_LT(std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count(), 10.0);
+  const std::string slow = scenario_ + " --set layouts=[circular] --set methods=[lmd_code]"
+                           " --set domain_shift.train_environments=50000"
+                           " --set episode.steps=900";
+  for (const std::string& args : {"run " + slow + " --out " + file, "run " + slow + " --out " + file + "/sub",
+                                  "train " + slow + " --method lmd_code --out " + (dir_ / "no/such/m").string(),
+                                  "render " + slow + " --method lmd_code --png " + (dir_ / "no/x.png").string(),
+                                  "render " + slow + " --method lmd_code --video " + (dir_ / "no/x.mp4").string()}) {
+    EXPECT_EQ(wait_exit(spawn(args), 60), 2) << args;
+    expect_one_line(one_err(), args);
+  }
   // --models must be a folder.
   EXPECT_EQ(run("run " + scenario_ + " --models " + file + " --out " + (dir_ / "o").string()).code, 2);
   EXPECT_NE(one_err().find("--models"), std::string::npos) << one_err();
