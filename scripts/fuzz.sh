@@ -1,17 +1,21 @@
 #!/usr/bin/env bash
-# Fuzzes the scenario loader: builds tests/fuzz/scenario_fuzz with clang (libFuzzer,
+# Fuzzes one loader: builds tests/fuzz/TARGET_fuzz with clang (libFuzzer,
 # AddressSanitizer, UndefinedBehaviorSanitizer) in build-fuzz/ and runs it.
 #
-# Usage: scripts/fuzz.sh [SECONDS]     (default 60)
+# Usage: scripts/fuzz.sh TARGET [SECONDS]    TARGET: scenario, pole_csv or model
+#        scripts/fuzz.sh [SECONDS]           (the scenario loader; default 60 s)
 # Environment: CXX (default clang++-14, else clang++); FUZZ_SEED=N makes the run
 # repeatable (libFuzzer -seed=N; CI uses it so a green run stays green).
-# Seed corpus: scenarios/*.yaml, copied to build-fuzz/corpus (which keeps what the
-# fuzzer adds between runs). Crashes land in build-fuzz/artifacts/; reproduce one with
-#   build-fuzz/tests/fuzz/scenario_fuzz build-fuzz/artifacts/crash-...
+# Seed corpus: tests/fuzz/corpus/TARGET/ (and scenarios/*.yaml for the scenario
+# loader), copied to build-fuzz/corpus/TARGET (which keeps what the fuzzer adds between
+# runs). Crashes land in build-fuzz/artifacts/TARGET/; reproduce one with
+#   build-fuzz/tests/fuzz/TARGET_fuzz build-fuzz/artifacts/TARGET/crash-...
 set -euo pipefail
 
+target=scenario
+case "${1:-}" in scenario | pole_csv | model) target="$1"; shift ;; esac
 seconds="${1:-60}"
-case "$seconds" in '' | *[!0-9]*) echo "usage: $0 [SECONDS]" >&2; exit 2 ;; esac
+case "$seconds" in '' | *[!0-9]*) echo "usage: $0 [scenario|pole_csv|model] [SECONDS]" >&2; exit 2 ;; esac
 
 root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 build="$root/build-fuzz"
@@ -31,18 +35,29 @@ command -v ninja >/dev/null && generator=(-G Ninja)
 cmake -S "$root" -B "$build" "${generator[@]}" \
   -DCMAKE_CXX_COMPILER="$cxx" -DCMAKE_BUILD_TYPE=RelWithDebInfo \
   -DAMM_FUZZ=ON -DAMM_BUILD_TESTS=OFF -DAMM_BUILD_BENCHMARKS=OFF
-cmake --build "$build" --target scenario_fuzz -j "${JOBS:-2}"
+cmake --build "$build" --target "${target}_fuzz" -j "${JOBS:-2}"
 
-mkdir -p "$build/corpus" "$build/artifacts"
-cp "$root"/scenarios/*.yaml "$build/corpus/"
+corpus="$build/corpus/$target"
+artifacts="$build/artifacts/$target"
+mkdir -p "$corpus" "$artifacts"
+cp "$root/tests/fuzz/corpus/$target"/* "$corpus/"
+extra=()
+if [[ "$target" == scenario ]]; then
+  cp "$root"/scenarios/*.yaml "$corpus/"
+  extra=(-dict="$root/tests/fuzz/scenario.dict" -max_len=16384)
+elif [[ "$target" == pole_csv ]]; then
+  extra=(-dict="$root/tests/fuzz/pole_csv.dict" -max_len=8192)
+else
+  extra=(-max_len=65536)
+fi
 
 seed_args=()
 if [[ -n "${FUZZ_SEED:-}" ]]; then seed_args=(-seed="$FUZZ_SEED"); fi
 
 cd "$build"
-exec "$build/tests/fuzz/scenario_fuzz" "${seed_args[@]}" \
+exec "$build/tests/fuzz/${target}_fuzz" "${seed_args[@]}" \
   -max_total_time="$seconds" \
-  -dict="$root/tests/fuzz/scenario.dict" \
-  -artifact_prefix="$build/artifacts/" \
-  -max_len=16384 -timeout=10 -rss_limit_mb=2048 -print_final_stats=1 \
-  "$build/corpus"
+  "${extra[@]}" \
+  -artifact_prefix="$artifacts/" \
+  -timeout=10 -rss_limit_mb=2048 -print_final_stats=1 \
+  "$corpus"

@@ -1,0 +1,20 @@
+# The built-in quick scenario: `amm run` with no file runs this (compiled in from this
+# file by eval/CMakeLists.txt; keep it free of at-signs, which CMake would substitute).
+# It takes well under a minute: the paper's three layouts and every method, with fewer
+# environments and place classes than the paper (scenarios/fig5.yaml is the full scale).
+# Every key is documented in docs/SCENARIOS.md; keys not given keep their defaults.
+name: quick
+seed: 1
+layouts: [circular, road, rectangular]   # each with the paper's default geometry
+domain_shift:
+  train_environments: 100   # paper: 1000
+  test_environments: 10     # paper: 100
+episode:
+  steps: 50                 # paper: 100
+vpr:
+  classes: 1000             # paper: 10000
+methods: [random, lmd_rrt_none, lmd_rrt_axis, lmd_rrt_axis_origin, lmd_code]
+output:
+  episodes: 1               # episode figure and video per layout and method
+localization:
+  local_radius: 20          # m: match the landmarks near the robot (speed); paper scale uses the whole local map
