@@ -46,7 +46,8 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   expect.kind = amm::StateKind::Code;
   expect.ics = amm::IcsMode::AxisOrigin;
   expect.actions = 24;
-  for (const amm::ModelExpectation* e : {static_cast<const amm::ModelExpectation*>(nullptr), &expect}) {
+  const amm::ModelExpectation* const expectations[] = {nullptr, &expect};
+  for (const amm::ModelExpectation* e : expectations) {
     amm::NnqlModel model;
     try {
       model = amm::deserialize_model(bytes, "fuzz.ammmodel", hash, e);
