@@ -1,7 +1,8 @@
 // `amm localize --map MAP.csv --local LOCAL.csv [--top K]`: ranked pose hypotheses of a
 // local landmark map against a map, as CSV (SPEC 9).
 //
-// Promise: both files are `x,y` CSV (header optional, as for the `file` layout). The
+// Promise: both files are pole CSV as for the `file` layout (sim/layout.h: columns x
+// and y by header name, by position without a header). The
 // output is the header `rank,x,y,theta_deg,score` and one row per distinct hypothesis,
 // best first, rank from 1, at most K rows, 6 decimals, theta_deg in (-180, 180]; a
 // local map with fewer than two landmarks gives the header alone. The RANSAC localizer

@@ -349,8 +349,8 @@ int main(int argc, char** argv) {
   std::string map_csv, local_csv;
   int top_k = 10;
   auto* localize = app.add_subcommand("localize", "Match local landmarks against a map: ranked pose hypotheses as CSV");
-  localize->add_option("--map", map_csv, "Map CSV (x,y per line, header optional)")->required();
-  localize->add_option("--local", local_csv, "Local landmarks CSV (x,y per line, header optional)")->required();
+  localize->add_option("--map", map_csv, "Map CSV (x,y per line; a header names the columns: x,y or pole,x,y)")->required();
+  localize->add_option("--local", local_csv, "Local landmarks CSV (as --map)")->required();
   localize->add_option("--top", top_k, "Hypotheses to print")->check(CLI::Range(1, 1000))->capture_default_str();
 
   BenchOptions bench_options;
