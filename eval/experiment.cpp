@@ -115,7 +115,8 @@ std::optional<TrainedMethod> find_model(const Scenario& s, const LayoutDef& layo
     try {
       TrainedMethod out;
       out.train_steps = planned_train_steps(s);
-      out.model = load_model(path, hash);
+      const ModelExpectation expect = model_expectation(s, spec.name);
+      out.model = load_model(path, hash, &expect);
       out.seconds.reused = true;
       note_sizes(out);
       return out;

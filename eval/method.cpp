@@ -3,6 +3,8 @@
 #include <stdexcept>
 
 #include "agent/reference_planners.h"
+#include "agent/action_set.h"
+#include "eval/scenario.h"
 
 namespace amm {
 
@@ -38,6 +40,18 @@ std::unique_ptr<Planner> make_unlearned_planner(const MethodSpec& spec) {
     case PlannerKind::Nnql: break;
   }
   throw std::logic_error("method '" + spec.name + "' needs a trained model");
+}
+
+ModelExpectation model_expectation(const Scenario& s, const std::string& method) {
+  const MethodSpec& spec = method_spec(method);
+  ModelExpectation e;
+  e.method = spec.name;
+  e.kind = spec.state;
+  e.ics = spec.ics;
+  e.actions = ActionSet(s.actions).size();
+  e.nnql = s.nnql;
+  e.rrf = s.rrf;
+  return e;
 }
 
 }  // namespace amm

@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "agent/ics.h"
+#include "agent/model.h"
 #include "agent/nnql.h"
 #include "agent/planner.h"
 
@@ -36,5 +37,10 @@ const MethodSpec& method_spec(const std::string& name);
 // A fresh planner of a method that needs no model (random and the reference policies);
 // std::logic_error for a learned method.
 std::unique_ptr<Planner> make_unlearned_planner(const MethodSpec& spec);
+
+struct Scenario;
+// What a model file of learned method `method` must hold for scenario `s` (its state
+// kind, ICS mode, action count, NNQL and RRF parameters): a model is data from outside.
+ModelExpectation model_expectation(const Scenario& s, const std::string& method);
 
 }  // namespace amm

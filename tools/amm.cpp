@@ -1,10 +1,16 @@
 // The `amm` command-line program: argument parsing and calls into eval/ (SPEC 9).
 #include <CLI/CLI.hpp>
+#include <unistd.h>
+
 #include <cstdio>
+#include <cerrno>
+#include <cstdlib>
+#include <cstring>
 #include <filesystem>
 #include <iostream>
 #include <memory>
 #include <optional>
+#include <new>
 
 #include "core/atomic_file.h"
 #include "core/cancel.h"
@@ -31,6 +37,31 @@
 namespace {
 
 using namespace amm;
+namespace fs = std::filesystem;
+
+// Output folders are checked before any work: an existing folder we may write into, or
+// a new path whose nearest existing ancestor is one.
+void check_out_dir(const std::string& dir, const std::string& flag) {
+  std::error_code ec;
+  const fs::path p = fs::absolute(fs::path(dir), ec);
+  if (ec) throw UsageError(flag + " " + dir + ": " + ec.message());
+  fs::path a = p;
+  while (!a.empty() && !fs::exists(a, ec)) {
+    if (a == a.parent_path()) break;
+    a = a.parent_path();
+  }
+  if (!fs::is_directory(a, ec)) throw UsageError(flag + " " + dir + ": " + a.string() + " is not a folder");
+  if (::access(a.c_str(), W_OK | X_OK) != 0)
+    throw UsageError(flag + " " + dir + ": cannot write in " + a.string() + ": " + std::strerror(errno));
+}
+
+// --models: an existing folder (a file or a missing folder is an error, not ignored).
+void check_models_dir(const std::string& dir) {
+  if (dir.empty()) return;
+  std::error_code ec;
+  if (!fs::exists(dir, ec)) throw UsageError("--models " + dir + ": no such folder");
+  if (!fs::is_directory(dir, ec)) throw UsageError("--models " + dir + ": not a folder");
+}
 
 struct Common {
   std::vector<std::string> sets;
@@ -53,7 +84,7 @@ int cmd_validate(const std::vector<std::string>& files, const Common& c) {
       load_scenario_file(f, c.sets);
       std::cout << "ok " << f << "\n";
     } catch (const ScenarioError& e) {
-      std::cerr << "amm: " << e.what() << "\n";
+      std::cerr << "amm: " << one_line(e.what()) << "\n";
       status = 2;
     }
   }
@@ -138,6 +169,8 @@ int cmd_run(const std::string& scenario, std::string out_dir, const std::string&
             const Common& c, Cluster& cluster) {
   const Scenario s = load_shared(scenario, c, cluster);
   if (out_dir.empty()) out_dir = s.output.dir.empty() ? "out/" + s.name : s.output.dir;
+  check_out_dir(out_dir, "--out");
+  check_models_dir(models_dir);
   RunOptions options{c.threads, out_dir, models_dir, &cluster};
   const ExperimentResult r = run_experiment(s, options);
   if (!cluster.root()) return 0;  // rank 0 writes every output
@@ -192,7 +225,7 @@ struct RenderArgs {
 int cmd_render(const std::string& scenario, const std::string& layout, const RenderArgs& a, const Common& c) {
   const Scenario s = load(scenario, c);
   const LayoutDef& l = pick_layout(s, layout);
-  const EnvRef ref = parse_env_ref(a.episode, s.domain_shift);
+  const EnvRef ref = parse_env_ref(a.episode, s.domain_shift, "--episode");
   if (ref.kind != EnvRef::Test) throw UsageError("--episode: expected test:K, got '" + a.episode + "'");
   try {
     method_spec(a.method);
@@ -200,8 +233,19 @@ int cmd_render(const std::string& scenario, const std::string& layout, const Ren
     throw UsageError("--method: unknown method '" + a.method + "'");
   }
   if (a.png.empty() && a.video.empty()) throw UsageError("nothing to write: give --png FILE and/or --video FILE");
+  check_models_dir(a.models);
+  // Outputs are checked before the episode is replayed (which may train a model).
+  if (!a.png.empty()) check_output_path(a.png, true);
+  if (!a.video.empty()) check_output_path(a.video, false);
   EpisodeFigureDef fig;
-  if (!a.steps.empty()) fig.steps = parse_steps(a.steps);
+  if (!a.steps.empty()) {
+    fig.steps = parse_steps(a.steps);
+    for (const int t : fig.steps) {
+      if (t > s.episode.steps)
+        throw UsageError("--steps: step " + std::to_string(t) + " is past the episode's last step (episode.steps = " +
+                         std::to_string(s.episode.steps) + ")");
+    }
+  }
   fig.show_rays = a.rays;
   int width = 0, height = 0;
   if (!a.size.empty()) {
@@ -249,6 +293,7 @@ int cmd_train(const std::string& scenario, const std::string& method, const std:
     throw UsageError("--method: '" + method + "' is not a learned method (lmd_rrt_none, lmd_rrt_axis, "
                      "lmd_rrt_axis_origin, lmd_code)");
   }
+  check_output_path(out, true);  // before training, not after
   const TrainedModelInfo info = train_and_save(s, l, method, out, RunOptions{c.threads, "", ""});
   if (!c.quiet) {
     std::fprintf(stderr, "wrote %s: %zu memory items, %zu bytes in memory, %ld training steps in %.2f s\n",
@@ -260,6 +305,11 @@ int cmd_train(const std::string& scenario, const std::string& method, const std:
 }  // namespace
 
 int main(int argc, char** argv) {
+  // OpenCV's and GStreamer's own messages are not ours to print (a user's setting wins).
+  ::setenv("OPENCV_LOG_LEVEL", "ERROR", 0);
+  ::setenv("OPENCV_VIDEOIO_PRIORITY_GSTREAMER", "0", 0);
+  ::setenv("OPENCV_FFMPEG_LOGLEVEL", "-8", 0);
+  install_interrupt_handler();  // first thing: Ctrl-C is 130 from here on
   CLI::App app{"amm: active map-matching simulator and learning engine"};
   app.set_version_flag("--version", std::string("amm ") + AMM_VERSION);
   app.require_subcommand(1);
@@ -334,8 +384,8 @@ int main(int argc, char** argv) {
   std::string map_csv, local_csv;
   int top_k = 10;
   auto* localize = app.add_subcommand("localize", "Match local landmarks against a map: ranked pose hypotheses as CSV");
-  localize->add_option("--map", map_csv, "Map CSV (x,y per line, header optional)")->required();
-  localize->add_option("--local", local_csv, "Local landmarks CSV (x,y per line, header optional)")->required();
+  localize->add_option("--map", map_csv, "Map CSV (x,y per line; a header names the columns: x,y or pole,x,y)")->required();
+  localize->add_option("--local", local_csv, "Local landmarks CSV (as --map)")->required();
   localize->add_option("--top", top_k, "Hypotheses to print")->check(CLI::Range(1, 1000))->capture_default_str();
 
   std::string sweep_file, sweep_out, sweep_seeds;
@@ -366,11 +416,12 @@ int main(int argc, char** argv) {
   } catch (const CLI::CallForVersion& e) {
     return app.exit(e);
   } catch (const CLI::ParseError& e) {
-    std::cerr << "amm: " << e.what() << " (see amm --help)\n";
+    std::cerr << "amm: " << one_line(e.what()) << " (see amm --help)\n";
     return 2;
   }
 
-  install_interrupt_handler();
+  // Commands that print their result only when it is complete stop at the first Ctrl-C.
+  set_interrupt_exits(*validate || *poles || *scan || *describe || *localize);
   if (common.quiet) set_progress_mode(ProgressMode::Off);
   // Under mpirun or srun the run and sweep commands split their work over the ranks.
   std::unique_ptr<Cluster> cluster =
@@ -403,18 +454,24 @@ int main(int argc, char** argv) {
     // Every rank stops together; rank 0 prints the failing rank's message.
     if (cluster->root()) std::cerr << "amm: " << (e.input ? "" : "error: ") << e.what() << "\n";
     return e.input ? 2 : 1;
+  } catch (const std::bad_alloc&) {
+    std::cerr << "amm: error: out of memory\n";
+    return 1;
   } catch (const std::exception& e) {
-    // Bad usage or input: exit 2 with the message; anything else is our failure: 1.
+    // Bad usage or input (a file, a path, a value): exit 2 with the message; anything
+    // else is our failure: 1. The message is one line, escaped and cut (docs/RELIABILITY.md).
     const bool input = dynamic_cast<const ScenarioError*>(&e) || dynamic_cast<const UsageError*>(&e) ||
                        dynamic_cast<const LayoutError*>(&e) || dynamic_cast<const LocalizeError*>(&e) ||
                        dynamic_cast<const ModelError*>(&e) || dynamic_cast<const EpisodeError*>(&e) ||
-                       dynamic_cast<const IoError*>(&e) || dynamic_cast<const VprError*>(&e);
+                       dynamic_cast<const IoError*>(&e) || dynamic_cast<const VprError*>(&e) ||
+                       dynamic_cast<const fs::filesystem_error*>(&e);
     if (!cluster->root()) {
       // Not a failure the ranks settled together: end them all.
-      std::cerr << "amm: rank " << cluster->rank() << ": " << e.what() << "\n";
+      std::cerr << "amm: rank " << cluster->rank() << ": " << one_line(e.what()) << "\n";
       cluster->abort(input ? 2 : 1);
     }
-    std::cerr << "amm: " << (input || dynamic_cast<const RenderError*>(&e) ? "" : "error: ") << e.what() << "\n";
+    std::cerr << "amm: " << (input || dynamic_cast<const RenderError*>(&e) ? "" : "error: ") << one_line(e.what())
+              << "\n";
     return input ? 2 : 1;
   }
   return 2;
