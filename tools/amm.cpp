@@ -169,8 +169,13 @@ int cmd_run(const std::string& scenario, std::string out_dir, const std::string&
             const Common& c, Cluster& cluster) {
   const Scenario s = load_shared(scenario, c, cluster);
   if (out_dir.empty()) out_dir = s.output.dir.empty() ? "out/" + s.name : s.output.dir;
-  check_out_dir(out_dir, "--out");
-  check_models_dir(models_dir);
+  // Rank 0 writes every output, so it alone checks the paths; a refusal there is
+  // raised on every rank (one message, no rank left waiting).
+  checked_broadcast(cluster, [&] {
+    check_out_dir(out_dir, "--out");
+    check_models_dir(models_dir);
+    return std::string();
+  });
   RunOptions options{c.threads, out_dir, models_dir, &cluster};
   const ExperimentResult r = run_experiment(s, options);
   if (!cluster.root()) return 0;  // rank 0 writes every output
