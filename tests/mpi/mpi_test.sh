@@ -82,7 +82,7 @@ case "$mode" in
       { cat "$work/err4"; fail "sweep message"; }
     ;;
   interrupt)
-    long=(--set domain_shift.test_environments=60)  # units long enough to be interrupted
+    long=(--set domain_shift.test_environments=150)  # units long enough to be interrupted, even under load
     setsid "${mpi[@]}" -n 2 "$amm" run "$here/tiny.yaml" "${long[@]}" --seeds 2 --out "$work/int" --threads 1 \
       --quiet --no-figures 2> "$work/err" &
     pid=$!
