@@ -1,4 +1,4 @@
-// The NBV action set (SPEC 4).
+// The NBV action set.
 //
 // Promise: actions are translations (x, y) with x, y in {0, ±s : s in translation_steps}
 // and |x| + |y| > 0 (24 actions by default), each combined with every extra rotation in

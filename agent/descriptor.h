@@ -1,4 +1,4 @@
-// The local map descriptor (LMD, SPEC 5.3): a 64-bit code of the local map in the ICS.
+// The local map descriptor (LMD): a 64-bit code of the local map in the ICS.
 //
 // Promise: two grid x grid maps of `cell` metre cells centred on the ICS origin (cell
 // (row, col) covers x in [-g/2 + col, -g/2 + col + 1) * cell, y likewise; index

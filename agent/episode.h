@@ -1,4 +1,4 @@
-// One episode: start pose, then T steps of observe, plan, act (SPEC 4).
+// One episode: start pose, then T steps of observe, plan, act.
 //
 // Promise: run_episode() is a pure function of (map, setup, planner state, rngs): the
 // Box2D world is built at its start and freed at its end. Step 0 is the observation at

@@ -1,4 +1,4 @@
-// The invariant coordinate system (ICS, SPEC 5.2): a frame fixed to the structure of the
+// The invariant coordinate system (ICS): a frame fixed to the structure of the
 // landmarks around the robot, so the same place gives the same descriptor and the same
 // action frame from any viewpoint.
 //

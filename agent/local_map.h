@@ -1,4 +1,4 @@
-// The agent's local map (SPEC 5.1), in its odometry frame, growing over an episode.
+// The agent's local map, in its odometry frame, growing over an episode.
 //
 // Promise: built only from what the robot senses (scans) and its odometry estimate;
 // no ground-truth pole ids are read. Positive part: landmark points estimated from runs

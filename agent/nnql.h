@@ -1,4 +1,4 @@
-// Nearest-neighbour Q-learning (NNQL, SPEC 6): one exact radius-search memory per
+// Nearest-neighbour Q-learning (NNQL): one exact radius-search memory per
 // action; Q(s, a) is the mean q of the items of engine a within rho of s (Q0 when there
 // is none).
 //

@@ -1,4 +1,4 @@
-// The agent's perception pipeline (SPEC 5.1-5.3): scans -> local map -> ICS -> LMD code.
+// The agent's perception pipeline: scans -> local map -> ICS -> LMD code.
 //
 // Promise: everything is in the odometry frame and built from scans and odometry only.
 // update() adds one scan; frame() is the ICS (or the robot's frame for mode none) at the

@@ -1,4 +1,4 @@
-// The planner interface: users plug their own NBV policy in here (SPEC 4, 6).
+// The planner interface: users plug their own NBV policy in here.
 //
 // Promise to planners: choose() is called once per step that has an executable action,
 // with them marked; it must return the index of an executable action (the episode

@@ -1,4 +1,4 @@
-// Exact radius search over NNQL memory states (SPEC 6).
+// Exact radius search over NNQL memory states.
 //
 // Promise: every index returns exactly the ids of the stored states within the radius
 // of the query (the same set as a linear scan), in ascending id order; ids are given

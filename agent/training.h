@@ -1,4 +1,4 @@
-// The two training stages (SPEC 5.4, 6): exploration episodes that collect descriptors
+// The two training stages: exploration episodes that collect descriptors
 // for the place classes, then Q-learning, one episode per training environment.
 //
 // Promise: collect_descriptors() runs its episodes on `threads` threads into fixed

@@ -1,4 +1,4 @@
-// What one test episode did, step by step, for figures and videos (SPEC 8).
+// What one test episode did, step by step, for figures and videos.
 //
 // Promise: a record holds, for steps 0..T, the true pose, the poles hit, the ray end
 // points, the localization hypotheses on the a-priori map (as robot poses in the world

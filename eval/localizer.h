@@ -1,4 +1,4 @@
-// Global self-localization of a local landmark map against an a-priori map (SPEC 7).
+// Global self-localization of a local landmark map against an a-priori map.
 //
 // Promise: a Localizer is built once per a-priori map and then answers any number of
 // localize() calls; localize() is const and safe to call from several threads at once.

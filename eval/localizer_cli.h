@@ -1,5 +1,5 @@
 // `amm localize --map MAP.csv --local LOCAL.csv [--top K]`: ranked pose hypotheses of a
-// local landmark map against a map, as CSV (SPEC 9).
+// local landmark map against a map, as CSV.
 //
 // Promise: both files are pole CSV as for the `file` layout (sim/layout.h: columns x
 // and y by header name, by position without a header). The

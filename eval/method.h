@@ -1,4 +1,4 @@
-// The NBV methods the experiment compares (SPEC 7).
+// The NBV methods the experiment compares.
 //
 // Promise: every method name maps to one fixed recipe: its planner (random or NNQL),
 // its state (RRF of the LMD, or the raw code) and the ICS mode of its perception

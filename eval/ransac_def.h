@@ -1,4 +1,4 @@
-// Parameters of 2-point map matching (SPEC 7), shared by the RANSAC localizer and the
+// Parameters of 2-point map matching, shared by the RANSAC localizer and the
 // exhaustive reference so that the two score, refine and rank in exactly the same way.
 //
 // Promise: every field has a documented default that suits the paper's setting (ORF

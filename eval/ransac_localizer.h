@@ -1,4 +1,4 @@
-// 2-point RANSAC map matching (SPEC 7): the production localizer.
+// 2-point RANSAC map matching: the production localizer.
 //
 // Promise: each iteration samples one local pair (uniformly, without replacement, from
 // the pairs of usable length) and hypothesises it against every map pair of matching

@@ -1,4 +1,4 @@
-// The strict scenario loader (SPEC 9). See docs/SCENARIOS.md for the format.
+// The strict scenario loader. See docs/SCENARIOS.md for the format.
 //
 // How it works:
 //   1. The text is parsed with yaml-cpp's event parser into our own small tree (Node),

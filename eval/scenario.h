@@ -1,4 +1,4 @@
-// Scenario files (SPEC 9): a strict YAML loader that fills each module's config struct.
+// Scenario files: a strict YAML loader that fills each module's config struct.
 //
 // Promise: load_scenario_*() either returns a complete, range-checked Scenario or throws
 // ScenarioError whose message is one line "FILE:LINE:COL: what was wrong, what was
@@ -37,7 +37,7 @@ struct OutputDef {
   int bootstrap_resamples = 10000;
 };
 
-// How test episodes are localized and scored (SPEC 7).
+// How test episodes are localized and scored.
 struct LocalizationDef {
   RansacDef ransac;
   double success_radius = 1.0;  // m: a step is localized when the position error is below

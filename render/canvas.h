@@ -1,5 +1,5 @@
 // An off-screen 2D drawing surface: world-space shapes through a small back-end
-// interface, text on top, read back as an Image (SPEC 8).
+// interface, text on top, read back as an Image.
 //
 // Promise: pixel coordinates have their origin at the top-left corner of the image, x
 // right, y down; pixel (i, j) covers [i, i+1) x [j, j+1). World coordinates (metres, or

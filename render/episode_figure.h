@@ -1,4 +1,4 @@
-// Episode figures like the paper's Fig. 3: a grid of frames at chosen steps (SPEC 8).
+// Episode figures like the paper's Fig. 3: a grid of frames at chosen steps.
 //
 // Promise: frame t shows, in world coordinates with axes in metres: every pole as a small
 // dot, every pole detected at any step 0..t as a ring ('o'), the true trajectory of steps

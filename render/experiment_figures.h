@@ -1,5 +1,5 @@
 // Figures of what the experiment runner produced: the bridge from eval's records and
-// curves to the episode figure, the video and the result figure (SPEC 8).
+// curves to the episode figure, the video and the result figure.
 //
 // Promise: the episode figure input is the recorded episode as is (hypotheses are robot
 // poses on the a-priori map); the result figure's column for a layout shows the

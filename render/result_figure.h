@@ -1,4 +1,4 @@
-// Result figures like the paper's Fig. 5: one column per layout (SPEC 8).
+// Result figures like the paper's Fig. 5: one column per layout.
 //
 // Promise: column c has a title (e.g. CIRCULAR) and three panels: top, the environment
 // map, the target environment and two dummy environments overlaid inside the column's

@@ -1,5 +1,4 @@
-// Episode videos: one frame per step, drawn like the frames of the episode figure
-// (SPEC 8).
+// Episode videos: one frame per step, drawn like the frames of the episode figure.
 //
 // Promise: a VideoWriter tries the codecs in order (default: MPEG-4 part 2 'mp4v' in
 // .mp4, then H.264 'avc1' in .mp4, then Motion-JPEG 'MJPG' in .avi, which OpenCV can

@@ -1,4 +1,4 @@
-// Domain shift and the environment sets (SPEC 3).
+// Domain shift and the environment sets.
 //
 // Promise: an environment is a pure function of (prototype, def, seed, its index):
 // training environment k = prototype + `train_changes` operations from stream
@@ -39,7 +39,7 @@ void apply_domain_shift(PoleMap& map, int ops, const Box& region, double appeara
 class EnvironmentSet {
  public:
   // `appearance_margin`: how far outside the prototype's bounding box new poles may
-  // appear (SPEC: the ORF range).
+  // appear.
   EnvironmentSet(PoleMap prototype, DomainShiftDef def, std::uint64_t seed, double appearance_margin);
 
   const PoleMap& prototype() const { return prototype_; }

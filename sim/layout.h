@@ -1,4 +1,4 @@
-// Layout prototypes (SPEC 3): circular park, pole-lined road, rectangular parking lot,
+// Layout prototypes: circular park, pole-lined road, rectangular parking lot,
 // or a map read from a CSV file.
 //
 // Promise: a prototype is a pure function of (LayoutDef, seed): the same def and seed

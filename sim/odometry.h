@@ -1,4 +1,4 @@
-// Odometry: the robot's own estimate of its motion (SPEC 3).
+// Odometry: the robot's own estimate of its motion.
 //
 // Promise: the estimate lives in the odometry frame (the true pose at t = 0 is its
 // origin); with zero noise it equals the true pose expressed in that frame exactly.

@@ -1,4 +1,4 @@
-// The omni-directional range finder (ORF, SPEC 3).
+// The omni-directional range finder (ORF).
 //
 // Promise: ray k points at robot-frame angle k * resolution (ray 0 along the heading,
 // counter-clockwise); it returns the closest pole hit within max_range, its range and

@@ -1,4 +1,4 @@
-// The robot's physical and sensing parameters (SPEC 3).
+// The robot's physical and sensing parameters.
 #pragma once
 
 #include "sim/odometry.h"

@@ -1,5 +1,5 @@
 // The Box2D world of one episode: static circle bodies for the poles and a kinematic
-// circle for the robot (SPEC 3).
+// circle for the robot.
 //
 // Promise: built from a PoleMap when an episode starts and dropped when it ends; pole
 // body i carries user data i + 1 (0 marks the robot), so ray and AABB queries report

@@ -1,4 +1,4 @@
-// The localizer (SPEC 7): grid index and Procrustes fit against brute force, known-pose
+// The localizer: grid index and Procrustes fit against brute force, known-pose
 // recovery with outliers and noise, RANSAC against the exhaustive reference, aliasing,
 // refinement, the real NCLT map, the `amm localize` CSV and determinism.
 #include <gtest/gtest.h>

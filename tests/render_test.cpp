@@ -1,4 +1,4 @@
-// render/: the OSMesa canvas, the figures, PNG and video files (SPEC 8).
+// render/: the OSMesa canvas, the figures, PNG and video files.
 #include <gtest/gtest.h>
 #include <unistd.h>
 

@@ -1,4 +1,4 @@
-// The `amm` command-line program: argument parsing and calls into eval/ (SPEC 9).
+// The `amm` command-line program: argument parsing and calls into eval/.
 #include <CLI/CLI.hpp>
 #include <unistd.h>
 

@@ -1,5 +1,4 @@
-// The k-means VPR model: classes ranked by the distance of the query to each centre
-// (SPEC 5.5).
+// The k-means VPR model: classes ranked by the distance of the query to each centre.
 //
 // Promise: rank() orders all classes by (distance(q, c), c) ascending; top(q, t) is the
 // first min(t, K) entries of that order, computed in O(K) without sorting everything.

@@ -1,4 +1,4 @@
-// Place classes: a k-means codebook over 64-bit descriptor codes (SPEC 5.4).
+// Place classes: a k-means codebook over 64-bit descriptor codes.
 //
 // Promise: build_place_classes() is a pure function of (descriptors, def, the Rng's state):
 // the same inputs give the same classes (same hash()) for any thread count. Two engines:
@@ -38,7 +38,7 @@ const char* place_init_name(PlaceInit init);
 PlaceInit parse_place_init(std::string_view name);
 
 struct PlaceClassesDef {
-  int classes = 10000;  // K (SPEC 5.4); fewer when there are fewer distinct descriptors
+  int classes = 10000;  // K; fewer when there are fewer distinct descriptors
   int iterations = 20;  // Lloyd iterations at most; stops earlier when nothing changes
   // kmajority is the default: exact on binary codes, its centres are codes (ranking is a
   // popcount), faster than faiss here and deterministic for any thread count

@@ -1,4 +1,4 @@
-// The VPR model as a ranking function (SPEC 5.5).
+// The VPR model as a ranking function.
 //
 // Promise: a PlaceRecognizer maps a 64-bit descriptor code to an ordering of its classes
 // 0..num_classes()-1, best first. rank() returns all classes; top(q, t) returns exactly

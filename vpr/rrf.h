@@ -1,4 +1,4 @@
-// Reciprocal-rank features (SPEC 5.6): f[c] = 1/rank(c) for the top-T classes of a
+// Reciprocal-rank features: f[c] = 1/rank(c) for the top-T classes of a
 // ranking, 0 elsewhere; sparse.
 //
 // Promise: an Rrf holds at most kMaxRrfRank entries (class, rank from 1), sorted by

@@ -1,6 +1,6 @@
 // Google Benchmark: one localization of a 30-landmark local map with the RANSAC
 // localizer against the exhaustive reference, on the same inputs in the same run, on a
-// road-like map (SPEC 3 road layout, ~2,000 poles, plus 10% random poles) and on the
+// road-like map and on the
 // real NCLT map, and of a 300-landmark local map on the road (RANSAC only); the tracking
 // fast path's work for one map and step on the same inputs (TrackedStep); and the
 // per-map pair-table build. Each benchmark also reports the
