@@ -247,7 +247,9 @@ TEST(Replicates, CurvesAreMeansOverReplicatesWithTIntervals) {
       EXPECT_LE(c.localization_lo[t], c.localization_pct[t]);
       EXPECT_LE(c.localized_ever_pct[t], 100.0);
       EXPECT_GE(c.localized_ever_pct[t], c.localization_pct[t] - 1e-9);
-      if (t) EXPECT_GE(c.localized_ever_pct[t], c.localized_ever_pct[t - 1]);
+      if (t) {
+        EXPECT_GE(c.localized_ever_pct[t], c.localized_ever_pct[t - 1]);
+      }
     }
   }
 }
