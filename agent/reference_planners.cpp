@@ -29,7 +29,8 @@ int GreedyOraclePlanner::choose(const PlanContext& ctx, Rng& rng) {
   }
   const auto& exec = *ctx.executable;
   const std::vector<std::uint8_t>& detected = *ctx.detected;
-  counted_.assign(detected.size(), 0);
+  // The marks are cleared after each action, so the buffer only needs the right size.
+  if (counted_.size() != detected.size()) counted_.assign(detected.size(), 0);
   best_.clear();
   int most = -1;
   for (std::size_t a = 0; a < exec.size(); ++a) {

@@ -505,7 +505,7 @@ void test_unit(const LayoutUnit& u, const std::vector<std::size_t>& ks, const Ru
   const std::uint64_t seed = layout_seed(s, layout);
   const std::size_t methods = s.methods.size();
   const int steps = s.episode.steps;
-  ProgressBar bar(layout.name + (s.seed != 0 ? " seed " + std::to_string(s.seed) : "") + " test episodes", ks.size());
+  ProgressBar bar(layout.name + " seed " + std::to_string(s.seed) + " test episodes", ks.size());
   parallel_for(ks.size(), options.threads, [&](std::size_t i) {
     const std::size_t k = ks[i];
     const Environment env = u.envs->test(static_cast<int>(k));
