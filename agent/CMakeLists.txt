@@ -5,6 +5,8 @@ amm_module(agent
   descriptor.cpp
   perception.cpp
   state_index.cpp
+  action_memory.cpp
+  neighbour_cache.cpp
   nnql.cpp
   training.cpp
   model.cpp

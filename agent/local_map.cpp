@@ -1,5 +1,6 @@
 #include "agent/local_map.h"
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 
@@ -23,6 +24,52 @@ void FreeGrid::mark_ray(Vec2 origin, Vec2 dir, double length) {
   const double ox = origin.x * inv_, oy = origin.y * inv_;
   const int samples = length > 0 ? static_cast<int>(std::ceil(length * inv_)) : 0;
   for (int i = 0; i < samples; ++i) set(cell_floor(ox + dir.x * i), cell_floor(oy + dir.y * i));
+}
+
+void FreeGrid::mark_rays(Vec2 origin, const Vec2* dirs, const double* lengths, int n) {
+  double longest = 0;
+  for (int k = 0; k < n; ++k) longest = std::max(longest, lengths[k]);
+  // The tiles a sample can fall in: the square of half side `longest` (+2 cells for
+  // rounding) around the origin. A window of more than 5 x 5 tiles (a sensor range of
+  // more than ~2 tiles) takes the one-ray path.
+  const double ox = origin.x * inv_, oy = origin.y * inv_;
+  const double reach = longest * inv_ + 2.0;
+  const std::int64_t tx0 = cell_floor(ox - reach) >> 6, tx1 = cell_floor(ox + reach) >> 6;
+  const std::int64_t ty0 = cell_floor(oy - reach) >> 6, ty1 = cell_floor(oy + reach) >> 6;
+  constexpr std::int64_t kMaxSide = 5;
+  if (tx1 - tx0 >= kMaxSide || ty1 - ty0 >= kMaxSide) {
+    for (int k = 0; k < n; ++k) mark_ray(origin, dirs[k], lengths[k]);
+    return;
+  }
+  Tile* window[kMaxSide * kMaxSide] = {};
+  const std::int64_t side = tx1 - tx0 + 1;
+  // Consecutive samples mostly fall in one 64-cell row word: gather their bits in a
+  // register and write the word when the row changes (no read-modify-write chain).
+  std::uint64_t* word = nullptr;
+  std::uint64_t bits = 0;
+  for (int k = 0; k < n; ++k) {
+    const double length = lengths[k];
+    const int samples = length > 0 ? static_cast<int>(std::ceil(length * inv_)) : 0;
+    const Vec2 dir = dirs[k];
+    for (int i = 0; i < samples; ++i) {
+      const std::int64_t cx = cell_floor(ox + dir.x * i), cy = cell_floor(oy + dir.y * i);
+      const std::int64_t wx = (cx >> 6) - tx0, wy = (cy >> 6) - ty0;
+      if (wx < 0 || wy < 0 || wx >= side || wy > ty1 - ty0) {  // cannot happen; stay exact anyway
+        set(cx, cy);
+        continue;
+      }
+      Tile*& tile = window[wy * side + wx];
+      if (!tile) tile = &tiles_[key(cx >> 6, cy >> 6)];  // node-based map: the pointer stays valid
+      std::uint64_t* w = &tile->rows[cy & 63];
+      if (w != word) {
+        if (word) *word |= bits;
+        word = w;
+        bits = 0;
+      }
+      bits |= 1ULL << (cx & 63);
+    }
+  }
+  if (word) *word |= bits;
 }
 
 bool FreeGrid::is_free(Vec2 p) const {
@@ -150,11 +197,13 @@ void LocalMap::add_scan(const Scan& scan, const Pose2& odometry) {
   // Negative part: sample each valid ray every free_resolution up to (not including) the
   // last cell before its end point.
   const double step = def_.free_resolution;
+  thread_local std::vector<double> swept;
+  swept.resize(static_cast<std::size_t>(n));
   for (int k = 0; k < n; ++k) {
-    if (!scan.valid[static_cast<std::size_t>(k)]) continue;
     const double r = scan.range[static_cast<std::size_t>(k)];
-    free_.mark_ray(odometry.p, dirs[static_cast<std::size_t>(k)], scan.hit(k) ? r - step : r);
+    swept[static_cast<std::size_t>(k)] = !scan.valid[static_cast<std::size_t>(k)] ? 0.0 : scan.hit(k) ? r - step : r;
   }
+  free_.mark_rays(odometry.p, dirs.data(), swept.data(), n);
 
   // Positive part: runs of adjacent hit rays whose end points are close form one pole.
   const bool full = std::fabs(n * scan.resolution - 2.0 * M_PI) < 1e-9;

@@ -40,6 +40,9 @@ class FreeGrid {
   // Marks the cells of the points origin + dir * s for s = 0, resolution, 2 resolution,
   // ... while s < length (dir a unit vector).
   void mark_ray(Vec2 origin, Vec2 dir, double length);
+  // mark_ray(origin, dirs[k], lengths[k]) for k = 0..n-1 (a length <= 0 marks nothing):
+  // the same cells, with the tiles around the origin looked up once per call.
+  void mark_rays(Vec2 origin, const Vec2* dirs, const double* lengths, int n);
   bool is_free(Vec2 p) const;
   double resolution() const { return res_; }
   std::size_t tiles() const { return tiles_.size(); }

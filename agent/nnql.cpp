@@ -5,58 +5,10 @@
 
 namespace amm {
 
-namespace {
-std::int64_t rrf_radius_units(double radius) {
-  return static_cast<std::int64_t>(std::floor(radius * static_cast<double>(kRrfUnit) + 0.5));
-}
-}  // namespace
-
-ActionMemory::ActionMemory(StateKind kind, bool fast) : kind_(kind) {
-  if (kind == StateKind::Code) {
-    codes_ = fast ? std::unique_ptr<CodeIndex>(new MultiIndexCodeIndex) : std::unique_ptr<CodeIndex>(new BruteForceCodeIndex);
-  } else {
-    rrfs_ = fast ? std::unique_ptr<RrfIndex>(new InvertedRrfIndex) : std::unique_ptr<RrfIndex>(new BruteForceRrfIndex);
-  }
-}
-
-void ActionMemory::neighbours(const NnqlState& s, double radius, std::vector<std::int32_t>& out) const {
-  if (kind_ == StateKind::Code) {
-    codes_->query(s.code, static_cast<int>(std::floor(radius + 1e-9)), out);
-  } else {
-    rrfs_->query(s.rrf, rrf_radius_units(radius), out);
-  }
-}
-
-std::int32_t ActionMemory::insert(const NnqlState& s, double value) {
-  q.push_back(value);
-  return kind_ == StateKind::Code ? codes_->add(s.code) : rrfs_->add(s.rrf);
-}
-
-std::size_t ActionMemory::bytes() const {
-  return q.capacity() * sizeof(double) + (codes_ ? codes_->bytes() : rrfs_->bytes());
-}
-
-QMemory::QMemory(StateKind kind, int actions, bool fast) : kind_(kind) {
-  memories_.reserve(static_cast<std::size_t>(actions));
-  for (int a = 0; a < actions; ++a) memories_.emplace_back(kind, fast);
-}
-
-std::size_t QMemory::items() const {
-  std::size_t n = 0;
-  for (const auto& m : memories_) n += m.size();
-  return n;
-}
-
-std::size_t QMemory::bytes() const {
-  std::size_t n = 0;
-  for (const auto& m : memories_) n += m.bytes();
-  return n;
-}
-
 NnqlPlanner::NnqlPlanner(std::string name, const NnqlDef& def, StateKind kind, int actions,
                          const PlaceRecognizer* recognizer, const RrfDef& rrf)
     : name_(std::move(name)), def_(def), kind_(kind), recognizer_(recognizer), rrf_def_(rrf),
-      memory_(std::make_shared<QMemory>(kind, actions, def.fast_index)) {
+      memory_(std::make_shared<QMemory>(kind, actions, def.fast_index)), neighbours_(kind, def.rho) {
   if (kind == StateKind::Rrf && !recognizer_) throw std::invalid_argument("NNQL on RRF states needs a place recognizer");
 }
 
@@ -93,34 +45,38 @@ NnqlState NnqlPlanner::state_of(std::uint64_t code) const {
 
 double NnqlPlanner::q_value(const NnqlState& s, int action) const {
   const ActionMemory& m = memory_->action(action);
-  m.neighbours(s, def_.rho, scratch_);
-  if (scratch_.empty()) {
+  const std::vector<std::int32_t>& ids = neighbours_.neighbours(m, action, s);
+  if (ids.empty()) {
     if (!training_ && def_.unseen == NnqlUnseen::ActionMean && !action_mean_.empty()) {
       return action_mean_[static_cast<std::size_t>(action)];
     }
     return def_.q0;
   }
   double sum = 0;
-  for (const std::int32_t id : scratch_) sum += m.q[static_cast<std::size_t>(id)];
-  return sum / static_cast<double>(scratch_.size());
+  for (const std::int32_t id : ids) sum += m.q[static_cast<std::size_t>(id)];
+  return sum / static_cast<double>(ids.size());
 }
 
 void NnqlPlanner::begin_episode() { pending_ = false; }
 
 void NnqlPlanner::update(double target) {
   ActionMemory& m = memory_->action(a_);
-  m.neighbours(s_, def_.rho, scratch_);
-  for (const std::int32_t id : scratch_) {
+  const std::vector<std::int32_t>& ids = neighbours_.neighbours(m, a_, s_);
+  for (const std::int32_t id : ids) {
     double& q = m.q[static_cast<std::size_t>(id)];
     q += def_.alpha * (target - q);
   }
-  // Insert unless an item lies within rho_insert (reuse the rho result when it covers it).
+  // Insert unless an item lies within rho_insert: the rho list holds every such item.
   bool close = false;
   if (def_.rho_insert >= def_.rho) {
-    close = !scratch_.empty();
+    close = !ids.empty();
   } else {
-    m.neighbours(s_, def_.rho_insert, scratch_);
-    close = !scratch_.empty();
+    for (const std::int32_t id : ids) {
+      if (m.within(s_, id, def_.rho_insert)) {
+        close = true;
+        break;
+      }
+    }
   }
   if (!close) m.insert(s_, target);
   ++updates_;

@@ -17,13 +17,12 @@
 #include <vector>
 
 #include "agent/planner.h"
-#include "agent/state_index.h"
+#include "agent/action_memory.h"
+#include "agent/neighbour_cache.h"
 #include "vpr/place_recognizer.h"
 #include "vpr/rrf.h"
 
 namespace amm {
-
-enum class StateKind : std::uint32_t { Rrf = 0, Code = 1 };
 
 // What a greedy (test) planner takes as Q(s, a) when engine a has no item within rho of
 // s (docs/DESIGN.md, "NNQL"): q0 (the paper's rule), or the mean q of every item of
@@ -43,46 +42,6 @@ struct NnqlDef {
   double epsilon_offset = 1.0;
   int epochs = 1;           // passes over the training environments
   bool fast_index = true;   // multi-index hash / inverted lists (false: brute force)
-};
-
-// A state as NNQL sees it.
-struct NnqlState {
-  std::uint64_t code = 0;
-  Rrf rrf;
-};
-
-// The Q memory of one action.
-class ActionMemory {
- public:
-  ActionMemory(StateKind kind, bool fast);
-  void neighbours(const NnqlState& s, double radius, std::vector<std::int32_t>& out) const;
-  std::int32_t insert(const NnqlState& s, double q);
-  std::size_t size() const { return q.size(); }
-  std::size_t bytes() const;
-  const CodeIndex* codes() const { return codes_.get(); }
-  const RrfIndex* rrfs() const { return rrfs_.get(); }
-
-  std::vector<double> q;
-
- private:
-  StateKind kind_;
-  std::unique_ptr<CodeIndex> codes_;
-  std::unique_ptr<RrfIndex> rrfs_;
-};
-
-class QMemory {
- public:
-  QMemory(StateKind kind, int actions, bool fast);
-  StateKind kind() const { return kind_; }
-  int actions() const { return static_cast<int>(memories_.size()); }
-  ActionMemory& action(int a) { return memories_[static_cast<std::size_t>(a)]; }
-  const ActionMemory& action(int a) const { return memories_[static_cast<std::size_t>(a)]; }
-  std::size_t items() const;
-  std::size_t bytes() const;
-
- private:
-  StateKind kind_;
-  std::vector<ActionMemory> memories_;
 };
 
 class NnqlPlanner final : public Planner {
@@ -132,7 +91,7 @@ class NnqlPlanner final : public Planner {
   int a_ = -1;
   double r_ = 0;
   long updates_ = 0;
-  mutable std::vector<std::int32_t> scratch_;
+  mutable NeighbourCache neighbours_;  // radius rho; exact (agent/neighbour_cache.h)
   std::vector<std::int32_t> top_;
   std::vector<double> action_mean_;  // per action, for unseen = action_mean (test copies)
 };

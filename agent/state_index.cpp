@@ -339,14 +339,8 @@ struct QueryTable {
 
 using PlanKey = std::tuple<int, int, std::int64_t>;
 
-// kRrfUnit / m for m = 0 (unused), 1, ..., kMaxRrfRank: no 64-bit division per shared class.
-struct UnitTable {
-  std::int64_t of[kMaxRrfRank + 1] = {};
-  constexpr UnitTable() {
-    for (int m = 1; m <= kMaxRrfRank; ++m) of[m] = kRrfUnit / m;
-  }
-};
-constexpr UnitTable kUnits;
+// kRrfUnit / m without a 64-bit division per shared class (vpr/rrf.h).
+constexpr const auto& kUnits = detail::kRrfUnits;
 
 }  // namespace
 
@@ -395,14 +389,14 @@ void InvertedRrfIndex::query(const Rrf& rrf, std::int64_t radius_units, std::vec
     }
     const RrfVisitPlan& plan = it->second;
     std::int64_t mk = 0;
-    for (std::size_t r = 1; r <= k; ++r) mk += kUnits.of[r];
+    for (std::size_t r = 1; r <= k; ++r) mk += kUnits.by_rank[r];
     const std::int64_t need = mq + mk - radius_units;  // inside iff 2 S >= need
     auto verify = [&](std::int32_t row) {
       const std::int32_t* cls = g.classes.data() + static_cast<std::size_t>(row) * k;
       std::int64_t shared = 0;
       for (std::size_t r = 0; r < k; ++r) {
         const std::int32_t j = table.find(cls[r]);
-        if (j) shared += kUnits.of[std::max<std::size_t>(static_cast<std::size_t>(j), r + 1)];
+        if (j) shared += kUnits.by_rank[std::max<std::size_t>(static_cast<std::size_t>(j), r + 1)];
       }
       if (2 * shared >= need) out.push_back(g.ids[static_cast<std::size_t>(row)]);
     };
@@ -421,7 +415,7 @@ void InvertedRrfIndex::query(const Rrf& rrf, std::int64_t radius_units, std::vec
       const auto p = g.postings.find(posting_key(table.by_rank[j], r));
       if (p == g.postings.end()) continue;
       // The list's own class has its bit in every row here: its 1/j is taken out once.
-      const std::int64_t own = kUnits.of[std::max(j, r)] - kUnits.of[j];
+      const std::int64_t own = kUnits.by_rank[std::max(j, r)] - kUnits.by_rank[j];
       for (const auto& [row, signature] : p->second) {
         std::int64_t bound = own;
         for (std::uint32_t bits = signature & table.mask; bits; bits &= bits - 1) bound += table.weight[std::countr_zero(bits)];

@@ -9,6 +9,7 @@
 #include "agent/ics.h"
 #include "agent/local_map.h"
 #include "agent/perception.h"
+#include "core/rng.h"
 #include "sim/environment.h"
 #include "sim/layout.h"
 #include "sim/range_finder.h"
@@ -59,6 +60,35 @@ TEST(FreeGrid, MarksAndQueriesAcrossTiles) {
   EXPECT_EQ(g.count(), 4u);
   g.clear();
   EXPECT_EQ(g.count(), 0u);
+}
+
+// The batched marking of a scan's rays is the one-ray path, cell for cell: random origins
+// (either side of zero and of tile edges), random directions, and lengths that are zero,
+// negative, NaN, sensor-sized, and long enough to take the one-ray fallback.
+TEST(FreeGrid, MultiRayEqualsSingleRay) {
+  Rng rng(7);
+  for (int trial = 0; trial < 40; ++trial) {
+    const Vec2 origin{rng.uniform(-40, 40), rng.uniform(-40, 40)};
+    const int n = 1 + static_cast<int>(rng.below(360));
+    const double longest = trial % 10 == 9 ? 60.0 : 10.0;
+    std::vector<Vec2> dirs;
+    std::vector<double> lengths;
+    for (int k = 0; k < n; ++k) {
+      const double a = rng.uniform(0, 2 * M_PI);
+      dirs.push_back({std::cos(a), std::sin(a)});
+      const std::uint64_t kind = rng.below(10);
+      lengths.push_back(kind == 0 ? 0.0 : kind == 1 ? -0.2 : kind == 2 ? std::nan("") : rng.uniform(0, longest));
+    }
+    FreeGrid batched(0.25), single(0.25);
+    batched.mark_rays(origin, dirs.data(), lengths.data(), n);
+    for (int k = 0; k < n; ++k) single.mark_ray(origin, dirs[static_cast<std::size_t>(k)], lengths[static_cast<std::size_t>(k)]);
+    ASSERT_EQ(batched.count(), single.count()) << "trial " << trial;
+    for (double y = origin.y - longest - 1; y <= origin.y + longest + 1; y += 0.25) {
+      for (double x = origin.x - longest - 1; x <= origin.x + longest + 1; x += 0.25) {
+        ASSERT_EQ(batched.is_free({x, y}), single.is_free({x, y})) << "trial " << trial << " at " << x << "," << y;
+      }
+    }
+  }
 }
 
 TEST(LocalMap, LandmarksEstimatePoleCentresWithoutIds) {

@@ -32,6 +32,18 @@ constexpr std::int64_t lcm_upto(int n) {
 // lcm(1..40) = 5342931457063200 (< 2^53, exact in a double).
 inline constexpr std::int64_t kRrfUnit = detail::lcm_upto(kMaxRrfRank);
 
+namespace detail {
+// kRrfUnit / rank for ranks 0..kMaxRrfRank (0 unused): a load instead of a 64-bit division
+// in the L1 loops of the radius indexes.
+struct RrfUnitTable {
+  std::int64_t by_rank[kMaxRrfRank + 1] = {};
+  constexpr RrfUnitTable() {
+    for (int r = 1; r <= kMaxRrfRank; ++r) by_rank[r] = kRrfUnit / r;
+  }
+};
+inline constexpr RrfUnitTable kRrfUnits{};
+}  // namespace detail
+
 struct RrfDef {
   int top = 10;  // T: how many ranked classes carry a value (1..kMaxRrfRank)
 };
@@ -40,7 +52,9 @@ struct RrfEntry {
   std::int32_t cls = 0;
   std::int32_t rank = 1;  // 1 = best
   double value() const { return 1.0 / rank; }
-  std::int64_t units() const { return kRrfUnit / rank; }
+  std::int64_t units() const {
+    return rank >= 1 && rank <= kMaxRrfRank ? detail::kRrfUnits.by_rank[rank] : kRrfUnit / rank;
+  }
   bool operator==(const RrfEntry&) const = default;
 };
 

@@ -1,0 +1,66 @@
+#include "agent/neighbour_cache.h"
+
+namespace amm {
+
+NeighbourCache::NeighbourCache(StateKind kind, double radius, const NeighbourCacheDef& def)
+    : kind_(kind), radius_(radius), def_(def) {}
+
+NeighbourCache::NeighbourCache(const NeighbourCache& other) : NeighbourCache(other.kind_, other.radius_, other.def_) {}
+
+std::size_t NeighbourCache::KeyHash::operator()(const Key& k) const {
+  std::uint64_t h = 1469598103934665603ULL ^ k.code;  // FNV-1a over the code and the entries
+  for (const RrfEntry& e : k.rrf) {
+    h = (h ^ static_cast<std::uint32_t>(e.cls)) * 1099511628211ULL;
+    h = (h ^ static_cast<std::uint32_t>(e.rank)) * 1099511628211ULL;
+  }
+  return static_cast<std::size_t>(h ^ (h >> 29));
+}
+
+NeighbourCache::Key NeighbourCache::key_of(const NnqlState& s) const {
+  Key k;
+  if (kind_ == StateKind::Code) {
+    k.code = s.code;
+  } else {
+    k.rrf = s.rrf.entries;  // an RRF state is its RRF: codes with the same RRF share a list
+  }
+  return k;
+}
+
+void NeighbourCache::clear() {
+  lists_.clear();
+  bytes_ = 0;
+}
+
+const std::vector<std::int32_t>& NeighbourCache::neighbours(const ActionMemory& m, int action, const NnqlState& s) {
+  if (bytes_ > def_.budget_bytes) clear();
+  Key key = key_of(s);
+  auto it = lists_.find(key);
+  if (it == lists_.end()) {
+    bytes_ += sizeof(Key) + key.rrf.capacity() * sizeof(RrfEntry) + 4 * sizeof(void*);
+    it = lists_.emplace(std::move(key), std::vector<List>()).first;
+  }
+  std::vector<List>& per_action = it->second;
+  if (per_action.size() <= static_cast<std::size_t>(action)) {
+    bytes_ += (static_cast<std::size_t>(action) + 1 - per_action.size()) * sizeof(List);
+    per_action.resize(static_cast<std::size_t>(action) + 1);
+  }
+  List& list = per_action[static_cast<std::size_t>(action)];
+  const std::size_t size = m.size();
+  const std::size_t before = list.ids.capacity();
+  if (!list.known || size - list.seen > def_.rescan_after) {
+    ++misses_;
+    m.neighbours(s, radius_, list.ids);
+    list.known = true;
+  } else {
+    ++hits_;
+    // Appended items have larger ids than every listed one: appending keeps the order.
+    for (std::size_t id = list.seen; id < size; ++id) {
+      if (m.within(s, static_cast<std::int32_t>(id), radius_)) list.ids.push_back(static_cast<std::int32_t>(id));
+    }
+  }
+  list.seen = size;
+  bytes_ += (list.ids.capacity() - before) * sizeof(std::int32_t);
+  return list.ids;
+}
+
+}  // namespace amm
