@@ -1,5 +1,6 @@
 #include "agent/episode.h"
 
+#include <algorithm>
 #include <cmath>
 #include <string>
 
@@ -13,6 +14,7 @@ Pose2 sample_start_pose(const World& world, const RangeFinder& orf, const Episod
   if (world.pole_count() == 0) throw EpisodeError("the environment has no poles: no start pose can see one");
   const double range = orf.def().max_range;
   Scan scan;
+  std::vector<std::int32_t> seen;  // distinct poles of the candidate's scan
   for (int attempt = 0; attempt < def.start_attempts; ++attempt) {
     const Vec2 pole = world.pole(static_cast<int>(rng.below(static_cast<std::uint64_t>(world.pole_count()))));
     const double r = range * std::sqrt(rng.uniform());
@@ -21,12 +23,19 @@ Pose2 sample_start_pose(const World& world, const RangeFinder& orf, const Episod
     const Pose2 pose{{pole.x + r * std::cos(a), pole.y + r * std::sin(a)}, heading};
     if (!world.is_free(pose.p)) continue;
     orf.cast(world, pose, scan);
+    seen.clear();
     for (int k = 0; k < scan.rays(); ++k) {
-      if (scan.hit(k)) return pose;
+      if (!scan.hit(k)) continue;
+      const std::int32_t id = scan.pole[static_cast<std::size_t>(k)];
+      if (std::find(seen.begin(), seen.end(), id) == seen.end()) seen.push_back(id);
+      if (static_cast<int>(seen.size()) >= def.start_min_poles) return pose;
     }
   }
-  throw EpisodeError("no collision-free start pose that sees a pole in " + std::to_string(def.start_attempts) +
-                     " attempts (episode.start_attempts)");
+  if (def.start_min_poles == 1)
+    throw EpisodeError("no collision-free start pose that sees a pole in " + std::to_string(def.start_attempts) +
+                       " attempts (episode.start_attempts)");
+  throw EpisodeError("no collision-free start pose that sees " + std::to_string(def.start_min_poles) + " poles in " +
+                     std::to_string(def.start_attempts) + " attempts (episode.start_attempts, episode.start_min_poles)");
 }
 
 namespace {

@@ -27,6 +27,10 @@ struct EpisodeDef {
   int steps = 100;  // T
   // Tries to find a start pose that sees a pole before giving up with an error.
   int start_attempts = 10000;
+  // Distinct poles the start scan must hit (the paper: 1, "at least one landmark in the
+  // field of view"); more keeps episodes from starting beside an isolated pole
+  // (docs/DESIGN.md, "Episodes").
+  int start_min_poles = 1;
 };
 
 // Everything an episode needs besides the map, the planner and the Rng.

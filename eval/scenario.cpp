@@ -949,6 +949,7 @@ const Fields<EpisodeDef>& episode_fields() {
   static const Fields<EpisodeDef> f = {
       {"steps", &EpisodeDef::steps, Range::closed(1, 100000)},
       {"start_attempts", &EpisodeDef::start_attempts, Range::closed(1, 100000000)},
+      {"start_min_poles", &EpisodeDef::start_min_poles, Range::closed(1, 1000)},
   };
   return f;
 }

@@ -1,5 +1,6 @@
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <set>
 
@@ -182,6 +183,41 @@ TEST(Episode, StartPoseSeesAPoleAndNoPoleIsAnError) {
   const PoleMap empty;
   World none(empty, WorldDef{});
   EXPECT_THROW(sample_start_pose(none, orf, EpisodeDef{}, rng), EpisodeError);
+}
+
+// episode.start_min_poles: every start scan hits that many distinct poles, and a map
+// where no pose can (one pole) is a clear error naming the key.
+TEST(Episode, StartPoseSeesTheRequiredNumberOfPoles) {
+  const PoleMap map = layout_map(LayoutType::Circular, 5);
+  World world(map, WorldDef{});
+  const RangeFinder orf(RangeFinderDef{});
+  EpisodeDef def;
+  def.start_min_poles = 4;
+  Rng rng(10);
+  Scan scan;
+  for (int i = 0; i < 50; ++i) {
+    const Pose2 p = sample_start_pose(world, orf, def, rng);
+    orf.cast(world, p, scan);
+    std::vector<std::int32_t> ids;
+    for (int k = 0; k < scan.rays(); ++k) {
+      if (scan.hit(k)) ids.push_back(scan.pole[static_cast<std::size_t>(k)]);
+    }
+    std::sort(ids.begin(), ids.end());
+    EXPECT_GE(std::unique(ids.begin(), ids.end()) - ids.begin(), 4);
+  }
+  PoleMap lone;
+  lone.poles = {{0, 0}};
+  World one(lone, WorldDef{});
+  def.start_min_poles = 2;
+  def.start_attempts = 50;
+  try {
+    sample_start_pose(one, orf, def, rng);
+    FAIL() << "expected an EpisodeError";
+  } catch (const EpisodeError& e) {
+    EXPECT_NE(std::string(e.what()).find("sees 2 poles in 50 attempts (episode.start_attempts, episode.start_min_poles)"),
+              std::string::npos)
+        << e.what();
+  }
 }
 
 namespace {

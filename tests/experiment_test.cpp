@@ -158,7 +158,7 @@ TEST(Experiment, QuickScenarioIsPinned) {
   for (const auto& e : std::filesystem::directory_iterator(out + "/models")) models += e.is_regular_file();
   EXPECT_EQ(models, 3u * 4u);  // three layouts, four learned methods
   EXPECT_EQ(fnv1a64(csv), 7779404685173721975ULL) << "quick curves hash changed";
-  EXPECT_EQ(fnv1a64(read_file(out + "/models/circular__lmd_rrt_axis_origin__seed1.ammmodel")), 11359126936660379168ULL)
+  EXPECT_EQ(fnv1a64(read_file(out + "/models/circular__lmd_rrt_axis_origin__seed1.ammmodel")), 16264319553121381963ULL)
       << "quick model hash changed";
   std::filesystem::remove_all(dir);
 }

@@ -274,13 +274,13 @@ TEST(Scenario, Fig5HasThePaperValues) {
 // size here. (Not proof: a field can hide in padding. The sizes are those of x86-64 Linux.)
 TEST(Scenario, ConfigStructsAreAllCovered) {
   const char* hint = " changed: update eval/scenario.cpp (its field table), docs/SCENARIOS.md and this size";
-  EXPECT_EQ(sizeof(Scenario), 680u) << "Scenario" << hint;
+  EXPECT_EQ(sizeof(Scenario), 688u) << "Scenario" << hint;
   EXPECT_EQ(sizeof(LayoutDef), 176u) << "LayoutDef" << hint;
   EXPECT_EQ(sizeof(DomainShiftDef), 32u) << "DomainShiftDef" << hint;
   EXPECT_EQ(sizeof(RobotDef), 64u) << "RobotDef" << hint;
   EXPECT_EQ(sizeof(RangeFinderDef), 40u) << "RangeFinderDef" << hint;
   EXPECT_EQ(sizeof(OdometryDef), 16u) << "OdometryDef" << hint;
-  EXPECT_EQ(sizeof(EpisodeDef), 8u) << "EpisodeDef" << hint;
+  EXPECT_EQ(sizeof(EpisodeDef), 12u) << "EpisodeDef" << hint;
   EXPECT_EQ(sizeof(ActionSetDef), 48u) << "ActionSetDef" << hint;
   EXPECT_EQ(sizeof(PerceptionDef), 120u) << "PerceptionDef" << hint;
   EXPECT_EQ(sizeof(LocalMapDef), 32u) << "LocalMapDef" << hint;
@@ -901,7 +901,7 @@ TEST(ScenarioToYaml, WritesEveryKey) {
   const std::string keys =
       "name seed layouts type start end_x spacing pole_radius domain_shift train_environments test_environments "
       "train_change_fraction test_change_fraction appearance_probability robot radius orf rays resolution_deg "
-      "max_range range_noise dropout odometry translation_noise rotation_noise_deg episode steps start_attempts "
+      "max_range range_noise dropout odometry translation_noise rotation_noise_deg episode steps start_attempts start_min_poles "
       "actions translation_steps rotations_deg local_map merge_radius cluster_gap free_resolution ics axis_step_deg "
       "bin_size origin_snap entropy_tolerance bin_phases refine_axis descriptor grid cell projection_rows fold vpr "
       "classes iterations engine init max_descriptors rrf top nnql alpha gamma rho rho_insert q0 epsilon_slope "
@@ -917,7 +917,7 @@ TEST(ScenarioToYaml, WritesEveryKey) {
     const bool found = y.find("\n" + key + ":") != std::string::npos || y.find(" " + key + ":") != std::string::npos;
     EXPECT_TRUE(found) << key << " missing in\n" << y;
   }
-  EXPECT_EQ(n, 87);
+  EXPECT_EQ(n, 88);
   // Only the layout type's own keys.
   EXPECT_EQ(y.find("center:"), std::string::npos) << y;
   EXPECT_EQ(y.find("count:"), std::string::npos) << y;
