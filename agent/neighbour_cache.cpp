@@ -32,6 +32,11 @@ void NeighbourCache::clear() {
 }
 
 const std::vector<std::int32_t>& NeighbourCache::neighbours(const ActionMemory& m, int action, const NnqlState& s) {
+  if (!def_.enabled) {
+    ++misses_;
+    m.neighbours(s, radius_, uncached_);
+    return uncached_;
+  }
   if (bytes_ > def_.budget_bytes) clear();
   Key key = key_of(s);
   auto it = lists_.find(key);

@@ -21,6 +21,7 @@
 namespace amm {
 
 struct NeighbourCacheDef {
+  bool enabled = true;  // false: every call asks the index (the baseline of benchmarks and tests)
   std::size_t budget_bytes = std::size_t{256} << 20;  // emptied past this
   std::size_t rescan_after = 256;  // appended items past which the index is asked afresh
 };
@@ -31,6 +32,8 @@ class NeighbourCache {
   // A copy has the same settings and starts empty (a cache belongs to one planner).
   NeighbourCache(const NeighbourCache& other);
   NeighbourCache& operator=(const NeighbourCache&) = delete;
+  NeighbourCache(NeighbourCache&&) = default;
+  NeighbourCache& operator=(NeighbourCache&&) = default;
   // The ids of m's items within the radius of s; `action` names m (lists are per action).
   // The reference is valid until the next call.
   const std::vector<std::int32_t>& neighbours(const ActionMemory& m, int action, const NnqlState& s);
@@ -62,6 +65,7 @@ class NeighbourCache {
   std::unordered_map<Key, std::vector<List>, KeyHash> lists_;
   std::size_t bytes_ = 0;
   long hits_ = 0, misses_ = 0;
+  std::vector<std::int32_t> uncached_;
 };
 
 }  // namespace amm

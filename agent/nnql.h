@@ -73,6 +73,9 @@ class NnqlPlanner final : public Planner {
   const RrfDef& rrf_def() const { return rrf_def_; }
   StateKind kind() const { return kind_; }
   long updates() const { return updates_; }
+  // The neighbour-list cache (on by default; results never depend on it).
+  void set_neighbour_cache(const NeighbourCacheDef& def) { neighbours_ = NeighbourCache(kind_, def_.rho, def); }
+  const NeighbourCache& neighbour_cache() const { return neighbours_; }
 
  private:
   void update(double target);

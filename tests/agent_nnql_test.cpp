@@ -186,3 +186,48 @@ TEST(Nnql, UnseenActionsBackOffToTheActionMeanOnlyWhenAsked) {
   EXPECT_EQ(trained.q_value(s, 0), 0.5);
   EXPECT_STREQ(nnql_unseen_name(NnqlUnseen::ActionMean), "action_mean");
 }
+
+// The neighbour-list cache changes no byte of training: the same choices, the same
+// memory and the same q values as asking the index every time. States are a random walk
+// over codes a few bits apart (Hamming rho = 2: many neighbours, many repeats).
+TEST(Nnql, TrainingWithTheNeighbourCacheEqualsWithout) {
+  NnqlDef def;
+  def.rho = 2;
+  auto train = [&](bool cached, std::vector<int>& choices) {
+    NnqlPlanner p("walk", def, StateKind::Code, 4, nullptr);
+    NeighbourCacheDef cache;
+    cache.enabled = cached;
+    cache.rescan_after = 16;
+    p.set_neighbour_cache(cache);
+    Rng rng(11);
+    std::vector<std::uint8_t> exec{1, 1, 1, 1};
+    for (int e = 0; e < 200; ++e) {
+      p.set_training(true, e);
+      p.begin_episode();
+      std::uint64_t code = 0xf0f0f0f0f0f0f0f0ULL;
+      for (int t = 1; t <= 30; ++t) {
+        PlanContext ctx;
+        ctx.step = t;
+        ctx.executable = &exec;
+        ctx.executable_count = 4;
+        ctx.code = code;
+        const int a = p.choose(ctx, rng);
+        choices.push_back(a);
+        code ^= 1ULL << ((static_cast<std::uint64_t>(a) * 7 + rng.below(3)) % 12);  // 12 bits in play
+        p.observe(a, static_cast<double>((code >> a) & 1));
+      }
+      p.end_episode();
+    }
+    if (cached) EXPECT_GT(p.neighbour_cache().hits(), 1000);
+    return p;
+  };
+  std::vector<int> with, without;
+  NnqlPlanner a = train(true, with);
+  NnqlPlanner b = train(false, without);
+  EXPECT_EQ(with, without);
+  for (int k = 0; k < 4; ++k) {
+    ASSERT_EQ(a.memory().action(k).size(), b.memory().action(k).size()) << "action " << k;
+    EXPECT_EQ(a.memory().action(k).q, b.memory().action(k).q) << "action " << k;  // bit for bit
+  }
+  EXPECT_GT(a.memory().items(), 20u);
+}

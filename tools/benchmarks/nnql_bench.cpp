@@ -14,6 +14,7 @@
 #include <map>
 #include <memory>
 
+#include "agent/nnql.h"
 #include "agent/state_index.h"
 #include "core/rng.h"
 
@@ -163,4 +164,43 @@ BENCHMARK(BM_RrfQuery<BruteForceRrfIndex>)->Name("RrfL1le2/BruteForce")->Arg(100
 BENCHMARK(BM_RrfQuery<ClassListRrfIndex>)->Name("RrfL1le2/ClassLists")->Arg(100000)->Arg(1000000)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_RrfQuery<InvertedRrfIndex>)->Name("RrfL1le2/RankPairLists")->Arg(100000)->Arg(1000000)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_RrfCompare)->Name("RrfL1le2/SameQueries")->Arg(10000)->Arg(100000)->Arg(1000000)->Iterations(1)->Unit(benchmark::kMicrosecond);
+// Q-learning steps with the neighbour-list cache against asking the index every step, on
+// the same stream: 16 actions, states a random walk over codes with 14 bits in play
+// (Hamming rho = 2), so states recur as in training with coarse place classes.
+// items_per_second counts training steps (choose + update).
+void BM_NnqlTraining(benchmark::State& state) {
+  const bool cached = state.range(0) != 0;
+  const int episodes = 100, steps = 100, actions = 16;
+  for (auto _ : state) {
+    NnqlDef def;
+    NnqlPlanner p("walk", def, StateKind::Code, actions, nullptr);
+    NeighbourCacheDef cache;
+    cache.enabled = cached;
+    p.set_neighbour_cache(cache);
+    Rng rng(3);
+    std::vector<std::uint8_t> exec(static_cast<std::size_t>(actions), 1);
+    for (int e = 0; e < episodes; ++e) {
+      p.set_training(true, e);
+      p.begin_episode();
+      std::uint64_t code = 0;
+      for (int t = 1; t <= steps; ++t) {
+        PlanContext ctx;
+        ctx.step = t;
+        ctx.executable = &exec;
+        ctx.executable_count = actions;
+        ctx.code = code;
+        const int a = p.choose(ctx, rng);
+        code ^= 1ULL << ((static_cast<std::uint64_t>(a) + rng.below(5)) % 14);
+        p.observe(a, static_cast<double>((code >> (a % 14)) & 1));
+      }
+      p.end_episode();
+    }
+    benchmark::DoNotOptimize(p.memory().items());
+  }
+  state.SetItemsProcessed(state.iterations() * episodes * steps);
+}
+
+BENCHMARK(BM_NnqlTraining)->Name("NnqlTraining/IndexEveryStep")->Arg(0)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_NnqlTraining)->Name("NnqlTraining/NeighbourCache")->Arg(1)->Unit(benchmark::kMillisecond);
+
 BENCHMARK_MAIN();
