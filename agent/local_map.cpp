@@ -41,35 +41,38 @@ void FreeGrid::mark_rays(Vec2 origin, const Vec2* dirs, const double* lengths, i
     for (int k = 0; k < n; ++k) mark_ray(origin, dirs[k], lengths[k]);
     return;
   }
-  Tile* window[kMaxSide * kMaxSide] = {};
-  const std::int64_t side = tx1 - tx0 + 1;
-  // Consecutive samples mostly fall in one 64-cell row word: gather their bits in a
-  // register and write the word when the row changes (no read-modify-write chain).
-  std::uint64_t* word = nullptr;
-  std::uint64_t bits = 0;
+  // Two passes: every sample sets its bit in a dense bitmap of the window, whose rows
+  // are tile-aligned 64-cell words (no map lookup and no data-dependent branch per
+  // sample); then each tile of the window that got a bit is ORed into the grid (created
+  // only then, as one-ray marking would).
+  const std::int64_t side_x = tx1 - tx0 + 1, side_y = ty1 - ty0 + 1;
+  const std::int64_t cx0 = tx0 * 64, cy0 = ty0 * 64;
+  thread_local std::vector<std::uint64_t> dense;
+  dense.assign(static_cast<std::size_t>(side_x * side_y * 64), 0);
+  std::uint64_t* const rows = dense.data();
   for (int k = 0; k < n; ++k) {
     const double length = lengths[k];
     const int samples = length > 0 ? static_cast<int>(std::ceil(length * inv_)) : 0;
     const Vec2 dir = dirs[k];
     for (int i = 0; i < samples; ++i) {
-      const std::int64_t cx = cell_floor(ox + dir.x * i), cy = cell_floor(oy + dir.y * i);
-      const std::int64_t wx = (cx >> 6) - tx0, wy = (cy >> 6) - ty0;
-      if (wx < 0 || wy < 0 || wx >= side || wy > ty1 - ty0) {  // cannot happen; stay exact anyway
-        set(cx, cy);
+      const std::int64_t lx = cell_floor(ox + dir.x * i) - cx0, ly = cell_floor(oy + dir.y * i) - cy0;
+      if (static_cast<std::uint64_t>(lx) >= static_cast<std::uint64_t>(side_x * 64) ||
+          static_cast<std::uint64_t>(ly) >= static_cast<std::uint64_t>(side_y * 64)) {  // cannot happen; stay exact anyway
+        set(lx + cx0, ly + cy0);
         continue;
       }
-      Tile*& tile = window[wy * side + wx];
-      if (!tile) tile = &tiles_[key(cx >> 6, cy >> 6)];  // node-based map: the pointer stays valid
-      std::uint64_t* w = &tile->rows[cy & 63];
-      if (w != word) {
-        if (word) *word |= bits;
-        word = w;
-        bits = 0;
-      }
-      bits |= 1ULL << (cx & 63);
+      rows[ly * side_x + (lx >> 6)] |= 1ULL << (lx & 63);
     }
   }
-  if (word) *word |= bits;
+  for (std::int64_t wy = 0; wy < side_y; ++wy) {
+    for (std::int64_t wx = 0; wx < side_x; ++wx) {
+      std::uint64_t any = 0;
+      for (std::int64_t r = 0; r < 64; ++r) any |= rows[(wy * 64 + r) * side_x + wx];
+      if (!any) continue;
+      Tile& tile = tiles_[key(tx0 + wx, ty0 + wy)];
+      for (std::int64_t r = 0; r < 64; ++r) tile.rows[r] |= rows[(wy * 64 + r) * side_x + wx];
+    }
+  }
 }
 
 bool FreeGrid::is_free(Vec2 p) const {

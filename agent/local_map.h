@@ -60,8 +60,9 @@ class FreeGrid {
   static std::int64_t cell_floor(double v) {
     constexpr double kOffset = 1099511627776.0;  // 2^40
     constexpr double kLimit = 549755813888.0;    // 2^39
-    v = v >= -kLimit ? v : -kLimit;              // NaN -> -kLimit
-    v = v <= kLimit ? v : kLimit;
+    // Strict comparisons (same values as >=, <=): they compile to maxsd/minsd, no branch.
+    v = v > -kLimit ? v : -kLimit;  // NaN -> -kLimit
+    v = v < kLimit ? v : kLimit;
     return static_cast<std::int64_t>(v + kOffset) - static_cast<std::int64_t>(kOffset);
   }
   void set(std::int64_t cx, std::int64_t cy);
