@@ -9,12 +9,12 @@
 #pragma once
 
 #include <cstdint>
-#include <stdexcept>
 #include <vector>
 
 #include "agent/action_set.h"
 #include "agent/perception.h"
 #include "agent/planner.h"
+#include "core/error.h"
 #include "core/rng.h"
 #include "sim/pole_map.h"
 #include "sim/range_finder.h"
@@ -66,8 +66,8 @@ class EpisodeObserver {
                        const EpisodeStep& step) = 0;
 };
 
-struct EpisodeError : std::runtime_error {
-  using std::runtime_error::runtime_error;
+struct EpisodeError : InputError {
+  using InputError::InputError;
 };
 
 // A uniformly drawn start pose near a random pole (within the ORF range, random

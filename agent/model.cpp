@@ -205,13 +205,8 @@ void save_model(const std::string& path, const NnqlModel& model, std::uint64_t s
 }
 
 NnqlModel load_model(const std::string& path, std::uint64_t scenario_hash, const ModelExpectation* expect) {
-  std::string bytes;
-  try {
-    bytes = read_file(path, kMaxModelBytes);
-  } catch (const IoError& e) {
-    throw ModelError(e.what());
-  }
-  return deserialize_model(bytes, path, scenario_hash, expect);
+  // An unreadable file is the IoError of read_file(), unchanged.
+  return deserialize_model(read_file(path, kMaxModelBytes), path, scenario_hash, expect);
 }
 
 }  // namespace amm

@@ -15,19 +15,19 @@
 #include <cstdint>
 #include <memory>
 #include <optional>
-#include <stdexcept>
 #include <string>
 #include <string_view>
 
 #include "agent/ics.h"
 #include "agent/nnql.h"
+#include "core/error.h"
 #include "vpr/kmeans_recognizer.h"
 #include "vpr/place_classes.h"
 
 namespace amm {
 
-struct ModelError : std::runtime_error {
-  using std::runtime_error::runtime_error;
+struct ModelError : InputError {
+  using InputError::InputError;
 };
 
 inline constexpr std::uint32_t kModelFormatVersion = 1;
@@ -53,6 +53,8 @@ std::string serialize_model(const NnqlModel& model, std::uint64_t scenario_hash)
 NnqlModel deserialize_model(std::string_view bytes, const std::string& name, std::uint64_t scenario_hash,
                             const ModelExpectation* expect = nullptr);
 void save_model(const std::string& path, const NnqlModel& model, std::uint64_t scenario_hash);
+// A file that cannot be read at all is the IoError of read_file() (core/atomic_file.h);
+// a defect of its bytes is a ModelError naming the file.
 NnqlModel load_model(const std::string& path, std::uint64_t scenario_hash, const ModelExpectation* expect = nullptr);
 
 }  // namespace amm

@@ -16,14 +16,16 @@
 #pragma once
 
 #include <cstddef>
-#include <stdexcept>
 #include <string>
 #include <string_view>
 
+#include "core/error.h"
+
 namespace amm {
 
-struct IoError : std::runtime_error {
-  using std::runtime_error::runtime_error;
+// A file or path that cannot be read or written as asked: bad input.
+struct IoError : InputError {
+  using InputError::InputError;
 };
 
 // Caps on what the readers accept (docs/RELIABILITY.md).

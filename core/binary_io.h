@@ -8,14 +8,17 @@
 
 #include <bit>
 #include <cstdint>
-#include <stdexcept>
 #include <string>
 #include <string_view>
 
+#include "core/error.h"
+
 namespace amm {
 
-struct FormatError : std::runtime_error {
-  using std::runtime_error::runtime_error;
+// Bytes that do not decode. A file's reader adds the file's name and throws its own
+// input error (agent/model.h); bytes between ranks that do not decode are our failure.
+struct FormatError : Error {
+  using Error::Error;
 };
 
 std::uint64_t fnv1a64(std::string_view bytes, std::uint64_t h = 0xcbf29ce484222325ULL);

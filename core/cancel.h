@@ -7,15 +7,13 @@
 // complete) the first one already exits with 130.
 #pragma once
 
-#include <stdexcept>
 #include <string>
+
+#include "core/error.h"
 
 namespace amm {
 
-struct Cancelled : std::runtime_error {
-  Cancelled() : std::runtime_error("interrupted") {}
-};
-
+// Cancelled (core/error.h) is what throw_if_cancelled() throws.
 void install_interrupt_handler();
 bool cancel_requested();
 void request_cancel();  // what SIGINT does; also for tests

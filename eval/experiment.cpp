@@ -120,8 +120,9 @@ std::optional<TrainedMethod> find_model(const Scenario& s, const LayoutDef& layo
       out.seconds.reused = true;
       note_sizes(out);
       return out;
-    } catch (const ModelError& e) {
-      // A stale model (another scenario) is retrained; a damaged one too, said aloud.
+    } catch (const InputError& e) {
+      // A stale model (another scenario) is retrained; a damaged or unreadable one too,
+      // said aloud (ModelError, IoError).
       std::fprintf(stderr, "amm: not reusing %s: %s\n", path.c_str(), e.what());
     }
   }

@@ -12,9 +12,9 @@
 // the same hypotheses, bit for bit.
 #pragma once
 
-#include <stdexcept>
 #include <vector>
 
+#include "core/error.h"
 #include "core/rng.h"
 #include "sim/geometry.h"
 
@@ -29,8 +29,8 @@ struct PoseHypothesis {
 
 // Bad maps, bad parameters or bad local input (non-finite coordinates, bad CSV
 // arguments); messages say what was wrong.
-struct LocalizeError : std::runtime_error {
-  using std::runtime_error::runtime_error;
+struct LocalizeError : InputError {
+  using InputError::InputError;
 };
 
 class Localizer {

@@ -4,6 +4,7 @@
 
 #include "agent/reference_planners.h"
 #include "agent/action_set.h"
+#include "core/error.h"
 #include "eval/scenario.h"
 
 namespace amm {
@@ -25,11 +26,16 @@ const std::vector<MethodSpec>& method_specs() {
   return specs;
 }
 
-const MethodSpec& method_spec(const std::string& name) {
+const MethodSpec* find_method_spec(const std::string& name) {
   for (const MethodSpec& m : method_specs()) {
-    if (m.name == name) return m;
+    if (m.name == name) return &m;
   }
-  throw std::invalid_argument("unknown method '" + name + "'");
+  return nullptr;
+}
+
+const MethodSpec& method_spec(const std::string& name) {
+  if (const MethodSpec* m = find_method_spec(name)) return *m;
+  throw Error("unknown method '" + name + "'");
 }
 
 std::unique_ptr<Planner> make_unlearned_planner(const MethodSpec& spec) {

@@ -31,7 +31,10 @@ struct MethodSpec {
 };
 
 const std::vector<MethodSpec>& method_specs();
-// Throws std::invalid_argument for an unknown name.
+// The method named `name`, or null: what callers with a user's name ask.
+const MethodSpec* find_method_spec(const std::string& name);
+// For names already checked (a loaded scenario's methods): an unknown name is our
+// failure, an amm::Error (core/error.h).
 const MethodSpec& method_spec(const std::string& name);
 
 // A fresh planner of a method that needs no model (random and the reference policies);

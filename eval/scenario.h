@@ -9,7 +9,6 @@
 #pragma once
 
 #include <cstdint>
-#include <stdexcept>
 #include <string>
 #include <vector>
 
@@ -17,6 +16,7 @@
 #include "agent/episode.h"
 #include "agent/nnql.h"
 #include "agent/perception.h"
+#include "core/error.h"
 #include "eval/ransac_def.h"
 #include "sim/environment.h"
 #include "sim/layout.h"
@@ -81,8 +81,8 @@ struct Scenario {
   EpisodeSetup episode_setup(const LayoutDef& layout) const;
 };
 
-struct ScenarioError : std::runtime_error {
-  using std::runtime_error::runtime_error;
+struct ScenarioError : InputError {
+  using InputError::InputError;
 };
 
 // Methods the runner knows today (grows with the NNQL issue).

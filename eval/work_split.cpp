@@ -6,14 +6,8 @@
 #include <exception>
 #include <thread>
 
-#include "agent/episode.h"
-#include "agent/model.h"
-#include "core/atomic_file.h"
-#include "core/binary_io.h"
 #include "core/cancel.h"
-#include "eval/scenario.h"
-#include "sim/layout.h"
-#include "vpr/error.h"
+#include "core/error.h"
 
 #ifdef AMM_MPI
 #include <mpi.h>
@@ -29,12 +23,6 @@ namespace {
 // + message.
 std::string ok_record(const std::string& result) { return "o" + result; }
 
-bool is_input_error(const std::exception& e) {
-  return dynamic_cast<const ScenarioError*>(&e) || dynamic_cast<const LayoutError*>(&e) ||
-         dynamic_cast<const ModelError*>(&e) || dynamic_cast<const EpisodeError*>(&e) ||
-         dynamic_cast<const IoError*>(&e) || dynamic_cast<const VprError*>(&e);
-}
-
 struct Attempt {
   std::string record;
   std::exception_ptr error;  // this rank's own failure
@@ -47,8 +35,11 @@ Attempt attempt(const std::function<std::string()>& work) {
   } catch (const Cancelled&) {
     a.record = "c";
     a.error = std::current_exception();
+  } catch (const InputError& e) {
+    a.record = std::string("e1") + e.what();
+    a.error = std::current_exception();
   } catch (const std::exception& e) {
-    a.record = std::string("e") + (is_input_error(e) ? '1' : '0') + e.what();
+    a.record = std::string("e0") + e.what();
     a.error = std::current_exception();
   }
   return a;

@@ -12,9 +12,10 @@
 #include <cstddef>
 #include <functional>
 #include <memory>
-#include <stdexcept>
 #include <string>
 #include <vector>
+
+#include "core/error.h"
 
 namespace amm {
 
@@ -53,10 +54,11 @@ std::unique_ptr<Cluster> make_cluster(int& argc, char**& argv);
 // The rank that does unit `index` of a list split over `ranks` processes (round robin).
 inline int owner(std::size_t index, int ranks) { return static_cast<int>(index % static_cast<std::size_t>(ranks)); }
 
-// Another rank's failure, raised on every rank but the failing one.
-struct RankFailed : std::runtime_error {
+// Another rank's failure, raised on every rank but the failing one. Its kind (input or
+// ours) travels as a flag: the failing rank's own exception stays on that rank.
+struct RankFailed : Error {
   RankFailed(int rank, const std::string& what, bool input)
-      : std::runtime_error("rank " + std::to_string(rank) + ": " + what), rank(rank), input(input) {}
+      : Error("rank " + std::to_string(rank) + ": " + what), rank(rank), input(input) {}
   int rank;
   bool input;  // bad input (exit 2) rather than a failure of ours (exit 1)
 };

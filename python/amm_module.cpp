@@ -40,8 +40,8 @@ using namespace amm;
 namespace {
 
 // Input errors of the library: all become ValueError.
-struct BadInput : std::runtime_error {
-  using std::runtime_error::runtime_error;
+struct BadInput : InputError {
+  using InputError::InputError;
 };
 
 // `overrides`: "key.path=value" strings, as `amm --set` takes them.
@@ -191,9 +191,9 @@ class EnvCore {
         envs_(make_environment_set(scenario_, layout_)),
         method_(method),
         record_(record) {
-    try {
-      spec_ = method_spec(method);
-    } catch (const std::invalid_argument&) {
+    if (const MethodSpec* spec = find_method_spec(method)) {
+      spec_ = *spec;
+    } else {
       std::string names;
       for (const MethodSpec& m : method_specs()) names += (names.empty() ? "" : ", ") + m.name;
       throw BadInput("method: unknown method '" + method + "' (known: " + names + ")");
@@ -472,23 +472,7 @@ PYBIND11_MODULE(_amm, m) {
   py::register_exception_translator([](std::exception_ptr p) {
     try {
       if (p) std::rethrow_exception(p);
-    } catch (const BadInput& e) {
-      PyErr_SetString(PyExc_ValueError, e.what());
-    } catch (const ScenarioError& e) {
-      PyErr_SetString(PyExc_ValueError, e.what());
-    } catch (const UsageError& e) {
-      PyErr_SetString(PyExc_ValueError, e.what());
-    } catch (const LayoutError& e) {
-      PyErr_SetString(PyExc_ValueError, e.what());
-    } catch (const LocalizeError& e) {
-      PyErr_SetString(PyExc_ValueError, e.what());
-    } catch (const ModelError& e) {
-      PyErr_SetString(PyExc_ValueError, e.what());
-    } catch (const VprError& e) {
-      PyErr_SetString(PyExc_ValueError, e.what());
-    } catch (const EpisodeError& e) {
-      PyErr_SetString(PyExc_ValueError, e.what());
-    } catch (const IoError& e) {
+    } catch (const InputError& e) {
       PyErr_SetString(PyExc_ValueError, e.what());
     } catch (const RenderError& e) {
       PyErr_SetString(PyExc_RuntimeError, e.what());

@@ -20,11 +20,11 @@
 #include <memory>
 #include <optional>
 #include <span>
-#include <stdexcept>
 #include <string>
 #include <vector>
 
 #include "render/color.h"
+#include "core/error.h"
 #include "render/image.h"
 #include "sim/geometry.h"
 
@@ -32,8 +32,8 @@ namespace amm {
 
 // Anything that goes wrong while rendering: no context, a GL error, a bad size, an
 // encoder that will not open. The message says what and, where known, why.
-struct RenderError : std::runtime_error {
-  using std::runtime_error::runtime_error;
+struct RenderError : Error {
+  using Error::Error;
 };
 
 struct PixelPoint {

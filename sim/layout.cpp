@@ -69,13 +69,7 @@ PoleMap make_prototype(const LayoutDef& def, Rng& rng) {
 }
 
 PoleMap read_pole_csv(const std::string& path) {
-  std::string text;
-  try {
-    text = read_file(path, kMaxPoleCsvBytes);
-  } catch (const IoError& e) {
-    throw LayoutError(e.what());
-  }
-  return parse_pole_csv(text, path);
+  return parse_pole_csv(read_file(path, kMaxPoleCsvBytes), path);
 }
 
 PoleMap parse_pole_csv(const std::string& text, const std::string& name) {

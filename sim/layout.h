@@ -5,9 +5,9 @@
 // give the same poles, bit for bit.
 #pragma once
 
-#include <stdexcept>
 #include <string>
 
+#include "core/error.h"
 #include "core/rng.h"
 #include "sim/pole_map.h"
 
@@ -45,8 +45,8 @@ struct LayoutDef {
   double pole_radius = 0.1;  // m, every pole
 };
 
-struct LayoutError : std::runtime_error {
-  using std::runtime_error::runtime_error;
+struct LayoutError : InputError {
+  using InputError::InputError;
 };
 
 // Builds the prototype. Throws LayoutError (naming file and line) for a bad CSV.

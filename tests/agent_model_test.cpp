@@ -84,6 +84,6 @@ TEST(Model, SavedAtomicallyAndLoaded) {
   save_model(path, m, 7);
   EXPECT_EQ(read_file(path), serialize_model(m, 7));
   EXPECT_EQ(load_model(path, 7).planner->memory().items(), 60u);
-  EXPECT_THROW(load_model((dir / "missing").string(), 7), ModelError);
+  EXPECT_THROW(load_model((dir / "missing").string(), 7), IoError);
   std::filesystem::remove_all(dir);
 }

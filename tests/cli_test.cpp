@@ -391,8 +391,8 @@ TEST_F(Hardening, UnboundedReadsAreRefused) {
   const fs::path fifo = dir_ / "fifo";
   ASSERT_EQ(mkfifo(fifo.c_str(), 0600), 0);
   EXPECT_THROW(amm::read_file(fifo.string()), amm::IoError);
-  EXPECT_THROW(amm::load_model(fifo.string(), 0), amm::ModelError);
-  EXPECT_THROW(amm::read_pole_csv(fifo.string()), amm::LayoutError);
+  EXPECT_THROW(amm::load_model(fifo.string(), 0), amm::IoError);
+  EXPECT_THROW(amm::read_pole_csv(fifo.string()), amm::IoError);
   EXPECT_EQ(run("localize --map " + fifo.string() + " --local " + fifo.string()).code, 2);
   EXPECT_EQ(run("validate " + fifo.string()).code, 2);
   EXPECT_NE(one_err().find("not a regular file"), std::string::npos) << one_err();

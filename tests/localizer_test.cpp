@@ -12,6 +12,7 @@
 #include <set>
 #include <sstream>
 
+#include "core/atomic_file.h"
 #include "core/rng.h"
 #include "core/text.h"
 #include "eval/exhaustive_localizer.h"
@@ -525,6 +526,8 @@ TEST(LocalizeCli, BadInputGivesClearErrors) {
   auto message = [](auto&& f) -> std::string {
     try {
       f();
+    } catch (const IoError& e) {
+      return std::string("IoError: ") + e.what();
     } catch (const LayoutError& e) {
       return std::string("LayoutError: ") + e.what();
     } catch (const LocalizeError& e) {
@@ -535,7 +538,7 @@ TEST(LocalizeCli, BadInputGivesClearErrors) {
   std::ostringstream out;
   const std::string missing = (std::filesystem::path(::testing::TempDir()) / "no_such_map.csv").string();
   std::string m = message([&] { run_localize(missing, good, 5, out); });
-  EXPECT_NE(m.find("LayoutError"), std::string::npos) << m;
+  EXPECT_NE(m.find("IoError"), std::string::npos) << m;  // read_file()'s own error, unchanged
   EXPECT_NE(m.find("no_such_map.csv"), std::string::npos) << m;
 
   const std::string empty = write_temp("loc_empty.csv", "x,y\n");

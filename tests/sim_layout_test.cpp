@@ -5,6 +5,7 @@
 #include <filesystem>
 #include <fstream>
 
+#include "core/atomic_file.h"
 #include "sim/environment.h"
 #include "sim/layout.h"
 
@@ -101,7 +102,7 @@ TEST(PoleCsv, HeaderOptionalCommentsAndErrors) {
   EXPECT_THROW(parse_pole_csv("1\n", "t"), LayoutError);
   EXPECT_THROW(parse_pole_csv("x,y\n", "t"), LayoutError);
   EXPECT_THROW(parse_pole_csv("1,2\nx,y\n", "t"), LayoutError);  // a header only first
-  EXPECT_THROW(read_pole_csv("/nonexistent/poles.csv"), LayoutError);
+  EXPECT_THROW(read_pole_csv("/nonexistent/poles.csv"), IoError);
 }
 
 TEST(PoleCsv, RealNcltMap) {

@@ -643,12 +643,12 @@ TEST(VprPersistence, EachDefectHasItsOwnMessage) {
   fl[24 + 2] = static_cast<char>(0xc0);
   reseal(fl);
   EXPECT_NE(load_error(fl, "nan").find("not finite"), std::string::npos);
-  // A missing file.
+  // A missing file: the IoError of read_file(), naming the file.
   const std::string missing = temp_path("does_not_exist");
   try {
     (void)load_place_classes(missing);
     ADD_FAILURE();
-  } catch (const VprError& e) {
+  } catch (const IoError& e) {
     EXPECT_NE(std::string(e.what()).find(missing), std::string::npos);
   }
 }

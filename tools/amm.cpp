@@ -14,6 +14,7 @@
 
 #include "core/atomic_file.h"
 #include "core/cancel.h"
+#include "core/error.h"
 #include "core/progress.h"
 #include "core/text.h"
 #include "agent/perception.h"
@@ -26,8 +27,6 @@
 #include "render/experiment_figures.h"
 #include "render/image.h"
 #include "render/video.h"
-#include "vpr/error.h"
-#include "agent/model.h"
 #include "sim/layout.h"
 #include "sim/range_finder.h"
 #include "sim/world.h"
@@ -232,11 +231,7 @@ int cmd_render(const std::string& scenario, const std::string& layout, const Ren
   const LayoutDef& l = pick_layout(s, layout);
   const EnvRef ref = parse_env_ref(a.episode, s.domain_shift, "--episode");
   if (ref.kind != EnvRef::Test) throw UsageError("--episode: expected test:K, got '" + a.episode + "'");
-  try {
-    method_spec(a.method);
-  } catch (const std::invalid_argument&) {
-    throw UsageError("--method: unknown method '" + a.method + "'");
-  }
+  if (!find_method_spec(a.method)) throw UsageError("--method: unknown method '" + a.method + "'");
   if (a.png.empty() && a.video.empty()) throw UsageError("nothing to write: give --png FILE and/or --video FILE");
   check_models_dir(a.models);
   // Outputs are checked before the episode is replayed (which may train a model).
@@ -293,8 +288,8 @@ int cmd_train(const std::string& scenario, const std::string& method, const std:
               const std::string& layout, const Common& c) {
   const Scenario s = load(scenario, c);
   const LayoutDef& l = pick_layout(s, layout);
-  const auto& names = known_methods();
-  if (std::find(names.begin(), names.end(), method) == names.end() || !method_spec(method).learned) {
+  const MethodSpec* spec = find_method_spec(method);
+  if (!spec || !spec->learned) {
     throw UsageError("--method: '" + method + "' is not a learned method (lmd_rrt_none, lmd_rrt_axis, "
                      "lmd_rrt_axis_origin, lmd_code)");
   }
@@ -432,6 +427,18 @@ int main(int argc, char** argv) {
   std::unique_ptr<Cluster> cluster =
       (*run || *sweep) ? make_cluster(argc, argv) : std::unique_ptr<Cluster>(std::make_unique<LocalCluster>());
   if (!cluster->root()) set_progress_mode(ProgressMode::Off);  // rank 0 speaks for the run
+  // An error's kind is its exit status (core/error.h): bad usage or input 2 with the
+  // message alone, anything else (our failure) 1 with "error: ". The message is one
+  // line, escaped and cut (docs/RELIABILITY.md). A rank other than 0 that fails alone
+  // (not a failure the ranks settled together) ends them all.
+  const auto fail = [&](const std::exception& e, int status, bool ours) {
+    if (!cluster->root()) {
+      std::cerr << "amm: rank " << cluster->rank() << ": " << one_line(e.what()) << "\n";
+      cluster->abort(status);
+    }
+    std::cerr << "amm: " << (ours ? "error: " : "") << one_line(e.what()) << "\n";
+    return status;
+  };
   try {
     if (*validate) return cmd_validate(validate_files, common);
     if (*poles) return cmd_poles(scenario, env, layout, common);
@@ -462,22 +469,14 @@ int main(int argc, char** argv) {
   } catch (const std::bad_alloc&) {
     std::cerr << "amm: error: out of memory\n";
     return 1;
+  } catch (const InputError& e) {
+    return fail(e, 2, false);
+  } catch (const fs::filesystem_error& e) {  // a path the user gave
+    return fail(e, 2, false);
+  } catch (const RenderError& e) {  // says what could not be drawn or encoded
+    return fail(e, 1, false);
   } catch (const std::exception& e) {
-    // Bad usage or input (a file, a path, a value): exit 2 with the message; anything
-    // else is our failure: 1. The message is one line, escaped and cut (docs/RELIABILITY.md).
-    const bool input = dynamic_cast<const ScenarioError*>(&e) || dynamic_cast<const UsageError*>(&e) ||
-                       dynamic_cast<const LayoutError*>(&e) || dynamic_cast<const LocalizeError*>(&e) ||
-                       dynamic_cast<const ModelError*>(&e) || dynamic_cast<const EpisodeError*>(&e) ||
-                       dynamic_cast<const IoError*>(&e) || dynamic_cast<const VprError*>(&e) ||
-                       dynamic_cast<const fs::filesystem_error*>(&e);
-    if (!cluster->root()) {
-      // Not a failure the ranks settled together: end them all.
-      std::cerr << "amm: rank " << cluster->rank() << ": " << one_line(e.what()) << "\n";
-      cluster->abort(input ? 2 : 1);
-    }
-    std::cerr << "amm: " << (input || dynamic_cast<const RenderError*>(&e) ? "" : "error: ") << one_line(e.what())
-              << "\n";
-    return input ? 2 : 1;
+    return fail(e, 1, true);
   }
   return 2;
 }

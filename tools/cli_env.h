@@ -3,14 +3,16 @@
 
 #include <string>
 
+#include "core/error.h"
 #include "eval/scenario.h"
 #include "sim/environment.h"
 #include "sim/range_finder.h"
 
 namespace amm {
 
-struct UsageError : std::runtime_error {
-  using std::runtime_error::runtime_error;
+// Bad command-line usage (exit 2, core/error.h).
+struct UsageError : InputError {
+  using InputError::InputError;
 };
 
 // "prototype", "train:K", "test:K" or "source:K" (the a-priori map of test environment K).

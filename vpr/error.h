@@ -5,12 +5,12 @@
 // wrong and, for files, names the file. Nothing in vpr/ aborts on bad input.
 #pragma once
 
-#include <stdexcept>
+#include "core/error.h"
 
 namespace amm {
 
-struct VprError : std::runtime_error {
-  using std::runtime_error::runtime_error;
+struct VprError : InputError {
+  using InputError::InputError;
 };
 
 }  // namespace amm

@@ -13,7 +13,8 @@
 // ascending order (no iterations). Empty clusters: kmajority re-seeds them (see
 // build_place_classes); faiss splits a large cluster as faiss does. docs/VPR.md has all
 // decisions. Files: save_place_classes() / load_place_classes(), a small checksummed
-// binary format; every defect of a file is a VprError naming the file and the defect.
+// binary format; every defect of a file is a VprError naming the file and the defect
+// (a file that cannot be read or written at all: the IoError of core/atomic_file.h).
 #pragma once
 
 #include <cstdint>

@@ -111,22 +111,11 @@ PlaceClasses deserialize_place_classes(std::string_view bytes, const std::string
 }
 
 void save_place_classes(const std::string& path, const PlaceClasses& classes) {
-  const std::string bytes = serialize_place_classes(classes);
-  try {
-    write_file_atomic(path, bytes);
-  } catch (const IoError& e) {
-    throw VprError(e.what());
-  }
+  write_file_atomic(path, serialize_place_classes(classes));
 }
 
 PlaceClasses load_place_classes(const std::string& path) {
-  std::string bytes;
-  try {
-    bytes = read_file(path);
-  } catch (const IoError& e) {
-    throw VprError(e.what());
-  }
-  return deserialize_place_classes(bytes, path);
+  return deserialize_place_classes(read_file(path), path);
 }
 
 }  // namespace amm
