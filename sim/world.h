@@ -3,7 +3,9 @@
 //
 // Promise: built from a PoleMap when an episode starts and dropped when it ends; pole
 // body i carries user data i + 1 (0 marks the robot), so ray and AABB queries report
-// pole ids. Box2D headers stay out of this header.
+// pole ids. Box2D headers stay out of this header. The World refers to the map (it does
+// not copy it): the map must outlive the World, and a temporary map does not compile
+// (`World w(envs.train(k).map, {})` would dangle; name the Environment first).
 #pragma once
 
 #include <memory>
@@ -25,6 +27,7 @@ struct WorldDef {
 class World {
  public:
   World(const PoleMap& map, const WorldDef& def);
+  World(const PoleMap&& map, const WorldDef& def) = delete;  // would dangle
   ~World();
   World(const World&) = delete;
   World& operator=(const World&) = delete;

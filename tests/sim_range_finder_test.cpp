@@ -2,6 +2,7 @@
 
 #include <box2d/box2d.h>
 #include <cmath>
+#include <type_traits>
 
 #include "sim/environment.h"
 #include "sim/layout.h"
@@ -45,6 +46,11 @@ TEST(RayCircle, HandCases) {
   EXPECT_LT(ray_circle({0, 0}, {0, 1}, {5, 0}, 1), 0);        // beside
   EXPECT_NEAR(ray_circle({0, 0}, {1, 0}, {5, 1}, 1), 5.0, 1e-9);  // tangent
 }
+
+// A World refers to its map, so it cannot be built from a temporary one.
+static_assert(std::is_constructible_v<World, const PoleMap&, const WorldDef&>);
+static_assert(!std::is_constructible_v<World, PoleMap&&, const WorldDef&>);
+static_assert(!std::is_constructible_v<World, PoleMap, WorldDef>);
 
 TEST(RangeFinder, SinglePoleKnownRangesAndRays) {
   PoleMap m;
