@@ -9,7 +9,7 @@
 
 #include <vector>
 
-#include "sim/geometry.h"
+#include "core/geometry.h"
 
 namespace amm {
 

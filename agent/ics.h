@@ -26,7 +26,7 @@
 #include <vector>
 
 #include "agent/local_map.h"
-#include "sim/geometry.h"
+#include "core/geometry.h"
 
 namespace amm {
 

@@ -14,7 +14,7 @@
 #include <unordered_map>
 #include <vector>
 
-#include "sim/geometry.h"
+#include "core/geometry.h"
 #include "sim/range_finder.h"
 
 namespace amm {

@@ -5,6 +5,7 @@
 
 #include "core/atomic_file.h"
 #include "core/binary_io.h"
+#include "core/text.h"
 
 namespace amm {
 
@@ -65,9 +66,7 @@ bool same(const NnqlDef& a, const NnqlDef& b) {
 
 std::string serialize_model(const NnqlModel& model, std::uint64_t scenario_hash) {
   const NnqlPlanner& p = *model.planner;
-  ByteWriter w;
-  w.bytes(kMagic);
-  w.u32(kModelFormatVersion);
+  ByteWriter w = begin_envelope(kMagic, kModelFormatVersion);  // core/binary_io.h
   w.u64(scenario_hash);
   w.str(model.method);
   w.u32(static_cast<std::uint32_t>(p.kind()));
@@ -97,14 +96,13 @@ std::string serialize_model(const NnqlModel& model, std::uint64_t scenario_hash)
       w.f64(m.q[i]);
     }
   }
-  w.u64(fnv1a64(w.data()));
-  return std::move(w.data());
+  return seal_envelope(w);
 }
 
 NnqlModel deserialize_model(std::string_view bytes, const std::string& name, std::uint64_t scenario_hash,
                             const ModelExpectation* expect) {
   auto fail = [&](const std::string& what) -> ModelError { return ModelError("model file " + name + ": " + what); };
-  if (bytes.size() < kMagic.size() || bytes.substr(0, kMagic.size()) != kMagic) {
+  if (!envelope_magic_ok(bytes, kMagic)) {
     throw fail("not an amm model (bad magic; expected \"AMMMODEL\")");
   }
   try {
@@ -115,14 +113,11 @@ NnqlModel deserialize_model(std::string_view bytes, const std::string& name, std
                  std::to_string(kModelFormatVersion));
     }
     if (bytes.size() < kMagic.size() + 12 + 8) throw fail("truncated");
-    const std::uint64_t stored = ByteReader(bytes.substr(bytes.size() - 8)).u64();
-    if (stored != fnv1a64(bytes.substr(0, bytes.size() - 8))) throw fail("checksum mismatch (the file is damaged or truncated)");
+    if (envelope_stored_checksum(bytes) != envelope_computed_checksum(bytes))
+      throw fail("checksum mismatch (the file is damaged or truncated)");
     const std::uint64_t hash = r.u64();
     if (hash != scenario_hash) {
-      char buf[96];
-      std::snprintf(buf, sizeof buf, "trained for another scenario (hash %016llx, this scenario %016llx)",
-                    static_cast<unsigned long long>(hash), static_cast<unsigned long long>(scenario_hash));
-      throw fail(buf);
+      throw fail("trained for another scenario (hash " + hex(hash) + ", this scenario " + hex(scenario_hash) + ")");
     }
     NnqlModel model;
     model.method = r.str(256);

@@ -1,9 +1,13 @@
-// Little-endian binary encoding for model files.
+// Little-endian binary encoding and the envelope of amm's binary files.
 //
 // Promise: ByteWriter appends fixed-width little-endian integers and IEEE doubles;
 // ByteReader reads them back and throws FormatError("...truncated...") instead of
-// reading past the end, so a damaged file can never crash a loader. fnv1a64() is the
-// checksum the model files use.
+// reading past the end, so a damaged file can never crash a loader; load_le() reads one
+// integer at an offset the caller has checked. fnv1a64() is the checksum of the
+// envelope that model files (agent/model.h) and place-classes files
+// (vpr/place_classes.h) share:
+//   8-byte magic | u32 version | body | u64 FNV-1a 64 of every byte before it.
+// Each reader checks the envelope's parts in its own order, with its own messages.
 #pragma once
 
 #include <bit>
@@ -22,6 +26,13 @@ struct FormatError : Error {
 };
 
 std::uint64_t fnv1a64(std::string_view bytes, std::uint64_t h = 0xcbf29ce484222325ULL);
+
+// The little-endian integer of `n` bytes (1..8) at `at`; the caller checks the bounds.
+inline std::uint64_t load_le(std::string_view s, std::size_t at, int n) {
+  std::uint64_t v = 0;
+  for (int i = 0; i < n; ++i) v |= static_cast<std::uint64_t>(static_cast<unsigned char>(s[at + static_cast<std::size_t>(i)])) << (8 * i);
+  return v;
+}
 
 class ByteWriter {
  public:
@@ -72,13 +83,29 @@ class ByteReader {
   }
   std::uint64_t get(int n) {
     need(static_cast<std::size_t>(n));
-    std::uint64_t v = 0;
-    for (int i = 0; i < n; ++i) v |= static_cast<std::uint64_t>(static_cast<unsigned char>(in_[pos_ + i])) << (8 * i);
+    const std::uint64_t v = load_le(in_, pos_, n);
     pos_ += static_cast<std::size_t>(n);
     return v;
   }
   std::string_view in_;
   std::size_t pos_ = 0;
 };
+
+// ---- The file envelope ----------------------------------------------------------------
+inline constexpr std::size_t kEnvelopeMagicBytes = 8;
+inline constexpr std::size_t kEnvelopeHeaderBytes = kEnvelopeMagicBytes + 4;  // magic, version
+inline constexpr std::size_t kEnvelopeChecksumBytes = 8;
+
+// A writer that holds the envelope's header (`magic` is 8 bytes); the body follows.
+ByteWriter begin_envelope(std::string_view magic, std::uint32_t version);
+// Appends the checksum and returns the file's bytes.
+std::string seal_envelope(ByteWriter& w);
+// Whether `bytes` starts with `magic`.
+bool envelope_magic_ok(std::string_view bytes, std::string_view magic);
+// The version field; bytes.size() >= kEnvelopeHeaderBytes.
+std::uint32_t envelope_version(std::string_view bytes);
+// The stored and the computed checksum; bytes.size() >= kEnvelopeChecksumBytes.
+std::uint64_t envelope_stored_checksum(std::string_view bytes);
+std::uint64_t envelope_computed_checksum(std::string_view bytes);
 
 }  // namespace amm

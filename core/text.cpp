@@ -157,4 +157,11 @@ std::string one_line(std::string_view s, std::size_t max_bytes) {
   return out;
 }
 
+std::string hex(std::uint64_t v) {
+  static const char* digits = "0123456789abcdef";
+  std::string s(16, '0');
+  for (int i = 15; i >= 0; --i, v >>= 4) s[static_cast<std::size_t>(i)] = digits[v & 0xfu];
+  return s;
+}
+
 }  // namespace amm

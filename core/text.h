@@ -5,6 +5,7 @@
 // number).
 #pragma once
 
+#include <cstdint>
 #include <optional>
 #include <string>
 #include <string_view>
@@ -21,6 +22,8 @@ std::size_t edit_distance(std::string_view a, std::string_view b);
 // The candidate closest to `word` by edit distance, if close enough to be a likely typo.
 std::optional<std::string> closest_match(std::string_view word, const std::vector<std::string>& candidates);
 std::string json_escape(std::string_view s);
+// `v` as 16 lowercase hexadecimal digits, no prefix ("00000000000000ff").
+std::string hex(std::uint64_t v);
 // `s` made safe for one line of an error message: control bytes and bytes that are not
 // valid UTF-8 become \xNN, and the text is cut to about max_bytes (then "...").
 std::string one_line(std::string_view s, std::size_t max_bytes = 1000);

@@ -16,7 +16,7 @@
 
 #include "core/error.h"
 #include "core/rng.h"
-#include "sim/geometry.h"
+#include "core/geometry.h"
 
 namespace amm {
 

@@ -26,7 +26,7 @@
 #include "render/color.h"
 #include "core/error.h"
 #include "render/image.h"
-#include "sim/geometry.h"
+#include "core/geometry.h"
 
 namespace amm {
 

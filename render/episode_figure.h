@@ -17,7 +17,7 @@
 
 #include "render/canvas.h"
 #include "render/image.h"
-#include "sim/geometry.h"
+#include "core/geometry.h"
 
 namespace amm {
 

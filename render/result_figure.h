@@ -21,7 +21,7 @@
 
 #include "render/canvas.h"
 #include "render/image.h"
-#include "sim/geometry.h"
+#include "core/geometry.h"
 
 namespace amm {
 

@@ -7,7 +7,7 @@
 #pragma once
 
 #include "core/rng.h"
-#include "sim/geometry.h"
+#include "core/geometry.h"
 
 namespace amm {
 

@@ -8,7 +8,7 @@
 #include <cstdint>
 #include <vector>
 
-#include "sim/geometry.h"
+#include "core/geometry.h"
 
 namespace amm {
 

@@ -6,6 +6,7 @@
 #include <set>
 
 #include "core/atomic_file.h"
+#include "core/binary_io.h"
 #include "core/cancel.h"
 #include "core/parallel.h"
 #include "core/rng.h"
@@ -130,6 +131,25 @@ TEST(AtomicFile, WritesWholeFileAndLeavesNoTemporary) {
   EXPECT_THROW(write_file_atomic((dir / "no/such/dir/x").string(), "x"), IoError);
   EXPECT_THROW(read_file((dir / "missing").string()), IoError);
   std::filesystem::remove_all(dir);
+}
+
+TEST(Text, Hex) {
+  EXPECT_EQ(hex(0), "0000000000000000");
+  EXPECT_EQ(hex(0xff), "00000000000000ff");
+  EXPECT_EQ(hex(0x0123456789abcdefULL), "0123456789abcdef");
+}
+
+TEST(BinaryIo, EnvelopeRoundTrip) {
+  ByteWriter w = begin_envelope(std::string_view("TESTMAGC", 8), 3);
+  w.u32(0xdeadbeef);
+  const std::string bytes = seal_envelope(w);
+  ASSERT_EQ(bytes.size(), kEnvelopeHeaderBytes + 4 + kEnvelopeChecksumBytes);
+  EXPECT_TRUE(envelope_magic_ok(bytes, "TESTMAGC"));
+  EXPECT_FALSE(envelope_magic_ok(bytes, "OTHERMAG"));
+  EXPECT_EQ(envelope_version(bytes), 3u);
+  EXPECT_EQ(load_le(bytes, kEnvelopeHeaderBytes, 4), 0xdeadbeefu);
+  EXPECT_EQ(envelope_stored_checksum(bytes), envelope_computed_checksum(bytes));
+  EXPECT_EQ(envelope_stored_checksum(bytes), fnv1a64(std::string_view(bytes).substr(0, bytes.size() - 8)));
 }
 
 TEST(Text, FormatAndParse) {

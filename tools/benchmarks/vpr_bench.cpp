@@ -23,6 +23,7 @@
 #include <string>
 
 #include "core/rng.h"
+#include "core/text.h"
 #include "vpr/hamming.h"
 #include "vpr/kmeans_recognizer.h"
 #include "vpr/place_classes.h"
@@ -55,12 +56,6 @@ std::vector<std::uint64_t> synthetic_descriptors(std::size_t n, std::uint64_t se
     x = bases[static_cast<std::size_t>(rng.below(kBases))] ^ mask;
   }
   return out;
-}
-
-std::string hex(std::uint64_t v) {
-  char buf[32];
-  std::snprintf(buf, sizeof buf, "hash=%016llx", static_cast<unsigned long long>(v));
-  return buf;
 }
 
 // ---- Ranking ------------------------------------------------------------------------
@@ -231,7 +226,7 @@ void BM_Cluster(benchmark::State& state, PlaceEngine engine) {
   state.counters["reseeded"] = stats.reseeded;
   state.counters["distinct"] = static_cast<double>(stats.distinct);
   state.counters["distortion"] = mean_distortion(pc, data);
-  state.SetLabel(std::string(place_engine_name(engine)) + (uniform ? " uniform " : " structured ") + hex(pc.hash()));
+  state.SetLabel(std::string(place_engine_name(engine)) + (uniform ? " uniform " : " structured ") + "hash=" + hex(pc.hash()));
 }
 
 // cv::kmeans on the same data as 0/1 float rows, k-means++ seeding, 20 iterations (no
