@@ -5,7 +5,16 @@ file(READ ${AMM_QUICK_YAML} AMM_QUICK_YAML_TEXT)
 configure_file(builtin_scenario.cpp.in ${CMAKE_CURRENT_BINARY_DIR}/builtin_scenario.cpp @ONLY)
 
 amm_module(eval
-  scenario.cpp
+  scenario/text.cpp
+  scenario/source.cpp
+  scenario/yaml_tree.cpp
+  scenario/overrides.cpp
+  scenario/reader.cpp
+  scenario/schema.cpp
+  scenario/layouts.cpp
+  scenario/parse.cpp
+  scenario/loader.cpp
+  scenario/to_yaml.cpp
   experiment.cpp
   step_localizer.cpp
   method.cpp

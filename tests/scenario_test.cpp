@@ -273,7 +273,7 @@ TEST(Scenario, Fig5HasThePaperValues) {
 // loader's field tables, to_yaml() and docs/SCENARIOS.md must follow; then update the
 // size here. (Not proof: a field can hide in padding. The sizes are those of x86-64 Linux.)
 TEST(Scenario, ConfigStructsAreAllCovered) {
-  const char* hint = " changed: update eval/scenario.cpp (its field table), docs/SCENARIOS.md and this size";
+  const char* hint = " changed: update eval/scenario/schema.cpp (its field table), docs/SCENARIOS.md and this size";
   EXPECT_EQ(sizeof(Scenario), 680u) << "Scenario" << hint;
   EXPECT_EQ(sizeof(LayoutDef), 176u) << "LayoutDef" << hint;
   EXPECT_EQ(sizeof(DomainShiftDef), 32u) << "DomainShiftDef" << hint;

@@ -1,0 +1,110 @@
+// The scenario loader's public API (eval/scenario.h): files, text, the built-in
+// scenario. How it works: the text is parsed into our own YAML tree
+// (eval/scenario/yaml_tree.h), the --set overrides are spliced into it
+// (eval/scenario/overrides.h), and the tree is read through one typed accessor layer
+// (eval/scenario/reader.h) that fills the module config structs, each through its field
+// table (eval/scenario/schema.h), which to_yaml() walks too; eval/scenario/parse.cpp
+// checks the cross-field rules. See docs/SCENARIOS.md for the format.
+#include "eval/scenario.h"
+
+#include <cerrno>
+#include <cstdio>
+#include <cstring>
+#include <filesystem>
+#include <system_error>
+
+#include "eval/method.h"
+#include "eval/scenario/limits.h"
+#include "eval/scenario/parse.h"
+#include "eval/scenario/source.h"
+#include "eval/scenario/yaml_tree.h"
+
+namespace amm {
+
+namespace fs = std::filesystem;
+using namespace scenario_detail;
+
+EpisodeSetup Scenario::episode_setup(const LayoutDef& layout) const {
+  EpisodeSetup setup;
+  setup.pole_radius = layout.pole_radius;
+  setup.robot = robot;
+  setup.actions = actions;
+  setup.episode = episode;
+  setup.perception = perception;
+  setup.perception.local_map.pole_radius = layout.pole_radius;  // the sensor model knows the poles
+  setup.perception.ics.range = robot.orf.max_range;             // landmarks within the ORF range
+  return setup;
+}
+
+const std::vector<std::string>& known_methods() {
+  static const std::vector<std::string> names = [] {
+    std::vector<std::string> v;
+    for (const MethodSpec& m : method_specs()) v.push_back(m.name);
+    return v;
+  }();
+  return names;
+}
+
+Scenario load_scenario_text(const std::string& text, const std::string& origin,
+                            const std::vector<std::string>& overrides) {
+  return load(text, origin, overrides, "quick", fs::path(origin).parent_path());
+}
+
+namespace {
+
+// A whole regular file of at most kMaxInputBytes.
+std::string read_input_file(const std::string& path, const Source& src) {
+  {
+    std::error_code ec;  // a FIFO would block, a device never end: regular files only
+    const fs::file_status st = fs::status(path, ec);
+    if (!ec && fs::exists(st) && !fs::is_regular_file(st))
+      src.fail_file(fs::is_directory(st) ? "cannot read: Is a directory" : "cannot read: not a regular file");
+  }
+  errno = 0;
+  std::FILE* f = std::fopen(path.c_str(), "rb");
+  if (!f) src.fail_file(std::string("cannot read: ") + std::strerror(errno));
+  std::string text;
+  char buf[1 << 16];
+  std::size_t n = 0;
+  while ((n = std::fread(buf, 1, sizeof buf, f)) > 0) {
+    text.append(buf, n);
+    if (text.size() > kMaxInputBytes) {
+      std::fclose(f);
+      src.fail_file("cannot read: larger than " + std::to_string(kMaxInputBytes) + " bytes");
+    }
+  }
+  const int err = std::ferror(f) ? errno : 0;
+  std::fclose(f);
+  if (err) src.fail_file(std::string("cannot read: ") + std::strerror(err));
+  return text;
+}
+
+}  // namespace
+
+Scenario load_scenario_file(const std::string& path, const std::vector<std::string>& overrides) {
+  const Source src(path, overrides);
+  const std::string text = read_input_file(path, src);
+  return load(text, path, overrides, name_from_path(path), fs::path(path).parent_path());
+}
+
+const std::vector<std::string> kNoOverrides;
+
+YamlNode read_yaml_file(const std::string& path) {
+  const Source src(path, kNoOverrides);
+  return public_node(parse_yaml(read_input_file(path, src), src, -1, ""));
+}
+
+void fail_at(const std::string& origin, int line, int col, const std::string& msg) {
+  Loc loc;
+  loc.line = line;
+  loc.col = col;
+  Source(origin, kNoOverrides).fail(loc, msg);
+}
+
+std::string yaml_quoted(std::string_view s) { return in_quotes(s); }
+
+Scenario builtin_scenario(const std::vector<std::string>& overrides) {
+  return load_scenario_text(builtin_scenario_text(), "<builtin>", overrides);
+}
+
+}  // namespace amm
