@@ -17,7 +17,7 @@
 #include "agent/nnql.h"
 #include "agent/perception.h"
 #include "core/error.h"
-#include "eval/ransac_def.h"
+#include "eval/matching/ransac_def.h"
 #include "sim/environment.h"
 #include "sim/layout.h"
 #include "sim/robot.h"
@@ -51,7 +51,7 @@ struct LocalizationDef {
   // latest local map". The matcher's cost grows with the landmarks it scores; a radius
   // (e.g. 20 m) is faster but sees less of the map (measured in docs/RESULTS.md).
   double local_radius = 0.0;
-  // Tracking (the fast path, eval/step_localizer.h): a candidate map is searched afresh
+  // Tracking (the fast path, eval/runner/step_localizer.h): a candidate map is searched afresh
   // only when the hypotheses carried from its last search, re-refined on today's local
   // map, could have been caught up by one that search did not keep; false: every map
   // is searched at every step (the reference). docs/LOCALIZATION.md, "Tracking".
@@ -100,7 +100,7 @@ std::string to_yaml(const Scenario& s);
 
 // A YAML document read by the scenario loader's own parser, with its limits (size,
 // nesting, nodes; no tags, no duplicate keys) and its messages, for the other strict
-// files (sweep files, eval/sweep.h). Every node knows its line and column.
+// files (sweep files, eval/runner/sweep.h). Every node knows its line and column.
 struct YamlNode {
   enum class Kind { Null, Scalar, List, Map };
   struct Entry;

@@ -21,7 +21,7 @@
 #include "core/binary_io.h"
 #include "core/cancel.h"
 #include "core/text.h"
-#include "eval/experiment.h"
+#include "eval/runner/experiment.h"
 #include "eval/method.h"
 #include "eval/scenario.h"
 #include "sim/layout.h"

@@ -7,7 +7,7 @@
 #include "core/binary_io.h"
 #include "core/rng.h"
 #include "core/text.h"
-#include "eval/experiment.h"
+#include "eval/runner/experiment.h"
 
 using namespace amm;
 

@@ -15,12 +15,12 @@
 #include "core/atomic_file.h"
 #include "core/rng.h"
 #include "core/text.h"
-#include "eval/exhaustive_localizer.h"
-#include "eval/grid_index.h"
-#include "eval/localizer_cli.h"
-#include "eval/map_matcher.h"
-#include "eval/ransac_localizer.h"
-#include "eval/rigid_fit.h"
+#include "eval/matching/exhaustive_localizer.h"
+#include "eval/matching/grid_index.h"
+#include "eval/matching/localizer_cli.h"
+#include "eval/matching/map_matcher.h"
+#include "eval/matching/ransac_localizer.h"
+#include "eval/matching/rigid_fit.h"
 #include "sim/layout.h"
 
 using namespace amm;

@@ -11,8 +11,8 @@
 
 #include "agent/planner.h"
 #include "core/parallel.h"
-#include "eval/experiment.h"
-#include "eval/step_localizer.h"
+#include "eval/runner/experiment.h"
+#include "eval/runner/step_localizer.h"
 
 using namespace amm;
 

@@ -1,12 +1,12 @@
-// Sweep files (eval/sweep.h) and the work split's one-process cluster (eval/work_split.h).
+// Sweep files (eval/runner/sweep.h) and the work split's one-process cluster (eval/runner/work_split.h).
 #include <gtest/gtest.h>
 
 #include <filesystem>
 #include <fstream>
 
 #include "core/cancel.h"
-#include "eval/sweep.h"
-#include "eval/work_split.h"
+#include "eval/runner/sweep.h"
+#include "eval/runner/work_split.h"
 
 using namespace amm;
 

@@ -1,4 +1,4 @@
-add_executable(amm amm.cpp cli_env.cpp bench.cpp)
+add_executable(amm amm.cpp cli_env.cpp bench.cpp experiment_figures.cpp)
 target_link_libraries(amm PRIVATE amm::render amm::eval CLI11::CLI11)
 target_compile_definitions(amm PRIVATE AMM_VERSION="${PROJECT_VERSION}")
 set_target_properties(amm PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})

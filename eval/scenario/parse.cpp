@@ -5,7 +5,7 @@
 #include <functional>
 
 #include "eval/method.h"
-#include "eval/ransac_def.h"
+#include "eval/matching/ransac_def.h"
 #include "eval/scenario/fields.h"
 #include "eval/scenario/layouts.h"
 #include "eval/scenario/limits.h"

@@ -15,9 +15,9 @@
 #include <filesystem>
 #include <memory>
 
-#include "eval/exhaustive_localizer.h"
-#include "eval/map_matcher.h"
-#include "eval/ransac_localizer.h"
+#include "eval/matching/exhaustive_localizer.h"
+#include "eval/matching/map_matcher.h"
+#include "eval/matching/ransac_localizer.h"
 #include "sim/layout.h"
 
 using namespace amm;
@@ -156,7 +156,7 @@ void BM_Localize(benchmark::State& state) {
                  " poles");
 }
 
-// The tracking fast path's work for one map and step (eval/step_localizer.cpp): the
+// The tracking fast path's work for one map and step (eval/runner/step_localizer.cpp): the
 // hypotheses of a full search on the local map without its last 10% of landmarks (the
 // previous step's), re-refined on the whole local map and ranked.
 void BM_TrackedStep(benchmark::State& state) {

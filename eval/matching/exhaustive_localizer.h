@@ -9,9 +9,9 @@
 
 #include <vector>
 
-#include "eval/localizer.h"
-#include "eval/map_matcher.h"
-#include "eval/ransac_def.h"
+#include "eval/matching/localizer.h"
+#include "eval/matching/map_matcher.h"
+#include "eval/matching/ransac_def.h"
 #include "sim/pole_map.h"
 
 namespace amm {

@@ -1,4 +1,4 @@
-#include "eval/exhaustive_localizer.h"
+#include "eval/matching/exhaustive_localizer.h"
 
 #include <utility>
 

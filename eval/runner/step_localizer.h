@@ -29,8 +29,8 @@
 #include <vector>
 
 #include "agent/episode.h"
-#include "eval/episode_record.h"
-#include "eval/ransac_localizer.h"
+#include "eval/runner/episode_record.h"
+#include "eval/matching/ransac_localizer.h"
 #include "eval/scenario.h"
 
 namespace amm {

@@ -1,4 +1,4 @@
-#include "eval/ransac_localizer.h"
+#include "eval/matching/ransac_localizer.h"
 
 #include <climits>
 #include <cmath>

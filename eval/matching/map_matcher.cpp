@@ -1,11 +1,11 @@
-#include "eval/map_matcher.h"
+#include "eval/matching/map_matcher.h"
 
 #include <algorithm>
 #include <cmath>
 #include <string>
 
 #include "core/text.h"
-#include "eval/rigid_fit.h"
+#include "eval/matching/rigid_fit.h"
 
 namespace amm {
 

@@ -1,4 +1,4 @@
-#include "eval/localizer_cli.h"
+#include "eval/matching/localizer_cli.h"
 
 #include <algorithm>
 #include <cmath>
@@ -8,8 +8,8 @@
 
 #include "core/rng.h"
 #include "core/text.h"
-#include "eval/map_matcher.h"
-#include "eval/ransac_localizer.h"
+#include "eval/matching/map_matcher.h"
+#include "eval/matching/ransac_localizer.h"
 #include "sim/layout.h"
 
 namespace amm {

@@ -1,4 +1,4 @@
-#include "eval/work_split.h"
+#include "eval/runner/work_split.h"
 
 #include <chrono>
 #include <cstdint>

@@ -1,10 +1,10 @@
-#include "eval/step_localizer.h"
+#include "eval/runner/step_localizer.h"
 
 #include <algorithm>
 #include <cmath>
 #include <limits>
 
-#include "eval/map_matcher.h"
+#include "eval/matching/map_matcher.h"
 
 namespace amm {
 

@@ -11,8 +11,8 @@
 #include <string>
 #include <vector>
 
-#include "eval/episode_record.h"
-#include "eval/experiment.h"
+#include "eval/runner/episode_record.h"
+#include "eval/runner/experiment.h"
 #include "render/episode_figure.h"
 #include "render/result_figure.h"
 

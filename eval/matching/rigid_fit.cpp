@@ -1,4 +1,4 @@
-#include "eval/rigid_fit.h"
+#include "eval/matching/rigid_fit.h"
 
 #include <Eigen/Core>
 #include <Eigen/Geometry>

@@ -20,7 +20,7 @@
 #include <vector>
 
 #include "agent/planner.h"
-#include "eval/episode_record.h"
+#include "eval/runner/episode_record.h"
 #include "eval/scenario.h"
 #include "sim/environment.h"
 
@@ -32,7 +32,7 @@ struct RunOptions {
   int threads = 0;          // 0: all hardware threads
   std::string out_dir;      // where stages and models are kept (empty: nothing kept)
   std::string models_dir;   // reuse models from here first (empty: out_dir/models)
-  // The processes that share the run (eval/work_split.h; null: this one alone). Every
+  // The processes that share the run (eval/runner/work_split.h; null: this one alone). Every
   // rank calls run_experiment() with the same scenario; rank 0 alone reads and writes
   // files and returns the whole result (the others: the seeds only). Same bytes for
   // any rank count (docs/SCALING.md).

@@ -1,4 +1,4 @@
-#include "render/experiment_figures.h"
+#include "tools/experiment_figures.h"
 
 #include <algorithm>
 #include <cctype>

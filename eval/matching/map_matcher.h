@@ -17,9 +17,9 @@
 #include <utility>
 #include <vector>
 
-#include "eval/grid_index.h"
-#include "eval/localizer.h"
-#include "eval/ransac_def.h"
+#include "eval/matching/grid_index.h"
+#include "eval/matching/localizer.h"
+#include "eval/matching/ransac_def.h"
 #include "sim/pole_map.h"
 
 namespace amm {

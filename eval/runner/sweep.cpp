@@ -1,4 +1,4 @@
-#include "eval/sweep.h"
+#include "eval/runner/sweep.h"
 
 #include <algorithm>
 #include <cstdio>
@@ -7,7 +7,7 @@
 #include "core/binary_io.h"
 #include "core/statistics.h"
 #include "core/text.h"
-#include "eval/work_split.h"
+#include "eval/runner/work_split.h"
 
 namespace amm {
 

@@ -12,7 +12,7 @@
 #include <string>
 #include <vector>
 
-#include "eval/experiment.h"
+#include "eval/runner/experiment.h"
 #include "eval/scenario.h"
 
 namespace amm {

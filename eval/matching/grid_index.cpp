@@ -1,4 +1,4 @@
-#include "eval/grid_index.h"
+#include "eval/matching/grid_index.h"
 
 #include <algorithm>
 #include <bit>

@@ -19,7 +19,7 @@
 #include <string>
 #include <vector>
 
-#include "eval/localizer.h"
+#include "eval/matching/localizer.h"
 #include "sim/pole_map.h"
 
 namespace amm {

@@ -1,4 +1,4 @@
-#include "eval/experiment.h"
+#include "eval/runner/experiment.h"
 
 #include <algorithm>
 #include <array>
@@ -17,11 +17,11 @@
 #include "core/progress.h"
 #include "core/statistics.h"
 #include "core/text.h"
-#include "eval/episode_record.h"
+#include "eval/runner/episode_record.h"
 #include "eval/method.h"
-#include "eval/ransac_localizer.h"
-#include "eval/step_localizer.h"
-#include "eval/work_split.h"
+#include "eval/matching/ransac_localizer.h"
+#include "eval/runner/step_localizer.h"
+#include "eval/runner/work_split.h"
 
 namespace amm {
 
