@@ -3,8 +3,10 @@
 #              the `amm localize` CLI. Uses only core, geometry and pole positions, so it
 #              is its own library (amm::matching) and cannot reach the rest of eval.
 #   scenario/  the strict scenario loader (scenario.h is its public header).
-#   runner/    the experiment runner: runs, model and stage caches, the step metric,
-#              the writers, sweeps, the split over MPI ranks.
+#   runner/    the experiment runner: the run (experiment.cpp), the model cache
+#              (models), the stage cache (stages), the step metric (step_localizer),
+#              curves and comparisons (aggregate), the writers, sweeps, the split over
+#              MPI ranks (work_split).
 # method.h (the methods compared) is shared by the loader and the runner.
 amm_module(matching
   matching/grid_index.cpp
@@ -37,6 +39,10 @@ amm_module(eval
   ${CMAKE_CURRENT_BINARY_DIR}/builtin_scenario.cpp
   method.cpp
   runner/experiment.cpp
+  runner/models.cpp
+  runner/stages.cpp
+  runner/aggregate.cpp
+  runner/writers.cpp
   runner/step_localizer.cpp
   runner/work_split.cpp
   runner/sweep.cpp)

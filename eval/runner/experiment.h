@@ -98,6 +98,12 @@ struct ExperimentResult {
   double total_seconds = 0;
 };
 
+// Replicate k's run of layout l and method m.
+inline const MethodRun& run_at(const Scenario& s, const ExperimentResult& r, std::size_t k, std::size_t l,
+                               std::size_t m) {
+  return r.runs[(k * s.layouts.size() + l) * s.methods.size() + m];
+}
+
 // The seed of one layout's streams.
 std::uint64_t layout_seed(const Scenario& s, const LayoutDef& layout);
 // The layout's environment set (prototype from the layout seed).
