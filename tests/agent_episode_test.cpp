@@ -9,8 +9,10 @@
 #include "agent/planner.h"
 #include "sim/environment.h"
 #include "sim/layout.h"
+#include "tests/support/scenes.h"
 
 using namespace amm;
+using namespace amm::test;
 
 TEST(ActionSet, TwentyFourDistinctTranslations) {
   const ActionSet actions(ActionSetDef{});
@@ -99,19 +101,12 @@ class RuleChecker final : public EpisodeObserver {
   Pose2 prev_, prev_frame_;
 };
 
-PoleMap layout_map(LayoutType t, std::uint64_t seed) {
-  LayoutDef d;
-  d.type = t;
-  Rng rng(seed);
-  return make_prototype(d, rng);
-}
-
 }  // namespace
 
 TEST(Episode, RandomPolicyFollowsTheRules) {
-  for (LayoutType t : {LayoutType::Circular, LayoutType::Road, LayoutType::Rectangular})
+  for (LayoutType t : kGeneratedLayouts)
   for (IcsMode mode : {IcsMode::None, IcsMode::AxisOrigin}) {
-    const PoleMap map = layout_map(t, 3);
+    const PoleMap map = prototype_map(t, 3);
     EpisodeSetup setup;
     setup.episode.steps = 40;
     setup.perception.ics.mode = mode;
@@ -142,7 +137,7 @@ TEST(Episode, RandomPolicyFollowsTheRules) {
 }
 
 TEST(Episode, SameStreamsSameTrace) {
-  const PoleMap map = layout_map(LayoutType::Road, 4);
+  const PoleMap map = prototype_map(LayoutType::Road, 4);
   EpisodeSetup setup;
   setup.robot.orf.range_noise = 0.02;
   setup.robot.orf.dropout = 0.05;
@@ -166,7 +161,7 @@ TEST(Episode, SameStreamsSameTrace) {
 }
 
 TEST(Episode, StartPoseSeesAPoleAndNoPoleIsAnError) {
-  const PoleMap map = layout_map(LayoutType::Circular, 5);
+  const PoleMap map = prototype_map(LayoutType::Circular, 5);
   World world(map, WorldDef{});
   const RangeFinder orf(RangeFinderDef{});
   Rng rng(9);
@@ -198,7 +193,7 @@ class BadPlanner final : public Planner {
 }  // namespace
 
 TEST(Episode, NonExecutableChoiceIsAnError) {
-  const PoleMap map = layout_map(LayoutType::Circular, 6);
+  const PoleMap map = prototype_map(LayoutType::Circular, 6);
   EpisodeSetup setup;
   BadPlanner planner;
   Rng start(1), rng(2);
@@ -221,9 +216,9 @@ class CodeRecorder final : public EpisodeObserver {
 }  // namespace
 
 TEST(Episode, SteppingByHandEqualsRunEpisode) {
-  for (LayoutType t : {LayoutType::Circular, LayoutType::Road, LayoutType::Rectangular})
+  for (LayoutType t : kGeneratedLayouts)
   for (IcsMode mode : {IcsMode::None, IcsMode::AxisOrigin}) {
-    const PoleMap map = layout_map(t, 7);
+    const PoleMap map = prototype_map(t, 7);
     EpisodeSetup setup;
     setup.episode.steps = 30;
     setup.perception.ics.mode = mode;
@@ -268,7 +263,7 @@ TEST(Episode, SteppingByHandEqualsRunEpisode) {
 }
 
 TEST(Episode, SteppingChecksTheAction) {
-  const PoleMap map = layout_map(LayoutType::Circular, 6);
+  const PoleMap map = prototype_map(LayoutType::Circular, 6);
   EpisodeSetup setup;
   Rng start(1), rng(2);
   Episode e(map, setup, rng);

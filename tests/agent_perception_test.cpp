@@ -13,8 +13,10 @@
 #include "sim/layout.h"
 #include "sim/range_finder.h"
 #include "sim/world.h"
+#include "tests/support/scenes.h"
 
 using namespace amm;
+using namespace amm::test;
 
 namespace {
 
@@ -234,11 +236,8 @@ TEST(Descriptor, EmptyMapGivesCodeZeroAndGridsMatchTheMap) {
 TEST(Descriptor, InvarianceRates) {
   Rng rng(11);
   int same_adjusted = 0, same_none = 0, same_positive_adjusted = 0, same_positive_none = 0, trials = 0;
-  for (LayoutType t : {LayoutType::Circular, LayoutType::Road, LayoutType::Rectangular}) {
-    LayoutDef d;
-    d.type = t;
-    Rng lr(1);
-    const PoleMap map = make_prototype(d, lr);
+  for (LayoutType t : kGeneratedLayouts) {
+    const PoleMap map = prototype_map(t, 1);
     World world(map, WorldDef{});
     const RangeFinder orf(RangeFinderDef{});
     for (int i = 0; i < 80; ++i) {
@@ -379,10 +378,7 @@ struct Walk {
   std::vector<Pose2> poses;
 };
 std::vector<Walk> random_walks(LayoutType t, int walks, int steps, std::uint64_t seed) {
-  LayoutDef d;
-  d.type = t;
-  Rng lr(1);
-  const PoleMap map = make_prototype(d, lr);
+  const PoleMap map = prototype_map(t, 1);
   World world(map, WorldDef{});
   const RangeFinder orf(RangeFinderDef{});
   Rng rng(seed);
@@ -421,7 +417,7 @@ TEST(Ics, FastAxisSearchEqualsTheReferenceLoop) {
   defs[4].entropy_tolerance = 0.3;
   defs[4].bin_phases = 16;
   long compared = 0;
-  for (LayoutType t : {LayoutType::Circular, LayoutType::Road, LayoutType::Rectangular}) {
+  for (LayoutType t : kGeneratedLayouts) {
     for (const Walk& walk : random_walks(t, 3, 25, 17)) {
       LocalMap lm;
       for (std::size_t k = 0; k < walk.scans.size(); ++k) {
@@ -469,7 +465,7 @@ TEST(Ics, FastAxisSearchEqualsTheReferenceLoop) {
 TEST(Perception, PipelineOutputsArePinned) {
   std::uint64_t h = 0xcbf29ce484222325ULL;
   long steps = 0;
-  for (LayoutType t : {LayoutType::Circular, LayoutType::Road, LayoutType::Rectangular}) {
+  for (LayoutType t : kGeneratedLayouts) {
     const auto walks = random_walks(t, 4, 40, 29);
     for (IcsMode mode : {IcsMode::None, IcsMode::Axis, IcsMode::AxisOrigin}) {
       PerceptionDef def;

@@ -11,17 +11,12 @@
 #include "sim/layout.h"
 #include "sim/range_finder.h"
 #include "sim/world.h"
+#include "tests/support/scenes.h"
 
 using namespace amm;
+using namespace amm::test;
 
 namespace {
-
-PoleMap reference_map(LayoutType t, std::uint64_t seed) {
-  LayoutDef d;
-  d.type = t;
-  Rng rng(seed);
-  return make_prototype(d, rng);
-}
 
 int action_of(const ActionSet& actions, Vec2 t) {
   for (int a = 0; a < actions.size(); ++a)
@@ -79,8 +74,8 @@ TEST(ForwardPlanner, TakesPlusTwentyAlongXOrTheClosestExecutable) {
 }
 
 TEST(GreedyOraclePlanner, ChoosesAnActionWithTheMostNewPolesByBruteForce) {
-  for (LayoutType t : {LayoutType::Circular, LayoutType::Road, LayoutType::Rectangular}) {
-    const PoleMap map = reference_map(t, 11);
+  for (LayoutType t : kGeneratedLayouts) {
+    const PoleMap map = prototype_map(t, 11);
     EpisodeSetup setup;
     setup.episode.steps = 25;
     setup.perception.ics.mode = IcsMode::AxisOrigin;
@@ -114,8 +109,8 @@ TEST(GreedyOraclePlanner, ChoosesAnActionWithTheMostNewPolesByBruteForce) {
 // here. Update the numbers only for a deliberate change, and say so in the commit.
 TEST(ReferencePolicies, PinnedDetectionsOnFixedSeeds) {
   std::vector<int> got;
-  for (LayoutType t : {LayoutType::Circular, LayoutType::Road, LayoutType::Rectangular}) {
-    const PoleMap map = reference_map(t, 21);
+  for (LayoutType t : kGeneratedLayouts) {
+    const PoleMap map = prototype_map(t, 21);
     EpisodeSetup setup;
     setup.episode.steps = 50;
     setup.perception.ics.mode = IcsMode::AxisOrigin;

@@ -8,8 +8,10 @@
 #include "core/atomic_file.h"
 #include "sim/environment.h"
 #include "sim/layout.h"
+#include "tests/support/scenes.h"
 
 using namespace amm;
+using namespace amm::test;
 
 namespace {
 LayoutDef layout(LayoutType t) {
@@ -83,7 +85,7 @@ TEST(Layout, RectangularPerimeter) {
 }
 
 TEST(Layout, SameSeedSameBytes) {
-  for (LayoutType t : {LayoutType::Circular, LayoutType::Road, LayoutType::Rectangular}) {
+  for (LayoutType t : kGeneratedLayouts) {
     Rng a(5), b(5), c(6);
     EXPECT_EQ(make_prototype(layout(t), a).hash(), make_prototype(layout(t), b).hash());
     EXPECT_NE(make_prototype(layout(t), a).hash(), make_prototype(layout(t), c).hash());

@@ -9,8 +9,10 @@
 #include "sim/odometry.h"
 #include "sim/range_finder.h"
 #include "sim/world.h"
+#include "tests/support/scenes.h"
 
 using namespace amm;
+using namespace amm::test;
 
 namespace {
 
@@ -164,7 +166,7 @@ TEST(RangeFinder, LimitedFieldOfViewAndOtherResolutions) {
 }
 
 TEST(RangeFinder, RealLayoutsMatchReference) {
-  for (LayoutType t : {LayoutType::Circular, LayoutType::Road, LayoutType::Rectangular}) {
+  for (LayoutType t : kGeneratedLayouts) {
     LayoutDef d;
     d.type = t;
     Rng rng(8);

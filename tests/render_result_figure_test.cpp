@@ -1,0 +1,116 @@
+// render/result_figure.h: the result figure (Fig. 5 style).
+#include <gtest/gtest.h>
+#include <unistd.h>
+
+#include <cmath>
+#include <cstdlib>
+#include <filesystem>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include "core/atomic_file.h"
+#include "render/result_figure.h"
+#include "tests/support/render_support.h"
+
+namespace amm {
+namespace {
+
+using namespace amm::test;
+
+TEST(RenderResultFigure, MethodLinesAreDrawnInTheirColoursInTheirPanels) {
+  auto canvas = make_canvas({64, 64});
+  const Color magenta{200, 0, 200}, teal{0, 170, 170};
+  ResultFigureInput in;
+  for (int c = 0; c < 2; ++c) {
+    ResultColumn col;
+    col.title = c == 0 ? "CIRCULAR" : "ROAD";
+    col.view = {{400, 400}, {600, 600}};
+    for (int i = 0; i < 20; ++i) col.map.push_back({500 + 40 * std::cos(i * 0.314), 500 + 40 * std::sin(i * 0.314)});
+    col.target = col.map;
+    MethodSeries d{"A", std::vector<double>(101, 50.0), magenta, {}, {}, false};
+    col.detected.push_back(d);
+    if (c == 0) col.localized.push_back({"B", std::vector<double>(101, 25.0), teal, {}, {}, false});
+    else col.localized.push_back({"B", {}, teal, {}, {}, false});  // not available yet
+    in.columns.push_back(col);
+  }
+  ResultFigureDef def;
+  def.y_max = 100;
+  const Image img = render_result_figure(in, def, canvas.get());
+  const PixelPoint size = result_figure_size(2, def);
+  ASSERT_EQ(img.width, static_cast<int>(size.x));
+  ASSERT_EQ(img.height, static_cast<int>(size.y));
+  EXPECT_EQ(img.width, 2 * def.column_width);
+  for (int c = 0; c < 2; ++c) {
+    const PixelRect env = result_panel_plot(c, 0, def), det = result_panel_plot(c, 1, def),
+                    loc = result_panel_plot(c, 2, def);
+    EXPECT_EQ(count_near(img, env, magenta, 30), 0);
+    // The constant 50% line runs across the middle of the detected panel.
+    const int mid = det.y + det.h / 2;
+    EXPECT_GT(count_near(img, {det.x, mid - 2, det.w, 5}, magenta, 30), det.w / 2) << "column " << c;
+    // Above it only the legend's sample (top-left corner, it hides no line there).
+    EXPECT_EQ(count_near(img, {det.x + det.w / 2, det.y, det.w / 2, det.h / 4}, magenta, 30), 0);
+    EXPECT_GT(count_near(img, {det.x, det.y, det.w / 4, det.h / 6}, magenta, 30), 10);
+    EXPECT_EQ(count_near(img, loc, magenta, 30), 0);
+    const int quarter = loc.y + loc.h * 3 / 4;
+    const int teal_px = count_near(img, {loc.x, quarter - 2, loc.w, 5}, teal, 30);
+    if (c == 0)
+      EXPECT_GT(teal_px, loc.w / 2);
+    else  // no data: no line and no legend sample
+      EXPECT_EQ(count_near(img, loc, teal, 30), 0);
+  }
+  // The empty localization panel of column 1 says "no data" (grey text) in its middle.
+  const PixelRect loc1 = result_panel_plot(1, 2, def);
+  EXPECT_GT(count_near(img, {loc1.x + loc1.w / 4, loc1.y + loc1.h / 2 - 10, loc1.w / 2, 20}, colors::grey, 60), 10);
+  EXPECT_THROW(render_result_figure(ResultFigureInput{}, def, canvas.get()), RenderError);
+}
+
+TEST(RenderResultFigure, BandsAreShadedAndReferenceLinesDashed) {
+  auto canvas = make_canvas({64, 64});
+  const Color magenta{200, 0, 200}, teal{0, 170, 170};
+  ResultFigureInput in;
+  for (int c = 0; c < 2; ++c) {
+    ResultColumn col;
+    col.title = c == 0 ? "SOLID" : "DASHED";
+    col.map = {{500, 500}, {510, 500}};
+    MethodSeries d{"A", std::vector<double>(101, 50.0), magenta, {}, {}, false};
+    if (c == 0) {  // a band from 30 to 70 around the 50 % line
+      d.lo.assign(101, 30.0);
+      d.hi.assign(101, 70.0);
+    }
+    col.detected.push_back(d);
+    MethodSeries l{"B", std::vector<double>(101, 25.0), teal, {}, {}, false};
+    l.dashed = c == 1;
+    col.localized.push_back(l);
+    in.columns.push_back(col);
+  }
+  ResultFigureDef def;
+  def.y_max = 100;
+  const Image img = render_result_figure(in, def, canvas.get());
+  // The band: 20 % magenta over white, between the line and the band's edges, right half
+  // (away from the legend); nothing of it in the column without a band.
+  const Color tint{244, 204, 244};
+  for (int c = 0; c < 2; ++c) {
+    const PixelRect det = result_panel_plot(c, 1, def);
+    const PixelRect strip{det.x + det.w / 2, det.y + det.h * 40 / 100 - 3, det.w / 2 - 4, 6};  // around 60 %
+    const int shaded = count_near(img, strip, tint, 12);
+    if (c == 0) {
+      EXPECT_GT(shaded, strip.w * 4) << "the band is shaded";
+    } else {
+      EXPECT_EQ(shaded, 0) << "no band, no shade";
+    }
+  }
+  // The dashed line covers about half of the width the solid one does.
+  const auto teal_at_quarter = [&](int c) {
+    const PixelRect loc = result_panel_plot(c, 2, def);
+    const int quarter = loc.y + loc.h * 3 / 4;
+    return count_near(img, {loc.x, quarter - 2, loc.w, 5}, teal, 30);
+  };
+  const int solid = teal_at_quarter(0), dashed = teal_at_quarter(1);
+  EXPECT_GT(solid, 0);
+  EXPECT_GT(dashed, solid * 3 / 10);
+  EXPECT_LT(dashed, solid * 7 / 10);
+}
+
+}  // namespace
+}  // namespace amm

@@ -1,0 +1,67 @@
+// render/video.h: episode videos and the codec fallback.
+#include <gtest/gtest.h>
+#include <unistd.h>
+
+#include <cmath>
+#include <cstdlib>
+#include <filesystem>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include "core/atomic_file.h"
+#include "render/video.h"
+#include "tests/support/render_support.h"
+
+namespace amm {
+namespace {
+
+using namespace amm::test;
+
+TEST(RenderVideo, EpisodeVideoHasOneFramePerStep) {
+  TempDir dir;
+  auto canvas = make_canvas({64, 64});
+  const EpisodeFigureInput in = line_episode(6);
+  VideoDef def;
+  def.frame_size = 160;
+  const VideoResult r = write_episode_video((dir.path / "ep.mp4").string(), in, def, canvas.get());
+  EXPECT_EQ(r.frames, 6);
+  EXPECT_EQ(r.width, 160);
+  EXPECT_FALSE(r.fourcc.empty());
+  EXPECT_EQ(fs::path(r.path).parent_path(), dir.path);
+  const VideoInfo info = read_video_info(r.path);
+  EXPECT_EQ(info.frames, 6);
+  EXPECT_EQ(info.width, 160);
+  EXPECT_EQ(info.height, 160);
+  EXPECT_EQ(dir.files(), std::vector<std::string>{fs::path(r.path).filename().string()});
+}
+
+TEST(RenderVideo, FallsBackToTheNextCodecAndSaysSo) {
+  TempDir dir;
+  VideoWriter w((dir.path / "v.mp4").string(), 32, 32, 5, {{"ZZZZ", "mp4"}, {"MJPG", "avi"}});
+  EXPECT_EQ(w.fourcc(), "MJPG");
+  Image frame(32, 32, colors::red);
+  for (int i = 0; i < 3; ++i) w.write(frame);
+  EXPECT_THROW(w.write(Image(16, 16)), RenderError);
+  const VideoResult r = w.finish();
+  EXPECT_TRUE(r.fallback);
+  EXPECT_EQ(r.failed, std::vector<std::string>{"ZZZZ/.mp4"});
+  EXPECT_EQ(fs::path(r.path).extension(), ".avi");
+  EXPECT_EQ(read_video_info(r.path).frames, 3);
+  EXPECT_EQ(dir.files(), std::vector<std::string>{"v.avi"});
+}
+
+TEST(RenderVideo, UnfinishedVideoLeavesNoFile) {
+  TempDir dir;
+  {
+    VideoWriter w((dir.path / "v.mp4").string(), 32, 32, 5, {{"MJPG", "avi"}});
+    w.write(Image(32, 32, colors::blue));
+  }
+  EXPECT_TRUE(dir.files().empty());
+  EXPECT_THROW(VideoWriter((dir.path / "v.mp4").string(), 32, 32, 5, {{"ZZZZ", "mp4"}}), RenderError);
+  EXPECT_TRUE(dir.files().empty());
+}
+
+
+}  // namespace
+}  // namespace amm
