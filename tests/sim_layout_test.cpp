@@ -5,10 +5,13 @@
 #include <filesystem>
 #include <fstream>
 
+#include "core/atomic_file.h"
 #include "sim/environment.h"
 #include "sim/layout.h"
+#include "tests/support/scenes.h"
 
 using namespace amm;
+using namespace amm::test;
 
 namespace {
 LayoutDef layout(LayoutType t) {
@@ -82,7 +85,7 @@ TEST(Layout, RectangularPerimeter) {
 }
 
 TEST(Layout, SameSeedSameBytes) {
-  for (LayoutType t : {LayoutType::Circular, LayoutType::Road, LayoutType::Rectangular}) {
+  for (LayoutType t : kGeneratedLayouts) {
     Rng a(5), b(5), c(6);
     EXPECT_EQ(make_prototype(layout(t), a).hash(), make_prototype(layout(t), b).hash());
     EXPECT_NE(make_prototype(layout(t), a).hash(), make_prototype(layout(t), c).hash());
@@ -101,7 +104,7 @@ TEST(PoleCsv, HeaderOptionalCommentsAndErrors) {
   EXPECT_THROW(parse_pole_csv("1\n", "t"), LayoutError);
   EXPECT_THROW(parse_pole_csv("x,y\n", "t"), LayoutError);
   EXPECT_THROW(parse_pole_csv("1,2\nx,y\n", "t"), LayoutError);  // a header only first
-  EXPECT_THROW(read_pole_csv("/nonexistent/poles.csv"), LayoutError);
+  EXPECT_THROW(read_pole_csv("/nonexistent/poles.csv"), IoError);
 }
 
 TEST(PoleCsv, RealNcltMap) {
