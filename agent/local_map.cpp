@@ -50,18 +50,41 @@ void FreeGrid::mark_rays(Vec2 origin, const Vec2* dirs, const double* lengths, i
   thread_local std::vector<std::uint64_t> dense;
   dense.assign(static_cast<std::size_t>(side_x * side_y * 64), 0);
   std::uint64_t* const rows = dense.data();
-  for (int k = 0; k < n; ++k) {
+  // Inside the window every sample is finite and far from cell_floor's clamps when the
+  // origin and the directions are finite (checked once), so a plain offset floor gives
+  // the same cells. Four rays a quarter turn apart are walked together: their words
+  // differ, so the OR chains of consecutive samples (often one word) overlap.
+  constexpr double kOffset = 1099511627776.0;  // 2^40, as in cell_floor
+  bool finite = std::fabs(ox) + reach < 5e11 && std::fabs(oy) + reach < 5e11;  // < 2^39 (kLimit)
+  for (int k = 0; k < n && finite; ++k) finite = std::isfinite(dirs[k].x) && std::isfinite(dirs[k].y);
+  const std::uint64_t width = static_cast<std::uint64_t>(side_x * 64), height = static_cast<std::uint64_t>(side_y * 64);
+  auto mark_sample = [&](Vec2 dir, int i) {
+    const double vx = ox + dir.x * i, vy = oy + dir.y * i;
+    const std::int64_t cx = finite ? static_cast<std::int64_t>(vx + kOffset) - static_cast<std::int64_t>(kOffset) : cell_floor(vx);
+    const std::int64_t cy = finite ? static_cast<std::int64_t>(vy + kOffset) - static_cast<std::int64_t>(kOffset) : cell_floor(vy);
+    const std::int64_t lx = cx - cx0, ly = cy - cy0;
+    if (static_cast<std::uint64_t>(lx) >= width || static_cast<std::uint64_t>(ly) >= height) {  // cannot happen; stay exact
+      set(cx, cy);
+      return;
+    }
+    rows[ly * side_x + (lx >> 6)] |= 1ULL << (lx & 63);
+  };
+  auto samples_of = [&](int k) {
     const double length = lengths[k];
-    const int samples = length > 0 ? static_cast<int>(std::ceil(length * inv_)) : 0;
-    const Vec2 dir = dirs[k];
-    for (int i = 0; i < samples; ++i) {
-      const std::int64_t lx = cell_floor(ox + dir.x * i) - cx0, ly = cell_floor(oy + dir.y * i) - cy0;
-      if (static_cast<std::uint64_t>(lx) >= static_cast<std::uint64_t>(side_x * 64) ||
-          static_cast<std::uint64_t>(ly) >= static_cast<std::uint64_t>(side_y * 64)) {  // cannot happen; stay exact anyway
-        set(lx + cx0, ly + cy0);
-        continue;
+    return length > 0 ? static_cast<int>(std::ceil(length * inv_)) : 0;
+  };
+  const int quarter = (n + 3) / 4;
+  for (int k0 = 0; k0 < quarter; ++k0) {
+    int lane[4], count[4], most = 0;
+    for (int l = 0; l < 4; ++l) {
+      lane[l] = k0 + l * quarter;
+      count[l] = lane[l] < n ? samples_of(lane[l]) : 0;
+      most = std::max(most, count[l]);
+    }
+    for (int i = 0; i < most; ++i) {
+      for (int l = 0; l < 4; ++l) {
+        if (i < count[l]) mark_sample(dirs[lane[l]], i);
       }
-      rows[ly * side_x + (lx >> 6)] |= 1ULL << (lx & 63);
     }
   }
   for (std::int64_t wy = 0; wy < side_y; ++wy) {
