@@ -1,9 +1,11 @@
 # Fig. 5: the paper's whole experiment, methods x the three layouts, in the configuration
-# that learns: `amm run scenarios/fig5.yaml --seeds 5`. Two values differ from the
-# paper's (fig5_literal.yaml keeps those), chosen on validation seeds 101-102
-# (docs/EXPERIMENTS.md): 50 place classes instead of 10,000, and at test time an action
-# without neighbours scores its mean q instead of q0. docs/SCENARIOS.md documents each
-# key; the single-layout files fig5_*.yaml split it up.
+# that learns: `amm run scenarios/fig5.yaml --seeds 5`. Three values differ from the
+# paper's (fig5_literal.yaml keeps those), chosen on validation seeds 101-103
+# (docs/EXPERIMENTS.md): 50 place classes instead of 10,000; at test time an action
+# without neighbours scores its mean q instead of q0; and the LMD's 8 x 8 grid has 5 m
+# cells instead of 1 m, so it spans +-20 m, twice the ORF range, and shows where the
+# robot has already been. docs/SCENARIOS.md documents each key; the single-layout files
+# fig5_*.yaml split it up.
 name: fig5
 seed: 1
 layouts:
@@ -52,7 +54,7 @@ ics:                     # invariant coordinate system
   origin_snap: 1.0       # m: Td
 descriptor:              # local map descriptor (LMD)
   grid: 8                # 8 x 8 cells
-  cell: 1.0              # m
+  cell: 5.0              # m (the paper: 1; see the header)
   projection_rows: 64    # D
   fold: 32               # Z
 vpr:

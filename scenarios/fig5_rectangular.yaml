@@ -26,6 +26,8 @@ actions:
 localization:
   dummy_maps: 2          # candidate maps besides the a-priori map (the paper's dummy environments)
   local_radius: 0        # the whole local map (the paper's "latest local map")
+descriptor:
+  cell: 5.0 # m (the paper: 1); fig5.yaml's header and docs/EXPERIMENTS.md say why
 vpr:
   classes: 50            # the paper: 10,000; fig5.yaml's header and docs/EXPERIMENTS.md say why
 nnql:

@@ -11,6 +11,8 @@ domain_shift:
   test_environments: 10     # paper: 100
 episode:
   steps: 50                 # paper: 100
+descriptor:
+  cell: 5.0 # as fig5.yaml (the paper: 1)
 vpr:
   classes: 50               # as fig5.yaml (the paper: 10000)
 nnql:

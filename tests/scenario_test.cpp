@@ -89,6 +89,7 @@ TEST(Scenario, Fig5HasThePaperValues) {
   working.name = "fig5";
   working.vpr.classes = 50;
   working.nnql.unseen = NnqlUnseen::ActionMean;
+  working.perception.descriptor.cell = 5.0;
   expect_same(load_scenario_file((kSource / "scenarios" / "fig5.yaml").string()), working);
   for (const char* one : {"fig5_circular", "fig5_road", "fig5_rectangular"}) {
     const Scenario single = load_scenario_file((kSource / "scenarios" / (std::string(one) + ".yaml")).string());
@@ -96,6 +97,7 @@ TEST(Scenario, Fig5HasThePaperValues) {
     EXPECT_EQ(single.methods, expected.methods);
     EXPECT_EQ(single.vpr.classes, 50);
     EXPECT_EQ(single.nnql.unseen, NnqlUnseen::ActionMean);
+    EXPECT_EQ(single.perception.descriptor.cell, 5.0);
     EXPECT_EQ(single.localization.local_radius, 0.0);
     const LayoutDef& l = single.layouts[0];
     const auto it =
