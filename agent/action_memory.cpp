@@ -34,9 +34,30 @@ bool ActionMemory::within(const NnqlState& s, std::int32_t id, double radius) co
   return l1_units(rrfs_->state(id), s.rrf) <= rrf_radius_units(radius);
 }
 
+std::uint64_t state_hash(StateKind kind, const NnqlState& s) {
+  if (kind == StateKind::Code) return s.code * 0x9e3779b97f4a7c15ULL;
+  std::uint64_t h = 1469598103934665603ULL;  // FNV-1a over the entries
+  for (const RrfEntry& e : s.rrf.entries) {
+    h = (h ^ static_cast<std::uint32_t>(e.cls)) * 1099511628211ULL;
+    h = (h ^ static_cast<std::uint32_t>(e.rank)) * 1099511628211ULL;
+  }
+  return h ^ (h >> 29);
+}
+
 std::int32_t ActionMemory::insert(const NnqlState& s, double value) {
   q.push_back(value);
-  return kind_ == StateKind::Code ? codes_->add(s.code) : rrfs_->add(s.rrf);
+  const std::int32_t id = kind_ == StateKind::Code ? codes_->add(s.code) : rrfs_->add(s.rrf);
+  by_hash_[state_hash(kind_, s)].push_back(id);
+  return id;
+}
+
+bool ActionMemory::contains(const NnqlState& s) const {
+  const auto it = by_hash_.find(state_hash(kind_, s));
+  if (it == by_hash_.end()) return false;
+  for (const std::int32_t id : it->second) {
+    if (kind_ == StateKind::Code ? codes_->state(id) == s.code : rrfs_->state(id) == s.rrf) return true;
+  }
+  return false;
 }
 
 std::size_t ActionMemory::bytes() const {

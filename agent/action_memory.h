@@ -10,6 +10,7 @@
 
 #include <cstdint>
 #include <memory>
+#include <unordered_map>
 #include <vector>
 
 #include "agent/state_index.h"
@@ -25,6 +26,10 @@ struct NnqlState {
   Rrf rrf;
 };
 
+// A hash of what identifies a state of this kind: the code, or the RRF's entries (codes
+// with the same RRF are one RRF state).
+std::uint64_t state_hash(StateKind kind, const NnqlState& s);
+
 // The Q memory of one action.
 class ActionMemory {
  public:
@@ -33,6 +38,8 @@ class ActionMemory {
   // Whether item `id` lies within `radius` of s, by the same rule as neighbours().
   bool within(const NnqlState& s, std::int32_t id, double radius) const;
   std::int32_t insert(const NnqlState& s, double q);
+  // Whether a state identical to s is stored (distance 0): a hash lookup.
+  bool contains(const NnqlState& s) const;
   std::size_t size() const { return q.size(); }
   std::size_t bytes() const;
   const CodeIndex* codes() const { return codes_.get(); }
@@ -44,6 +51,7 @@ class ActionMemory {
   StateKind kind_;
   std::unique_ptr<CodeIndex> codes_;
   std::unique_ptr<RrfIndex> rrfs_;
+  std::unordered_map<std::uint64_t, std::vector<std::int32_t>> by_hash_;  // state_hash -> ids
 };
 
 class QMemory {

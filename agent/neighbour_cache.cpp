@@ -7,15 +7,6 @@ NeighbourCache::NeighbourCache(StateKind kind, double radius, const NeighbourCac
 
 NeighbourCache::NeighbourCache(const NeighbourCache& other) : NeighbourCache(other.kind_, other.radius_, other.def_) {}
 
-std::size_t NeighbourCache::KeyHash::operator()(const Key& k) const {
-  std::uint64_t h = 1469598103934665603ULL ^ k.code;  // FNV-1a over the code and the entries
-  for (const RrfEntry& e : k.rrf) {
-    h = (h ^ static_cast<std::uint32_t>(e.cls)) * 1099511628211ULL;
-    h = (h ^ static_cast<std::uint32_t>(e.rank)) * 1099511628211ULL;
-  }
-  return static_cast<std::size_t>(h ^ (h >> 29));
-}
-
 NeighbourCache::Key NeighbourCache::key_of(const NnqlState& s) const {
   Key k;
   if (kind_ == StateKind::Code) {
@@ -23,6 +14,7 @@ NeighbourCache::Key NeighbourCache::key_of(const NnqlState& s) const {
   } else {
     k.rrf = s.rrf.entries;  // an RRF state is its RRF: codes with the same RRF share a list
   }
+  k.hash = state_hash(kind_, s);
   return k;
 }
 

@@ -52,10 +52,11 @@ class NeighbourCache {
   struct Key {
     std::uint64_t code = 0;
     std::vector<RrfEntry> rrf;
+    std::uint64_t hash = 0;  // state_hash (agent/action_memory.h)
     bool operator==(const Key&) const = default;
   };
   struct KeyHash {
-    std::size_t operator()(const Key& k) const;
+    std::size_t operator()(const Key& k) const { return static_cast<std::size_t>(k.hash); }
   };
   Key key_of(const NnqlState& s) const;
 

@@ -70,6 +70,8 @@ void NnqlPlanner::update(double target) {
   bool close = false;
   if (def_.rho_insert >= def_.rho) {
     close = !ids.empty();
+  } else if (def_.rho_insert == 0.0) {  // distance 0 is identity: a hash lookup
+    close = m.contains(s_);
   } else {
     for (const std::int32_t id : ids) {
       if (m.within(s_, id, def_.rho_insert)) {
