@@ -4,9 +4,19 @@
 #include <cmath>
 #include <set>
 
+#include "core/def_check.h"
+
 namespace amm {
 
+void ActionSetDef::validate() const {
+  if (translation_steps.empty()) fail_def("actions.translation_steps", "must not be empty");
+  if (rotations_deg.empty()) fail_def("actions.rotations_deg", "must not be empty");
+  for (double s : translation_steps) check_positive(s, "actions.translation_steps");
+  for (double r : rotations_deg) check_closed(r, -360, 360, "actions.rotations_deg");
+}
+
 ActionSet::ActionSet(const ActionSetDef& def) {
+  def.validate();
   std::set<double> offsets{0.0};
   for (double s : def.translation_steps) {
     offsets.insert(s);

@@ -16,6 +16,9 @@ namespace amm {
 struct ActionSetDef {
   std::vector<double> translation_steps{10, 20};  // m
   std::vector<double> rotations_deg{0};
+  // Throws InputError unless there is at least one translation step, each positive and
+  // finite, and at least one rotation, each in [-360, 360] degrees.
+  void validate() const;
 };
 
 struct Action {
@@ -25,7 +28,7 @@ struct Action {
 
 class ActionSet {
  public:
-  explicit ActionSet(const ActionSetDef& def);
+  explicit ActionSet(const ActionSetDef& def);  // def.validate() first
   int size() const { return static_cast<int>(actions_.size()); }
   const Action& operator[](int i) const { return actions_[static_cast<std::size_t>(i)]; }
   const std::vector<Action>& all() const { return actions_; }

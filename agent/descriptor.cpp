@@ -2,11 +2,19 @@
 
 #include <cmath>
 
+#include "core/def_check.h"
 #include "core/rng.h"
 
 namespace amm {
 
-DescriptorEncoder::DescriptorEncoder(const DescriptorDef& def) : def_(def), n_(def.grid * def.grid) {
+void DescriptorDef::validate() const {
+  check_closed(grid, 1, 1024, "descriptor.grid");
+  check_positive(cell, "descriptor.cell");
+  check_closed(projection_rows, 1, 65536, "descriptor.projection_rows");
+  check_closed(fold, 1, 32, "descriptor.fold");
+}
+
+DescriptorEncoder::DescriptorEncoder(const DescriptorDef& def) : def_(validated(def)), n_(def.grid * def.grid) {
   Rng rng = Rng::stream(def_.seed, "lmd-projection", 0);
   p_.resize(static_cast<std::size_t>(def_.projection_rows) * static_cast<std::size_t>(n_));
   for (double& v : p_) v = rng.normal();

@@ -23,6 +23,9 @@ struct DescriptorDef {
   int projection_rows = 64;     // D
   int fold = 32;                // Z, at most 32
   std::uint64_t seed = 20240607;  // the projection matrix's seed
+  // Throws InputError unless grid in [1, 1024], cell positive, projection_rows in
+  // [1, 65536] and fold in [1, 32] (the code has 32 bits per map).
+  void validate() const;
 };
 
 // The binary occupancy vectors of the two maps (for inspection and tests).
@@ -32,7 +35,7 @@ struct DescriptorGrids {
 
 class DescriptorEncoder {
  public:
-  explicit DescriptorEncoder(const DescriptorDef& def);
+  explicit DescriptorEncoder(const DescriptorDef& def);  // def.validate() first
   const DescriptorDef& def() const { return def_; }
 
   DescriptorGrids grids(const LocalMap& map, const Pose2& ics) const;

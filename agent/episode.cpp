@@ -6,6 +6,7 @@
 
 #include "agent/episode_runner.h"
 #include "agent/perception.h"
+#include "core/def_check.h"
 #include "sim/odometry.h"
 
 namespace amm {
@@ -54,12 +55,40 @@ int detect(const Scan& scan, std::vector<std::uint8_t>& detected) {
 
 }  // namespace
 
+void EpisodeDef::validate() const {
+  check_at_least(steps, 0, "episode.steps");
+  check_at_least(start_attempts, 1, "episode.start_attempts");
+  check_at_least(start_min_poles, 1, "episode.start_min_poles");
+}
+
+void EpisodeSetup::validate() const {
+  episode.validate();
+  if (perception.local_map.pole_radius != pole_radius)
+    fail_def("perception.local_map.pole_radius", "must equal the setup's pole_radius (use make_episode_setup)");
+  if (perception.ics.range != robot.orf.max_range)
+    fail_def("perception.ics.range", "must equal robot.orf.max_range (use make_episode_setup)");
+}
+
+EpisodeSetup make_episode_setup(double pole_radius, const RobotDef& robot, const ActionSetDef& actions,
+                                const EpisodeDef& episode, const PerceptionDef& perception, IcsMode mode) {
+  EpisodeSetup setup;
+  setup.pole_radius = pole_radius;
+  setup.robot = robot;
+  setup.actions = actions;
+  setup.episode = episode;
+  setup.perception = perception;
+  setup.perception.local_map.pole_radius = pole_radius;  // the sensor model knows the poles
+  setup.perception.ics.range = robot.orf.max_range;     // landmarks within the ORF range
+  setup.perception.ics.mode = mode;                      // the method's (also its action frame)
+  return setup;
+}
+
 // The stepping episode (agent/episode_runner.h). run_episode() below is a loop over it.
 
 Episode::Episode(const PoleMap& map, const EpisodeSetup& setup, Rng& rng)
-    : setup_(setup),
+    : setup_(validated(setup)),
       rng_(rng),
-      world_(map, WorldDef{setup.pole_radius, setup.robot.radius}),
+      world_(map, setup.world()),
       orf_(setup.robot.orf),
       actions_(setup.actions),
       range_(setup.robot.orf.max_range),

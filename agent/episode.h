@@ -31,11 +31,16 @@ struct EpisodeDef {
   // field of view"); more keeps episodes from starting beside an isolated pole
   // (docs/DESIGN.md, "Episodes").
   int start_min_poles = 1;
+  void validate() const;  // steps at least 0, start_attempts and start_min_poles at least 1
 };
 
-// Everything an episode needs besides the map, the planner and the Rng.
+// Everything an episode needs besides the map, the planner and the Rng. Three of its
+// values are derived from others and filled in by make_episode_setup() alone: the
+// sensor model's pole radius (perception.local_map.pole_radius = pole_radius), the
+// ICS range (perception.ics.range = robot.orf.max_range) and the ICS mode (the
+// method's). The defaults agree with each other.
 struct EpisodeSetup {
-  double pole_radius = 0.1;
+  double pole_radius = 0.1;  // the layout's, every pole
   RobotDef robot;
   ActionSetDef actions;
   EpisodeDef episode;
@@ -43,7 +48,17 @@ struct EpisodeSetup {
   // Run the perception pipeline every step (the ICS mode also sets the action frame:
   // mode none = the robot's frame). Off only for pure simulator measurements.
   bool perceive = true;
+
+  WorldDef world() const { return {pole_radius, robot.radius}; }
+  // Throws InputError when a derived value disagrees with its source (a setup edited
+  // by hand) or the episode's own Def is bad; the other parts are checked by the
+  // objects that consume them (World, RangeFinder, Odometry, ActionSet, Perception).
+  void validate() const;
 };
+
+// The one place the derived values are filled in (see EpisodeSetup).
+EpisodeSetup make_episode_setup(double pole_radius, const RobotDef& robot, const ActionSetDef& actions,
+                                const EpisodeDef& episode, const PerceptionDef& perception, IcsMode mode);
 
 struct EpisodeStep {
   Pose2 pose;       // true pose after the step

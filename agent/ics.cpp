@@ -6,6 +6,8 @@
 #include <limits>
 #include <vector>
 
+#include "core/def_check.h"
+
 #if defined(__x86_64__) || defined(__i386__)
 #include <immintrin.h>
 #endif
@@ -19,6 +21,16 @@ const char* ics_mode_name(IcsMode m) {
     case IcsMode::AxisOrigin: return "axis+origin";
   }
   return "?";
+}
+
+void IcsDef::validate() const {
+  if (mode != IcsMode::None && mode != IcsMode::Axis && mode != IcsMode::AxisOrigin) fail_def("ics.mode", "is not a mode");
+  check_positive(axis_step_deg, 180, "ics.axis_step_deg");
+  check_positive(bin_size, "ics.bin_size");
+  check_at_least(origin_snap, 0, "ics.origin_snap");
+  check_positive(range, "ics.range");
+  check_at_least(entropy_tolerance, 0, "ics.entropy_tolerance");
+  check_closed(bin_phases, 1, 16, "ics.bin_phases");
 }
 
 // Axis search (docs/DESIGN.md "ICS axis"; how it is made fast: docs/PERFORMANCE.md,

@@ -42,6 +42,9 @@ struct IcsDef {
   double entropy_tolerance = 0.1;  // nats: angles this close to the maximum are ties
   int bin_phases = 4;              // bin offsets the entropy is averaged over (1..16)
   bool refine_axis = true;         // sub-step refinement to the principal direction
+  // Throws InputError unless axis_step_deg in (0, 180], bin_size and range positive,
+  // origin_snap and entropy_tolerance at least 0 and bin_phases in [1, 16].
+  void validate() const;
 };
 
 // Entropy-maximizing axis angle in [0, pi) for landmark points relative to `center`

@@ -14,6 +14,7 @@
 #include <unordered_map>
 #include <vector>
 
+#include "core/def_check.h"
 #include "core/geometry.h"
 #include "sim/range_finder.h"
 
@@ -24,6 +25,13 @@ struct LocalMapDef {
   double cluster_gap = 0.3;      // m: adjacent hit end points closer than this are one pole
   double free_resolution = 0.25; // m: cell size of the free-space grid
   double pole_radius = 0.1;      // m: the sensor model's pole radius (centre = surface + r)
+  // Throws InputError unless every length is positive and finite.
+  void validate() const {
+    check_positive(merge_radius, "local_map.merge_radius");
+    check_positive(cluster_gap, "local_map.cluster_gap");
+    check_positive(free_resolution, "local_map.free_resolution");
+    check_positive(pole_radius, "local_map.pole_radius");
+  }
 };
 
 struct Landmark {

@@ -1,8 +1,16 @@
 #include "agent/perception.h"
 
+#include "core/def_check.h"
+
 namespace amm {
 
-Perception::Perception(const PerceptionDef& def) : def_(def), map_(def.local_map), encoder_(def.descriptor) {}
+void PerceptionDef::validate() const {
+  local_map.validate();
+  ics.validate();
+  descriptor.validate();
+}
+
+Perception::Perception(const PerceptionDef& def) : def_(validated(def)), map_(def.local_map), encoder_(def.descriptor) {}
 
 void Perception::clear() {
   map_.clear();

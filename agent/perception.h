@@ -18,11 +18,12 @@ struct PerceptionDef {
   LocalMapDef local_map;
   IcsDef ics;
   DescriptorDef descriptor;
+  void validate() const;  // each part's
 };
 
 class Perception {
  public:
-  explicit Perception(const PerceptionDef& def);
+  explicit Perception(const PerceptionDef& def);  // def.validate() first
   void clear();
   void update(const Scan& scan, const Pose2& odometry);
 

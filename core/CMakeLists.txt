@@ -6,5 +6,6 @@ amm_module(core
   atomic_file.cpp
   text.cpp
   binary_io.cpp
-  statistics.cpp)
+  statistics.cpp
+  def_check.cpp)
 target_link_libraries(amm_core PUBLIC Threads::Threads)

@@ -69,7 +69,9 @@ struct Scenario {
   RobotDef robot;
   EpisodeDef episode;
   ActionSetDef actions;
-  PerceptionDef perception;  // local_map, ics, descriptor (pole radius and range filled per layout)
+  // local_map, ics, descriptor; the pole radius, ICS range and ICS mode here are unused
+  // (not keys): episode_setup() derives them (make_episode_setup, agent/episode.h).
+  PerceptionDef perception;
   PlaceClassesDef vpr;
   RrfDef rrf;
   NnqlDef nnql;
@@ -77,8 +79,8 @@ struct Scenario {
   std::vector<std::string> methods{"random"};
   OutputDef output;
 
-  // The episode setup for one of this scenario's layouts.
-  EpisodeSetup episode_setup(const LayoutDef& layout) const;
+  // The episode setup for one of this scenario's layouts and an ICS mode (a method's).
+  EpisodeSetup episode_setup(const LayoutDef& layout, IcsMode mode) const;
 };
 
 struct ScenarioError : InputError {

@@ -4,6 +4,8 @@
 #include <box2d/box2d.h>
 #include <cmath>
 
+#include "core/def_check.h"
+
 #include "sim/world.h"
 
 namespace amm {
@@ -25,7 +27,15 @@ double ray_circle(Vec2 origin, Vec2 dir, Vec2 center, double radius) {
   return t >= 0 ? t : -1;
 }
 
-RangeFinder::RangeFinder(const RangeFinderDef& def) : def_(def), resolution_(deg2rad(def.resolution_deg)) {
+void RangeFinderDef::validate() const {
+  check_closed(rays, 1, 36000, "orf.rays");
+  check_positive(resolution_deg, 360, "orf.resolution_deg");
+  check_positive(max_range, "orf.max_range");
+  check_at_least(range_noise, 0, "orf.range_noise");
+  check_closed(dropout, 0, 1, "orf.dropout");
+}
+
+RangeFinder::RangeFinder(const RangeFinderDef& def) : def_(validated(def)), resolution_(deg2rad(def.resolution_deg)) {
   // Robot-frame ray directions, computed once.
   for (int k = 0; k < def_.rays; ++k) {
     cos_.push_back(std::cos(k * resolution_));

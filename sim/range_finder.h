@@ -27,6 +27,9 @@ struct RangeFinderDef {
   double max_range = 10.0;   // m
   double range_noise = 0.0;  // std dev (m) of Gaussian noise added to hit ranges
   double dropout = 0.0;      // probability that a ray returns nothing at all
+  // Throws InputError unless rays in [1, 36000], resolution_deg in (0, 360], max_range
+  // positive, range_noise at least 0 and dropout in [0, 1].
+  void validate() const;
 };
 
 struct Scan {
@@ -45,7 +48,7 @@ struct Scan {
 
 class RangeFinder {
  public:
-  explicit RangeFinder(const RangeFinderDef& def);
+  explicit RangeFinder(const RangeFinderDef& def);  // def.validate() first
   const RangeFinderDef& def() const { return def_; }
 
   void cast(const World& world, const Pose2& pose, Scan& out) const;

@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <box2d/box2d.h>
 
+#include "core/def_check.h"
+
 namespace amm {
 
 namespace {
@@ -26,8 +28,13 @@ int World::pole_of(const b2Fixture* fixture) {
   return static_cast<int>(const_cast<b2Fixture*>(fixture)->GetUserData().pointer) - 1;
 }
 
+void WorldDef::validate() const {
+  check_positive(pole_radius, "world.pole_radius");
+  check_positive(robot_radius, "world.robot_radius");
+}
+
 World::World(const PoleMap& map, const WorldDef& def)
-    : map_(map), def_(def), world_(std::make_unique<b2World>(b2Vec2(0.0f, 0.0f))) {
+    : map_(map), def_(validated(def)), world_(std::make_unique<b2World>(b2Vec2(0.0f, 0.0f))) {
   b2CircleShape circle;
   circle.m_radius = static_cast<float>(def_.pole_radius);
   b2BodyDef body_def;

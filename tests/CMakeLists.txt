@@ -21,8 +21,8 @@ function(amm_test name)
 endfunction()
 
 amm_test(core_test SOURCES core_test.cpp core_statistics_test.cpp LIBS amm::core)
-amm_test(sim_test SOURCES sim_layout_test.cpp sim_range_finder_test.cpp LIBS amm::sim box2d::box2d)
-amm_test(agent_test SOURCES agent_episode_test.cpp agent_perception_test.cpp agent_state_index_test.cpp agent_nnql_test.cpp agent_neighbour_cache_test.cpp agent_model_test.cpp agent_reference_planners_test.cpp LIBS amm::agent)
+amm_test(sim_test SOURCES sim_layout_test.cpp sim_range_finder_test.cpp sim_defs_test.cpp LIBS amm::sim box2d::box2d)
+amm_test(agent_test SOURCES agent_episode_test.cpp agent_perception_test.cpp agent_state_index_test.cpp agent_nnql_test.cpp agent_neighbour_cache_test.cpp agent_model_test.cpp agent_reference_planners_test.cpp agent_defs_test.cpp LIBS amm::agent)
 amm_test(scenario_test SOURCES scenario_test.cpp scenario_errors_test.cpp scenario_file_layout_test.cpp
   scenario_overrides_test.cpp scenario_to_yaml_test.cpp sweep_test.cpp LIBS amm::eval)
 amm_test(experiment_test SOURCES experiment_test.cpp cli_test.cpp LIBS amm::eval CLI)

@@ -260,7 +260,7 @@ output: {dir: "out dir/x", episodes: 0}
   EXPECT_EQ(s.output.episodes, 0);
   expect_round_trip(s);
 
-  const EpisodeSetup setup = s.episode_setup(s.layouts[0]);
+  const EpisodeSetup setup = s.episode_setup(s.layouts[0], IcsMode::Axis);
   EXPECT_EQ(setup.pole_radius, 0.2);
   EXPECT_EQ(setup.robot.orf.rays, 180);
   EXPECT_EQ(setup.robot.odometry.rotation_noise_deg, 1.5);
@@ -271,8 +271,9 @@ output: {dir: "out dir/x", episodes: 0}
   EXPECT_EQ(setup.perception.local_map.pole_radius, 0.2);
   EXPECT_EQ(setup.perception.ics.range, 12.5);
   EXPECT_EQ(setup.perception.descriptor.grid, 6);
-  EXPECT_EQ(s.episode_setup(s.layouts[1]).pole_radius, 0.1);
-  EXPECT_EQ(s.episode_setup(s.layouts[1]).perception.local_map.pole_radius, 0.1);
+  EXPECT_EQ(setup.perception.ics.mode, IcsMode::Axis);
+  EXPECT_EQ(s.episode_setup(s.layouts[1], IcsMode::None).pole_radius, 0.1);
+  EXPECT_EQ(s.episode_setup(s.layouts[1], IcsMode::None).perception.local_map.pole_radius, 0.1);
 }
 
 TEST(Scenario, AnchorsAndAliasesAreExpanded) {

@@ -137,9 +137,7 @@ int cmd_describe(const std::string& scenario, const std::string& env, const std:
   const IcsMode mode = parse_ics_mode(ics);
   const Scan scan = scan_at(s, l, resolve_env(make_environment_set(s, l), ref), pose);
   // A fresh local map: the odometry frame is the pose itself.
-  PerceptionDef def = s.episode_setup(l).perception;
-  def.ics.mode = mode;
-  Perception perception(def);
+  Perception perception(s.episode_setup(l, mode).perception);
   perception.update(scan, Pose2{});
   const Pose2 frame = pose.compose(perception.frame());
   double axis = std::fmod(rad2deg(frame.theta), 180.0);

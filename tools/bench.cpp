@@ -108,9 +108,7 @@ int run_bench(const BenchOptions& o) {
     std::vector<Environment> train;
     for (int k = 0; k < 16; ++k) train.push_back(envs.train(k));
     auto steps_per_second = [&](bool perceive) {
-      EpisodeSetup setup;
-      setup.pole_radius = nl.def.pole_radius;
-      setup.perception.local_map.pole_radius = nl.def.pole_radius;
+      EpisodeSetup setup = make_episode_setup(nl.def.pole_radius, robot, {}, {}, {}, IcsDef{}.mode);
       setup.perceive = perceive;
       RandomPlanner planner;
       const auto t0 = Clock::now();
@@ -162,10 +160,7 @@ int run_bench(const BenchOptions& o) {
     few.train_environments = std::max(1, std::min(o.episodes, shift.train_environments));
     const EnvironmentSet envs(make_prototype(nl.def, rng), few, 17, robot.orf.max_range);
     for (IcsMode mode : {IcsMode::None, IcsMode::Axis, IcsMode::AxisOrigin}) {
-      EpisodeSetup setup;
-      setup.pole_radius = nl.def.pole_radius;
-      setup.perception.local_map.pole_radius = nl.def.pole_radius;
-      setup.perception.ics.mode = mode;
+      const EpisodeSetup setup = make_episode_setup(nl.def.pole_radius, robot, {}, {}, {}, mode);
       std::vector<std::uint64_t> codes = collect_descriptors(envs, setup, 17, 0);
       const std::size_t total = codes.size();
       std::sort(codes.begin(), codes.end());

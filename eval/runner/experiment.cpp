@@ -80,9 +80,7 @@ std::vector<int> candidate_maps(const Scenario& s, const EnvironmentSet& envs, s
 }
 
 EpisodeSetup method_setup(const Scenario& s, const LayoutDef& layout, const std::string& method) {
-  EpisodeSetup setup = s.episode_setup(layout);
-  setup.perception.ics.mode = method_spec(method).ics;
-  return setup;
+  return s.episode_setup(layout, method_spec(method).ics);
 }
 
 std::uint64_t model_hash(const Scenario& s, const LayoutDef& layout, const std::string& method) {

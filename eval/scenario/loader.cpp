@@ -24,16 +24,8 @@ namespace amm {
 namespace fs = std::filesystem;
 using namespace scenario_detail;
 
-EpisodeSetup Scenario::episode_setup(const LayoutDef& layout) const {
-  EpisodeSetup setup;
-  setup.pole_radius = layout.pole_radius;
-  setup.robot = robot;
-  setup.actions = actions;
-  setup.episode = episode;
-  setup.perception = perception;
-  setup.perception.local_map.pole_radius = layout.pole_radius;  // the sensor model knows the poles
-  setup.perception.ics.range = robot.orf.max_range;             // landmarks within the ORF range
-  return setup;
+EpisodeSetup Scenario::episode_setup(const LayoutDef& layout, IcsMode mode) const {
+  return make_episode_setup(layout.pole_radius, robot, actions, episode, perception, mode);
 }
 
 const std::vector<std::string>& known_methods() {

@@ -82,7 +82,7 @@ const Fields<EpisodeDef>& episode_fields() {
 }
 
 // Perception: not keys are the local map's pole radius (the layout's), the ICS range (the
-// ORF's) and the ICS mode (the method's); Scenario::episode_setup() fills them in.
+// ORF's) and the ICS mode (the method's); make_episode_setup() (agent/episode.h) fills them in.
 const Fields<LocalMapDef>& local_map_fields() {
   static const Fields<LocalMapDef> f = {
       {"merge_radius", &LocalMapDef::merge_radius, Range::closed(0.001, 100)},

@@ -1,0 +1,104 @@
+// Every agent Def refuses bad values where it is consumed, with a clear InputError,
+// also when it is built in code rather than read by the scenario loader.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <string>
+
+#include "agent/action_set.h"
+#include "agent/descriptor.h"
+#include "agent/episode.h"
+#include "agent/episode_runner.h"
+#include "agent/perception.h"
+#include "core/error.h"
+#include "support/errors.h"
+#include "sim/layout.h"
+
+namespace amm {
+namespace {
+
+using test::error_of_type;
+
+TEST(AgentDefs, DescriptorRefusesAFoldBeyondItsBits) {
+  DescriptorDef d;
+  d.fold = 33;  // the encoder folds into 32 bits per map
+  EXPECT_EQ(error_of_type([&] { DescriptorEncoder e(d); }), "descriptor.fold must be in [1, 32], got 33");
+  d.fold = 0;
+  EXPECT_EQ(error_of_type([&] { DescriptorEncoder e(d); }), "descriptor.fold must be in [1, 32], got 0");
+  d = DescriptorDef{};
+  d.grid = 0;
+  EXPECT_EQ(error_of_type([&] { DescriptorEncoder e(d); }), "descriptor.grid must be in [1, 1024], got 0");
+  d = DescriptorDef{};
+  d.cell = std::nan("");
+  EXPECT_EQ(error_of_type([&] { DescriptorEncoder e(d); }), "descriptor.cell must be positive and finite, got nan");
+  d = DescriptorDef{};
+  d.fold = 32;
+  EXPECT_EQ(error_of_type([&] { DescriptorEncoder e(d); }), "(no error)");
+}
+
+TEST(AgentDefs, PerceptionChecksEachPart) {
+  PerceptionDef p;
+  p.ics.bin_phases = 17;
+  EXPECT_EQ(error_of_type([&] { Perception x(p); }), "ics.bin_phases must be in [1, 16], got 17");
+  p = PerceptionDef{};
+  p.ics.axis_step_deg = 0;
+  EXPECT_EQ(error_of_type([&] { Perception x(p); }), "ics.axis_step_deg must be in (0, 180], got 0");
+  p = PerceptionDef{};
+  p.local_map.free_resolution = -1;
+  EXPECT_EQ(error_of_type([&] { Perception x(p); }),
+            "local_map.free_resolution must be positive and finite, got -1");
+  p = PerceptionDef{};
+  p.descriptor.fold = 40;
+  EXPECT_EQ(error_of_type([&] { Perception x(p); }), "descriptor.fold must be in [1, 32], got 40");
+  EXPECT_EQ(error_of_type([] { Perception x(PerceptionDef{}); }), "(no error)");
+}
+
+TEST(AgentDefs, ActionSetNeedsATranslationAndARotation) {
+  ActionSetDef a;
+  a.translation_steps.clear();
+  EXPECT_EQ(error_of_type([&] { ActionSet s(a); }), "actions.translation_steps must not be empty");
+  a = ActionSetDef{};
+  a.rotations_deg.clear();
+  EXPECT_EQ(error_of_type([&] { ActionSet s(a); }), "actions.rotations_deg must not be empty");
+  a = ActionSetDef{};
+  a.translation_steps = {10, -5};
+  EXPECT_EQ(error_of_type([&] { ActionSet s(a); }), "actions.translation_steps must be positive and finite, got -5");
+}
+
+TEST(AgentDefs, EpisodeSetupDerivesItsCopiesOnce) {
+  RobotDef robot;
+  robot.orf.max_range = 12.5;
+  PerceptionDef perception;
+  perception.ics.range = 99;  // ignored: derived
+  const EpisodeSetup s = make_episode_setup(0.2, robot, {}, {}, perception, IcsMode::Axis);
+  EXPECT_EQ(s.pole_radius, 0.2);
+  EXPECT_EQ(s.perception.local_map.pole_radius, 0.2);
+  EXPECT_EQ(s.perception.ics.range, 12.5);
+  EXPECT_EQ(s.perception.ics.mode, IcsMode::Axis);
+  EXPECT_EQ(s.world().pole_radius, 0.2);
+  EXPECT_EQ(s.world().robot_radius, robot.radius);
+  EXPECT_NO_THROW(s.validate());
+}
+
+TEST(AgentDefs, AnEpisodeRefusesASetupWhoseCopiesDisagree) {
+  LayoutDef d;
+  Rng rng(1);
+  const PoleMap map = make_prototype(d, rng);
+  EpisodeSetup s;
+  s.pole_radius = 0.2;  // by hand, without the local map's copy
+  EXPECT_EQ(error_of_type([&] { Episode e(map, s, rng); }),
+            "perception.local_map.pole_radius must equal the setup's pole_radius (use make_episode_setup)");
+  s = EpisodeSetup{};
+  s.robot.orf.max_range = 20;
+  EXPECT_EQ(error_of_type([&] { Episode e(map, s, rng); }),
+            "perception.ics.range must equal robot.orf.max_range (use make_episode_setup)");
+  s = make_episode_setup(0.1, RobotDef{}, {}, {}, {}, IcsMode::None);
+  s.episode.start_attempts = 0;
+  EXPECT_EQ(error_of_type([&] { Episode e(map, s, rng); }), "episode.start_attempts must be at least 1 and finite, got 0");
+  s = make_episode_setup(0.1, RobotDef{}, {}, {}, {}, IcsMode::None);
+  s.robot.radius = 0;
+  EXPECT_EQ(error_of_type([&] { Episode e(map, s, rng); }), "world.robot_radius must be positive and finite, got 0");
+}
+
+}  // namespace
+}  // namespace amm

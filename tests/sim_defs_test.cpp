@@ -1,0 +1,48 @@
+// The simulator's Defs refuse bad values where they are consumed (World, RangeFinder,
+// Odometry) with a clear InputError, also when built in code.
+#include <gtest/gtest.h>
+
+#include <string>
+
+#include "core/error.h"
+#include "support/errors.h"
+#include "sim/layout.h"
+#include "sim/odometry.h"
+#include "sim/range_finder.h"
+#include "sim/robot.h"
+#include "sim/world.h"
+
+namespace amm {
+namespace {
+
+using test::error_of_type;
+
+TEST(SimDefs, RangeFinderRefusesBadRays) {
+  RangeFinderDef d;
+  d.rays = 0;
+  EXPECT_EQ(error_of_type([&] { RangeFinder f(d); }), "orf.rays must be in [1, 36000], got 0");
+  d = RangeFinderDef{};
+  d.resolution_deg = 0;
+  EXPECT_EQ(error_of_type([&] { RangeFinder f(d); }), "orf.resolution_deg must be in (0, 360], got 0");
+  d = RangeFinderDef{};
+  d.dropout = 1.5;
+  EXPECT_EQ(error_of_type([&] { RangeFinder f(d); }), "orf.dropout must be in [0, 1], got 1.5");
+  EXPECT_EQ(error_of_type([] { RangeFinder f(RangeFinderDef{}); }), "(no error)");
+}
+
+TEST(SimDefs, WorldAndOdometryRefuseBadValues) {
+  LayoutDef l;
+  Rng rng(1);
+  const PoleMap map = make_prototype(l, rng);
+  EXPECT_EQ(error_of_type([&] { World w(map, WorldDef{-0.1, 0.3}); }),
+            "world.pole_radius must be positive and finite, got -0.1");
+  OdometryDef o;
+  o.rotation_noise_deg = -1;
+  EXPECT_EQ(error_of_type([&] { Odometry x(o); }), "odometry.rotation_noise_deg must be at least 0 and finite, got -1");
+  RobotDef r;
+  r.radius = 0;
+  EXPECT_EQ(error_of_type([&] { r.validate(); }), "robot.radius must be positive and finite, got 0");
+}
+
+}  // namespace
+}  // namespace amm
