@@ -316,9 +316,8 @@ class EnvCore {
     if (!record_) throw std::runtime_error("render: the environment was made without render_mode=\"rgb_array\"");
     if (size < 64 || size > 8192) throw BadInput("render: size must be in [64, 8192] pixels, got " + std::to_string(size));
     if (!canvas_) canvas_ = make_canvas();
-    EpisodeFigureInput in;
-    in.poles.reserve(environment_.map.size());
-    for (const Pole& p : environment_.map.poles) in.poles.push_back(p.pos());
+    EpisodeHistory in;
+    in.poles = environment_.map.positions();
     for (const EpisodeStep& s : e.trace().steps) in.poses.push_back(s.pose);
     in.detected = detected_;
     in.rays = rays_;

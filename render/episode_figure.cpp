@@ -10,7 +10,7 @@ namespace amm {
 
 namespace {
 
-void validate(const EpisodeFigureInput& in) {
+void validate(const EpisodeHistory& in) {
   if (in.poses.empty()) throw RenderError("episode figure: the episode has no poses");
   const int n = static_cast<int>(in.poles.size());
   for (std::size_t t = 0; t < in.detected.size(); ++t)
@@ -22,7 +22,7 @@ void validate(const EpisodeFigureInput& in) {
 
 bool finite(Vec2 v) { return std::isfinite(v.x) && std::isfinite(v.y); }
 
-Box frame_view(const EpisodeFigureInput& in, int step, const EpisodeFigureDef& def) {
+Box frame_view(const EpisodeHistory& in, int step, const EpisodeFigureDef& def) {
   switch (def.view) {
     case EpisodeView::fixed:
       return def.fixed_view;
@@ -56,7 +56,7 @@ struct FrameLayout {
   Box box;
 };
 
-FrameLayout frame_layout(const PixelRect& rect, const EpisodeFigureInput& in, int step, const EpisodeFigureDef& def) {
+FrameLayout frame_layout(const PixelRect& rect, const EpisodeHistory& in, int step, const EpisodeFigureDef& def) {
   FrameLayout l;
   l.k = std::max(std::min(rect.w, rect.h), 50) / 400.0;
   l.style.scale = l.k;
@@ -71,7 +71,7 @@ FrameLayout frame_layout(const PixelRect& rect, const EpisodeFigureInput& in, in
 
 }  // namespace
 
-ViewTransform episode_frame_view(const PixelRect& rect, const EpisodeFigureInput& input, int step,
+ViewTransform episode_frame_view(const PixelRect& rect, const EpisodeHistory& input, int step,
                                  const EpisodeFigureDef& def) {
   if (step < 0 || step >= static_cast<int>(input.poses.size()))
     throw RenderError("episode figure: step " + std::to_string(step) + " is outside the episode");
@@ -79,7 +79,7 @@ ViewTransform episode_frame_view(const PixelRect& rect, const EpisodeFigureInput
   return ViewTransform(l.box, l.plot, true);
 }
 
-std::vector<int> episode_figure_steps(const EpisodeFigureInput& input, const EpisodeFigureDef& def) {
+std::vector<int> episode_figure_steps(const EpisodeHistory& input, const EpisodeFigureDef& def) {
   std::vector<int> out;
   const int last = static_cast<int>(input.poses.size()) - 1;
   for (int s : def.steps)
@@ -87,7 +87,7 @@ std::vector<int> episode_figure_steps(const EpisodeFigureInput& input, const Epi
   return out;
 }
 
-void draw_episode_frame(Canvas& canvas, const PixelRect& rect, const EpisodeFigureInput& in, int step,
+void draw_episode_frame(Canvas& canvas, const PixelRect& rect, const EpisodeHistory& in, int step,
                         const EpisodeFigureDef& def) {
   validate(in);
   if (step < 0 || step >= static_cast<int>(in.poses.size()))
@@ -201,7 +201,7 @@ void draw_episode_frame(Canvas& canvas, const PixelRect& rect, const EpisodeFigu
   }
 }
 
-Image render_episode_frame(Canvas& canvas, const EpisodeFigureInput& input, int step, const EpisodeFigureDef& def) {
+Image render_episode_frame(Canvas& canvas, const EpisodeHistory& input, int step, const EpisodeFigureDef& def) {
   const int s = std::max(def.frame_size, 50);
   canvas.resize(s, s);
   canvas.begin(def.background);
@@ -209,7 +209,7 @@ Image render_episode_frame(Canvas& canvas, const EpisodeFigureInput& input, int 
   return canvas.render();
 }
 
-Image render_episode_figure(const EpisodeFigureInput& input, const EpisodeFigureDef& def, Canvas* canvas) {
+Image render_episode_figure(const EpisodeHistory& input, const EpisodeFigureDef& def, Canvas* canvas) {
   validate(input);
   const std::vector<int> steps = episode_figure_steps(input, def);
   if (steps.empty())

@@ -15,31 +15,17 @@
 #include <cstdint>
 #include <vector>
 
+#include "core/episode_history.h"
+#include "core/geometry.h"
 #include "render/canvas.h"
 #include "render/image.h"
-#include "core/geometry.h"
 
 namespace amm {
 
-// A robot pose hypothesis in the world frame with its score in [0, 1]. (A localizer
-// hypothesis H is the local frame's origin in the map; the robot is H.compose(odometry).)
-struct ScoredPose {
-  Pose2 pose;
-  double score = 0;
-};
-
-struct EpisodeFigureInput {
-  std::vector<Vec2> poles;   // the environment's poles (world frame); a pole's id is its index
-  std::vector<Pose2> poses;  // true robot pose at steps 0..T (its size defines the episode)
-  // Per step: ids of the poles hit by at least one ray at that step (drawn cumulatively).
-  std::vector<std::vector<int>> detected;
-  // Per step: ray end points (world frame) in ray order (increasing angle), drawn from the
-  // robot when show_rays is set: the area swept between neighbouring rays is shaded and
-  // outlined (the scan's contour).
-  std::vector<std::vector<Vec2>> rays;
-  // Per step: robot pose hypotheses (any order; drawn when score > hypothesis_min_score).
-  std::vector<std::vector<ScoredPose>> hypotheses;
-};
+// The input is an EpisodeHistory (core/episode_history.h): detected poles are drawn
+// cumulatively; rays, when show_rays is set, from the robot: the area swept between
+// neighbouring rays is shaded and outlined (the scan's contour); hypotheses when their
+// score > hypothesis_min_score.
 
 enum class EpisodeView {
   follow,  // a window of +-half_width around the robot at that step (default)
@@ -72,24 +58,24 @@ struct EpisodeFigureDef {
 };
 
 // The steps of def.steps inside the episode, in the order drawn.
-std::vector<int> episode_figure_steps(const EpisodeFigureInput& input, const EpisodeFigureDef& def);
+std::vector<int> episode_figure_steps(const EpisodeHistory& input, const EpisodeFigureDef& def);
 
 // Draws the frame of `step` into `rect` of the canvas (shapes now, text queued for
 // Canvas::render()). Does not clear the canvas.
-void draw_episode_frame(Canvas& canvas, const PixelRect& rect, const EpisodeFigureInput& input, int step,
+void draw_episode_frame(Canvas& canvas, const PixelRect& rect, const EpisodeHistory& input, int step,
                         const EpisodeFigureDef& def);
 
 // The world-to-pixel mapping of the plot inside the frame of `step` drawn in `rect` (for
 // overlays and tests).
-ViewTransform episode_frame_view(const PixelRect& rect, const EpisodeFigureInput& input, int step,
+ViewTransform episode_frame_view(const PixelRect& rect, const EpisodeHistory& input, int step,
                                  const EpisodeFigureDef& def);
 
 // One frame as an image of def.frame_size squared (the canvas is resized to it).
-Image render_episode_frame(Canvas& canvas, const EpisodeFigureInput& input, int step, const EpisodeFigureDef& def);
+Image render_episode_frame(Canvas& canvas, const EpisodeHistory& input, int step, const EpisodeFigureDef& def);
 
 // The whole grid. Without a canvas, a default one is created for the call (about 40 ms
 // of OSMesa set-up; pass one to draw many figures).
-Image render_episode_figure(const EpisodeFigureInput& input, const EpisodeFigureDef& def = {},
+Image render_episode_figure(const EpisodeHistory& input, const EpisodeFigureDef& def = {},
                             Canvas* canvas = nullptr);
 
 }  // namespace amm

@@ -139,7 +139,7 @@ VideoResult VideoWriter::finish() {
   return r;
 }
 
-VideoResult write_episode_video(const std::string& path, const EpisodeFigureInput& input, const VideoDef& def,
+VideoResult write_episode_video(const std::string& path, const EpisodeHistory& input, const VideoDef& def,
                                 Canvas* canvas) {
   if (input.poses.empty()) throw RenderError("video " + path + ": the episode has no poses");
   const int size = (std::max(def.frame_size, 64) + 7) / 8 * 8;

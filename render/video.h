@@ -65,7 +65,7 @@ struct VideoDef {
 };
 
 // Frames for steps 0..T of the episode. Without a canvas a default one is created.
-VideoResult write_episode_video(const std::string& path, const EpisodeFigureInput& input, const VideoDef& def = {},
+VideoResult write_episode_video(const std::string& path, const EpisodeHistory& input, const VideoDef& def = {},
                                 Canvas* canvas = nullptr);
 
 // What a video file holds, found by decoding every frame (so the count is exact).

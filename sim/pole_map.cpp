@@ -5,6 +5,13 @@
 
 namespace amm {
 
+std::vector<Vec2> PoleMap::positions() const {
+  std::vector<Vec2> out;
+  out.reserve(poles.size());
+  for (const Pole& p : poles) out.push_back(p.pos());
+  return out;
+}
+
 Box PoleMap::bounds() const {
   if (poles.empty()) return {};
   Box b{{poles[0].x, poles[0].y}, {poles[0].x, poles[0].y}};

@@ -27,6 +27,7 @@ struct PoleMap {
   Box bounds() const;
   // Order-sensitive 64-bit hash of the exact bytes (for determinism tests).
   std::uint64_t hash() const;
+  std::vector<Vec2> positions() const;  // of poles[0..size), in order
   std::size_t bytes() const { return poles.capacity() * sizeof(Pole) + sizeof(*this); }
 };
 

@@ -20,7 +20,7 @@ using namespace amm::test;
 
 TEST(RenderEpisodeFigure, HasTheRequestedSizeAndSkipsStepsBeyondTheEpisode) {
   auto canvas = make_canvas({64, 64});
-  EpisodeFigureInput in = line_episode(10);  // steps 0..9
+  EpisodeHistory in = line_episode(10);  // steps 0..9
   EpisodeFigureDef def;
   def.frame_size = 200;
   EXPECT_EQ(episode_figure_steps(in, def), (std::vector<int>{1, 4, 6, 9}));
@@ -40,7 +40,7 @@ TEST(RenderEpisodeFigure, HasTheRequestedSizeAndSkipsStepsBeyondTheEpisode) {
 
 TEST(RenderEpisodeFigure, DetectedPolesRobotAndHypothesesAreWhereTheyShouldBe) {
   auto canvas = make_canvas({64, 64});
-  EpisodeFigureInput in;
+  EpisodeHistory in;
   in.poles = {{490, 500}, {510, 500}, {500, 520}};
   in.poses = {{{500, 490}, 0}, {{500, 495}, M_PI / 2}};
   in.detected = {{0}, {}};  // pole 0 at step 0; poles 1, 2 never
@@ -72,7 +72,7 @@ TEST(RenderEpisodeFigure, DetectedPolesRobotAndHypothesesAreWhereTheyShouldBe) {
 
 TEST(RenderEpisodeFigure, RaysShadeTheSweptArea) {
   auto canvas = make_canvas({64, 64});
-  EpisodeFigureInput in = line_episode(3);
+  EpisodeHistory in = line_episode(3);
   EpisodeFigureDef def;
   def.steps = {2};
   def.frame_size = 300;

@@ -21,7 +21,7 @@ using namespace amm::test;
 TEST(RenderVideo, EpisodeVideoHasOneFramePerStep) {
   TempDir dir;
   auto canvas = make_canvas({64, 64});
-  const EpisodeFigureInput in = line_episode(6);
+  const EpisodeHistory in = line_episode(6);
   VideoDef def;
   def.frame_size = 160;
   const VideoResult r = write_episode_video((dir.path / "ep.mp4").string(), in, def, canvas.get());

@@ -257,7 +257,7 @@ int cmd_render(const std::string& scenario, const std::string& layout, const Ren
     height = static_cast<int>(*h);
   }
   const EpisodeRecord record = record_test_episode(s, l, a.method, ref.index, RunOptions{c.threads, "", a.models});
-  const EpisodeFigureInput input = episode_figure_input(record);
+  const EpisodeHistory& input = record.history;
   if (!a.png.empty()) {
     if (width > 0) {
       // The figure fits in WxH: square frames, `columns` per row.

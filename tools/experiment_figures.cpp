@@ -15,31 +15,12 @@
 namespace amm {
 
 namespace {
-std::vector<Vec2> points(const PoleMap& map) {
-  std::vector<Vec2> out;
-  out.reserve(map.size());
-  for (const Pole& p : map.poles) out.push_back(p.pos());
-  return out;
-}
 
 std::string upper(std::string s) {
   for (char& c : s) c = static_cast<char>(std::toupper(static_cast<unsigned char>(c)));
   return s;
 }
 }  // namespace
-
-EpisodeFigureInput episode_figure_input(const EpisodeRecord& record) {
-  EpisodeFigureInput in;
-  in.poles = points(record.map);
-  in.poses = record.poses;
-  in.detected = record.detected;
-  in.rays = record.rays;
-  in.hypotheses.resize(record.hypotheses.size());
-  for (std::size_t t = 0; t < record.hypotheses.size(); ++t) {
-    for (const RecordedHypothesis& h : record.hypotheses[t]) in.hypotheses[t].push_back({h.pose, h.score});
-  }
-  return in;
-}
 
 ResultFigureInput result_figure_input(const Scenario& s, const ExperimentResult& result) {
   ResultFigureInput in;
@@ -52,10 +33,10 @@ ResultFigureInput result_figure_input(const Scenario& s, const ExperimentResult&
     const double half = std::min(100.0, std::max(b.hi.x - b.lo.x, b.hi.y - b.lo.y) / 2 + 20.0);
     col.view = {{c.x - half, c.y - half}, {c.x + half, c.y + half}};
     const std::vector<int> maps = candidate_maps(s, envs, layout_seed(s, layout), 0);
-    col.map = points(envs.train(maps[0]).map);
-    col.target = points(envs.test(0).map);
-    if (maps.size() > 1) col.dummy1 = points(envs.train(maps[1]).map);
-    if (maps.size() > 2) col.dummy2 = points(envs.train(maps[2]).map);
+    col.map = envs.train(maps[0]).map.positions();
+    col.target = envs.test(0).map.positions();
+    if (maps.size() > 1) col.dummy1 = envs.train(maps[1]).map.positions();
+    if (maps.size() > 2) col.dummy2 = envs.train(maps[2]).map.positions();
     for (const MethodCurve& curve : result.curves) {
       if (curve.layout != layout.name) continue;
       const MethodSpec& spec = method_spec(curve.method);
@@ -84,7 +65,7 @@ RunFigures write_run_figures(const std::string& dir, const Scenario& s, const Ex
       for (int k = 0; k < episodes; ++k) {
         throw_if_cancelled();
         const EpisodeRecord record = record_test_episode(s, layout, method, k, options);
-        const EpisodeFigureInput input = episode_figure_input(record);
+        const EpisodeHistory& input = record.history;
         const std::string stem = dir + "/episodes/" + layout.name + "__" + method + "__test" + std::to_string(k);
         write_png(render_episode_figure(input, EpisodeFigureDef{}, canvas.get()), stem + ".png");
         out.files.push_back(stem + ".png");

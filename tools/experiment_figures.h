@@ -1,8 +1,8 @@
 // Figures of what the experiment runner produced: the bridge from eval's records and
 // curves to the episode figure, the video and the result figure.
 //
-// Promise: the episode figure input is the recorded episode as is (hypotheses are robot
-// poses on the a-priori map); the result figure's column for a layout shows the
+// Promise: an episode figure draws the recorded episode's history as is (hypotheses
+// are robot poses on the a-priori map); the result figure's column for a layout shows the
 // a-priori map of test environment 0, that environment (the target) and its first two
 // dummy candidate maps, in a window of at most 200 m around the prototype's centre
 // (the road: a portion), and one line per method with the paper's method names.
@@ -18,7 +18,6 @@
 
 namespace amm {
 
-EpisodeFigureInput episode_figure_input(const EpisodeRecord& record);
 ResultFigureInput result_figure_input(const Scenario& s, const ExperimentResult& result);
 
 // What write_run_figures() wrote.

@@ -10,24 +10,15 @@
 #include <string>
 #include <vector>
 
-#include "sim/pole_map.h"
+#include "core/episode_history.h"
 
 namespace amm {
-
-struct RecordedHypothesis {
-  Pose2 pose;  // the robot's pose under the hypothesis, world frame
-  double score = 0;
-};
 
 struct EpisodeRecord {
   std::string layout, method;
   int test_index = 0;
-  PoleMap map;                                            // the test environment
-  std::vector<Pose2> poses;                               // true poses, steps 0..T
-  std::vector<std::vector<int>> detected;                 // per step: poles hit
-  std::vector<std::vector<Vec2>> rays;                    // per step: ray end points
-  std::vector<std::vector<RecordedHypothesis>> hypotheses;  // per step, a-priori map
-  std::vector<std::uint8_t> localized;                    // per step
+  EpisodeHistory history;               // poles of the test environment, then per step
+  std::vector<std::uint8_t> localized;  // per step
 };
 
 }  // namespace amm

@@ -446,7 +446,7 @@ EpisodeRecord record_test_episode(const Scenario& s, const LayoutDef& layout, co
   record.method = method;
   record.test_index = k;
   const Environment env = envs.test(k);
-  record.map = env.map;
+  record.history.poles = env.map.positions();
   const auto maps = candidate_localizers(s, envs, seed, k);
   std::vector<std::uint8_t> localized;
   play_test_episode(s, layout, env, maps, *planner, method, seed, static_cast<std::size_t>(k), localized, &record);

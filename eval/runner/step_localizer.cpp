@@ -94,7 +94,7 @@ void StepLocalizer::on_step(int, const World&, const Scan& scan, const Perceptio
   StepOutcome o;
   o.local = static_cast<int>(local_.size());
   o.frame_moved = frame_moved_;
-  std::vector<RecordedHypothesis> on_prior;
+  std::vector<ScoredPose> on_prior;
   for (std::size_t m = 0; m < maps_.size(); ++m) {
     const std::vector<PoseHypothesis> hyps = localize_map(m, o.searched);
     if (m == 0 && record_) {
@@ -116,7 +116,7 @@ void StepLocalizer::on_step(int, const World&, const Scan& scan, const Perceptio
   outcomes_.push_back(o);
   success_.push_back(ok);
   if (record_) {
-    record_->poses.push_back(step.pose);
+    record_->history.poses.push_back(step.pose);
     std::vector<int> hit;
     std::vector<Vec2> ends;
     for (int k = 0; k < scan.rays(); ++k) {
@@ -125,9 +125,9 @@ void StepLocalizer::on_step(int, const World&, const Scan& scan, const Perceptio
     }
     std::sort(hit.begin(), hit.end());
     hit.erase(std::unique(hit.begin(), hit.end()), hit.end());
-    record_->detected.push_back(std::move(hit));
-    record_->rays.push_back(std::move(ends));
-    record_->hypotheses.push_back(std::move(on_prior));
+    record_->history.detected.push_back(std::move(hit));
+    record_->history.rays.push_back(std::move(ends));
+    record_->history.hypotheses.push_back(std::move(on_prior));
     record_->localized.push_back(ok);
   }
 }

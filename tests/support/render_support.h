@@ -67,8 +67,8 @@ inline PixelRect around(PixelPoint p, int half) {
 }
 
 // A small episode: poles on a line, the robot moving along it.
-inline EpisodeFigureInput line_episode(int steps) {
-  EpisodeFigureInput in;
+inline EpisodeHistory line_episode(int steps) {
+  EpisodeHistory in;
   for (int i = 0; i < 30; ++i) in.poles.push_back({480.0 + 2 * i, 500});
   for (int t = 0; t < steps; ++t) {
     in.poses.push_back({{485.0 + 2 * t, 497}, 0.0});

@@ -21,9 +21,9 @@ using namespace amm;
 
 namespace {
 
-EpisodeFigureInput synthetic_episode(int steps) {
+EpisodeHistory synthetic_episode(int steps) {
   Rng rng(11);
-  EpisodeFigureInput in;
+  EpisodeHistory in;
   for (int i = 0; i < 100; ++i) {
     const double a = (i + rng.uniform()) * 2 * M_PI / 100;
     in.poles.push_back({500 + 40 * std::cos(a), 500 + 40 * std::sin(a)});
@@ -78,7 +78,7 @@ EpisodeFigureInput synthetic_episode(int steps) {
 // One 1024 x 1024 frame: draw, read back, text. range(0): rays off/on; range(1):
 // anti-aliasing (0 none, 1 2x2 supersampling = the default, 2 4x multisampling).
 void BM_EpisodeFrame1024(benchmark::State& state) {
-  const EpisodeFigureInput in = synthetic_episode(100);
+  const EpisodeHistory in = synthetic_episode(100);
   CanvasDef cd;
   cd.width = cd.height = 1024;
   cd.antialias = static_cast<AntiAlias>(state.range(1));
@@ -101,7 +101,7 @@ BENCHMARK(BM_EpisodeFrame1024)
 
 // The same frame encoded as PNG bytes (what writing a figure adds).
 void BM_EpisodeFrame1024Png(benchmark::State& state) {
-  const EpisodeFigureInput in = synthetic_episode(100);
+  const EpisodeHistory in = synthetic_episode(100);
   auto canvas = make_canvas({1024, 1024});
   EpisodeFigureDef def;
   def.frame_size = 1024;
@@ -115,7 +115,7 @@ BENCHMARK(BM_EpisodeFrame1024Png)->Unit(benchmark::kMillisecond);
 
 // The Fig. 3 grid: 9 frames of 400 px.
 void BM_EpisodeFigure(benchmark::State& state) {
-  const EpisodeFigureInput in = synthetic_episode(100);
+  const EpisodeHistory in = synthetic_episode(100);
   auto canvas = make_canvas({1200, 1200});
   for (auto _ : state) {
     Image img = render_episode_figure(in, {}, canvas.get());
@@ -126,7 +126,7 @@ BENCHMARK(BM_EpisodeFigure)->Unit(benchmark::kMillisecond);
 
 // A 100-step (101-frame) episode video; range(0): frame size in px.
 void BM_Video100(benchmark::State& state) {
-  const EpisodeFigureInput in = synthetic_episode(100);
+  const EpisodeHistory in = synthetic_episode(100);
   auto canvas = make_canvas({64, 64});
   const std::filesystem::path dir =
       std::filesystem::temp_directory_path() / ("amm_render_bench_" + std::to_string(::getpid()));
