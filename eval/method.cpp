@@ -26,6 +26,26 @@ const std::vector<MethodSpec>& method_specs() {
   return specs;
 }
 
+namespace {
+std::vector<std::string> names_of(bool learned_only) {
+  std::vector<std::string> v;
+  for (const MethodSpec& m : method_specs()) {
+    if (m.learned || !learned_only) v.push_back(m.name);
+  }
+  return v;
+}
+}  // namespace
+
+const std::vector<std::string>& method_names() {
+  static const std::vector<std::string> names = names_of(false);
+  return names;
+}
+
+const std::vector<std::string>& learned_method_names() {
+  static const std::vector<std::string> names = names_of(true);
+  return names;
+}
+
 const MethodSpec* find_method_spec(const std::string& name) {
   for (const MethodSpec& m : method_specs()) {
     if (m.name == name) return &m;

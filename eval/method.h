@@ -30,7 +30,11 @@ struct MethodSpec {
   bool reference = false;
 };
 
+// The one list of methods; every other list of method names derives from it.
 const std::vector<MethodSpec>& method_specs();
+// The names of method_specs(), in its order: every method's, and the learned ones'.
+const std::vector<std::string>& method_names();
+const std::vector<std::string>& learned_method_names();
 // The method named `name`, or null: what callers with a user's name ask.
 const MethodSpec* find_method_spec(const std::string& name);
 // For names already checked (a loaded scenario's methods): an unknown name is our

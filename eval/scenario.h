@@ -87,9 +87,6 @@ struct ScenarioError : InputError {
   using InputError::InputError;
 };
 
-// Methods the runner knows today (grows with the NNQL issue).
-const std::vector<std::string>& known_methods();
-
 Scenario load_scenario_file(const std::string& path, const std::vector<std::string>& overrides = {});
 // `origin` names the text in messages and is the base for relative file paths.
 Scenario load_scenario_text(const std::string& text, const std::string& origin,

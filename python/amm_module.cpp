@@ -195,7 +195,7 @@ class EnvCore {
       spec_ = *spec;
     } else {
       std::string names;
-      for (const MethodSpec& m : method_specs()) names += (names.empty() ? "" : ", ") + m.name;
+      for (const std::string& name : method_names()) names += (names.empty() ? "" : ", ") + name;
       throw BadInput("method: unknown method '" + method + "' (known: " + names + ")");
     }
     if (split == "train") {
@@ -487,11 +487,7 @@ PYBIND11_MODULE(_amm, m) {
         py::arg("overrides") = none);
   m.def("localize", &py_localize, py::arg("map_xy"), py::arg("local_xy"), py::arg("top") = 5,
         py::arg("seed") = kLocalizeCliSeed);
-  m.def("methods", [] {
-    std::vector<std::string> names;
-    for (const MethodSpec& s : method_specs()) names.push_back(s.name);
-    return names;
-  });
+  m.def("methods", [] { return method_names(); });
   m.def("layouts", [](const py::object& scenario, const std::vector<std::string>& overrides) {
     std::vector<std::string> names;
     for (const LayoutDef& l : load_scenario(scenario_path(scenario), overrides).layouts) names.push_back(l.name);

@@ -38,6 +38,13 @@ namespace {
 using namespace amm;
 namespace fs = std::filesystem;
 
+// "a, b, c" with `last` before the last name (", " or " or ").
+std::string name_list(const std::vector<std::string>& names, const char* last) {
+  std::string out;
+  for (std::size_t i = 0; i < names.size(); ++i) out += (i == 0 ? "" : i + 1 == names.size() ? last : ", ") + names[i];
+  return out;
+}
+
 // Output folders are checked before any work: an existing folder we may write into, or
 // a new path whose nearest existing ancestor is one.
 void check_out_dir(const std::string& dir, const std::string& flag) {
@@ -288,8 +295,8 @@ int cmd_train(const std::string& scenario, const std::string& method, const std:
   const LayoutDef& l = pick_layout(s, layout);
   const MethodSpec* spec = find_method_spec(method);
   if (!spec || !spec->learned) {
-    throw UsageError("--method: '" + method + "' is not a learned method (lmd_rrt_none, lmd_rrt_axis, "
-                     "lmd_rrt_axis_origin, lmd_code)");
+    throw UsageError("--method: '" + method + "' is not a learned method (" +
+                     name_list(learned_method_names(), ", ") + ")");
   }
   check_output_path(out, true);  // before training, not after
   const TrainedModelInfo info = train_and_save(s, l, method, out, RunOptions{c.threads, "", ""});
@@ -374,7 +381,7 @@ int main(int argc, char** argv) {
   std::string method, model_out;
   auto* train = app.add_subcommand("train", "Train one method's model on one layout and write the model file");
   train->add_option("scenario", scenario, "Scenario file")->required();
-  train->add_option("--method", method, "Method: lmd_rrt_none, lmd_rrt_axis, lmd_rrt_axis_origin or lmd_code")->required();
+  train->add_option("--method", method, "Method: " + name_list(learned_method_names(), " or "))->required();
   train->add_option("--out", model_out, "Model file to write")->required();
   train->add_option("--layout", layout, "Layout name (default: the scenario's first)");
   add_common(train, common);

@@ -13,7 +13,6 @@
 #include <filesystem>
 #include <system_error>
 
-#include "eval/method.h"
 #include "eval/scenario/limits.h"
 #include "eval/scenario/parse.h"
 #include "eval/scenario/source.h"
@@ -26,15 +25,6 @@ using namespace scenario_detail;
 
 EpisodeSetup Scenario::episode_setup(const LayoutDef& layout, IcsMode mode) const {
   return make_episode_setup(layout.pole_radius, robot, actions, episode, perception, mode);
-}
-
-const std::vector<std::string>& known_methods() {
-  static const std::vector<std::string> names = [] {
-    std::vector<std::string> v;
-    for (const MethodSpec& m : method_specs()) v.push_back(m.name);
-    return v;
-  }();
-  return names;
 }
 
 Scenario load_scenario_text(const std::string& text, const std::string& origin,

@@ -92,7 +92,7 @@ Scenario parse_scenario(const Node& root, const Reader& r, const std::string& de
   // methods
   if (const Node* methods = top.list("methods", 1, kMaxMethods)) {
     s.methods = read<std::vector<std::string>>(r, *methods, "methods");
-    const auto& known = known_methods();
+    const auto& known = method_names();
     for (std::size_t i = 0; i < s.methods.size(); ++i) {
       if (std::find(known.begin(), known.end(), s.methods[i]) == known.end()) {
         const auto near = closest_match(s.methods[i], known);
