@@ -2,6 +2,8 @@
 
 #include <cmath>
 
+#include "core/def_check.h"
+
 namespace amm {
 
 void apply_domain_shift(PoleMap& map, int ops, const Box& region, double appearance_probability, Rng& rng) {
@@ -17,8 +19,16 @@ void apply_domain_shift(PoleMap& map, int ops, const Box& region, double appeara
   }
 }
 
+void DomainShiftDef::validate() const {
+  check_at_least(train_environments, 1, "domain_shift.train_environments");
+  check_at_least(test_environments, 1, "domain_shift.test_environments");
+  check_at_least(train_change_fraction, 0, "domain_shift.train_change_fraction");
+  check_at_least(test_change_fraction, 0, "domain_shift.test_change_fraction");
+  check_closed(appearance_probability, 0, 1, "domain_shift.appearance_probability");
+}
+
 EnvironmentSet::EnvironmentSet(PoleMap prototype, DomainShiftDef def, std::uint64_t seed, double appearance_margin)
-    : prototype_(std::move(prototype)), def_(def), seed_(seed), region_(prototype_.bounds().grown(appearance_margin)) {}
+    : prototype_(std::move(prototype)), def_(validated(def)), seed_(seed), region_(prototype_.bounds().grown(appearance_margin)) {}
 
 Environment EnvironmentSet::train(int k) const {
   Rng rng = Rng::stream(seed_, "train-env", static_cast<std::uint64_t>(k));

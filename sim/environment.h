@@ -24,6 +24,9 @@ struct DomainShiftDef {
   double test_change_fraction = 0.1;
   // Probability that an operation is an appearance (else a removal).
   double appearance_probability = 0.5;
+  // Throws InputError unless both environment counts are at least 1, both fractions at
+  // least 0 and the probability in [0, 1] (EnvironmentSet calls it).
+  void validate() const;
 };
 
 struct Environment {

@@ -5,6 +5,7 @@
 #include <string>
 
 #include "core/error.h"
+#include "sim/environment.h"
 #include "support/errors.h"
 #include "sim/layout.h"
 #include "sim/odometry.h"
@@ -42,6 +43,19 @@ TEST(SimDefs, WorldAndOdometryRefuseBadValues) {
   RobotDef r;
   r.radius = 0;
   EXPECT_EQ(error_of_type([&] { r.validate(); }), "robot.radius must be positive and finite, got 0");
+}
+
+TEST(SimDefs, EnvironmentSetRefusesABadDomainShift) {
+  LayoutDef l;
+  Rng rng(1);
+  DomainShiftDef d;
+  d.test_environments = 0;
+  EXPECT_EQ(error_of_type([&] { EnvironmentSet e(make_prototype(l, rng), d, 1, 10); }),
+            "domain_shift.test_environments must be at least 1 and finite, got 0");
+  d = DomainShiftDef{};
+  d.appearance_probability = 2;
+  EXPECT_EQ(error_of_type([&] { EnvironmentSet e(make_prototype(l, rng), d, 1, 10); }),
+            "domain_shift.appearance_probability must be in [0, 1], got 2");
 }
 
 }  // namespace

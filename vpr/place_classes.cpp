@@ -213,17 +213,18 @@ void validate_place_classes(const PlaceClasses& classes) {
     throw VprError("place classes: too many classes");
 }
 
+void PlaceClassesDef::validate() const {
+  if (classes < 1) throw VprError("place classes: classes must be >= 1, got " + std::to_string(classes));
+  if (iterations < 0) throw VprError("place classes: iterations must be >= 0, got " + std::to_string(iterations));
+  if (max_descriptors < 1)
+    throw VprError("place classes: max_descriptors must be >= 1, got " + std::to_string(max_descriptors));
+  if (engine != PlaceEngine::KMajority && engine != PlaceEngine::Faiss) throw VprError("place classes: unknown engine");
+  if (init != PlaceInit::KMeansPlusPlus && init != PlaceInit::Random) throw VprError("place classes: unknown init");
+}
+
 PlaceClasses build_place_classes(const std::vector<std::uint64_t>& descriptors, const PlaceClassesDef& def,
                                  Rng& rng, int threads, PlaceClassesStats* stats_out, ProgressBar* progress) {
-  if (def.classes < 1) throw VprError("place classes: classes must be >= 1, got " + std::to_string(def.classes));
-  if (def.iterations < 0)
-    throw VprError("place classes: iterations must be >= 0, got " + std::to_string(def.iterations));
-  if (def.max_descriptors < 1)
-    throw VprError("place classes: max_descriptors must be >= 1, got " + std::to_string(def.max_descriptors));
-  if (def.engine != PlaceEngine::KMajority && def.engine != PlaceEngine::Faiss)
-    throw VprError("place classes: unknown engine");
-  if (def.init != PlaceInit::KMeansPlusPlus && def.init != PlaceInit::Random)
-    throw VprError("place classes: unknown init");
+  def.validate();
   if (descriptors.empty()) throw VprError("place classes: no descriptors to cluster");
 
   PlaceClassesStats stats;

@@ -48,6 +48,9 @@ struct PlaceClassesDef {
   PlaceInit init = PlaceInit::KMeansPlusPlus;
   // More descriptors than this are subsampled uniformly without replacement (our Rng).
   int max_descriptors = 100000;
+  // Throws VprError unless classes >= 1, iterations >= 0, max_descriptors >= 1 and the
+  // engine and init are known (build_place_classes() calls it).
+  void validate() const;
 };
 
 // The codebook. Exactly one of `codes` (kmajority) and `centres` (faiss) is filled.

@@ -39,10 +39,14 @@ Rrf make_rrf(const std::vector<std::int32_t>& top_classes) {
   return f;
 }
 
-Rrf make_rrf(const PlaceRecognizer& recognizer, std::uint64_t query, const RrfDef& def) {
-  if (def.top < 1 || def.top > kMaxRrfRank)
+void RrfDef::validate() const {
+  if (top < 1 || top > kMaxRrfRank)
     throw VprError("reciprocal-rank feature: top must be in 1.." + std::to_string(kMaxRrfRank) + ", got " +
-                   std::to_string(def.top));
+                   std::to_string(top));
+}
+
+Rrf make_rrf(const PlaceRecognizer& recognizer, std::uint64_t query, const RrfDef& def) {
+  def.validate();
   thread_local std::vector<std::int32_t> top;
   recognizer.top(query, def.top, top);
   return make_rrf(top);
