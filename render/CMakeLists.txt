@@ -1,4 +1,4 @@
-# Off-screen figures and videos (SPEC 8): OSMesa (software GL) behind the Canvas
+# Off-screen figures and videos (docs/RENDERING.md): OSMesa (software GL) behind the Canvas
 # interface, text and image/video files through OpenCV. Neither GL nor OpenCV headers
 # appear in this module's public headers, so both stay PRIVATE.
 find_package(PkgConfig REQUIRED)

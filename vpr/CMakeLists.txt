@@ -1,4 +1,4 @@
-# vpr: place classes (k-means codebook), ranking, reciprocal-rank features (SPEC 5.4-5.6).
+# vpr: place classes (k-means codebook), ranking, reciprocal-rank features (docs/VPR.md).
 # Knows only descriptors: nothing here includes sim/, agent/ or eval/.
 #
 # faiss comes from Debian's libfaiss-dev (a static library whose CMake config needs
