@@ -20,49 +20,33 @@ namespace {
 using test::error_of_type;
 
 TEST(AgentDefs, DescriptorRefusesAFoldBeyondItsBits) {
-  DescriptorDef d;
-  d.fold = 33;  // the encoder folds into 32 bits per map
-  EXPECT_EQ(error_of_type([&] { DescriptorEncoder e(d); }), "descriptor.fold must be in [1, 32], got 33");
-  d.fold = 0;
-  EXPECT_EQ(error_of_type([&] { DescriptorEncoder e(d); }), "descriptor.fold must be in [1, 32], got 0");
-  d = DescriptorDef{};
-  d.grid = 0;
-  EXPECT_EQ(error_of_type([&] { DescriptorEncoder e(d); }), "descriptor.grid must be in [1, 1024], got 0");
-  d = DescriptorDef{};
-  d.cell = std::nan("");
-  EXPECT_EQ(error_of_type([&] { DescriptorEncoder e(d); }), "descriptor.cell must be positive and finite, got nan");
-  d = DescriptorDef{};
-  d.fold = 32;
-  EXPECT_EQ(error_of_type([&] { DescriptorEncoder e(d); }), "(no error)");
+  auto encoder = [](auto edit) { return test::refused<DescriptorEncoder, DescriptorDef>(edit); };
+  // The encoder folds into 32 bits per map.
+  EXPECT_EQ(encoder([](DescriptorDef& d) { d.fold = 33; }), "descriptor.fold must be in [1, 32], got 33");
+  EXPECT_EQ(encoder([](DescriptorDef& d) { d.fold = 0; }), "descriptor.fold must be in [1, 32], got 0");
+  EXPECT_EQ(encoder([](DescriptorDef& d) { d.grid = 0; }), "descriptor.grid must be in [1, 1024], got 0");
+  EXPECT_EQ(encoder([](DescriptorDef& d) { d.cell = std::nan(""); }),
+            "descriptor.cell must be positive and finite, got nan");
+  EXPECT_EQ(encoder([](DescriptorDef& d) { d.fold = 32; }), "(no error)");
 }
 
 TEST(AgentDefs, PerceptionChecksEachPart) {
-  PerceptionDef p;
-  p.ics.bin_phases = 17;
-  EXPECT_EQ(error_of_type([&] { Perception x(p); }), "ics.bin_phases must be in [1, 16], got 17");
-  p = PerceptionDef{};
-  p.ics.axis_step_deg = 0;
-  EXPECT_EQ(error_of_type([&] { Perception x(p); }), "ics.axis_step_deg must be in (0, 180], got 0");
-  p = PerceptionDef{};
-  p.local_map.free_resolution = -1;
-  EXPECT_EQ(error_of_type([&] { Perception x(p); }),
+  auto perception = [](auto edit) { return test::refused<Perception, PerceptionDef>(edit); };
+  EXPECT_EQ(perception([](PerceptionDef& p) { p.ics.bin_phases = 17; }), "ics.bin_phases must be in [1, 16], got 17");
+  EXPECT_EQ(perception([](PerceptionDef& p) { p.ics.axis_step_deg = 0; }),
+            "ics.axis_step_deg must be in (0, 180], got 0");
+  EXPECT_EQ(perception([](PerceptionDef& p) { p.local_map.free_resolution = -1; }),
             "local_map.free_resolution must be positive and finite, got -1");
-  p = PerceptionDef{};
-  p.descriptor.fold = 40;
-  EXPECT_EQ(error_of_type([&] { Perception x(p); }), "descriptor.fold must be in [1, 32], got 40");
+  EXPECT_EQ(perception([](PerceptionDef& p) { p.descriptor.fold = 40; }), "descriptor.fold must be in [1, 32], got 40");
   EXPECT_EQ(error_of_type([] { Perception x(PerceptionDef{}); }), "(no error)");
 }
 
 TEST(AgentDefs, ActionSetNeedsATranslationAndARotation) {
-  ActionSetDef a;
-  a.translation_steps.clear();
-  EXPECT_EQ(error_of_type([&] { ActionSet s(a); }), "actions.translation_steps must not be empty");
-  a = ActionSetDef{};
-  a.rotations_deg.clear();
-  EXPECT_EQ(error_of_type([&] { ActionSet s(a); }), "actions.rotations_deg must not be empty");
-  a = ActionSetDef{};
-  a.translation_steps = {10, -5};
-  EXPECT_EQ(error_of_type([&] { ActionSet s(a); }), "actions.translation_steps must be positive and finite, got -5");
+  auto actions = [](auto edit) { return test::refused<ActionSet, ActionSetDef>(edit); };
+  EXPECT_EQ(actions([](ActionSetDef& a) { a.translation_steps.clear(); }), "actions.translation_steps must not be empty");
+  EXPECT_EQ(actions([](ActionSetDef& a) { a.rotations_deg.clear(); }), "actions.rotations_deg must not be empty");
+  EXPECT_EQ(actions([](ActionSetDef& a) { a.translation_steps = {10, -5}; }),
+            "actions.translation_steps must be positive and finite, got -5");
 }
 
 TEST(AgentDefs, EpisodeSetupDerivesItsCopiesOnce) {

@@ -19,15 +19,10 @@ namespace {
 using test::error_of_type;
 
 TEST(SimDefs, RangeFinderRefusesBadRays) {
-  RangeFinderDef d;
-  d.rays = 0;
-  EXPECT_EQ(error_of_type([&] { RangeFinder f(d); }), "orf.rays must be in [1, 36000], got 0");
-  d = RangeFinderDef{};
-  d.resolution_deg = 0;
-  EXPECT_EQ(error_of_type([&] { RangeFinder f(d); }), "orf.resolution_deg must be in (0, 360], got 0");
-  d = RangeFinderDef{};
-  d.dropout = 1.5;
-  EXPECT_EQ(error_of_type([&] { RangeFinder f(d); }), "orf.dropout must be in [0, 1], got 1.5");
+  auto orf = [](auto edit) { return test::refused<RangeFinder, RangeFinderDef>(edit); };
+  EXPECT_EQ(orf([](RangeFinderDef& d) { d.rays = 0; }), "orf.rays must be in [1, 36000], got 0");
+  EXPECT_EQ(orf([](RangeFinderDef& d) { d.resolution_deg = 0; }), "orf.resolution_deg must be in (0, 360], got 0");
+  EXPECT_EQ(orf([](RangeFinderDef& d) { d.dropout = 1.5; }), "orf.dropout must be in [0, 1], got 1.5");
   EXPECT_EQ(error_of_type([] { RangeFinder f(RangeFinderDef{}); }), "(no error)");
 }
 

@@ -17,4 +17,12 @@ std::string error_of_type(F&& f) {
   return "(no error)";
 }
 
+// What constructing a T from a default Def after edit(def) throws (an InputError).
+template <class T, class Def, class Edit>
+std::string refused(Edit&& edit) {
+  Def def;
+  edit(def);
+  return error_of_type([&] { T t(def); });
+}
+
 }  // namespace amm::test
