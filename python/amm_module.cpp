@@ -195,7 +195,7 @@ class EnvCore {
       spec_ = *spec;
     } else {
       std::string names;
-      for (const MethodSpec& m : method_specs()) names += (names.empty() ? "" : ", ") + m.name;
+      for (const std::string& name : method_names()) names += (names.empty() ? "" : ", ") + name;
       throw BadInput("method: unknown method '" + method + "' (known: " + names + ")");
     }
     if (split == "train") {
@@ -316,9 +316,8 @@ class EnvCore {
     if (!record_) throw std::runtime_error("render: the environment was made without render_mode=\"rgb_array\"");
     if (size < 64 || size > 8192) throw BadInput("render: size must be in [64, 8192] pixels, got " + std::to_string(size));
     if (!canvas_) canvas_ = make_canvas();
-    EpisodeFigureInput in;
-    in.poles.reserve(environment_.map.size());
-    for (const Pole& p : environment_.map.poles) in.poles.push_back(p.pos());
+    EpisodeHistory in;
+    in.poles = environment_.map.positions();
     for (const EpisodeStep& s : e.trace().steps) in.poses.push_back(s.pose);
     in.detected = detected_;
     in.rays = rays_;
@@ -488,11 +487,7 @@ PYBIND11_MODULE(_amm, m) {
         py::arg("overrides") = none);
   m.def("localize", &py_localize, py::arg("map_xy"), py::arg("local_xy"), py::arg("top") = 5,
         py::arg("seed") = kLocalizeCliSeed);
-  m.def("methods", [] {
-    std::vector<std::string> names;
-    for (const MethodSpec& s : method_specs()) names.push_back(s.name);
-    return names;
-  });
+  m.def("methods", [] { return method_names(); });
   m.def("layouts", [](const py::object& scenario, const std::vector<std::string>& overrides) {
     std::vector<std::string> names;
     for (const LayoutDef& l : load_scenario(scenario_path(scenario), overrides).layouts) names.push_back(l.name);

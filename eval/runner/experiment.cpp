@@ -80,9 +80,7 @@ std::vector<int> candidate_maps(const Scenario& s, const EnvironmentSet& envs, s
 }
 
 EpisodeSetup method_setup(const Scenario& s, const LayoutDef& layout, const std::string& method) {
-  EpisodeSetup setup = s.episode_setup(layout);
-  setup.perception.ics.mode = method_spec(method).ics;
-  return setup;
+  return s.episode_setup(layout, method_spec(method).ics);
 }
 
 std::uint64_t model_hash(const Scenario& s, const LayoutDef& layout, const std::string& method) {
@@ -448,7 +446,7 @@ EpisodeRecord record_test_episode(const Scenario& s, const LayoutDef& layout, co
   record.method = method;
   record.test_index = k;
   const Environment env = envs.test(k);
-  record.map = env.map;
+  record.history.poles = env.map.positions();
   const auto maps = candidate_localizers(s, envs, seed, k);
   std::vector<std::uint8_t> localized;
   play_test_episode(s, layout, env, maps, *planner, method, seed, static_cast<std::size_t>(k), localized, &record);

@@ -13,7 +13,6 @@
 #include <filesystem>
 #include <system_error>
 
-#include "eval/method.h"
 #include "eval/scenario/limits.h"
 #include "eval/scenario/parse.h"
 #include "eval/scenario/source.h"
@@ -24,25 +23,8 @@ namespace amm {
 namespace fs = std::filesystem;
 using namespace scenario_detail;
 
-EpisodeSetup Scenario::episode_setup(const LayoutDef& layout) const {
-  EpisodeSetup setup;
-  setup.pole_radius = layout.pole_radius;
-  setup.robot = robot;
-  setup.actions = actions;
-  setup.episode = episode;
-  setup.perception = perception;
-  setup.perception.local_map.pole_radius = layout.pole_radius;  // the sensor model knows the poles
-  setup.perception.ics.range = robot.orf.max_range;             // landmarks within the ORF range
-  return setup;
-}
-
-const std::vector<std::string>& known_methods() {
-  static const std::vector<std::string> names = [] {
-    std::vector<std::string> v;
-    for (const MethodSpec& m : method_specs()) v.push_back(m.name);
-    return v;
-  }();
-  return names;
+EpisodeSetup Scenario::episode_setup(const LayoutDef& layout, IcsMode mode) const {
+  return make_episode_setup(layout.pole_radius, robot, actions, episode, perception, mode);
 }
 
 Scenario load_scenario_text(const std::string& text, const std::string& origin,
