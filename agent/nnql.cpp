@@ -1,13 +1,26 @@
 #include "agent/nnql.h"
 
+#include "core/def_check.h"
+
 #include <cmath>
 #include <limits>
 
 namespace amm {
 
+void NnqlDef::validate() const {
+  check_closed(alpha, 0, 1, "nnql.alpha");
+  check_closed(gamma, 0, 1, "nnql.gamma");
+  check_closed(rho, 0, 64, "nnql.rho");
+  check_closed(rho_insert, 0, 64, "nnql.rho_insert");
+  check_closed(q0, -1e9, 1e9, "nnql.q0");
+  check_at_least(epsilon_slope, 0, "nnql.epsilon_slope");
+  check_positive(epsilon_offset, "nnql.epsilon_offset");
+  check_closed(epochs, 1, 1e9, "nnql.epochs");
+}
+
 NnqlPlanner::NnqlPlanner(std::string name, const NnqlDef& def, StateKind kind, int actions,
                          const PlaceRecognizer* recognizer, const RrfDef& rrf)
-    : name_(std::move(name)), def_(def), kind_(kind), recognizer_(recognizer), rrf_def_(rrf),
+    : name_(std::move(name)), def_(validated(def)), kind_(kind), recognizer_(recognizer), rrf_def_(rrf),
       memory_(std::make_shared<QMemory>(kind, actions, def.fast_index)), neighbours_(kind, def.rho) {
   if (kind == StateKind::Rrf && !recognizer_) throw std::invalid_argument("NNQL on RRF states needs a place recognizer");
 }

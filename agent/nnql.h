@@ -42,6 +42,9 @@ struct NnqlDef {
   double epsilon_offset = 1.0;
   int epochs = 1;           // passes over the training environments
   bool fast_index = true;   // multi-index hash / inverted lists (false: brute force)
+  // What the planner relies on: alpha, gamma in [0, 1]; radii in [0, 64]; q0 finite;
+  // epsilon_slope >= 0 and epsilon_offset > 0 (epsilon's divisor is never 0); epochs >= 1.
+  void validate() const;
 };
 
 class NnqlPlanner final : public Planner {

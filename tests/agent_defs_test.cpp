@@ -9,6 +9,7 @@
 #include "agent/descriptor.h"
 #include "agent/episode.h"
 #include "agent/episode_runner.h"
+#include "agent/nnql.h"
 #include "agent/perception.h"
 #include "core/error.h"
 #include "support/errors.h"
@@ -18,6 +19,24 @@ namespace amm {
 namespace {
 
 using test::error_of_type;
+
+TEST(AgentDefs, NnqlRefusesAZeroEpsilonDivisorAndBadRates) {
+  auto planner = [](auto edit) {
+    NnqlDef def;
+    edit(def);
+    try {
+      NnqlPlanner p("t", def, StateKind::Code, 2, nullptr);
+    } catch (const InputError& e) {
+      return std::string(e.what());
+    }
+    return std::string();
+  };
+  EXPECT_EQ(planner([](NnqlDef&) {}), "");
+  EXPECT_NE(planner([](NnqlDef& d) { d.epsilon_offset = 0; }).find("nnql.epsilon_offset"), std::string::npos);
+  EXPECT_NE(planner([](NnqlDef& d) { d.alpha = 1.5; }).find("nnql.alpha must be in [0, 1]"), std::string::npos);
+  EXPECT_NE(planner([](NnqlDef& d) { d.gamma = std::nan(""); }).find("nnql.gamma"), std::string::npos);
+  EXPECT_NE(planner([](NnqlDef& d) { d.epochs = 0; }).find("nnql.epochs"), std::string::npos);
+}
 
 TEST(AgentDefs, DescriptorRefusesAFoldBeyondItsBits) {
   auto encoder = [](auto edit) { return test::refused<DescriptorEncoder, DescriptorDef>(edit); };
