@@ -19,7 +19,7 @@ NeighbourCache::Key NeighbourCache::key_of(const NnqlState& s) const {
 }
 
 void NeighbourCache::clear() {
-  lists_.clear();
+  std::unordered_map<Key, std::vector<List>, KeyHash>().swap(lists_);  // frees the buckets too
   bytes_ = 0;
 }
 

@@ -45,6 +45,9 @@ std::unique_ptr<NnqlPlanner> NnqlPlanner::test_copy(NnqlUnseen unseen) const {
 }
 
 void NnqlPlanner::set_training(bool training, int episode) {
+  // Training's neighbour lists are not needed after it (a trained model is kept for the
+  // whole test stage; its test copies start their own caches).
+  if (training_ && !training) neighbours_.clear();
   training_ = training;
   epsilon_ = training ? 1.0 / (def_.epsilon_slope * (episode + 1) + def_.epsilon_offset) : 0.0;
 }

@@ -218,7 +218,12 @@ TEST(Nnql, TrainingWithTheNeighbourCacheEqualsWithout) {
       }
       p.end_episode();
     }
-    if (cached) EXPECT_GT(p.neighbour_cache().hits(), 1000);
+    if (cached) {
+      EXPECT_GT(p.neighbour_cache().hits(), 1000);
+      EXPECT_GT(p.neighbour_cache().bytes(), 0u);
+    }
+    p.set_training(false);  // a trained model keeps no training lists
+    EXPECT_EQ(p.neighbour_cache().bytes(), 0u);
     return p;
   };
   std::vector<int> with, without;
