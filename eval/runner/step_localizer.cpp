@@ -4,6 +4,7 @@
 #include <cmath>
 #include <limits>
 
+#include "core/cancel.h"
 #include "eval/matching/map_matcher.h"
 
 namespace amm {
@@ -68,6 +69,7 @@ std::vector<PoseHypothesis> StepLocalizer::localize_map(std::size_t m, int& sear
 }
 
 void StepLocalizer::on_step(int, const World&, const Scan& scan, const Perception& perception, const EpisodeStep& step) {
+  throw_if_cancelled();  // a road test episode can run for seconds: Ctrl-C stops it at a step
   // Where the odometry frame lies in the world (pose = frame o odometry).
   const double ft = wrap_angle(step.pose.theta - step.odometry.theta);
   const Pose2 frame{step.pose.p - rotate(step.odometry.p, ft), ft};
