@@ -2,8 +2,9 @@
 # One validation run of docs/EXPERIMENTS.md (round 2 setting): seeds 101-103, 1,000
 # training / 30 test environments, random, the proposed method and forward, detection only.
 #   scripts/validation_run.sh NAME LAYOUT [--set KEY=VALUE ...]   (LAYOUT: circular, road, rectangular)
-# Writes out/validation/NAME and prints each method's detected % at t = 100 with its
-# 95 % t interval, then the proposed method's value per seed.
+# Writes out/validation/NAME and prints each method's detected % at the last step with its
+# 95 % t interval, then the proposed method's value per seed (at t = T: 100 unless a
+# --set changes episode.steps).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 name="$1"; layout="$2"; shift 2
@@ -17,9 +18,11 @@ build/amm run "scenarios/fig5_$layout.yaml" --out "$out" --no-figures --quiet \
 /usr/bin/python3 - "$out" "$name" $(( $(date +%s) - start )) <<'PY'
 import csv, sys
 out, name, secs = sys.argv[1:4]
-final = [r for r in csv.DictReader(open(f"{out}/curves.csv")) if r["step"] == "100"]
+curves = list(csv.DictReader(open(f"{out}/curves.csv")))
+last = str(max(int(r["step"]) for r in curves))  # t = T (100 in the logged runs)
+final = [r for r in curves if r["step"] == last]
 seeds = [r for r in csv.DictReader(open(f"{out}/curves_by_seed.csv"))
-         if r["step"] == "100" and r["method"] == "lmd_rrt_axis_origin"]
+         if r["step"] == last and r["method"] == "lmd_rrt_axis_origin"]
 print(name, f"{secs}s", " ".join(
     f"{r['method']}={float(r['detected_pct']):.1f}[{float(r['detected_lo']):.1f},{float(r['detected_hi']):.1f}]" for r in final),
     "per-seed", "/".join(f"{float(r['detected_pct']):.1f}" for r in seeds))
