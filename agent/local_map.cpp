@@ -54,14 +54,13 @@ void FreeGrid::mark_rays(Vec2 origin, const Vec2* dirs, const double* lengths, i
   // origin and the directions are finite (checked once), so a plain offset floor gives
   // the same cells. Four rays a quarter turn apart are walked together: their words
   // differ, so the OR chains of consecutive samples (often one word) overlap.
-  constexpr double kOffset = 1099511627776.0;  // 2^40, as in cell_floor
   bool finite = std::fabs(ox) + reach < 5e11 && std::fabs(oy) + reach < 5e11;  // < 2^39 (kLimit)
   for (int k = 0; k < n && finite; ++k) finite = std::isfinite(dirs[k].x) && std::isfinite(dirs[k].y);
   const std::uint64_t width = static_cast<std::uint64_t>(side_x * 64), height = static_cast<std::uint64_t>(side_y * 64);
   auto mark_sample = [&](Vec2 dir, int i) {
     const double vx = ox + dir.x * i, vy = oy + dir.y * i;
-    const std::int64_t cx = finite ? static_cast<std::int64_t>(vx + kOffset) - static_cast<std::int64_t>(kOffset) : cell_floor(vx);
-    const std::int64_t cy = finite ? static_cast<std::int64_t>(vy + kOffset) - static_cast<std::int64_t>(kOffset) : cell_floor(vy);
+    const std::int64_t cx = finite ? offset_floor(vx) : cell_floor(vx);
+    const std::int64_t cy = finite ? offset_floor(vy) : cell_floor(vy);
     const std::int64_t lx = cx - cx0, ly = cy - cy0;
     if (static_cast<std::uint64_t>(lx) >= width || static_cast<std::uint64_t>(ly) >= height) {  // cannot happen; stay exact
       set(cx, cy);

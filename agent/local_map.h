@@ -62,16 +62,20 @@ class FreeGrid {
   };
   static constexpr std::int64_t kNoTile = INT64_MIN;
   static std::int64_t key(std::int64_t tx, std::int64_t ty) { return (tx << 32) ^ (ty & 0xffffffff); }
+  // floor(v) for |v| < 2^39 (no clamp): the offset makes the truncation a floor.
+  static std::int64_t offset_floor(double v) {
+    constexpr double kOffset = 1099511627776.0;  // 2^40
+    return static_cast<std::int64_t>(v + kOffset) - static_cast<std::int64_t>(kOffset);
+  }
   // floor(v) for |v| < 2^39 without a libm call (the default build has no SSE4.1).
   // Values beyond (and NaN) saturate to the edge cell: never undefined behaviour, and
   // the scenario's ranges keep real maps far inside (docs/RELIABILITY.md).
   static std::int64_t cell_floor(double v) {
-    constexpr double kOffset = 1099511627776.0;  // 2^40
     constexpr double kLimit = 549755813888.0;    // 2^39
     // Strict comparisons (same values as >=, <=): they compile to maxsd/minsd, no branch.
     v = v > -kLimit ? v : -kLimit;  // NaN -> -kLimit
     v = v < kLimit ? v : kLimit;
-    return static_cast<std::int64_t>(v + kOffset) - static_cast<std::int64_t>(kOffset);
+    return offset_floor(v);
   }
   void set(std::int64_t cx, std::int64_t cy);
   double res_, inv_;
