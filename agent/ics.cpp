@@ -207,21 +207,8 @@ double max_entropy_axis(const std::vector<Vec2>& points, Vec2 center, const IcsD
   const int phases = std::max(1, def.bin_phases);
   thread_local AxisSearch a;
   a.prepare(steps, def.axis_step_deg, n);
-  double mx = 0, my = 0;
-  for (std::size_t i = 0; i < n; ++i) {
-    a.xs[i] = points[i].x - center.x;
-    a.ys[i] = points[i].y - center.y;
-    mx += a.xs[i];
-    my += a.ys[i];
-  }
-  mx /= static_cast<double>(n);
-  my /= static_cast<double>(n);
-  double sxx = 0, sxy = 0, syy = 0;
-  for (std::size_t i = 0; i < n; ++i) {
-    sxx += (a.xs[i] - mx) * (a.xs[i] - mx);
-    sxy += (a.xs[i] - mx) * (a.ys[i] - my);
-    syy += (a.ys[i] - my) * (a.ys[i] - my);
-  }
+  const SecondMoments m = centered_points(points, center, a.xs.data(), a.ys.data());
+  const double sxx = m.sxx, sxy = m.sxy, syy = m.syy;
   // H = log n - (1/(n P)) sum over phases and bins of c log c.
   const double scale = phases / def.bin_size;  // coordinates in sub-bins
   const double log_n = std::log(static_cast<double>(n));
@@ -358,12 +345,35 @@ double max_entropy_axis(const std::vector<Vec2>& points, Vec2 center, const IcsD
       best = static_cast<int>(s);
     }
   }
-  // Sub-step refinement: the landmarks' principal direction, when it lies within a step
-  // of the winner, replaces it, so the axis turns exactly with the robot instead of
-  // snapping to the odometry frame's 1-degree lattice.
-  const double chosen = deg2rad(best * def.axis_step_deg);
-  if (def.refine_axis && sxx + syy > 0) {
-    double pca = 0.5 * std::atan2(2 * sxy, sxx - syy);
+  return refined_axis(deg2rad(best * def.axis_step_deg), m, def);
+}
+
+SecondMoments centered_points(const std::vector<Vec2>& points, Vec2 center, double* xs, double* ys) {
+  const std::size_t n = points.size();
+  double mx = 0, my = 0;
+  for (std::size_t i = 0; i < n; ++i) {
+    xs[i] = points[i].x - center.x;
+    ys[i] = points[i].y - center.y;
+    mx += xs[i];
+    my += ys[i];
+  }
+  mx /= static_cast<double>(n);
+  my /= static_cast<double>(n);
+  SecondMoments m;
+  for (std::size_t i = 0; i < n; ++i) {
+    m.sxx += (xs[i] - mx) * (xs[i] - mx);
+    m.sxy += (xs[i] - mx) * (ys[i] - my);
+    m.syy += (ys[i] - my) * (ys[i] - my);
+  }
+  return m;
+}
+
+// Sub-step refinement: the landmarks' principal direction, when it lies within a step of
+// the winner, replaces it, so the axis turns exactly with the robot instead of snapping
+// to the odometry frame's 1-degree lattice.
+double refined_axis(double chosen, const SecondMoments& m, const IcsDef& def) {
+  if (def.refine_axis && m.sxx + m.syy > 0) {
+    double pca = 0.5 * std::atan2(2 * m.sxy, m.sxx - m.syy);
     if (pca < 0) pca += M_PI;
     double d = std::fabs(pca - chosen);
     d = std::min(d, M_PI - d);
@@ -372,7 +382,24 @@ double max_entropy_axis(const std::vector<Vec2>& points, Vec2 center, const IcsD
   return chosen;
 }
 
-Pose2 compute_ics(const LocalMap& map, const Pose2& robot, const IcsDef& def) {
+double axis_from_entropies(const std::vector<double>& entropy, const SecondMoments& m, const IcsDef& def) {
+  const double h_max = *std::max_element(entropy.begin(), entropy.end());
+  double best_var = -1;
+  int best = 0;
+  for (std::size_t s = 0; s < entropy.size(); ++s) {
+    if (entropy[s] < h_max - def.entropy_tolerance) continue;
+    const double angle = deg2rad(static_cast<double>(s) * def.axis_step_deg);
+    const double c = std::cos(angle), si = std::sin(angle);
+    const double var = m.sxx * c * c + 2 * m.sxy * c * si + m.syy * si * si;
+    if (var > best_var * (1 + 1e-12) + 1e-15) {
+      best_var = var;
+      best = static_cast<int>(s);
+    }
+  }
+  return refined_axis(deg2rad(best * def.axis_step_deg), m, def);
+}
+
+Pose2 compute_ics(const LocalMap& map, const Pose2& robot, const IcsDef& def, AxisFinder find_axis) {
   if (def.mode == IcsMode::None) return robot;
   Pose2 frame = robot;
   if (def.mode == IcsMode::AxisOrigin) {
@@ -387,7 +414,7 @@ Pose2 compute_ics(const LocalMap& map, const Pose2& robot, const IcsDef& def) {
     if ((l.pos - robot.p).norm2() <= r2) near.push_back(l.pos);
   }
   // Histogram bins are measured from the origin, so a snapped origin fixes them too.
-  const double axis = max_entropy_axis(near, frame.p, def);
+  const double axis = find_axis(near, frame.p, def);
   if (axis >= 0) {
     // Of axis and axis + 180, the one closer to the heading.
     const double diff = wrap_angle(axis - robot.theta);

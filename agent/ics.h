@@ -51,7 +51,26 @@ struct IcsDef {
 // (before the 180-degree rule); -1 when fewer than two points are given.
 double max_entropy_axis(const std::vector<Vec2>& points, Vec2 center, const IcsDef& def);
 
-// The ICS frame for a robot at `robot` (odometry frame) with this local map.
-Pose2 compute_ics(const LocalMap& map, const Pose2& robot, const IcsDef& def);
+// The pieces of the axis rule that every implementation of it shares: the fast
+// max_entropy_axis() above and the plain loops it is tested and benchmarked against.
+struct SecondMoments {
+  double sxx = 0, sxy = 0, syy = 0;  // about the points' mean
+};
+// Writes the points relative to `center` to xs and ys (points.size() each) and returns
+// their second moments.
+SecondMoments centered_points(const std::vector<Vec2>& points, Vec2 center, double* xs, double* ys);
+// Step (3): `chosen` replaced by the principal direction of `m` when refine_axis is on and
+// that direction lies within one axis step of it.
+double refined_axis(double chosen, const SecondMoments& m, const IcsDef& def);
+// Steps (2) and (3) written as the plain rule: entropy[s] is the entropy of angle
+// s * axis_step_deg; of the angles within entropy_tolerance of the largest, the first
+// whose variance exceeds the best so far by a relative 1e-12, refined.
+double axis_from_entropies(const std::vector<double>& entropy, const SecondMoments& m, const IcsDef& def);
+
+// The ICS frame for a robot at `robot` (odometry frame) with this local map. `find_axis`
+// is the axis search (a benchmark passes its baseline; everything else the default).
+using AxisFinder = double (*)(const std::vector<Vec2>& points, Vec2 center, const IcsDef& def);
+Pose2 compute_ics(const LocalMap& map, const Pose2& robot, const IcsDef& def,
+                  AxisFinder find_axis = max_entropy_axis);
 
 }  // namespace amm

@@ -6,6 +6,10 @@
 #        scripts/fuzz.sh [SECONDS]           (the scenario loader; default 60 s)
 # Environment: CXX (default clang++-14, else clang++); FUZZ_SEED=N makes the run
 # repeatable (libFuzzer -seed=N; CI uses it so a green run stays green).
+# FUZZ_CPU=1 counts SECONDS as the fuzzer's own CPU time (user + system) instead of
+# wall-clock time: on a shared machine a `nice`d run then still gets its full budget.
+# The fuzzer is stopped with SIGINT when it has used SECONDS of CPU (an interrupted
+# libFuzzer exits 72 after its final stats; that counts as success here).
 # Seed corpus: tests/fuzz/corpus/TARGET/ (and scenarios/*.yaml for the scenario
 # loader), copied to build-fuzz/corpus/TARGET (which keeps what the fuzzer adds between
 # runs). Crashes land in build-fuzz/artifacts/TARGET/; reproduce one with
@@ -55,9 +59,31 @@ seed_args=()
 if [[ -n "${FUZZ_SEED:-}" ]]; then seed_args=(-seed="$FUZZ_SEED"); fi
 
 cd "$build"
-exec "$build/tests/fuzz/${target}_fuzz" "${seed_args[@]}" \
-  -max_total_time="$seconds" \
-  "${extra[@]}" \
-  -artifact_prefix="$artifacts/" \
-  -timeout=10 -rss_limit_mb=2048 -print_final_stats=1 \
-  "$corpus"
+fuzzer=("$build/tests/fuzz/${target}_fuzz" "${seed_args[@]}" "${extra[@]}"
+        -artifact_prefix="$artifacts/" -timeout=10 -rss_limit_mb=2048 -print_final_stats=1)
+if [[ "${FUZZ_CPU:-0}" != 1 ]]; then
+  exec "${fuzzer[@]}" -max_total_time="$seconds" "$corpus"
+fi
+
+# CPU budget: wall time is left open (a day at most); the watchdog reads the fuzzer's
+# utime + stime from /proc/PID/stat (fields 14 and 15, in clock ticks).
+"${fuzzer[@]}" -max_total_time=86400 -interrupted_exitcode=72 "$corpus" &
+pid=$!
+trap 'kill -INT "$pid" 2>/dev/null; wait "$pid"; exit 130' INT TERM
+ticks="$(getconf CLK_TCK)"
+while kill -0 "$pid" 2>/dev/null; do
+  if read -r -a stat 2>/dev/null < "/proc/$pid/stat"; then
+    # The command field is "(name)" without spaces, so the fields split cleanly.
+    used=$(( (stat[13] + stat[14]) / ticks ))
+    if (( used >= seconds )); then
+      echo "fuzz.sh: ${used} s of CPU used; stopping the fuzzer" >&2
+      kill -INT "$pid" 2>/dev/null || true
+      break
+    fi
+  fi
+  sleep 5
+done
+status=0
+wait "$pid" || status=$?
+if (( status == 72 )); then status=0; fi
+exit "$status"

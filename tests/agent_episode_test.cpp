@@ -10,6 +10,7 @@
 #include "agent/planner.h"
 #include "sim/environment.h"
 #include "sim/layout.h"
+#include "tests/support/episodes.h"
 #include "tests/support/scenes.h"
 
 using namespace amm;
@@ -108,9 +109,7 @@ TEST(Episode, RandomPolicyFollowsTheRules) {
   for (LayoutType t : kGeneratedLayouts)
   for (IcsMode mode : {IcsMode::None, IcsMode::AxisOrigin}) {
     const PoleMap map = prototype_map(t, 3);
-    EpisodeSetup setup;
-    setup.episode.steps = 40;
-    setup.perception.ics.mode = mode;
+    EpisodeSetup setup = episode_setup(40, mode);
     RandomPlanner planner;
     RuleChecker checker(map, setup);
     Rng start(1), rng(2);
@@ -255,9 +254,7 @@ TEST(Episode, SteppingByHandEqualsRunEpisode) {
   for (LayoutType t : kGeneratedLayouts)
   for (IcsMode mode : {IcsMode::None, IcsMode::AxisOrigin}) {
     const PoleMap map = prototype_map(t, 7);
-    EpisodeSetup setup;
-    setup.episode.steps = 30;
-    setup.perception.ics.mode = mode;
+    EpisodeSetup setup = episode_setup(30, mode);
     setup.robot.orf.range_noise = 0.02;
     setup.robot.orf.dropout = 0.05;
     setup.robot.odometry.translation_noise = 0.01;

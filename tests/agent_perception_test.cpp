@@ -329,21 +329,7 @@ double reference_entropy_axis(const std::vector<Vec2>& points, Vec2 center, cons
   const int steps = std::max(1, static_cast<int>(std::lround(180.0 / def.axis_step_deg)));
   const int phases = std::max(1, def.bin_phases);
   std::vector<double> xs(n), ys(n);
-  double mx = 0, my = 0;
-  for (std::size_t i = 0; i < n; ++i) {
-    xs[i] = points[i].x - center.x;
-    ys[i] = points[i].y - center.y;
-    mx += xs[i];
-    my += ys[i];
-  }
-  mx /= static_cast<double>(n);
-  my /= static_cast<double>(n);
-  double sxx = 0, sxy = 0, syy = 0;
-  for (std::size_t i = 0; i < n; ++i) {
-    sxx += (xs[i] - mx) * (xs[i] - mx);
-    sxy += (xs[i] - mx) * (ys[i] - my);
-    syy += (ys[i] - my) * (ys[i] - my);
-  }
+  const SecondMoments moments = centered_points(points, center, xs.data(), ys.data());
   auto clogc = [](int c) { return c ? static_cast<double>(c) * std::log(static_cast<double>(c)) : 0.0; };
   const double scale = phases / def.bin_size;
   std::vector<double> entropy(static_cast<std::size_t>(steps));
@@ -373,27 +359,7 @@ double reference_entropy_axis(const std::vector<Vec2>& points, Vec2 center, cons
     for (int p = 0; p < phases; ++p) sum += acc[p];
     entropy[static_cast<std::size_t>(s)] = std::log(static_cast<double>(n)) - sum / (static_cast<double>(n) * phases);
   }
-  const double h_max = *std::max_element(entropy.begin(), entropy.end());
-  double best_var = -1;
-  int best = 0;
-  for (int s = 0; s < steps; ++s) {
-    if (entropy[static_cast<std::size_t>(s)] < h_max - def.entropy_tolerance) continue;
-    const double c = std::cos(deg2rad(s * def.axis_step_deg)), si = std::sin(deg2rad(s * def.axis_step_deg));
-    const double var = sxx * c * c + 2 * sxy * c * si + syy * si * si;
-    if (var > best_var * (1 + 1e-12) + 1e-15) {
-      best_var = var;
-      best = s;
-    }
-  }
-  const double chosen = deg2rad(best * def.axis_step_deg);
-  if (def.refine_axis && sxx + syy > 0) {
-    double pca = 0.5 * std::atan2(2 * sxy, sxx - syy);
-    if (pca < 0) pca += M_PI;
-    double d = std::fabs(pca - chosen);
-    d = std::min(d, M_PI - d);
-    if (d <= deg2rad(def.axis_step_deg)) return pca;
-  }
-  return chosen;
+  return axis_from_entropies(entropy, moments, def);
 }
 
 std::uint64_t mix(std::uint64_t h, std::uint64_t v) {

@@ -11,6 +11,7 @@
 #include "sim/layout.h"
 #include "sim/range_finder.h"
 #include "sim/world.h"
+#include "tests/support/episodes.h"
 #include "tests/support/scenes.h"
 
 using namespace amm;
@@ -76,9 +77,7 @@ TEST(ForwardPlanner, TakesPlusTwentyAlongXOrTheClosestExecutable) {
 TEST(GreedyOraclePlanner, ChoosesAnActionWithTheMostNewPolesByBruteForce) {
   for (LayoutType t : kGeneratedLayouts) {
     const PoleMap map = prototype_map(t, 11);
-    EpisodeSetup setup;
-    setup.episode.steps = 25;
-    setup.perception.ics.mode = IcsMode::AxisOrigin;
+    EpisodeSetup setup = episode_setup(25, IcsMode::AxisOrigin);
     GreedyOraclePlanner oracle;
     const RangeFinder reference(setup.robot.orf);
     Checked checked(oracle, [&](const PlanContext& ctx, int chosen) {
@@ -111,9 +110,7 @@ TEST(ReferencePolicies, PinnedDetectionsOnFixedSeeds) {
   std::vector<int> got;
   for (LayoutType t : kGeneratedLayouts) {
     const PoleMap map = prototype_map(t, 21);
-    EpisodeSetup setup;
-    setup.episode.steps = 50;
-    setup.perception.ics.mode = IcsMode::AxisOrigin;
+    EpisodeSetup setup = episode_setup(50, IcsMode::AxisOrigin);
     ForwardPlanner forward;
     GreedyOraclePlanner oracle;
     for (Planner* p : std::initializer_list<Planner*>{&forward, &oracle}) {

@@ -18,9 +18,21 @@ namespace {
 
 using namespace amm::test;
 
-TEST(RenderResultFigure, MethodLinesAreDrawnInTheirColoursInTheirPanels) {
+const Color magenta{200, 0, 200}, teal{0, 170, 170};
+
+// A method's series at `value` % over steps 0..100.
+MethodSeries flat_series(const char* name, double value, Color color) {
+  return {name, std::vector<double>(101, value), color, {}, {}, false};
+}
+
+// The figure of `in` with a 0..100 % axis; `def` receives its layout.
+Image draw_percent(const ResultFigureInput& in, ResultFigureDef& def) {
   auto canvas = make_canvas({64, 64});
-  const Color magenta{200, 0, 200}, teal{0, 170, 170};
+  def.y_max = 100;
+  return render_result_figure(in, def, canvas.get());
+}
+
+TEST(RenderResultFigure, MethodLinesAreDrawnInTheirColoursInTheirPanels) {
   ResultFigureInput in;
   for (int c = 0; c < 2; ++c) {
     ResultColumn col;
@@ -28,15 +40,13 @@ TEST(RenderResultFigure, MethodLinesAreDrawnInTheirColoursInTheirPanels) {
     col.view = {{400, 400}, {600, 600}};
     for (int i = 0; i < 20; ++i) col.map.push_back({500 + 40 * std::cos(i * 0.314), 500 + 40 * std::sin(i * 0.314)});
     col.target = col.map;
-    MethodSeries d{"A", std::vector<double>(101, 50.0), magenta, {}, {}, false};
-    col.detected.push_back(d);
-    if (c == 0) col.localized.push_back({"B", std::vector<double>(101, 25.0), teal, {}, {}, false});
+    col.detected.push_back(flat_series("A", 50, magenta));
+    if (c == 0) col.localized.push_back(flat_series("B", 25, teal));
     else col.localized.push_back({"B", {}, teal, {}, {}, false});  // not available yet
     in.columns.push_back(col);
   }
   ResultFigureDef def;
-  def.y_max = 100;
-  const Image img = render_result_figure(in, def, canvas.get());
+  const Image img = draw_percent(in, def);
   const PixelPoint size = result_figure_size(2, def);
   ASSERT_EQ(img.width, static_cast<int>(size.x));
   ASSERT_EQ(img.height, static_cast<int>(size.y));
@@ -62,31 +72,28 @@ TEST(RenderResultFigure, MethodLinesAreDrawnInTheirColoursInTheirPanels) {
   // The empty localization panel of column 1 says "no data" (grey text) in its middle.
   const PixelRect loc1 = result_panel_plot(1, 2, def);
   EXPECT_GT(count_near(img, {loc1.x + loc1.w / 4, loc1.y + loc1.h / 2 - 10, loc1.w / 2, 20}, colors::grey, 60), 10);
-  EXPECT_THROW(render_result_figure(ResultFigureInput{}, def, canvas.get()), RenderError);
+  EXPECT_THROW(draw_percent(ResultFigureInput{}, def), RenderError);
 }
 
 TEST(RenderResultFigure, BandsAreShadedAndReferenceLinesDashed) {
-  auto canvas = make_canvas({64, 64});
-  const Color magenta{200, 0, 200}, teal{0, 170, 170};
   ResultFigureInput in;
   for (int c = 0; c < 2; ++c) {
     ResultColumn col;
     col.title = c == 0 ? "SOLID" : "DASHED";
     col.map = {{500, 500}, {510, 500}};
-    MethodSeries d{"A", std::vector<double>(101, 50.0), magenta, {}, {}, false};
+    MethodSeries d = flat_series("A", 50, magenta);
     if (c == 0) {  // a band from 30 to 70 around the 50 % line
       d.lo.assign(101, 30.0);
       d.hi.assign(101, 70.0);
     }
     col.detected.push_back(d);
-    MethodSeries l{"B", std::vector<double>(101, 25.0), teal, {}, {}, false};
+    MethodSeries l = flat_series("B", 25, teal);
     l.dashed = c == 1;
     col.localized.push_back(l);
     in.columns.push_back(col);
   }
   ResultFigureDef def;
-  def.y_max = 100;
-  const Image img = render_result_figure(in, def, canvas.get());
+  const Image img = draw_percent(in, def);
   // The band: 20 % magenta over white, between the line and the band's edges, right half
   // (away from the legend); nothing of it in the column without a band.
   const Color tint{244, 204, 244};

@@ -113,14 +113,20 @@ void compare(const Pair& p, Agreement& a, const std::string& where) {
   }
 }
 
+// Test episodes 0..episodes-1 of `s` compared; every decision must agree.
+Agreement agreement(const Scenario& s, const EnvironmentSet& envs, int episodes) {
+  Agreement a;
+  for (int k = 0; k < episodes; ++k) compare(play(s, envs, k), a, "episode " + std::to_string(k));
+  EXPECT_EQ(a.decisions, a.steps);
+  return a;
+}
+
 }  // namespace
 
 TEST(StepLocalizer, TrackingAgreesWithTheFullSearchAndSkipsMostSearches) {
   const Scenario s = road_scenario(40, 0);
   const EnvironmentSet envs = make_environment_set(s, s.layouts[0]);
-  Agreement a;
-  for (int k = 0; k < 4; ++k) compare(play(s, envs, k), a, "episode " + std::to_string(k));
-  EXPECT_EQ(a.decisions, a.steps);
+  const Agreement a = agreement(s, envs, 4);
   EXPECT_GE(a.within_1cm, 0.8 * static_cast<double>(a.steps));
   // Tracking must actually skip searches (an implementation that always searched would
   // agree trivially), and the episodes must localize (else agreement says little).
@@ -161,9 +167,7 @@ TEST(StepLocalizer, WindowedLocalMapAgreesToo) {
   // With local_radius the matched landmarks leave the window: the bound must hold then too.
   const Scenario s = road_scenario(30, 20);
   const EnvironmentSet envs = make_environment_set(s, s.layouts[0]);
-  Agreement a;
-  for (int k = 0; k < 3; ++k) compare(play(s, envs, k), a, "episode " + std::to_string(k));
-  EXPECT_EQ(a.decisions, a.steps);
+  agreement(s, envs, 3);
 }
 
 TEST(StepLocalizer, OutcomesDoNotDependOnTheThreadCount) {

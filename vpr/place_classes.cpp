@@ -8,6 +8,7 @@
 #include <unordered_set>
 
 #include "core/cancel.h"
+#include "core/enum_names.h"
 #include "core/parallel.h"
 #include "core/progress.h"
 #include "vpr/faiss_kmeans.h"
@@ -154,32 +155,23 @@ std::vector<float> to_floats(const std::vector<std::uint64_t>& codes) {
 
 }  // namespace
 
-const char* place_engine_name(PlaceEngine engine) {
-  switch (engine) {
-    case PlaceEngine::KMajority: return "kmajority";
-    case PlaceEngine::Faiss: return "faiss";
-  }
-  return "?";
-}
+namespace {
+constexpr EnumName<PlaceEngine> kEngineNames[] = {{PlaceEngine::KMajority, "kmajority"}, {PlaceEngine::Faiss, "faiss"}};
+constexpr EnumName<PlaceInit> kInitNames[] = {{PlaceInit::KMeansPlusPlus, "kmeans++"}, {PlaceInit::Random, "random"}};
+}  // namespace
+
+const char* place_engine_name(PlaceEngine engine) { return name_of(kEngineNames, engine); }
 
 PlaceEngine parse_place_engine(std::string_view name) {
-  if (name == "kmajority") return PlaceEngine::KMajority;
-  if (name == "faiss") return PlaceEngine::Faiss;
-  throw VprError("unknown place-classes engine '" + std::string(name) + "' (expected kmajority or faiss)");
+  if (const auto e = value_of(kEngineNames, name)) return *e;
+  throw VprError("unknown place-classes engine '" + std::string(name) + "' (expected " + names_list(kEngineNames) + ")");
 }
 
-const char* place_init_name(PlaceInit init) {
-  switch (init) {
-    case PlaceInit::KMeansPlusPlus: return "kmeans++";
-    case PlaceInit::Random: return "random";
-  }
-  return "?";
-}
+const char* place_init_name(PlaceInit init) { return name_of(kInitNames, init); }
 
 PlaceInit parse_place_init(std::string_view name) {
-  if (name == "kmeans++") return PlaceInit::KMeansPlusPlus;
-  if (name == "random") return PlaceInit::Random;
-  throw VprError("unknown place-classes init '" + std::string(name) + "' (expected kmeans++ or random)");
+  if (const auto e = value_of(kInitNames, name)) return *e;
+  throw VprError("unknown place-classes init '" + std::string(name) + "' (expected " + names_list(kInitNames) + ")");
 }
 
 std::uint64_t PlaceClasses::hash() const {

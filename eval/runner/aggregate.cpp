@@ -12,41 +12,41 @@
 
 namespace amm {
 
-std::vector<double> MethodRun::detected_pct() const {
+namespace {
+
+// Per step t: scale * (the sum over episodes of what add() puts in out[t]) / episodes.
+template <class AddEpisode>
+std::vector<double> mean_over_episodes(const std::vector<EpisodeOutcome>& episodes, double scale, AddEpisode add) {
   std::vector<double> out;
   if (episodes.empty()) return out;
   out.assign(episodes.front().detected.size(), 0.0);
-  for (const EpisodeOutcome& o : episodes) {
-    for (std::size_t t = 0; t < out.size(); ++t) out[t] += o.detected_pct(t);
-  }
-  for (double& v : out) v /= static_cast<double>(episodes.size());
+  for (const EpisodeOutcome& o : episodes) add(o, out);
+  for (double& v : out) v = scale * v / static_cast<double>(episodes.size());
   return out;
+}
+
+}  // namespace
+
+std::vector<double> MethodRun::detected_pct() const {
+  return mean_over_episodes(episodes, 1.0, [](const EpisodeOutcome& o, std::vector<double>& out) {
+    for (std::size_t t = 0; t < out.size(); ++t) out[t] += o.detected_pct(t);
+  });
 }
 
 std::vector<double> MethodRun::localization_pct() const {
-  std::vector<double> out;
-  if (episodes.empty()) return out;
-  out.assign(episodes.front().localized.size(), 0.0);
-  for (const EpisodeOutcome& o : episodes) {
+  return mean_over_episodes(episodes, 100.0, [](const EpisodeOutcome& o, std::vector<double>& out) {
     for (std::size_t t = 0; t < out.size(); ++t) out[t] += o.localized[t];
-  }
-  for (double& v : out) v = 100.0 * v / static_cast<double>(episodes.size());
-  return out;
+  });
 }
 
 std::vector<double> MethodRun::localized_ever_pct() const {
-  std::vector<double> out;
-  if (episodes.empty()) return out;
-  out.assign(episodes.front().localized.size(), 0.0);
-  for (const EpisodeOutcome& o : episodes) {
+  return mean_over_episodes(episodes, 100.0, [](const EpisodeOutcome& o, std::vector<double>& out) {
     bool ever = false;
     for (std::size_t t = 0; t < out.size(); ++t) {
       ever = ever || o.localized[t];
       out[t] += ever;
     }
-  }
-  for (double& v : out) v = 100.0 * v / static_cast<double>(episodes.size());
-  return out;
+  });
 }
 
 std::vector<std::string> comparison_baselines(const Scenario& s) {

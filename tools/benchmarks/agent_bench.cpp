@@ -104,21 +104,7 @@ double max_entropy_axis(const std::vector<Vec2>& points, Vec2 center, const IcsD
   xs.resize(n);
   ys.resize(n);
   proj.resize(n);
-  double mx = 0, my = 0;
-  for (std::size_t i = 0; i < n; ++i) {
-    xs[i] = points[i].x - center.x;
-    ys[i] = points[i].y - center.y;
-    mx += xs[i];
-    my += ys[i];
-  }
-  mx /= static_cast<double>(n);
-  my /= static_cast<double>(n);
-  double sxx = 0, sxy = 0, syy = 0;
-  for (std::size_t i = 0; i < n; ++i) {
-    sxx += (xs[i] - mx) * (xs[i] - mx);
-    sxy += (xs[i] - mx) * (ys[i] - my);
-    syy += (ys[i] - my) * (ys[i] - my);
-  }
+  const SecondMoments moments = centered_points(points, center, xs.data(), ys.data());
   clogc.resize(n + 1);
   for (std::size_t c = 0; c <= n; ++c) clogc[c] = c ? static_cast<double>(c) * std::log(static_cast<double>(c)) : 0.0;
   const double scale = phases / def.bin_size;
@@ -152,49 +138,7 @@ double max_entropy_axis(const std::vector<Vec2>& points, Vec2 center, const IcsD
     for (int p = 0; p < phases; ++p) sum += acc[p];
     entropy[static_cast<std::size_t>(s)] = log_n - sum / (static_cast<double>(n) * phases);
   }
-  const double h_max = *std::max_element(entropy.begin(), entropy.end());
-  double best_var = -1;
-  int best = 0;
-  for (int s = 0; s < steps; ++s) {
-    if (entropy[static_cast<std::size_t>(s)] < h_max - def.entropy_tolerance) continue;
-    const double c = cos_t[static_cast<std::size_t>(s)], si = sin_t[static_cast<std::size_t>(s)];
-    const double var = sxx * c * c + 2 * sxy * c * si + syy * si * si;
-    if (var > best_var * (1 + 1e-12) + 1e-15) {
-      best_var = var;
-      best = s;
-    }
-  }
-  const double chosen = deg2rad(best * def.axis_step_deg);
-  if (def.refine_axis && sxx + syy > 0) {
-    double pca = 0.5 * std::atan2(2 * sxy, sxx - syy);
-    if (pca < 0) pca += M_PI;
-    double d = std::fabs(pca - chosen);
-    d = std::min(d, M_PI - d);
-    if (d <= deg2rad(def.axis_step_deg)) return pca;
-  }
-  return chosen;
-}
-
-Pose2 compute_ics(const LocalMap& map, const Pose2& robot, const IcsDef& def) {
-  if (def.mode == IcsMode::None) return robot;
-  Pose2 frame = robot;
-  if (def.mode == IcsMode::AxisOrigin) {
-    const int n = map.nearest(robot.p);
-    if (n >= 0 && (map.landmarks()[static_cast<std::size_t>(n)].pos - robot.p).norm() <= def.origin_snap) {
-      frame.p = map.landmarks()[static_cast<std::size_t>(n)].pos;
-    }
-  }
-  std::vector<Vec2> near;
-  const double r2 = def.range * def.range;
-  for (const Landmark& l : map.landmarks()) {
-    if ((l.pos - robot.p).norm2() <= r2) near.push_back(l.pos);
-  }
-  const double axis = baseline::max_entropy_axis(near, frame.p, def);
-  if (axis >= 0) {
-    const double diff = wrap_angle(axis - robot.theta);
-    frame.theta = std::fabs(diff) <= M_PI / 2 ? wrap_angle(axis) : wrap_angle(axis + M_PI);
-  }
-  return frame;
+  return axis_from_entropies(entropy, moments, def);
 }
 
 std::uint64_t encode(const DescriptorEncoder& enc, const LocalMap& map, const Pose2& ics) {
@@ -271,7 +215,7 @@ void BM_IcsAndCodeVsBaseline(benchmark::State& state) {
   for (auto _ : state) {
     double t0 = thread_cpu_us();
     for (std::size_t i = 0; i < sm.maps.size(); ++i) {
-      const Pose2 f = baseline::compute_ics(sm.maps[i], sm.poses[i], ics);
+      const Pose2 f = amm::compute_ics(sm.maps[i], sm.poses[i], ics, baseline::max_entropy_axis);
       h_old = h_old * 31 + baseline::encode(enc, sm.maps[i], f) + std::bit_cast<std::uint64_t>(f.theta);
     }
     t_old += thread_cpu_us() - t0;

@@ -117,6 +117,19 @@ const Scene& nclt_scene() {
 const Scene& scene(int which) { return which == 0 ? road_scene() : which == 1 ? nclt_scene() : road300_scene(); }
 const char* scene_name(int which) { return which == 0 ? "road+10%" : which == 1 ? "nclt" : "road+10%, 300 landmarks"; }
 
+// The best hypothesis within 10 cm and 1 degree of the truth.
+bool found_truth(const std::vector<PoseHypothesis>& h, const Pose2& truth) {
+  return !h.empty() && (h[0].pose.p - truth.p).norm() < 0.1 &&
+         std::fabs(wrap_angle(h[0].pose.theta - truth.theta)) < deg2rad(1.0);
+}
+
+// Counters of a timed localizer loop: the median time of one call and the success rate.
+void set_median_and_success(benchmark::State& state, std::vector<double>& us, std::size_t success) {
+  std::nth_element(us.begin(), us.begin() + static_cast<std::ptrdiff_t>(us.size() / 2), us.end());
+  state.counters["median_us"] = us[us.size() / 2];
+  state.counters["success"] = static_cast<double>(success) / static_cast<double>(us.size());
+}
+
 template <class L>
 void BM_Localize(benchmark::State& state) {
   const Scene& sc = scene(static_cast<int>(state.range(0)));
@@ -141,14 +154,9 @@ void BM_Localize(benchmark::State& state) {
     }
     us.push_back(std::chrono::duration<double, std::micro>(std::chrono::steady_clock::now() - t0).count());
     benchmark::DoNotOptimize(h.data());
-    if (!h.empty() && (h[0].pose.p - c.truth.p).norm() < 0.1 &&
-        std::fabs(wrap_angle(h[0].pose.theta - c.truth.theta)) < deg2rad(1.0)) {
-      ++success;
-    }
+    success += found_truth(h, c.truth);
   }
-  std::nth_element(us.begin(), us.begin() + static_cast<std::ptrdiff_t>(us.size() / 2), us.end());
-  state.counters["median_us"] = us[us.size() / 2];
-  state.counters["success"] = static_cast<double>(success) / static_cast<double>(us.size());
+  set_median_and_success(state, us, success);
   if constexpr (std::is_same_v<L, RansacLocalizer>) {
     state.counters["iterations"] = static_cast<double>(iterations) / static_cast<double>(us.size());
   }
@@ -184,14 +192,9 @@ void BM_TrackedStep(benchmark::State& state) {
     const std::vector<PoseHypothesis> h = rank_hypotheses(std::move(refined), c.local, loc.matcher().def());
     us.push_back(std::chrono::duration<double, std::micro>(std::chrono::steady_clock::now() - t0).count());
     benchmark::DoNotOptimize(h.data());
-    if (!h.empty() && (h[0].pose.p - c.truth.p).norm() < 0.1 &&
-        std::fabs(wrap_angle(h[0].pose.theta - c.truth.theta)) < deg2rad(1.0)) {
-      ++success;
-    }
+    success += found_truth(h, c.truth);
   }
-  std::nth_element(us.begin(), us.begin() + static_cast<std::ptrdiff_t>(us.size() / 2), us.end());
-  state.counters["median_us"] = us[us.size() / 2];
-  state.counters["success"] = static_cast<double>(success) / static_cast<double>(us.size());
+  set_median_and_success(state, us, success);
   state.counters["carried"] = static_cast<double>(hyps) / static_cast<double>(us.size());
   state.SetLabel(scene_name(static_cast<int>(state.range(0))));
 }

@@ -37,18 +37,32 @@ Rrf near_rrf(const std::vector<std::vector<std::int32_t>>& bases, Rng& rng) {
   return make_rrf(r);
 }
 
-template <class Index>
-Index& code_index(std::size_t n) {
+// The n base codes of the data, drawn from `rng` (queries draw from the same bases).
+std::vector<std::uint64_t> code_bases(Rng& rng, std::size_t n) {
+  std::vector<std::uint64_t> bases(n / 20);
+  for (auto& b : bases) b = rng.next_u64();
+  return bases;
+}
+
+// The index that fill(index, n) fills with n items, built once per (call site, n).
+template <class Index, class Fill>
+Index& cached_index(std::size_t n, Fill fill) {
   static std::map<std::size_t, std::unique_ptr<Index>> cache;
   auto& slot = cache[n];
   if (!slot) {
     slot = std::make_unique<Index>();
-    Rng rng(1);
-    std::vector<std::uint64_t> bases(n / 20);
-    for (auto& b : bases) b = rng.next_u64();
-    for (std::size_t i = 0; i < n; ++i) slot->add(near_code(bases, rng));
+    fill(*slot, n);
   }
   return *slot;
+}
+
+template <class Index>
+Index& code_index(std::size_t n) {
+  return cached_index<Index>(n, [](Index& index, std::size_t size) {
+    Rng rng(1);
+    const std::vector<std::uint64_t> bases = code_bases(rng, size);
+    for (std::size_t i = 0; i < size; ++i) index.add(near_code(bases, rng));
+  });
 }
 
 template <class Index>
@@ -56,8 +70,7 @@ void BM_CodeQuery(benchmark::State& state) {
   const auto n = static_cast<std::size_t>(state.range(0));
   const Index& index = code_index<Index>(n);
   Rng rng(1);  // the same bases as the data
-  std::vector<std::uint64_t> bases(n / 20);
-  for (auto& b : bases) b = rng.next_u64();
+  const std::vector<std::uint64_t> bases = code_bases(rng, n);
   Rng q(7);
   std::vector<std::int32_t> out;
   std::size_t found = 0;
@@ -83,15 +96,11 @@ std::vector<std::vector<std::int32_t>> rrf_bases(std::size_t n) {
 
 template <class Index>
 Index& rrf_index(std::size_t n) {
-  static std::map<std::size_t, std::unique_ptr<Index>> cache;
-  auto& slot = cache[n];
-  if (!slot) {
-    slot = std::make_unique<Index>();
-    const auto bases = rrf_bases(n);
+  return cached_index<Index>(n, [](Index& index, std::size_t size) {
+    const auto bases = rrf_bases(size);
     Rng rng(3);
-    for (std::size_t i = 0; i < n; ++i) slot->add(near_rrf(bases, rng));
-  }
-  return *slot;
+    for (std::size_t i = 0; i < size; ++i) index.add(near_rrf(bases, rng));
+  });
 }
 
 template <class Index>

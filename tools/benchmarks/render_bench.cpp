@@ -113,14 +113,20 @@ void BM_EpisodeFrame1024Png(benchmark::State& state) {
 }
 BENCHMARK(BM_EpisodeFrame1024Png)->Unit(benchmark::kMillisecond);
 
+// Times draw(canvas) again and again on one canvas made before the loop.
+template <class Draw>
+void time_figure(benchmark::State& state, const CanvasDef& size, Draw draw) {
+  auto canvas = make_canvas(size);
+  for (auto _ : state) {
+    Image img = draw(canvas.get());
+    benchmark::DoNotOptimize(img.bgr.data());
+  }
+}
+
 // The Fig. 3 grid: 9 frames of 400 px.
 void BM_EpisodeFigure(benchmark::State& state) {
   const EpisodeHistory in = synthetic_episode(100);
-  auto canvas = make_canvas({1200, 1200});
-  for (auto _ : state) {
-    Image img = render_episode_figure(in, {}, canvas.get());
-    benchmark::DoNotOptimize(img.bgr.data());
-  }
+  time_figure(state, {1200, 1200}, [&](Canvas* canvas) { return render_episode_figure(in, {}, canvas); });
 }
 BENCHMARK(BM_EpisodeFigure)->Unit(benchmark::kMillisecond);
 
@@ -154,18 +160,15 @@ void BM_ResultFigure(benchmark::State& state) {
     for (auto* v : {&col.map, &col.target, &col.dummy1, &col.dummy2})
       for (int i = 0; i < 800; ++i) v->push_back({rng.uniform(400, 600), rng.uniform(400, 600)});
     for (int m = 0; m < 4; ++m) {
-      MethodSeries s{"method " + std::to_string(m), {}, std::nullopt};
+      MethodSeries s;
+      s.name = "method " + std::to_string(m);
       for (int t = 0; t <= 100; ++t) s.values.push_back((20 + 15 * m) * (1 - std::exp(-t / 25.0)));
       col.detected.push_back(s);
       col.localized.push_back(s);
     }
     in.columns.push_back(col);
   }
-  auto canvas = make_canvas({64, 64});
-  for (auto _ : state) {
-    Image img = render_result_figure(in, {}, canvas.get());
-    benchmark::DoNotOptimize(img.bgr.data());
-  }
+  time_figure(state, {64, 64}, [&](Canvas* canvas) { return render_result_figure(in, {}, canvas); });
 }
 BENCHMARK(BM_ResultFigure)->Unit(benchmark::kMillisecond);
 

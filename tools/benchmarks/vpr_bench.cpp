@@ -97,30 +97,31 @@ const RankingSetup& ranking_setup() {
   return s;
 }
 
+// Times query(q, out) over the 4,096 queries in turn; one item per query.
+template <class Query>
+void time_queries(benchmark::State& state, Query query) {
+  const RankingSetup& s = ranking_setup();
+  std::vector<std::int32_t> out;
+  std::size_t i = 0;
+  for (auto _ : state) {
+    query(s.queries[i++ & 4095], out);
+    benchmark::DoNotOptimize(out.data());
+  }
+  state.SetItemsProcessed(static_cast<std::int64_t>(state.iterations()));
+}
+
 void BM_TopBinary(benchmark::State& state) {
   const RankingSetup& s = ranking_setup();
   const auto path = static_cast<PopcountPath>(state.range(0));
   const KMeansPlaceRecognizer r(s.binary, path);
-  std::vector<std::int32_t> out;
-  std::size_t i = 0;
-  for (auto _ : state) {
-    r.top(s.queries[i++ & 4095], 10, out);
-    benchmark::DoNotOptimize(out.data());
-  }
+  time_queries(state, [&](std::uint64_t q, std::vector<std::int32_t>& out) { r.top(q, 10, out); });
   state.SetLabel(std::string("K=") + std::to_string(r.num_classes()) + " popcount " + popcount_path_name(path));
-  state.SetItemsProcessed(static_cast<std::int64_t>(state.iterations()));
 }
 
 void BM_RankBinaryAll(benchmark::State& state) {
   const RankingSetup& s = ranking_setup();
   const KMeansPlaceRecognizer r(s.binary);
-  std::vector<std::int32_t> out;
-  std::size_t i = 0;
-  for (auto _ : state) {
-    r.rank(s.queries[i++ & 4095], out);
-    benchmark::DoNotOptimize(out.data());
-  }
-  state.SetItemsProcessed(static_cast<std::int64_t>(state.iterations()));
+  time_queries(state, [&](std::uint64_t q, std::vector<std::int32_t>& out) { r.rank(q, out); });
 }
 
 // Baseline: all Hamming distances (same hardware popcount kernel), then sort every class
@@ -131,33 +132,24 @@ void BM_TopBinaryBruteSort(benchmark::State& state) {
   const bool partial = state.range(0) != 0;
   std::vector<std::uint8_t> d(codes.size());
   std::vector<std::uint64_t> keys(codes.size());
-  std::vector<std::int32_t> out(10);
-  std::size_t i = 0;
-  for (auto _ : state) {
-    hamming_to_all(s.queries[i++ & 4095], codes.data(), codes.size(), d.data());
+  time_queries(state, [&](std::uint64_t q, std::vector<std::int32_t>& out) {
+    hamming_to_all(q, codes.data(), codes.size(), d.data());
     for (std::size_t c = 0; c < codes.size(); ++c) keys[c] = (std::uint64_t{d[c]} << 32) | c;
     if (partial) {
       std::partial_sort(keys.begin(), keys.begin() + 10, keys.end());
     } else {
       std::sort(keys.begin(), keys.end());
     }
+    out.resize(10);
     for (int t = 0; t < 10; ++t) out[static_cast<std::size_t>(t)] = static_cast<std::int32_t>(keys[static_cast<std::size_t>(t)] & 0xffffffffu);
-    benchmark::DoNotOptimize(out.data());
-  }
+  });
   state.SetLabel(partial ? "partial_sort" : "sort");
-  state.SetItemsProcessed(static_cast<std::int64_t>(state.iterations()));
 }
 
 void BM_TopFloat(benchmark::State& state) {
   const RankingSetup& s = ranking_setup();
   const KMeansPlaceRecognizer r(s.floats);
-  std::vector<std::int32_t> out;
-  std::size_t i = 0;
-  for (auto _ : state) {
-    r.top(s.queries[i++ & 4095], 10, out);
-    benchmark::DoNotOptimize(out.data());
-  }
-  state.SetItemsProcessed(static_cast<std::int64_t>(state.iterations()));
+  time_queries(state, [&](std::uint64_t q, std::vector<std::int32_t>& out) { r.top(q, 10, out); });
 }
 
 // Baseline for float centres: the textbook loop (squared L2 over 64 components per
@@ -167,10 +159,7 @@ void BM_TopFloatBruteSort(benchmark::State& state) {
   const std::vector<float>& c = s.floats.centres;
   const std::size_t k = c.size() / 64;
   std::vector<std::pair<float, std::int32_t>> keys(k);
-  std::vector<std::int32_t> out(10);
-  std::size_t i = 0;
-  for (auto _ : state) {
-    const std::uint64_t q = s.queries[i++ & 4095];
+  time_queries(state, [&](std::uint64_t q, std::vector<std::int32_t>& out) {
     float qv[64];
     for (int b = 0; b < 64; ++b) qv[b] = static_cast<float>((q >> b) & 1u);
     for (std::size_t j = 0; j < k; ++j) {
@@ -182,10 +171,9 @@ void BM_TopFloatBruteSort(benchmark::State& state) {
       keys[j] = {acc, static_cast<std::int32_t>(j)};
     }
     std::sort(keys.begin(), keys.end());
+    out.resize(10);
     for (int t = 0; t < 10; ++t) out[static_cast<std::size_t>(t)] = keys[static_cast<std::size_t>(t)].second;
-    benchmark::DoNotOptimize(out.data());
-  }
-  state.SetItemsProcessed(static_cast<std::int64_t>(state.iterations()));
+  });
 }
 
 // ---- Clustering ---------------------------------------------------------------------
