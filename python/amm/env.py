@@ -20,6 +20,11 @@ except ImportError:  # pragma: no cover
 RENDER_MODES = ("rgb_array",)
 
 
+def _core_property(name, doc=None):
+    """A read-only attribute that forwards to the core's attribute ``name``."""
+    return property(lambda self: getattr(self._core, name), doc=doc)
+
+
 class Env(_Base):
     """A robot with a 360-ray range finder among pole landmarks; 24 translation actions.
 
@@ -104,52 +109,16 @@ class Env(_Base):
         self._core.attach_model(str(path))
         self._make_spaces()
 
-    @property
-    def num_actions(self):
-        return self._core.n_actions
-
-    @property
-    def action_translations(self):
-        """float64 [24, 2]: each action's translation (m) in the action frame."""
-        return self._core.translations
-
-    @property
-    def max_steps(self):
-        """``episode.steps``: the step after which an episode is truncated."""
-        return self._core.steps
-
-    @property
-    def num_envs(self):
-        """Environments in the split (options={"env": K} takes K in 0..num_envs-1)."""
-        return self._core.env_count
-
-    @property
-    def env_index(self):
-        """The environment of the current episode (-1 before the first reset)."""
-        return self._core.env_index
-
-    @property
-    def method(self):
-        return self._core.method
-
-    @property
-    def layout(self):
-        return self._core.layout
-
-    @property
-    def ics(self):
-        """The ICS mode of the method: "none", "axis" or "axis+origin"."""
-        return self._core.ics
-
-    @property
-    def state_kind(self):
-        """The method's NNQL state: "rrf" (RRF of the LMD) or "code" (the raw LMD)."""
-        return self._core.state
-
-    @property
-    def num_classes(self):
-        """Place classes of the attached model (0: no model, no ``obs["rrf"]``)."""
-        return self._core.num_classes
+    num_actions = _core_property("n_actions")
+    action_translations = _core_property("translations", "float64 [24, 2]: each action's translation (m) in the action frame.")
+    max_steps = _core_property("steps", '``episode.steps``: the step after which an episode is truncated.')
+    num_envs = _core_property("env_count", 'Environments in the split (options={"env": K} takes K in 0..num_envs-1).')
+    env_index = _core_property("env_index", 'The environment of the current episode (-1 before the first reset).')
+    method = _core_property("method")
+    layout = _core_property("layout")
+    ics = _core_property("ics", 'The ICS mode of the method: "none", "axis" or "axis+origin".')
+    state_kind = _core_property("state", 'The method\'s NNQL state: "rrf" (RRF of the LMD) or "code" (the raw LMD).')
+    num_classes = _core_property("num_classes", 'Place classes of the attached model (0: no model, no ``obs["rrf"]``).')
 
     def poles(self):
         """float64 [n, 2]: the poles of the current episode's environment (world frame)."""

@@ -16,21 +16,7 @@
 
 #include "agent/model.h"
 #include "core/binary_io.h"
-
-namespace {
-
-[[noreturn]] void bug(const char* what, const std::string& detail) {
-  std::fprintf(stderr, "model_fuzz: %s\n%s\n", what, detail.c_str());
-  std::abort();
-}
-
-std::uint64_t le64(const std::string& b, std::size_t at) {
-  std::uint64_t v = 0;
-  for (int i = 0; i < 8; ++i) v |= static_cast<std::uint64_t>(static_cast<unsigned char>(b[at + i])) << (8 * i);
-  return v;
-}
-
-}  // namespace
+#include "tests/fuzz/fuzz_checks.h"
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   if (size < 1) return 0;
@@ -40,7 +26,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     const std::uint64_t sum = amm::fnv1a64(std::string_view(bytes).substr(0, bytes.size() - 8));
     for (int i = 0; i < 8; ++i) bytes[bytes.size() - 8 + i] = static_cast<char>((sum >> (8 * i)) & 0xff);
   }
-  const std::uint64_t hash = bytes.size() >= 20 ? le64(bytes, 12) : 0;
+  const std::uint64_t hash = bytes.size() >= 20 ? amm::load_le(bytes, 12, 8) : 0;
   amm::ModelExpectation expect;
   expect.method = "lmd_code";
   expect.kind = amm::StateKind::Code;
@@ -52,21 +38,19 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     try {
       model = amm::deserialize_model(bytes, "fuzz.ammmodel", hash, e);
     } catch (const amm::ModelError& err) {
-      const std::string msg = err.what();
-      if (msg.find('\n') != std::string::npos) bug("error message is not one line", msg);
-      if (msg.rfind("model file fuzz.ammmodel: ", 0) != 0) bug("error message does not name the file", msg);
+      amm::fuzz::check_error_line("model", err.what(), {"model file fuzz.ammmodel: "});
       continue;
     }
     // Outside the try: a loaded model must save to the same bytes.
-    if (amm::serialize_model(model, hash) != bytes) bug("a loaded model saves to other bytes", "");
+    if (amm::serialize_model(model, hash) != bytes) amm::fuzz::bug("model", "a loaded model saves to other bytes", "");
     if (e) {
       const amm::QMemory& mem = model.planner->memory();
-      if (mem.actions() != expect.actions) bug("the expectation's action count was not enforced", "");
+      if (mem.actions() != expect.actions) amm::fuzz::bug("model", "the expectation's action count was not enforced", "");
       std::vector<std::int32_t> ids;
       for (int a = 0; a < mem.actions(); ++a) {
         mem.action(a).neighbours(amm::NnqlState{}, model.planner->def().rho, ids);
         for (const std::int32_t id : ids)
-          if (id < 0 || static_cast<std::size_t>(id) >= mem.action(a).size()) bug("a neighbour id out of range", "");
+          if (id < 0 || static_cast<std::size_t>(id) >= mem.action(a).size()) amm::fuzz::bug("model", "a neighbour id out of range", "");
       }
     }
   }

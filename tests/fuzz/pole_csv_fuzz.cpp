@@ -15,15 +15,7 @@
 
 #include "core/text.h"
 #include "sim/layout.h"
-
-namespace {
-
-[[noreturn]] void bug(const char* what, const std::string& detail) {
-  std::fprintf(stderr, "pole_csv_fuzz: %s\n%s\n", what, detail.c_str());
-  std::abort();
-}
-
-}  // namespace
+#include "tests/fuzz/fuzz_checks.h"
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   const std::string text(reinterpret_cast<const char*>(data), size);
@@ -31,28 +23,24 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   try {
     map = amm::parse_pole_csv(text, "fuzz.csv");
   } catch (const amm::LayoutError& e) {
-    const std::string msg = e.what();
-    if (msg.find('\n') != std::string::npos || msg.find('\r') != std::string::npos)
-      bug("error message is not one line", msg);
-    if (msg.rfind("fuzz.csv:", 0) != 0) bug("error message has no location", msg);
-    if (msg.size() > 2000) bug("error message is not cut", msg.substr(0, 200));
+    amm::fuzz::check_error_line("pole_csv", e.what(), {"fuzz.csv:"}, 2000);
     return 0;
   }
-  if (map.empty()) bug("no poles and no error", text.substr(0, 200));
+  if (map.empty()) amm::fuzz::bug("pole_csv", "no poles and no error", text.substr(0, 200));
   std::string printed = "pole,x,y\n";
   for (std::size_t i = 0; i < map.size(); ++i) {
     const amm::Pole& p = map.poles[i];
     if (!std::isfinite(p.x) || !std::isfinite(p.y) || std::fabs(p.x) > amm::kMaxPoleCoordinate ||
         std::fabs(p.y) > amm::kMaxPoleCoordinate)
-      bug("a pole outside the documented range", text.substr(0, 200));
+      amm::fuzz::bug("pole_csv", "a pole outside the documented range", text.substr(0, 200));
     printed += std::to_string(i) + "," + amm::format_fixed(p.x) + "," + amm::format_fixed(p.y) + "\n";
   }
   // Outside the try: printed poles that do not read back are a bug.
   const amm::PoleMap back = amm::parse_pole_csv(printed, "printed.csv");
-  if (back.size() != map.size()) bug("pole,x,y round trip changed the count", printed.substr(0, 200));
+  if (back.size() != map.size()) amm::fuzz::bug("pole_csv", "pole,x,y round trip changed the count", printed.substr(0, 200));
   for (std::size_t i = 0; i < map.size(); ++i) {
     if (std::fabs(back.poles[i].x - map.poles[i].x) > 0.01 || std::fabs(back.poles[i].y - map.poles[i].y) > 0.01)
-      bug("pole,x,y round trip moved a pole", printed.substr(0, 200));
+      amm::fuzz::bug("pole_csv", "pole,x,y round trip moved a pole", printed.substr(0, 200));
   }
   return 0;
 }

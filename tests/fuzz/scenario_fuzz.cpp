@@ -13,15 +13,7 @@
 #include <vector>
 
 #include "eval/scenario.h"
-
-namespace {
-
-[[noreturn]] void bug(const char* what, const std::string& detail) {
-  std::fprintf(stderr, "scenario_fuzz: %s\n%s\n", what, detail.c_str());
-  std::abort();
-}
-
-}  // namespace
+#include "tests/fuzz/fuzz_checks.h"
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   const std::string input(reinterpret_cast<const char*>(data), size);
@@ -40,15 +32,12 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   try {
     s = amm::load_scenario_text(text, "fuzz.yaml", overrides);
   } catch (const amm::ScenarioError& e) {
-    const std::string msg = e.what();
-    if (msg.find('\n') != std::string::npos || msg.find('\r') != std::string::npos)
-      bug("error message is not one line", msg);
-    if (msg.rfind("fuzz.yaml:", 0) != 0 && msg.rfind("--set ", 0) != 0) bug("error message has no location", msg);
+    amm::fuzz::check_error_line("scenario", e.what(), {"fuzz.yaml:", "--set "});
     return 0;
   }
   // Outside the try: a resolved scenario that does not load back is a bug.
   const std::string yaml = amm::to_yaml(s);
   const amm::Scenario back = amm::load_scenario_text(yaml, "fuzz.yaml");
-  if (amm::to_yaml(back) != yaml) bug("to_yaml round trip changed the scenario", yaml);
+  if (amm::to_yaml(back) != yaml) amm::fuzz::bug("scenario", "to_yaml round trip changed the scenario", yaml);
   return 0;
 }

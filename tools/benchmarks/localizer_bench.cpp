@@ -77,39 +77,32 @@ std::vector<Vec2> road_map() {
   return map;
 }
 
+// A scene of `map` with `count` cases of local maps of `size` landmarks from Rng(seed).
+Scene make_scene(std::vector<Vec2> map, int count, std::uint64_t seed, int size = 30) {
+  Scene sc;
+  sc.map = std::move(map);
+  sc.cases = make_cases(sc.map, count, seed, size);
+  sc.ok = true;
+  return sc;
+}
+
 // The road+10% map with 300-landmark local maps (270 poles over ~150 m of road, 30
 // outliers): a whole local map after a long episode.
 const Scene& road300_scene() {
-  static const Scene s = [] {
-    Scene sc;
-    sc.map = road_map();
-    sc.cases = make_cases(sc.map, 16, 17, 300);
-    sc.ok = true;
-    return sc;
-  }();
+  static const Scene s = make_scene(road_map(), 16, 17, 300);
   return s;
 }
 
 const Scene& road_scene() {
-  static const Scene s = [] {
-    Scene sc;
-    sc.map = road_map();
-    sc.cases = make_cases(sc.map, 64, 11);
-    sc.ok = true;
-    return sc;
-  }();
+  static const Scene s = make_scene(road_map(), 64, 11);
   return s;
 }
 
 const Scene& nclt_scene() {
   static const Scene s = [] {
-    Scene sc;
     const std::string path = std::string(AMM_SHARED_DATA_DIR) + "/nclt_poles.csv";
-    if (!std::filesystem::exists(path)) return sc;
-    sc.map = pole_positions(read_pole_csv(path));
-    sc.cases = make_cases(sc.map, 64, 13);
-    sc.ok = true;
-    return sc;
+    if (!std::filesystem::exists(path)) return Scene{};
+    return make_scene(pole_positions(read_pole_csv(path)), 64, 13);
   }();
   return s;
 }
