@@ -124,7 +124,7 @@ std::size_t FreeGrid::count() const {
   return n;
 }
 
-LocalMap::LocalMap(const LocalMapDef& def) : def_(def), free_(def.free_resolution) {}
+LocalMap::LocalMap(const LocalMapDef& def) : def_(validated(def)), free_(def.free_resolution) {}
 
 void LocalMap::clear() {
   landmarks_.clear();

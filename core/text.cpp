@@ -164,4 +164,12 @@ std::string hex(std::uint64_t v) {
   return s;
 }
 
+std::string format_number(double v) {
+  if (v == 0) return std::signbit(v) ? "-0" : "0";
+  if (v == std::trunc(v) && std::fabs(v) < 1e15) return std::to_string(static_cast<long long>(v));
+  char buf[64];
+  const auto r = std::to_chars(buf, buf + sizeof buf, v);
+  return std::string(buf, r.ptr);
+}
+
 }  // namespace amm

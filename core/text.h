@@ -14,6 +14,8 @@
 namespace amm {
 
 std::string format_fixed(double v, int decimals = 6);
+// The shortest text that reads back as exactly `v` (integers without a decimal point).
+std::string format_number(double v);
 std::string_view trim(std::string_view s);
 std::vector<std::string_view> split(std::string_view s, char sep);
 std::optional<double> parse_double(std::string_view s);

@@ -35,6 +35,10 @@ struct OutputDef {
   // Resamples of the paired bootstrap behind comparisons.csv (docs/DESIGN.md,
   // "Statistics").
   int bootstrap_resamples = 10000;
+  // Throws InputError unless episodes is in [0, 1000] and bootstrap_resamples at least 1
+  // (the loader asks for [100, 10^6]). Baselines are checked against the methods by the
+  // loader.
+  void validate() const;
 };
 
 // How test episodes are localized and scored.
@@ -56,6 +60,9 @@ struct LocalizationDef {
   // map, could have been caught up by one that search did not keep; false: every map
   // is searched at every step (the reference). docs/LOCALIZATION.md, "Tracking".
   bool tracking = true;
+  // Throws InputError unless the RANSAC parameters are valid, success_radius is positive,
+  // dummy_maps in [0, 100] and local_radius at least 0.
+  void validate() const;
 };
 
 struct Scenario {
@@ -81,6 +88,8 @@ struct Scenario {
 
   // The episode setup for one of this scenario's layouts and an ICS mode (a method's).
   EpisodeSetup episode_setup(const LayoutDef& layout, IcsMode mode) const;
+  // The simulated world of one of its layouts (pole and robot radius), as episodes use it.
+  WorldDef world_def(const LayoutDef& layout) const;
 };
 
 struct ScenarioError : InputError {

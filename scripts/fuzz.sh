@@ -36,10 +36,17 @@ fi
 
 generator=()
 command -v ninja >/dev/null && generator=(-G Ninja)
+# Several fuzz.sh may run at once (one per target): configuring and building take turns
+# under a lock on the build folder (CMake's try-compiles share one scratch folder).
+mkdir -p "$build"
+exec 9>"$build/.fuzz-build.lock"
+flock 9
 cmake -S "$root" -B "$build" "${generator[@]}" \
   -DCMAKE_CXX_COMPILER="$cxx" -DCMAKE_BUILD_TYPE=RelWithDebInfo \
   -DAMM_FUZZ=ON -DAMM_BUILD_TESTS=OFF -DAMM_BUILD_BENCHMARKS=OFF
 cmake --build "$build" --target "${target}_fuzz" -j "${JOBS:-2}"
+flock -u 9
+exec 9>&-
 
 corpus="$build/corpus/$target"
 artifacts="$build/artifacts/$target"
@@ -59,8 +66,14 @@ seed_args=()
 if [[ -n "${FUZZ_SEED:-}" ]]; then seed_args=(-seed="$FUZZ_SEED"); fi
 
 cd "$build"
+# libFuzzer's per-input timeout is wall-clock time: a `nice`d fuzzer on a busy machine can
+# wait longer than 10 s for the CPU on an input that takes 0.1 s (it happened: both
+# "timeouts" of the first CPU-budget runs ran in 0.1 s alone), so with FUZZ_CPU=1 an
+# input gets 600 s and the final stats' slowest_unit_time_sec shows the real maximum.
+timeout=10
+if [[ "${FUZZ_CPU:-0}" == 1 ]]; then timeout=600; fi
 fuzzer=("$build/tests/fuzz/${target}_fuzz" "${seed_args[@]}" "${extra[@]}"
-        -artifact_prefix="$artifacts/" -timeout=10 -rss_limit_mb=2048 -print_final_stats=1)
+        -artifact_prefix="$artifacts/" -timeout="$timeout" -rss_limit_mb=2048 -print_final_stats=1)
 if [[ "${FUZZ_CPU:-0}" != 1 ]]; then
   exec "${fuzzer[@]}" -max_total_time="$seconds" "$corpus"
 fi

@@ -4,9 +4,11 @@
 #include <cctype>
 #include <cmath>
 #include <optional>
+#include <string>
 #include <string_view>
 
 #include "core/atomic_file.h"
+#include "core/def_check.h"
 #include "core/text.h"
 
 namespace amm {
@@ -37,9 +39,60 @@ Vec2 perimeter_point(Vec2 lo, Vec2 hi, double s) {
   return {lo.x, hi.y - s};
 }
 
+void check_point(Vec2 p, const char* what_x, const char* what_y) {
+  check_closed(p.x, -kMaxPoleCoordinate, kMaxPoleCoordinate, what_x);
+  check_closed(p.y, -kMaxPoleCoordinate, kMaxPoleCoordinate, what_y);
+}
+
 }  // namespace
 
+double LayoutDef::expected_poles() const {
+  switch (type) {
+    case LayoutType::Circular: return count;
+    case LayoutType::Road: return 2 * (road_end_x - road_start.x) / spacing + 1;
+    case LayoutType::Rectangular: return 2 * 2 * ((rect_max.x - rect_min.x) + (rect_max.y - rect_min.y)) / spacing + 1;
+    case LayoutType::File: return 0;
+  }
+  return 0;
+}
+
+void LayoutDef::validate() const {
+  check_positive(pole_radius, 100, "layout.pole_radius");
+  switch (type) {
+    case LayoutType::Circular:
+      check_point(center, "layout.center.x", "layout.center.y");
+      check_positive(radius, 1e5, "layout.radius");
+      check_closed(count, 1, 1e6, "layout.count");
+      break;
+    case LayoutType::Road:
+      check_point(road_start, "layout.start.x", "layout.start.y");
+      check_closed(road_end_x, -kMaxPoleCoordinate, kMaxPoleCoordinate, "layout.end_x");
+      check_positive(spacing, 1e5, "layout.spacing");
+      if (!(road_end_x > road_start.x)) fail_def("layout.end_x", "must be greater than start.x");
+      break;
+    case LayoutType::Rectangular:
+      check_point(rect_min, "layout.min.x", "layout.min.y");
+      check_point(rect_max, "layout.max.x", "layout.max.y");
+      check_positive(spacing, 1e5, "layout.spacing");
+      if (!(rect_max.x > rect_min.x && rect_max.y > rect_min.y)) fail_def("layout.max", "must be greater than min in both x and y");
+      break;
+    case LayoutType::File:
+      if (file.empty()) fail_def("layout.path", "must not be empty for a file layout");
+      return;
+    default:
+      fail_def("layout.type", "is not a layout type");
+  }
+  validate_size();
+}
+
+void LayoutDef::validate_size() const {
+  if (!(expected_poles() <= kMaxPrototypePoles)) {
+    fail_def("layout", "would have more than 10^7 poles (kMaxPrototypePoles; increase spacing or shorten it)");
+  }
+}
+
 PoleMap make_prototype(const LayoutDef& def, Rng& rng) {
+  def.validate();
   PoleMap m;
   switch (def.type) {
     case LayoutType::Circular:

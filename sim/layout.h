@@ -43,13 +43,27 @@ struct LayoutDef {
   std::string file;
 
   double pole_radius = 0.1;  // m, every pole
+
+  // About how many poles a generated layout has: count (circular), 2 / spacing per metre
+  // of road or perimeter (the increment's mean is spacing / 2); 0 for a file layout.
+  double expected_poles() const;
+  // Throws InputError unless the fields the type uses can be generated as documented:
+  // pole_radius in (0, 100] m; coordinates within kMaxPoleCoordinate; radius and spacing
+  // in (0, 1e5] m; count in [1, 1e6]; end_x above start.x; max above min in x and y;
+  // at most kMaxPrototypePoles expected poles; a non-empty file path. The scenario loader
+  // checks the same ranges with the key's location (docs/SCENARIOS.md, "Layouts").
+  void validate() const;
+
+ private:
+  void validate_size() const;
 };
 
 struct LayoutError : InputError {
   using InputError::InputError;
 };
 
-// Builds the prototype. Throws LayoutError (naming file and line) for a bad CSV.
+// Builds the prototype after def.validate(). Throws LayoutError (naming file and line)
+// for a bad CSV.
 PoleMap make_prototype(const LayoutDef& def, Rng& rng);
 
 // Coordinates a pole file may hold: poles are stored as floats, which carry |v| <= 1e5 m
@@ -57,6 +71,8 @@ PoleMap make_prototype(const LayoutDef& def, Rng& rng);
 // (docs/SCENARIOS.md, docs/RELIABILITY.md).
 inline constexpr double kMaxPoleCoordinate = 1e5;
 inline constexpr std::size_t kMaxFilePoles = 10'000'000;
+// A generated prototype's budget (LayoutDef::expected_poles()).
+inline constexpr double kMaxPrototypePoles = 1e7;
 
 // Reads a pole CSV (blank lines and lines starting with '#' skipped). With a header
 // (a first line of non-numbers) the columns are found by name: `x` and `y` must be

@@ -9,6 +9,7 @@
 #include "agent/descriptor.h"
 #include "agent/episode.h"
 #include "agent/episode_runner.h"
+#include "agent/local_map.h"
 #include "agent/nnql.h"
 #include "agent/perception.h"
 #include "core/error.h"
@@ -47,6 +48,14 @@ TEST(AgentDefs, DescriptorRefusesAFoldBeyondItsBits) {
   EXPECT_EQ(encoder([](DescriptorDef& d) { d.cell = std::nan(""); }),
             "descriptor.cell must be positive and finite, got nan");
   EXPECT_EQ(encoder([](DescriptorDef& d) { d.fold = 32; }), "(no error)");
+}
+
+TEST(AgentDefs, LocalMapChecksItsDef) {
+  auto local_map = [](auto edit) { return test::refused<LocalMap, LocalMapDef>(edit); };
+  EXPECT_EQ(local_map([](LocalMapDef& d) { d.merge_radius = 0; }), "local_map.merge_radius must be positive and finite, got 0");
+  EXPECT_EQ(local_map([](LocalMapDef& d) { d.free_resolution = std::nan(""); }),
+            "local_map.free_resolution must be positive and finite, got nan");
+  EXPECT_EQ(local_map([](LocalMapDef&) {}), "(no error)");
 }
 
 TEST(AgentDefs, PerceptionChecksEachPart) {

@@ -2,6 +2,7 @@
 // Odometry) with a clear InputError, also when built in code.
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <string>
 
 #include "core/error.h"
@@ -51,6 +52,42 @@ TEST(SimDefs, EnvironmentSetRefusesABadDomainShift) {
   d.appearance_probability = 2;
   EXPECT_EQ(error_of_type([&] { EnvironmentSet e(make_prototype(l, rng), d, 1, 10); }),
             "domain_shift.appearance_probability must be in [0, 1], got 2");
+}
+
+TEST(SimDefs, LayoutRefusesWhatItCannotGenerate) {
+  auto layout = [](LayoutType t, auto edit) {
+    LayoutDef d;
+    d.type = t;
+    edit(d);
+    Rng rng(1);
+    return error_of_type([&] { make_prototype(d, rng); });
+  };
+  const auto none = [](LayoutDef&) {};
+  for (LayoutType t : {LayoutType::Circular, LayoutType::Road, LayoutType::Rectangular})
+    EXPECT_EQ(layout(t, none), "(no error)") << layout_type_name(t);
+  EXPECT_EQ(layout(LayoutType::Circular, [](LayoutDef& d) { d.count = 0; }), "layout.count must be in [1, 1000000], got 0");
+  EXPECT_EQ(layout(LayoutType::Circular, [](LayoutDef& d) { d.radius = -1; }),
+            "layout.radius must be in (0, 100000], got -1");
+  EXPECT_EQ(layout(LayoutType::Circular, [](LayoutDef& d) { d.pole_radius = 0; }),
+            "layout.pole_radius must be in (0, 100], got 0");
+  EXPECT_EQ(layout(LayoutType::Road, [](LayoutDef& d) { d.road_end_x = -5; }),
+            "layout.end_x must be greater than start.x");
+  EXPECT_EQ(layout(LayoutType::Road, [](LayoutDef& d) { d.spacing = std::nan(""); }),
+            "layout.spacing must be in (0, 100000], got nan");
+  EXPECT_EQ(layout(LayoutType::Road, [](LayoutDef& d) { d.road_start.y = 2e5; }),
+            "layout.start.y must be in [-100000, 100000], got 200000");
+  // In range one by one, too many poles together: refused before any is made.
+  EXPECT_NE(layout(LayoutType::Road, [](LayoutDef& d) { d.spacing = 1e-5; }).find("more than 10^7 poles"),
+            std::string::npos);
+  EXPECT_EQ(layout(LayoutType::Rectangular, [](LayoutDef& d) { d.rect_max = {500, 300}; }),
+            "layout.max must be greater than min in both x and y");
+  EXPECT_EQ(layout(LayoutType::File, [](LayoutDef& d) { d.file.clear(); }), "layout.path must not be empty for a file layout");
+  LayoutDef road;
+  road.type = LayoutType::Road;
+  road.road_start = {0, 0};
+  road.road_end_x = 100;
+  road.spacing = 0.5;
+  EXPECT_DOUBLE_EQ(road.expected_poles(), 401);
 }
 
 }  // namespace

@@ -13,6 +13,7 @@
 #include "core/parallel.h"
 #include "eval/runner/experiment.h"
 #include "eval/runner/step_localizer.h"
+#include "tests/support/errors.h"
 
 using namespace amm;
 
@@ -168,6 +169,26 @@ TEST(StepLocalizer, WindowedLocalMapAgreesToo) {
   const Scenario s = road_scenario(30, 20);
   const EnvironmentSet envs = make_environment_set(s, s.layouts[0]);
   agreement(s, envs, 3);
+}
+
+TEST(StepLocalizer, RefusesABadLocalizationDef) {
+  const std::vector<std::unique_ptr<RansacLocalizer>> no_maps;
+  std::vector<std::uint8_t> ok;
+  auto refused = [&](auto edit) {
+    LocalizationDef d;
+    edit(d);
+    return test::error_of_type([&] { StepLocalizer l(no_maps, d, Rng(1), ok, nullptr); });
+  };
+  EXPECT_EQ(refused([](LocalizationDef& d) { d.success_radius = 0; }),
+            "localization.success_radius must be positive and finite, got 0");
+  EXPECT_EQ(refused([](LocalizationDef& d) { d.dummy_maps = -1; }), "localization.dummy_maps must be in [0, 100], got -1");
+  EXPECT_EQ(refused([](LocalizationDef& d) { d.local_radius = -2; }),
+            "localization.local_radius must be at least 0 and finite, got -2");
+  EXPECT_NE(refused([](LocalizationDef& d) { d.ransac.inlier_radius = 0; }).find("inlier_radius"), std::string::npos);
+  EXPECT_EQ(refused([](LocalizationDef&) {}), "(no error)");
+  OutputDef out;
+  out.bootstrap_resamples = 0;
+  EXPECT_EQ(test::error_of_type([&] { out.validate(); }), "output.bootstrap_resamples must be at least 1 and finite, got 0");
 }
 
 TEST(StepLocalizer, OutcomesDoNotDependOnTheThreadCount) {

@@ -55,7 +55,8 @@ volatile float g_sink = 0;
 }  // namespace
 
 int run_bench(const BenchOptions& o) {
-  const RobotDef robot;
+  const Scenario defaults;  // the library's defaults for everything not measured here
+  const RobotDef& robot = defaults.robot;
   const DomainShiftDef shift;
   const RangeFinder orf(robot.orf);
   std::printf("# amm bench: ORF %d rays x %.1f deg, %.1f m; %d scans per layout; one thread\n\n", robot.orf.rays,
@@ -66,7 +67,7 @@ int run_bench(const BenchOptions& o) {
     Rng rng(7);
     const EnvironmentSet envs(make_prototype(nl.def, rng), shift, 7, robot.orf.max_range);
     const Environment env = envs.train(0);
-    World world(env.map, WorldDef{nl.def.pole_radius, robot.radius});
+    World world(env.map, defaults.world_def(nl.def));
     std::vector<Pose2> poses;
     EpisodeDef ed;
     for (int i = 0; i < o.scans; ++i) poses.push_back(sample_start_pose(world, orf, ed, rng));

@@ -48,7 +48,7 @@ Pose2 parse_pose(const std::string& text) {
 }
 
 Scan scan_at(const Scenario& s, const LayoutDef& layout, const PoleMap& map, const Pose2& pose) {
-  World world(map, WorldDef{layout.pole_radius, s.robot.radius});
+  World world(map, s.world_def(layout));
   std::vector<int> inside;
   world.poles_near(pose.p, layout.pole_radius, inside);
   if (!inside.empty()) throw UsageError("--pose lies inside pole " + std::to_string(inside.front()));

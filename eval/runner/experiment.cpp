@@ -315,6 +315,7 @@ void decode_episodes(const std::string& bytes, const std::vector<std::size_t>& k
 
 ExperimentResult run_experiment(const Scenario& s, const RunOptions& options) {
   const auto t_start = std::chrono::steady_clock::now();
+  s.output.validate();  // the rest is checked where it is consumed (layouts, localization, agent Defs)
   LocalCluster local;
   Cluster& cluster = options.cluster ? *options.cluster : local;
   ExperimentResult result;

@@ -4,6 +4,7 @@
 #include <cmath>
 #include <limits>
 
+#include "core/def_check.h"
 #include "core/cancel.h"
 #include "eval/matching/map_matcher.h"
 
@@ -11,7 +12,7 @@ namespace amm {
 
 StepLocalizer::StepLocalizer(const std::vector<std::unique_ptr<RansacLocalizer>>& maps, const LocalizationDef& def,
                              Rng rng, std::vector<std::uint8_t>& success, EpisodeRecord* record)
-    : maps_(maps), def_(def), rng_(rng), success_(success), record_(record), tracks_(maps.size()) {}
+    : maps_(maps), def_(validated(def)), rng_(rng), success_(success), record_(record), tracks_(maps.size()) {}
 
 bool StepLocalizer::track(std::size_t m, std::vector<PoseHypothesis>& out) {
   Track& tr = tracks_[m];

@@ -87,22 +87,12 @@ void check_layout(const MapReader& m, LayoutRead& out) {
 
   // The increment rule (r * spacing, r ~ U[0,1)) places on average 2 / spacing poles per
   // metre; a CSV has at most one pole per kMinBytesPerCsvPole bytes.
-  switch (d.type) {
-    case LayoutType::Circular:
-      out.expected_poles = d.count;
-      break;
-    case LayoutType::Road:
-      out.expected_poles = 2 * (d.road_end_x - d.road_start.x) / d.spacing + 1;
-      break;
-    case LayoutType::Rectangular:
-      out.expected_poles = 2 * 2 * ((d.rect_max.x - d.rect_min.x) + (d.rect_max.y - d.rect_min.y)) / d.spacing + 1;
-      break;
-    case LayoutType::File: {
-      std::error_code ec;
-      const auto bytes = fs::file_size(d.file, ec);
-      out.expected_poles = ec ? 1 : std::max(1.0, static_cast<double>(bytes) / kMinBytesPerCsvPole);
-      break;
-    }
+  if (d.type == LayoutType::File) {
+    std::error_code ec;
+    const auto bytes = fs::file_size(d.file, ec);
+    out.expected_poles = ec ? 1 : std::max(1.0, static_cast<double>(bytes) / kMinBytesPerCsvPole);
+  } else {
+    out.expected_poles = d.expected_poles();
   }
   if (d.type != LayoutType::File && !(out.expected_poles <= kMaxPrototypePoles))
     m.fail(out.size_loc, "layout " + in_quotes(d.name) + " would have about " +

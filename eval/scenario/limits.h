@@ -5,6 +5,7 @@
 #include <cstddef>
 
 #include "core/atomic_file.h"
+#include "sim/layout.h"
 
 namespace amm::scenario_detail {
 
@@ -21,7 +22,7 @@ inline constexpr double kMaxLength = 1e5;      // m; radius, spacing
 inline constexpr double kMaxPoleRadius = 100;  // m; pole and robot radius
 inline constexpr double kMaxRange = 1e4;       // m; ORF max_range
 inline constexpr double kMaxCircularCount = 1e6;
-inline constexpr double kMaxPrototypePoles = 1e7;
+inline constexpr double kMaxPrototypePoles = amm::kMaxPrototypePoles;  // sim/layout.h
 inline constexpr double kMaxTotalPoles = 2e9;  // over all environments of one layout
 inline constexpr std::size_t kMaxTranslationSteps = 100;
 inline constexpr std::size_t kMaxRotations = 360;

@@ -13,6 +13,7 @@
 #include <filesystem>
 #include <system_error>
 
+#include "core/def_check.h"
 #include "eval/scenario/limits.h"
 #include "eval/scenario/parse.h"
 #include "eval/scenario/source.h"
@@ -25,6 +26,20 @@ using namespace scenario_detail;
 
 EpisodeSetup Scenario::episode_setup(const LayoutDef& layout, IcsMode mode) const {
   return make_episode_setup(layout.pole_radius, robot, actions, episode, perception, mode);
+}
+
+WorldDef Scenario::world_def(const LayoutDef& layout) const { return episode_setup(layout, IcsMode::None).world(); }
+
+void OutputDef::validate() const {
+  check_closed(episodes, 0, 1000, "output.episodes");
+  check_at_least(bootstrap_resamples, 1, "output.bootstrap_resamples");
+}
+
+void LocalizationDef::validate() const {
+  amm::validate(ransac);
+  check_positive(success_radius, "localization.success_radius");
+  check_closed(dummy_maps, 0, 100, "localization.dummy_maps");
+  check_at_least(local_radius, 0, "localization.local_radius");
 }
 
 Scenario load_scenario_text(const std::string& text, const std::string& origin,

@@ -47,14 +47,6 @@ std::string join(const std::vector<std::string>& v, const char* sep) {
 }
 
 // Shortest text that reads back as exactly `v`.
-std::string format_number(double v) {
-  if (v == 0) return std::signbit(v) ? "-0" : "0";
-  if (v == std::trunc(v) && std::fabs(v) < 1e15) return std::to_string(static_cast<long long>(v));
-  char buf[64];
-  const auto r = std::to_chars(buf, buf + sizeof buf, v);
-  return std::string(buf, r.ptr);
-}
-
 std::string child(const std::string& path, std::string_view key) {
   return path.empty() ? std::string(key) : path + "." + std::string(key);
 }

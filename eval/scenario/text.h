@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "core/geometry.h"
+#include "core/text.h"
 
 namespace amm::scenario_detail {
 
@@ -18,8 +19,7 @@ namespace amm::scenario_detail {
 std::string printable(std::string_view s, std::size_t max = 60);
 std::string in_quotes(std::string_view s);
 std::string join(const std::vector<std::string>& v, const char* sep = ", ");
-// Shortest text that reads back as exactly `v`.
-std::string format_number(double v);
+using amm::format_number;  // core/text.h
 // The dotted key path of a map key or a list item under `path`.
 std::string child(const std::string& path, std::string_view key);
 std::string child(const std::string& path, std::size_t index);
