@@ -21,41 +21,36 @@ std::string to_yaml(const Scenario& s) {
     write_fields(y, "    ", l, layout_common_fields());
     write_fields(y, "    ", l, type_info(l.type).fields);
   }
-  const auto section = [&y](const char* name) { y += std::string(name) + ":\n"; };
-  section("domain_shift");
-  write_fields(y, "  ", s.domain_shift, domain_shift_fields());
-  section("robot");
-  write_fields(y, "  ", s.robot, robot_fields());
-  y += "  orf:\n";
-  write_fields(y, "    ", s.robot.orf, orf_fields());
-  y += "  odometry:\n";
-  write_fields(y, "    ", s.robot.odometry, odometry_fields());
-  section("episode");
-  write_fields(y, "  ", s.episode, episode_fields());
-  section("actions");
+  // A top-level section, or a subsection of the previous one, written through its table.
+  const auto section = [&y](const char* name, const auto& def, const auto& fields) {
+    y += std::string(name) + ":\n";
+    write_fields(y, "  ", def, fields);
+  };
+  const auto subsection = [&y](const char* name, const auto& def, const auto& fields) {
+    y += std::string("  ") + name + ":\n";
+    write_fields(y, "    ", def, fields);
+  };
   const auto num = [](double v) { return format_number(v); };
+  const auto str = [](const std::string& v) { return yaml_string(v); };
+  section("domain_shift", s.domain_shift, domain_shift_fields());
+  section("robot", s.robot, robot_fields());
+  subsection("orf", s.robot.orf, orf_fields());
+  subsection("odometry", s.robot.odometry, odometry_fields());
+  section("episode", s.episode, episode_fields());
+  y += "actions:\n";
   y += "  translation_steps: " + yaml_list(s.actions.translation_steps, num) + "\n";
   y += "  rotations_deg: " + yaml_list(s.actions.rotations_deg, num) + "\n";
-  section("local_map");
-  write_fields(y, "  ", s.perception.local_map, local_map_fields());
-  section("ics");
-  write_fields(y, "  ", s.perception.ics, ics_fields());
-  section("descriptor");
-  write_fields(y, "  ", s.perception.descriptor, descriptor_fields());
-  section("vpr");
-  write_fields(y, "  ", s.vpr, vpr_fields());
-  section("rrf");
-  write_fields(y, "  ", s.rrf, rrf_fields());
-  section("nnql");
-  write_fields(y, "  ", s.nnql, nnql_fields());
-  section("localization");
-  write_fields(y, "  ", s.localization, localization_fields());
-  y += "  ransac:\n";
-  write_fields(y, "    ", s.localization.ransac, ransac_fields());
-  y += "methods: " + yaml_list(s.methods, [](const std::string& m) { return yaml_string(m); }) + "\n";
-  section("output");
-  write_fields(y, "  ", s.output, output_fields());
-  y += "  baselines: " + yaml_list(s.output.baselines, [](const std::string& m) { return yaml_string(m); }) + "\n";
+  section("local_map", s.perception.local_map, local_map_fields());
+  section("ics", s.perception.ics, ics_fields());
+  section("descriptor", s.perception.descriptor, descriptor_fields());
+  section("vpr", s.vpr, vpr_fields());
+  section("rrf", s.rrf, rrf_fields());
+  section("nnql", s.nnql, nnql_fields());
+  section("localization", s.localization, localization_fields());
+  subsection("ransac", s.localization.ransac, ransac_fields());
+  y += "methods: " + yaml_list(s.methods, str) + "\n";
+  section("output", s.output, output_fields());
+  y += "  baselines: " + yaml_list(s.output.baselines, str) + "\n";
   return y;
 }
 
