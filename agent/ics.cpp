@@ -8,9 +8,6 @@
 
 #include "core/def_check.h"
 
-#if defined(__x86_64__) || defined(__i386__)
-#include <immintrin.h>
-#endif
 
 namespace amm {
 
@@ -128,58 +125,64 @@ void projection_ranges_scalar(const double* xs, const double* ys, std::size_t n,
 }
 
 #if defined(__x86_64__) || defined(__i386__)
-// Four angles at a time in two SSE2 registers (part of every x86-64 CPU).
+// 2L angles at a time in two registers of L doubles, written once with GCC's vector
+// extensions and compiled for SSE2 (L = 2, part of every x86-64 CPU) and AVX (L = 4, for
+// CPUs that have it, chosen at run time; the default build has no -march=native). The
+// lanes do the scalar code's arithmetic: the same products and sums in the same order
+// (no FMA: ISO C++ mode does not contract), min and max as the same comparisons (what
+// MINPD / MAXPD do). Returns how many angles it did; the caller finishes the rest.
+typedef double DoubleX2 __attribute__((vector_size(16)));
+typedef double DoubleX4 __attribute__((vector_size(32)));
+
+template <class V, int L>
+[[gnu::always_inline]] inline std::size_t projection_ranges_lanes(const double* xs, const double* ys, std::size_t n,
+                                                                  const double* cs, const double* sn, std::size_t S,
+                                                                  double scale, double* lo, double* hi) {
+  static_assert(sizeof(V) == L * sizeof(double));
+  std::size_t s = 0;
+  for (; s + 2 * L <= S; s += 2 * L) {
+    V c0, c1, s0, s1;
+    __builtin_memcpy(&c0, cs + s, sizeof(V));
+    __builtin_memcpy(&c1, cs + s + L, sizeof(V));
+    __builtin_memcpy(&s0, sn + s, sizeof(V));
+    __builtin_memcpy(&s1, sn + s + L, sizeof(V));
+    V l0, h0;
+    for (int k = 0; k < L; ++k) {
+      l0[k] = 1e300;
+      h0[k] = -1e300;
+    }
+    V l1 = l0, h1 = h0;
+    for (std::size_t i = 0; i < n; ++i) {
+      V x, y;  // broadcasts (what _mm*_set1_pd does; "V{} + xs[i]" would add a +0.0)
+      for (int k = 0; k < L; ++k) {
+        x[k] = xs[i];
+        y[k] = ys[i];
+      }
+      const V v0 = (x * c0 + y * s0) * scale;
+      const V v1 = (x * c1 + y * s1) * scale;
+      l0 = v0 < l0 ? v0 : l0;
+      l1 = v1 < l1 ? v1 : l1;
+      h0 = h0 < v0 ? v0 : h0;
+      h1 = h1 < v1 ? v1 : h1;
+    }
+    __builtin_memcpy(lo + s, &l0, sizeof(V));
+    __builtin_memcpy(lo + s + L, &l1, sizeof(V));
+    __builtin_memcpy(hi + s, &h0, sizeof(V));
+    __builtin_memcpy(hi + s + L, &h1, sizeof(V));
+  }
+  return s;
+}
+
 void projection_ranges_sse2(const double* xs, const double* ys, std::size_t n, const double* cs,
                             const double* sn, std::size_t S, double scale, double* lo, double* hi) {
-  const __m128d sc = _mm_set1_pd(scale);
-  std::size_t s = 0;
-  for (; s + 4 <= S; s += 4) {
-    const __m128d c0 = _mm_loadu_pd(cs + s), c1 = _mm_loadu_pd(cs + s + 2);
-    const __m128d s0 = _mm_loadu_pd(sn + s), s1 = _mm_loadu_pd(sn + s + 2);
-    __m128d l0 = _mm_set1_pd(1e300), l1 = l0, h0 = _mm_set1_pd(-1e300), h1 = h0;
-    for (std::size_t i = 0; i < n; ++i) {
-      const __m128d x = _mm_set1_pd(xs[i]), y = _mm_set1_pd(ys[i]);
-      const __m128d v0 = _mm_mul_pd(_mm_add_pd(_mm_mul_pd(x, c0), _mm_mul_pd(y, s0)), sc);
-      const __m128d v1 = _mm_mul_pd(_mm_add_pd(_mm_mul_pd(x, c1), _mm_mul_pd(y, s1)), sc);
-      l0 = _mm_min_pd(v0, l0);
-      l1 = _mm_min_pd(v1, l1);
-      h0 = _mm_max_pd(v0, h0);
-      h1 = _mm_max_pd(v1, h1);
-    }
-    _mm_storeu_pd(lo + s, l0);
-    _mm_storeu_pd(lo + s + 2, l1);
-    _mm_storeu_pd(hi + s, h0);
-    _mm_storeu_pd(hi + s + 2, h1);
-  }
+  const std::size_t s = projection_ranges_lanes<DoubleX2, 2>(xs, ys, n, cs, sn, S, scale, lo, hi);
   projection_ranges_scalar(xs, ys, n, cs + s, sn + s, S - s, scale, lo + s, hi + s);
 }
 
-// Eight angles at a time in two AVX registers, for CPUs that have AVX (chosen at run
-// time; the default build has no -march=native). No FMA: the products are rounded as in
-// the scalar code.
 __attribute__((target("avx"))) void projection_ranges_avx(const double* xs, const double* ys, std::size_t n,
                                                           const double* cs, const double* sn, std::size_t S,
                                                           double scale, double* lo, double* hi) {
-  const __m256d sc = _mm256_set1_pd(scale);
-  std::size_t s = 0;
-  for (; s + 8 <= S; s += 8) {
-    const __m256d c0 = _mm256_loadu_pd(cs + s), c1 = _mm256_loadu_pd(cs + s + 4);
-    const __m256d s0 = _mm256_loadu_pd(sn + s), s1 = _mm256_loadu_pd(sn + s + 4);
-    __m256d l0 = _mm256_set1_pd(1e300), l1 = l0, h0 = _mm256_set1_pd(-1e300), h1 = h0;
-    for (std::size_t i = 0; i < n; ++i) {
-      const __m256d x = _mm256_set1_pd(xs[i]), y = _mm256_set1_pd(ys[i]);
-      const __m256d v0 = _mm256_mul_pd(_mm256_add_pd(_mm256_mul_pd(x, c0), _mm256_mul_pd(y, s0)), sc);
-      const __m256d v1 = _mm256_mul_pd(_mm256_add_pd(_mm256_mul_pd(x, c1), _mm256_mul_pd(y, s1)), sc);
-      l0 = _mm256_min_pd(v0, l0);
-      l1 = _mm256_min_pd(v1, l1);
-      h0 = _mm256_max_pd(v0, h0);
-      h1 = _mm256_max_pd(v1, h1);
-    }
-    _mm256_storeu_pd(lo + s, l0);
-    _mm256_storeu_pd(lo + s + 4, l1);
-    _mm256_storeu_pd(hi + s, h0);
-    _mm256_storeu_pd(hi + s + 4, h1);
-  }
+  const std::size_t s = projection_ranges_lanes<DoubleX4, 4>(xs, ys, n, cs, sn, S, scale, lo, hi);
   projection_ranges_sse2(xs, ys, n, cs + s, sn + s, S - s, scale, lo + s, hi + s);
 }
 #endif
