@@ -106,10 +106,7 @@ class RuleChecker final : public EpisodeObserver {
 }  // namespace
 
 TEST(Episode, RandomPolicyFollowsTheRules) {
-  for (LayoutType t : kGeneratedLayouts)
-  for (IcsMode mode : {IcsMode::None, IcsMode::AxisOrigin}) {
-    const PoleMap map = prototype_map(t, 3);
-    EpisodeSetup setup = episode_setup(40, mode);
+  for (auto& [t, mode, map, setup] : layout_cases(3, 40)) {
     RandomPlanner planner;
     RuleChecker checker(map, setup);
     Rng start(1), rng(2);
@@ -251,10 +248,7 @@ class CodeRecorder final : public EpisodeObserver {
 }  // namespace
 
 TEST(Episode, SteppingByHandEqualsRunEpisode) {
-  for (LayoutType t : kGeneratedLayouts)
-  for (IcsMode mode : {IcsMode::None, IcsMode::AxisOrigin}) {
-    const PoleMap map = prototype_map(t, 7);
-    EpisodeSetup setup = episode_setup(30, mode);
+  for (auto& [t, mode, map, setup] : layout_cases(7, 30)) {
     setup.robot.orf.range_noise = 0.02;
     setup.robot.orf.dropout = 0.05;
     setup.robot.odometry.translation_noise = 0.01;

@@ -1,8 +1,12 @@
 // Shared episode settings of the tests.
 #pragma once
 
+#include <cstdint>
+#include <vector>
+
 #include "agent/episode.h"
 #include "agent/ics.h"
+#include "tests/support/scenes.h"
 
 namespace amm::test {
 
@@ -12,6 +16,25 @@ inline EpisodeSetup episode_setup(int steps, IcsMode mode) {
   setup.episode.steps = steps;
   setup.perception.ics.mode = mode;
   return setup;
+}
+
+struct LayoutCase {
+  LayoutType type;
+  IcsMode mode;
+  PoleMap map;
+  EpisodeSetup setup;
+};
+
+// Every generated layout type (its prototype drawn from Rng(seed)) with the ICS modes
+// none and axis+origin, each with episode_setup(steps, mode).
+inline std::vector<LayoutCase> layout_cases(std::uint64_t seed, int steps) {
+  std::vector<LayoutCase> out;
+  for (LayoutType t : kGeneratedLayouts) {
+    for (IcsMode mode : {IcsMode::None, IcsMode::AxisOrigin}) {
+      out.push_back({t, mode, prototype_map(t, seed), episode_setup(steps, mode)});
+    }
+  }
+  return out;
 }
 
 }  // namespace amm::test

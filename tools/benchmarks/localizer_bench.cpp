@@ -110,6 +110,15 @@ const Scene& nclt_scene() {
 const Scene& scene(int which) { return which == 0 ? road_scene() : which == 1 ? nclt_scene() : road300_scene(); }
 const char* scene_name(int which) { return which == 0 ? "road+10%" : which == 1 ? "nclt" : "road+10%, 300 landmarks"; }
 
+// The scene of the benchmark's range(0), or nullptr (and the benchmark skipped) when its
+// map file is missing.
+const Scene* scene_of(benchmark::State& state) {
+  const Scene& sc = scene(static_cast<int>(state.range(0)));
+  if (sc.ok) return &sc;
+  state.SkipWithError("NCLT map not found in ../shared/data");
+  return nullptr;
+}
+
 // The best hypothesis within 10 cm and 1 degree of the truth.
 bool found_truth(const std::vector<PoseHypothesis>& h, const Pose2& truth) {
   return !h.empty() && (h[0].pose.p - truth.p).norm() < 0.1 &&
@@ -125,11 +134,9 @@ void set_median_and_success(benchmark::State& state, std::vector<double>& us, st
 
 template <class L>
 void BM_Localize(benchmark::State& state) {
-  const Scene& sc = scene(static_cast<int>(state.range(0)));
-  if (!sc.ok) {
-    state.SkipWithError("NCLT map not found in ../shared/data");
-    return;
-  }
+  const Scene* scene_or_null = scene_of(state);
+  if (!scene_or_null) return;
+  const Scene& sc = *scene_or_null;
   const L loc(sc.map);
   std::vector<double> us;
   std::size_t i = 0, success = 0, iterations = 0;
@@ -161,11 +168,9 @@ void BM_Localize(benchmark::State& state) {
 // hypotheses of a full search on the local map without its last 10% of landmarks (the
 // previous step's), re-refined on the whole local map and ranked.
 void BM_TrackedStep(benchmark::State& state) {
-  const Scene& sc = scene(static_cast<int>(state.range(0)));
-  if (!sc.ok) {
-    state.SkipWithError("NCLT map not found in ../shared/data");
-    return;
-  }
+  const Scene* scene_or_null = scene_of(state);
+  if (!scene_or_null) return;
+  const Scene& sc = *scene_or_null;
   const RansacLocalizer loc(sc.map);
   std::vector<std::vector<PoseHypothesis>> carried;
   Rng rng(5);
@@ -193,11 +198,9 @@ void BM_TrackedStep(benchmark::State& state) {
 }
 
 void BM_BuildPairTable(benchmark::State& state) {
-  const Scene& sc = scene(static_cast<int>(state.range(0)));
-  if (!sc.ok) {
-    state.SkipWithError("NCLT map not found in ../shared/data");
-    return;
-  }
+  const Scene* scene_or_null = scene_of(state);
+  if (!scene_or_null) return;
+  const Scene& sc = *scene_or_null;
   std::size_t pairs = 0;
   for (auto _ : state) {
     const MapMatcher m(sc.map, RansacDef{});
