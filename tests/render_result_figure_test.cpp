@@ -25,6 +25,13 @@ MethodSeries flat_series(const char* name, double value, Color color) {
   return {name, std::vector<double>(101, value), color, {}, {}, false};
 }
 
+// Column c (0 or 1) of a two-column figure, titled `first` or `second`.
+ResultColumn titled_column(int c, const char* first, const char* second) {
+  ResultColumn col;
+  col.title = c == 0 ? first : second;
+  return col;
+}
+
 // The figure of `in` with a 0..100 % axis; `def` receives its layout.
 Image draw_percent(const ResultFigureInput& in, ResultFigureDef& def) {
   auto canvas = make_canvas({64, 64});
@@ -35,8 +42,7 @@ Image draw_percent(const ResultFigureInput& in, ResultFigureDef& def) {
 TEST(RenderResultFigure, MethodLinesAreDrawnInTheirColoursInTheirPanels) {
   ResultFigureInput in;
   for (int c = 0; c < 2; ++c) {
-    ResultColumn col;
-    col.title = c == 0 ? "CIRCULAR" : "ROAD";
+    ResultColumn col = titled_column(c, "CIRCULAR", "ROAD");
     col.view = {{400, 400}, {600, 600}};
     for (int i = 0; i < 20; ++i) col.map.push_back({500 + 40 * std::cos(i * 0.314), 500 + 40 * std::sin(i * 0.314)});
     col.target = col.map;
@@ -78,8 +84,7 @@ TEST(RenderResultFigure, MethodLinesAreDrawnInTheirColoursInTheirPanels) {
 TEST(RenderResultFigure, BandsAreShadedAndReferenceLinesDashed) {
   ResultFigureInput in;
   for (int c = 0; c < 2; ++c) {
-    ResultColumn col;
-    col.title = c == 0 ? "SOLID" : "DASHED";
+    ResultColumn col = titled_column(c, "SOLID", "DASHED");
     col.map = {{500, 500}, {510, 500}};
     MethodSeries d = flat_series("A", 50, magenta);
     if (c == 0) {  // a band from 30 to 70 around the 50 % line
