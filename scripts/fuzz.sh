@@ -82,8 +82,11 @@ fi
 # utime + stime from /proc/PID/stat (fields 14 and 15, in clock ticks).
 "${fuzzer[@]}" -max_total_time=86400 -interrupted_exitcode=72 "$corpus" &
 pid=$!
+# (A shell started in the background ignores SIGINT and cannot trap it; the fuzzer still
+# takes SIGINT itself, so `kill -INT` the fuzzer to stop such a run early.)
 trap 'kill -INT "$pid" 2>/dev/null; wait "$pid"; exit 130' INT TERM
 ticks="$(getconf CLK_TCK)"
+used=0
 while kill -0 "$pid" 2>/dev/null; do
   if read -r -a stat 2>/dev/null < "/proc/$pid/stat"; then
     # The command field is "(name)" without spaces, so the fields split cleanly.
@@ -98,5 +101,6 @@ while kill -0 "$pid" 2>/dev/null; do
 done
 status=0
 wait "$pid" || status=$?
+echo "fuzz.sh: ${target}: about ${used:-0} s of CPU (read every 5 s), exit status ${status}" >&2
 if (( status == 72 )); then status=0; fi
 exit "$status"
