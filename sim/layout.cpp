@@ -82,10 +82,6 @@ void LayoutDef::validate() const {
     default:
       fail_def("layout.type", "is not a layout type");
   }
-  validate_size();
-}
-
-void LayoutDef::validate_size() const {
   if (!(expected_poles() <= kMaxPrototypePoles)) {
     fail_def("layout", "would have more than 10^7 poles (kMaxPrototypePoles; increase spacing or shorten it)");
   }

@@ -53,9 +53,6 @@ struct LayoutDef {
   // at most kMaxPrototypePoles expected poles; a non-empty file path. The scenario loader
   // checks the same ranges with the key's location (docs/SCENARIOS.md, "Layouts").
   void validate() const;
-
- private:
-  void validate_size() const;
 };
 
 struct LayoutError : InputError {

@@ -4,8 +4,8 @@
 #include <cmath>
 #include <limits>
 
-#include "core/def_check.h"
 #include "core/cancel.h"
+#include "core/def_check.h"
 #include "eval/matching/map_matcher.h"
 
 namespace amm {
