@@ -60,6 +60,13 @@ struct LocalizationDef {
   // map, could have been caught up by one that search did not keep; false: every map
   // is searched at every step (the reference). docs/LOCALIZATION.md, "Tracking".
   bool tracking = true;
+  // Rival bound (eval/runner/step_localizer.h): a candidate map after the first is looked
+  // at only for hypotheses that could rival the best of the maps before it (a raw
+  // hypothesis needs the contender floor of that best); a map whose carried bound is
+  // below that floor is not searched at all. It never touches the a-priori map (map 0,
+  // looked at first); false: every map is searched without a floor (the reference).
+  // docs/LOCALIZATION.md, "Rival bound".
+  bool rival_bound = true;
   // Throws InputError unless the RANSAC parameters are valid, success_radius is positive,
   // dummy_maps in [0, 100] and local_radius at least 0.
   void validate() const;

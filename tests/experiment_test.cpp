@@ -101,6 +101,22 @@ TEST(Experiment, ModelsAreByteIdenticalForAnyThreadCount) {
   std::filesystem::remove_all(dir);
 }
 
+TEST(Experiment, ModelHashIgnoresTestOnlySettings) {
+  const Scenario s = learned_scenario();
+  const std::uint64_t h = model_hash(s, s.layouts[0], "lmd_rrt_axis");
+  Scenario t = s;
+  t.localization.rival_bound = !t.localization.rival_bound;
+  t.localization.tracking = !t.localization.tracking;
+  t.localization.dummy_maps = 0;
+  t.localization.ransac.inlier_radius = 0.3;
+  t.domain_shift.test_environments = 7;
+  t.nnql.unseen = NnqlUnseen::Q0;
+  EXPECT_EQ(model_hash(t, t.layouts[0], "lmd_rrt_axis"), h);
+  t.nnql.gamma = 0.5;  // training does depend on this
+  EXPECT_NE(model_hash(t, t.layouts[0], "lmd_rrt_axis"), h);
+  EXPECT_NE(model_hash(s, s.layouts[0], "lmd_rrt_none"), h);
+}
+
 TEST(Experiment, InterruptedRunResumesToTheSameBytes) {
   Scenario s = learned_scenario();
   s.layouts = small_scenario().layouts;  // two layouts: the second can be "unfinished"
@@ -158,7 +174,7 @@ TEST(Experiment, QuickScenarioIsPinned) {
   for (const auto& e : std::filesystem::directory_iterator(out + "/models")) models += e.is_regular_file();
   EXPECT_EQ(models, 3u * 4u);  // three layouts, four learned methods
   EXPECT_EQ(fnv1a64(csv), 16735560058413196537ULL) << "quick curves hash changed";
-  EXPECT_EQ(fnv1a64(read_file(out + "/models/circular__lmd_rrt_axis_origin__seed1.ammmodel")), 17581683680425488182ULL)
+  EXPECT_EQ(fnv1a64(read_file(out + "/models/circular__lmd_rrt_axis_origin__seed1.ammmodel")), 152743632411273312ULL)
       << "quick model hash changed";
   std::filesystem::remove_all(dir);
 }

@@ -261,3 +261,73 @@ TEST(Localizer, DeterministicForASeedAndDrawsOnce) {
   fresh.next_u64();
   EXPECT_EQ(a.next_u64(), fresh.next_u64());  // exactly one draw per call
 }
+
+// The floor of a search (the step localizer's rival bound, docs/LOCALIZATION.md): what
+// reaches it is found as without it; what cannot is not, with less work.
+TEST(Localizer, AFloorKeepsWhatReachesItAndDropsTheRest) {
+  Rng rng(31);
+  const RansacDef def;
+  int cases = 0;
+  for (int t = 0; t < 12; ++t) {
+    const std::vector<Vec2> map = random_points(rng, 120, {{0, 0}, {60, 60}});
+    const MapMatcher m(map, def);
+    const LocalCase c = make_local(map, random_pose(rng, {{12, 12}, {48, 48}}), 10.0, 0.3, 0.03, rng);
+    if (c.true_count < 4) continue;
+    ++cases;
+    auto search = [&](int floor) {
+      HypothesisSearch s(m, c.local, floor);
+      for (const auto& [i, j] : s.local_pairs()) s.try_pair(i, j);
+      return s;
+    };
+    const HypothesisSearch plain = search(0);
+    const std::vector<PoseHypothesis> ref = plain.finish();
+    ASSERT_FALSE(ref.empty());
+    // A floor at the contender floor of the best: the same best hypothesis, bit for bit.
+    const int reach = contender_floor(def, ref[0].inliers, c.local.size());
+    const std::vector<PoseHypothesis> kept = search(reach).finish();
+    ASSERT_FALSE(kept.empty());
+    EXPECT_EQ(kept[0].pose, ref[0].pose);
+    EXPECT_EQ(kept[0].inliers, ref[0].inliers);
+    EXPECT_EQ(kept[0].rms, ref[0].rms);
+    for (const PoseHypothesis& h : kept) EXPECT_GE(h.inliers, reach);
+    // A floor above every raw hypothesis: nothing, for fewer lookups.
+    const HypothesisSearch above = search(plain.best_inliers() + 1);
+    EXPECT_TRUE(above.finish().empty());
+    EXPECT_GE(above.threshold(), plain.best_inliers() + 1);
+    EXPECT_LT(above.tests(), plain.tests());
+  }
+  EXPECT_GE(cases, 8);
+}
+
+TEST(Localizer, RansacWithAFloorStopsOnceAHypothesisOfThatSizeWouldHaveShown) {
+  Rng rng(8);
+  const std::vector<Vec2> map = random_points(rng, 300, {{0, 0}, {100, 100}});
+  const RansacLocalizer loc(map);
+  int cases = 0;
+  for (int t = 0; t < 20; ++t) {
+    const Pose2 truth = random_pose(rng, {{15, 15}, {85, 85}});
+    const LocalCase c = make_local(map, truth, 10.0, 0.2, 0.03, rng);
+    if (c.true_count < 8) continue;
+    ++cases;
+    const int n = static_cast<int>(c.local.size());
+    RansacStats plain, low, high;
+    Rng r0(t), r1(t), r2(t);
+    const auto h0 = loc.localize(c.local, r0, plain);
+    // Below the truth's inliers: the truth is still found.
+    const auto h1 = loc.localize(c.local, r1, low, c.true_count / 2);
+    EXPECT_TRUE(recovered(h1, truth)) << "case " << t;
+    // Above anything there is: nothing, after exactly the iterations the bound asks for
+    // a hypothesis of that size (or every local pair), with less work than the plain search.
+    const int floor = c.true_count + 1;  // outliers lie >= 1 m from every pole
+    const auto h2 = loc.localize(c.local, r2, high, floor);
+    if (!h0.empty() && h0[0].inliers >= floor) continue;  // an outlier did land on a pole
+    EXPECT_TRUE(h2.empty());
+    const RansacDef& d = loc.matcher().def();
+    const int bound = ransac_iterations(static_cast<double>(floor) / n, d.confidence);
+    ASSERT_GE(static_cast<double>(floor) / n, d.stop_score);
+    EXPECT_EQ(high.iterations, std::min({high.local_pairs, d.max_iterations, bound}));
+    EXPECT_LT(high.tests, plain.tests);
+    EXPECT_EQ(r0.next_u64(), r2.next_u64());  // one draw either way
+  }
+  EXPECT_GE(cases, 10);
+}

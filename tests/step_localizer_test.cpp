@@ -52,23 +52,34 @@ Scenario road_scenario(int steps, double local_radius) {
 struct Pair {
   std::vector<StepOutcome> full, fast;
   std::vector<std::uint8_t> full_ok, fast_ok;
+  EpisodeRecord full_record, fast_record;  // what each drew on the a-priori map
 };
 
-// Test episode k of the random method, localized by the full search and by tracking.
-Pair play(const Scenario& s, const EnvironmentSet& envs, int k) {
+// The fast paths under test: tracking alone, the rival bound alone, or both (the default).
+LocalizationDef fast_paths(const Scenario& s, bool tracking, bool rival_bound) {
+  LocalizationDef d = s.localization;
+  d.tracking = tracking;
+  d.rival_bound = rival_bound;
+  return d;
+}
+
+// Test episode k of the random method, localized by the reference (every map searched,
+// no floor) and by `fast` (default: tracking alone). `twin`: the first dummy map is a
+// copy of the a-priori map (a rival as strong as the truth).
+Pair play(const Scenario& s, const EnvironmentSet& envs, int k, const LocalizationDef* fast_def_in = nullptr,
+          bool twin = false) {
   const LayoutDef& layout = s.layouts[0];
   const std::uint64_t seed = layout_seed(s, layout);
   std::vector<std::unique_ptr<RansacLocalizer>> maps;
-  for (const int id : candidate_maps(s, envs, seed, k)) {
-    maps.push_back(std::make_unique<RansacLocalizer>(envs.train(id).map, s.localization.ransac));
-  }
-  LocalizationDef full_def = s.localization, fast_def = s.localization;
-  full_def.tracking = false;
-  fast_def.tracking = true;
+  std::vector<int> ids = candidate_maps(s, envs, seed, k);
+  if (twin) ids.at(1) = ids.at(0);
+  for (const int id : ids) maps.push_back(std::make_unique<RansacLocalizer>(envs.train(id).map, s.localization.ransac));
+  const LocalizationDef full_def = fast_paths(s, false, false);
+  const LocalizationDef fast_def = fast_def_in ? *fast_def_in : fast_paths(s, true, false);
   Pair out;
   const Rng stream = Rng::stream(seed, "localize/random", static_cast<std::uint64_t>(k));
-  StepLocalizer full(maps, full_def, stream, out.full_ok, nullptr);
-  StepLocalizer fast(maps, fast_def, stream, out.fast_ok, nullptr);
+  StepLocalizer full(maps, full_def, stream, out.full_ok, &out.full_record);
+  StepLocalizer fast(maps, fast_def, stream, out.fast_ok, &out.fast_record);
   Both both(full, fast);
   RandomPlanner planner;
   Rng start = Rng::stream(seed, "test-start", static_cast<std::uint64_t>(k));
@@ -80,7 +91,8 @@ Pair play(const Scenario& s, const EnvironmentSet& envs, int k) {
 }
 
 struct Agreement {
-  long steps = 0, decisions = 0, within_1cm = 0, maps = 0, searched = 0, localized = 0;
+  long steps = 0, decisions = 0, within_1cm = 0, maps = 0, searched = 0, localized = 0, skipped = 0;
+  std::uint64_t full_lookups = 0, fast_lookups = 0;
 };
 
 // Compares step by step: the decisions (success, best map, tie) must agree at every
@@ -99,6 +111,9 @@ void compare(const Pair& p, Agreement& a, const std::string& where) {
     EXPECT_EQ(f.searched, 3) << where;  // the reference searches every map
     a.maps += 3;
     a.searched += g.searched;
+    a.skipped += g.skipped;
+    a.full_lookups += f.lookups;
+    a.fast_lookups += g.lookups;
     const bool decided_alike = f.localized == g.localized && f.best_map == g.best_map && f.tied == g.tied;
     a.decisions += decided_alike;
     EXPECT_TRUE(decided_alike) << where << " step " << t << ": localized " << f.localized << "/" << g.localized
@@ -115,9 +130,9 @@ void compare(const Pair& p, Agreement& a, const std::string& where) {
 }
 
 // Test episodes 0..episodes-1 of `s` compared; every decision must agree.
-Agreement agreement(const Scenario& s, const EnvironmentSet& envs, int episodes) {
+Agreement agreement(const Scenario& s, const EnvironmentSet& envs, int episodes, const LocalizationDef* fast = nullptr) {
   Agreement a;
-  for (int k = 0; k < episodes; ++k) compare(play(s, envs, k), a, "episode " + std::to_string(k));
+  for (int k = 0; k < episodes; ++k) compare(play(s, envs, k, fast), a, "episode " + std::to_string(k));
   EXPECT_EQ(a.decisions, a.steps);
   return a;
 }
@@ -250,4 +265,76 @@ TEST(StepLocalizer, ScenarioKey) {
   EXPECT_NE(y.find("tracking: false"), std::string::npos) << y;
   EXPECT_FALSE(load_scenario_text(y, "back.yaml").localization.tracking);
   EXPECT_THROW(load_scenario_text("layouts: [road]\nlocalization: {tracking: 1}\n", "t.yaml"), ScenarioError);
+}
+
+// The rival bound (docs/LOCALIZATION.md, "Rival bound"): a dummy map is looked at only for
+// hypotheses that could rival the best of the maps before it.
+TEST(StepLocalizer, RivalBoundAgreesWithTheReferenceForLessWork) {
+  const Scenario s = road_scenario(40, 0);
+  const EnvironmentSet envs = make_environment_set(s, s.layouts[0]);
+  const LocalizationDef both = fast_paths(s, true, true), tracking = fast_paths(s, true, false);
+  const Agreement a = agreement(s, envs, 4, &both);
+  const Agreement t = agreement(s, envs, 4, &tracking);
+  EXPECT_GE(a.within_1cm, 0.8 * static_cast<double>(a.steps));
+  EXPECT_GT(a.localized, a.steps / 3);
+  EXPECT_GT(a.skipped, 0);  // the skip path is taken
+  // The work (landmark lookups of the searches), deterministic: a third below tracking's
+  // alone at least (measured: 10.4 M against 19.6 M).
+  EXPECT_LT(3 * a.fast_lookups, 2 * t.fast_lookups) << a.fast_lookups << " vs " << t.fast_lookups;
+  EXPECT_LT(t.fast_lookups, t.full_lookups);
+}
+
+TEST(StepLocalizer, RivalBoundNeverTouchesTheAprioriMap) {
+  // Tracking off, rival bound on: every map is searched at every step, the a-priori map
+  // without a floor and with the reference's draw, so what it found (the hypotheses
+  // figures draw) is the reference's bit for bit; only the dummies' searches differ.
+  const Scenario s = road_scenario(30, 0);
+  const EnvironmentSet envs = make_environment_set(s, s.layouts[0]);
+  const LocalizationDef rival = fast_paths(s, false, true);
+  std::uint64_t full = 0, fast = 0;
+  for (int k = 0; k < 3; ++k) {
+    const Pair p = play(s, envs, k, &rival);
+    const auto& a = p.full_record.history.hypotheses;
+    const auto& b = p.fast_record.history.hypotheses;
+    ASSERT_EQ(a.size(), b.size());
+    for (std::size_t t = 0; t < a.size(); ++t) {
+      ASSERT_EQ(a[t].size(), b[t].size()) << "episode " << k << " step " << t;
+      for (std::size_t h = 0; h < a[t].size(); ++h) {
+        EXPECT_EQ(a[t][h].pose, b[t][h].pose);
+        EXPECT_EQ(a[t][h].score, b[t][h].score);
+      }
+      EXPECT_EQ(p.fast[t].searched, 3);
+      EXPECT_EQ(p.fast[t].skipped, 0);
+      full += p.full[t].lookups;
+      fast += p.fast[t].lookups;
+    }
+  }
+  EXPECT_LT(fast, full);
+}
+
+TEST(StepLocalizer, RivalBoundNeverSkipsARealRival) {
+  // A dummy map that is a copy of the a-priori map rivals the truth at every step: it must
+  // never be skipped, and it must keep the step from being called localized whenever it
+  // ties (as the reference's twin does).
+  Scenario s = road_scenario(30, 0);
+  s.localization.dummy_maps = 1;
+  const EnvironmentSet envs = make_environment_set(s, s.layouts[0]);
+  const LocalizationDef both = fast_paths(s, true, true);
+  long steps = 0, rival_seen = 0, ref_rival_seen = 0;
+  for (int k = 0; k < 3; ++k) {
+    const Pair p = play(s, envs, k, &both, true);
+    for (std::size_t t = 0; t < p.fast.size(); ++t) {
+      const StepOutcome &f = p.full[t], &g = p.fast[t];
+      EXPECT_EQ(g.skipped, 0) << "episode " << k << " step " << t;
+      if (g.local < 3) continue;
+      ++steps;
+      rival_seen += g.tied || g.best_map == 1;
+      ref_rival_seen += f.tied || f.best_map == 1;
+      if (g.tied) EXPECT_FALSE(g.localized);
+    }
+  }
+  ASSERT_GT(steps, 40);
+  // The twin wins or ties about as often as the reference's twin (the truth's RMS decides).
+  EXPECT_GT(rival_seen, steps / 4) << rival_seen << " of " << steps;
+  EXPECT_GT(ref_rival_seen, steps / 4) << ref_rival_seen << " of " << steps;
 }

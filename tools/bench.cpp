@@ -175,41 +175,52 @@ int run_bench(const BenchOptions& o) {
 
 namespace {
 
-// Both step localizers see every step of one episode; each is timed on its own, in
-// alternating order (no cache advantage for either).
-class TimedPair final : public EpisodeObserver {
+// The step localizers under comparison see every step of one episode; each is timed on
+// its own, in an order that rotates with the step (no cache advantage for any).
+class TimedSet final : public EpisodeObserver {
  public:
-  TimedPair(StepLocalizer& full, StepLocalizer& fast) : full_(full), fast_(fast) {}
+  explicit TimedSet(std::vector<StepLocalizer*> localizers) : loc_(std::move(localizers)), us(loc_.size()) {}
   void on_step(int t, const World& world, const Scan& scan, const Perception& perception,
                const EpisodeStep& step) override {
-    double us[2];
-    for (int pass = 0; pass < 2; ++pass) {
-      const bool fast_now = (pass == 0) == (t % 2 == 1);
+    for (std::size_t pass = 0; pass < loc_.size(); ++pass) {
+      const std::size_t v = (pass + static_cast<std::size_t>(t)) % loc_.size();
       const auto t0 = Clock::now();
-      (fast_now ? fast_ : full_).on_step(t, world, scan, perception, step);
-      us[fast_now] = 1e6 * seconds(t0);
+      loc_[v]->on_step(t, world, scan, perception, step);
+      us[v].push_back(1e6 * seconds(t0));
     }
-    full_us.push_back(us[0]);
-    fast_us.push_back(us[1]);
   }
-  std::vector<double> full_us, fast_us;  // per step
 
  private:
-  StepLocalizer& full_;
-  StepLocalizer& fast_;
+  std::vector<StepLocalizer*> loc_;
+
+ public:
+  std::vector<std::vector<double>> us;  // per localizer, per step
 };
 
 struct StepSample {
   int local = 0;
-  double full_us = 0, fast_us = 0;  // per step (all candidate maps)
+  std::vector<double> us;  // per variant, per step (all candidate maps)
+};
+
+// One fast variant against the reference.
+struct VariantTally {
+  long steps = 0, agree = 0, success_differs = 0, map_differs = 0, pose_differs = 0, full_missed = 0;
+  long searched = 0, skipped = 0, tracked = 0, localized = 0;
+  long decisions = 0, within_3cm = 0;  // success, map and tie alike; and pose within 3 cm too
+  double max_pose_m = 0;               // largest pose difference where the decisions agree
+  double seconds = 0;
+  void add(const VariantTally& o) {
+    steps += o.steps, agree += o.agree, success_differs += o.success_differs, map_differs += o.map_differs;
+    pose_differs += o.pose_differs, full_missed += o.full_missed, searched += o.searched, skipped += o.skipped;
+    tracked += o.tracked, localized += o.localized, decisions += o.decisions, within_3cm += o.within_3cm;
+    max_pose_m = std::max(max_pose_m, o.max_pose_m);
+    seconds += o.seconds;
+  }
 };
 
 struct EpisodeTally {
   std::vector<StepSample> samples;
-  long steps = 0, agree = 0, success_differs = 0, map_differs = 0, pose_differs = 0, full_missed = 0;
-  long searched = 0, tracked = 0, localized_full = 0, localized_fast = 0;
-  long decisions = 0, within_3cm = 0;  // success, map and tie alike; and pose within 3 cm too
-  double max_pose_m = 0;               // largest pose difference where the decisions agree
+  std::vector<VariantTally> variants;  // [0]: the reference against itself
   double build_ms = 0;
 };
 
@@ -219,37 +230,17 @@ double median(std::vector<double> v) {
   return v[v.size() / 2];
 }
 
-EpisodeTally bench_episode(const Scenario& s, const LayoutDef& layout, const EnvironmentSet& envs,
-                           std::uint64_t seed, int k) {
-  EpisodeTally out;
-  std::vector<std::unique_ptr<RansacLocalizer>> maps;
-  for (const int id : candidate_maps(s, envs, seed, k)) {
-    const Environment train = envs.train(id);
-    const auto t0 = Clock::now();
-    maps.push_back(std::make_unique<RansacLocalizer>(train.map, s.localization.ransac));
-    out.build_ms += 1e3 * seconds(t0);
-  }
-  LocalizationDef full_def = s.localization, fast_def = s.localization;
-  full_def.tracking = false;
-  fast_def.tracking = true;
-  std::vector<std::uint8_t> full_ok, fast_ok;
-  const Rng stream = Rng::stream(seed, "localize/random", static_cast<std::uint64_t>(k));
-  StepLocalizer full(maps, full_def, stream, full_ok, nullptr);
-  StepLocalizer fast(maps, fast_def, stream, fast_ok, nullptr);
-  TimedPair pair(full, fast);
-  RandomPlanner planner;
-  Rng start = Rng::stream(seed, "test-start", static_cast<std::uint64_t>(k));
-  Rng rng = Rng::stream(seed, "test/random", static_cast<std::uint64_t>(k));
-  run_episode(envs.test(k).map, method_setup(s, layout, "random"), planner, start, rng, &pair);
-  for (std::size_t t = 0; t < full.outcomes().size(); ++t) {
-    const StepOutcome& a = full.outcomes()[t];
-    const StepOutcome& b = fast.outcomes()[t];
+VariantTally compare_steps(const std::vector<StepOutcome>& ref, const std::vector<StepOutcome>& fast,
+                           std::size_t maps) {
+  VariantTally out;
+  for (std::size_t t = 0; t < ref.size(); ++t) {
+    const StepOutcome& a = ref[t];
+    const StepOutcome& b = fast[t];
     ++out.steps;
-    out.localized_full += a.localized;
-    out.localized_fast += b.localized;
+    out.localized += b.localized;
     out.searched += b.searched;
-    out.tracked += static_cast<long>(maps.size()) - b.searched;
-    out.samples.push_back({a.local, pair.full_us[t], pair.fast_us[t]});
+    out.skipped += b.skipped;
+    out.tracked += static_cast<long>(maps) - b.searched - b.skipped;
     const bool same_map = a.best_map == b.best_map && a.tied == b.tied;
     const double pose_m = a.best_map < 0 ? 0.0 : (a.estimate.p - b.estimate.p).norm();
     const bool same_pose = pose_m < 0.01;
@@ -265,9 +256,44 @@ EpisodeTally bench_episode(const Scenario& s, const LayoutDef& layout, const Env
     out.success_differs += a.localized != b.localized;
     out.map_differs += !same_map;
     out.pose_differs += same_map && !same_pose;
-    // The full search is RANSAC: where tracking holds a better hypothesis, it missed.
+    // The full search is RANSAC: where the fast path holds a better hypothesis, it missed.
     out.full_missed += b.best_map >= 0 && (a.best_map < 0 || b.best.inliers > a.best.inliers ||
                                            (b.best.inliers == a.best.inliers && b.best.rms < a.best.rms));
+  }
+  return out;
+}
+
+EpisodeTally bench_episode(const Scenario& s, const LayoutDef& layout, const EnvironmentSet& envs,
+                           std::uint64_t seed, int k, const std::vector<LocalizationDef>& variants) {
+  EpisodeTally out;
+  std::vector<std::unique_ptr<RansacLocalizer>> maps;
+  for (const int id : candidate_maps(s, envs, seed, k)) {
+    const Environment train = envs.train(id);
+    const auto t0 = Clock::now();
+    maps.push_back(std::make_unique<RansacLocalizer>(train.map, s.localization.ransac));
+    out.build_ms += 1e3 * seconds(t0);
+  }
+  const Rng stream = Rng::stream(seed, "localize/random", static_cast<std::uint64_t>(k));
+  std::vector<std::vector<std::uint8_t>> ok(variants.size());
+  std::vector<std::unique_ptr<StepLocalizer>> loc;
+  std::vector<StepLocalizer*> ptrs;
+  for (std::size_t v = 0; v < variants.size(); ++v) {
+    loc.push_back(std::make_unique<StepLocalizer>(maps, variants[v], stream, ok[v], nullptr));
+    ptrs.push_back(loc.back().get());
+  }
+  TimedSet timed(ptrs);
+  RandomPlanner planner;
+  Rng start = Rng::stream(seed, "test-start", static_cast<std::uint64_t>(k));
+  Rng rng = Rng::stream(seed, "test/random", static_cast<std::uint64_t>(k));
+  run_episode(envs.test(k).map, method_setup(s, layout, "random"), planner, start, rng, &timed);
+  for (std::size_t v = 0; v < variants.size(); ++v) {
+    out.variants.push_back(compare_steps(loc[0]->outcomes(), loc[v]->outcomes(), maps.size()));
+    for (const double us : timed.us[v]) out.variants.back().seconds += 1e-6 * us;
+  }
+  for (std::size_t t = 0; t < loc[0]->outcomes().size(); ++t) {
+    StepSample x{loc[0]->outcomes()[t].local, {}};
+    for (std::size_t v = 0; v < variants.size(); ++v) x.us.push_back(timed.us[v][t]);
+    out.samples.push_back(std::move(x));
   }
   return out;
 }
@@ -284,14 +310,31 @@ int run_localization_bench(const BenchOptions& o) {
   s.episode.steps = 100;
   s.domain_shift.test_environments = std::max(o.episodes, o.noisy_episodes);
   s.localization.local_radius = 0;  // the whole local map
+  // The reference (every map searched, no floor), then the fast paths: tracking alone,
+  // the rival bound alone, and both (the default).
+  struct Variant {
+    const char* name;
+    bool tracking, rival_bound;
+  };
+  const Variant variants[] = {{"reference", false, false},
+                              {"tracking", true, false},
+                              {"rival bound", false, true},
+                              {"tracking + rival bound (default)", true, true}};
+  std::vector<LocalizationDef> defs;
+  for (const Variant& v : variants) {
+    LocalizationDef d = s.localization;
+    d.tracking = v.tracking;
+    d.rival_bound = v.rival_bound;
+    defs.push_back(d);
+  }
   std::printf("# amm bench --localization: road layout (defaults, %d training environments), random policy, %d steps, "
               "whole local map, %d dummy maps, %d thread(s)\n\n",
               s.domain_shift.train_environments, s.episode.steps, s.localization.dummy_maps, o.threads);
-  std::printf("| odometry | episodes | step-localizations (maps) | full search (s) | tracking (s) | speed-up | "
-              "maps searched by tracking | localized %% full / tracking | agreement (success, map, pose < 1 cm) | "
-              "disagreements: success / map / pose, full search missed | success and map alike | "
+  std::printf("| odometry | fast path | episodes | step-localizations (maps) | reference (s) | fast path (s) | speed-up | "
+              "maps searched / skipped | localized %% reference / fast | agreement (success, map, pose < 1 cm) | "
+              "disagreements: success / map / pose, reference missed | success and map alike | "
               "and pose < 3 cm | largest pose difference (cm) |\n");
-  std::printf("|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|\n");
+  std::printf("|---|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|\n");
   std::vector<StepSample> perfect;
   double build_ms = 0;
   long builds = 0;
@@ -307,47 +350,36 @@ int run_localization_bench(const BenchOptions& o) {
     const std::uint64_t seed = layout_seed(sn, road);
     std::vector<EpisodeTally> tallies(static_cast<std::size_t>(episodes));
     parallel_for(static_cast<std::size_t>(episodes), o.threads, [&](std::size_t k) {
-      tallies[k] = bench_episode(sn, road, envs, seed, static_cast<int>(k));
+      tallies[k] = bench_episode(sn, road, envs, seed, static_cast<int>(k), defs);
     });
-    EpisodeTally sum;
-    double full_s = 0, fast_s = 0;
+    std::vector<VariantTally> sum(defs.size());
     for (EpisodeTally& t : tallies) {
-      sum.steps += t.steps;
-      sum.agree += t.agree;
-      sum.success_differs += t.success_differs;
-      sum.map_differs += t.map_differs;
-      sum.pose_differs += t.pose_differs;
-      sum.full_missed += t.full_missed;
-      sum.decisions += t.decisions;
-      sum.within_3cm += t.within_3cm;
-      sum.max_pose_m = std::max(sum.max_pose_m, t.max_pose_m);
-      sum.searched += t.searched;
-      sum.tracked += t.tracked;
-      sum.localized_full += t.localized_full;
-      sum.localized_fast += t.localized_fast;
-      for (const StepSample& x : t.samples) {
-        full_s += 1e-6 * x.full_us;
-        fast_s += 1e-6 * x.fast_us;
-        if (!noisy) perfect.push_back(x);
-      }
+      for (std::size_t v = 0; v < defs.size(); ++v) sum[v].add(t.variants[v]);
+      if (!noisy) perfect.insert(perfect.end(), t.samples.begin(), t.samples.end());
       build_ms += t.build_ms;
       builds += 1 + s.localization.dummy_maps;
     }
-    const long maps = sum.searched + sum.tracked;
-    std::printf("| %s | %d | %ld (%ld) | %.2f | %.2f | %.1fx | %ld / %ld (%.1f%%) | %.1f / %.1f | %ld / %ld (%.2f%%) | "
-                "%ld / %ld / %ld, %ld | %.2f%% | %.2f%% | %.1f |\n",
-                noisy ? "noisy (2% translation, 0.5 deg a move)" : "perfect", episodes, sum.steps, maps, full_s, fast_s,
-                full_s / fast_s, sum.searched, maps, 100.0 * sum.searched / maps,
-                100.0 * sum.localized_full / sum.steps, 100.0 * sum.localized_fast / sum.steps, sum.agree, sum.steps,
-                100.0 * sum.agree / sum.steps, sum.success_differs, sum.map_differs, sum.pose_differs, sum.full_missed,
-                100.0 * sum.decisions / sum.steps, 100.0 * sum.within_3cm / sum.steps, 100 * sum.max_pose_m);
+    const VariantTally& ref = sum[0];
+    for (std::size_t v = 1; v < defs.size(); ++v) {
+      const VariantTally& f = sum[v];
+      const long maps = f.searched + f.skipped + f.tracked;
+      std::printf("| %s | %s | %d | %ld (%ld) | %.2f | %.2f | %.1fx | %ld / %ld of %ld (%.1f%% / %.1f%%) | %.1f / %.1f | "
+                  "%ld / %ld (%.2f%%) | %ld / %ld / %ld, %ld | %.2f%% | %.2f%% | %.1f |\n",
+                  noisy ? "noisy (2% translation, 0.5 deg a move)" : "perfect", variants[v].name, episodes, f.steps, maps,
+                  ref.seconds, f.seconds, ref.seconds / f.seconds, f.searched, f.skipped, maps,
+                  100.0 * f.searched / maps, 100.0 * f.skipped / maps, 100.0 * ref.localized / ref.steps,
+                  100.0 * f.localized / f.steps, f.agree, f.steps, 100.0 * f.agree / f.steps, f.success_differs,
+                  f.map_differs, f.pose_differs, f.full_missed, 100.0 * f.decisions / f.steps,
+                  100.0 * f.within_3cm / f.steps, 100 * f.max_pose_m);
+    }
     std::fflush(stdout);
   }
+  const std::size_t last = defs.size() - 1;
   std::printf("\nPer step-localization (one map: the step's time over its %d candidate maps), perfect odometry, by "
-              "local-map size:\n\n",
+              "local-map size, reference against the default fast path:\n\n",
               1 + s.localization.dummy_maps);
-  std::printf("| local landmarks | steps | full search median (ms) | tracking median (ms) | full mean (ms) | "
-              "tracking mean (ms) | speed-up (means) |\n|---|---:|---:|---:|---:|---:|---:|\n");
+  std::printf("| local landmarks | steps | reference median (ms) | fast median (ms) | reference mean (ms) | "
+              "fast mean (ms) | speed-up (means) |\n|---|---:|---:|---:|---:|---:|---:|\n");
   const int edges[] = {0, 50, 100, 200, 300, 400, 1 << 30};
   const double per_map = 1.0 / (1 + s.localization.dummy_maps);
   for (int b = 0; b + 1 < static_cast<int>(std::size(edges)); ++b) {
@@ -355,8 +387,8 @@ int run_localization_bench(const BenchOptions& o) {
     double fs = 0, ts = 0;
     for (const StepSample& x : perfect) {
       if (x.local < edges[b] || x.local >= edges[b + 1]) continue;
-      f.push_back(1e-3 * x.full_us * per_map);
-      t.push_back(1e-3 * x.fast_us * per_map);
+      f.push_back(1e-3 * x.us[0] * per_map);
+      t.push_back(1e-3 * x.us[last] * per_map);
       fs += f.back();
       ts += t.back();
     }

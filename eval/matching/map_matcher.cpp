@@ -148,13 +148,13 @@ PoseHypothesis MapMatcher::refine(const Pose2& pose, const std::vector<Vec2>& lo
 // ---------------------------------------------------------------------------------
 // HypothesisSearch
 
-HypothesisSearch::HypothesisSearch(const MapMatcher& matcher, const std::vector<Vec2>& local)
+HypothesisSearch::HypothesisSearch(const MapMatcher& matcher, const std::vector<Vec2>& local, int floor)
     : m_(matcher), local_(local) {
   const RansacDef& d = m_.def();
   const std::size_t n = local_.size();
   for (std::size_t i = 0; i < n; ++i) check_point(local_[i], "local", i);
   capacity_ = d.max_hypotheses;
-  min_inliers_ = static_cast<int>(std::ceil(d.min_score * static_cast<double>(n) - 1e-9));
+  min_inliers_ = std::max(static_cast<int>(std::ceil(d.min_score * static_cast<double>(n) - 1e-9)), floor);
   relative_ = d.relative_score;
   slack_ = d.score_slack;
   merge_d2_ = d.merge_distance * d.merge_distance;

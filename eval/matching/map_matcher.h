@@ -77,8 +77,10 @@ std::vector<PoseHypothesis> rank_hypotheses(std::vector<PoseHypothesis> all, con
 class HypothesisSearch {
  public:
   // `local` must outlive the search; throws LocalizeError for a non-finite or huge
-  // (|v| > 1e9 m) local coordinate.
-  HypothesisSearch(const MapMatcher& matcher, const std::vector<Vec2>& local);
+  // (|v| > 1e9 m) local coordinate. `floor`: a raw hypothesis with fewer inliers is
+  // never kept (a caller that needs only hypotheses able to rival a known one, such as
+  // the step localizer's rival bound, docs/LOCALIZATION.md); 0 keeps the def's rule alone.
+  HypothesisSearch(const MapMatcher& matcher, const std::vector<Vec2>& local, int floor = 0);
 
   // Local pairs (i < j) of length in [min_pair_length, max_pair_length], in (i, j) order.
   const std::vector<std::pair<int, int>>& local_pairs() const { return local_pairs_; }
@@ -132,7 +134,7 @@ class HypothesisSearch {
   std::vector<std::uint32_t> pos_tests_, pos_hits_;
   Vec2 centroid_;
   int capacity_ = 1;
-  int min_inliers_ = 0;  // from min_score
+  int min_inliers_ = 0;  // from min_score and the caller's floor
   double relative_ = 0;  // relative_score
   int slack_ = 0;        // score_slack
   int best_ = 0;

@@ -1,5 +1,6 @@
 #include "eval/matching/ransac_localizer.h"
 
+#include <algorithm>
 #include <climits>
 #include <cmath>
 #include <utility>
@@ -24,13 +25,13 @@ std::vector<PoseHypothesis> RansacLocalizer::localize(const std::vector<Vec2>& l
 }
 
 std::vector<PoseHypothesis> RansacLocalizer::localize(const std::vector<Vec2>& local, Rng& rng,
-                                                      RansacStats& stats) const {
+                                                      RansacStats& stats, int floor) const {
   stats = {};
   // One draw from the caller, always: the caller's stream does not depend on our work.
   Rng r(rng.next_u64());
   if (local.size() < 2) return {};
   const RansacDef& d = matcher_.def();
-  HypothesisSearch search(matcher_, local);
+  HypothesisSearch search(matcher_, local, floor);
   std::vector<std::pair<int, int>> pairs = search.local_pairs();
   stats.local_pairs = static_cast<int>(pairs.size());
   const double n = static_cast<double>(local.size());
@@ -39,7 +40,7 @@ std::vector<PoseHypothesis> RansacLocalizer::localize(const std::vector<Vec2>& l
     std::swap(pairs[k], pairs[k + r.below(pairs.size() - k)]);
     search.try_pair(pairs[k].first, pairs[k].second);
     ++stats.iterations;
-    const double w = search.best_inliers() / n;
+    const double w = std::max(search.best_inliers(), floor) / n;
     if (w >= d.stop_score && stats.iterations >= ransac_iterations(w, d.confidence)) break;
   }
   stats.hypotheses = search.hypotheses_tried();

@@ -7,6 +7,12 @@
 // the same best hypothesis. Stops adaptively (RansacDef: stop_score, confidence), after
 // max_iterations, or when every local pair has been tried. localize() draws exactly one
 // number from the caller's Rng.
+//
+// With a floor (the step localizer's rival bound, docs/LOCALIZATION.md "Rival bound") only
+// raw hypotheses with at least `floor` inliers are kept, and the adaptive stop asks the
+// question the caller has: with w = max(best, floor) / n, stop once the iterations reach
+// the bound for w, by which a hypothesis with w n inliers, if there is one, has had an
+// all-inlier sample with probability `confidence`. floor = 0 is the plain search.
 #pragma once
 
 #include <cstdint>
@@ -38,8 +44,9 @@ class RansacLocalizer : public Localizer {
   explicit RansacLocalizer(const PoleMap& map, const RansacDef& def = {});
 
   std::vector<PoseHypothesis> localize(const std::vector<Vec2>& local, Rng& rng) const override;
-  // The same, also reporting the work done (for tests and benchmarks).
-  std::vector<PoseHypothesis> localize(const std::vector<Vec2>& local, Rng& rng, RansacStats& stats) const;
+  // The same, also reporting the work done (for tests and benchmarks), with a floor.
+  std::vector<PoseHypothesis> localize(const std::vector<Vec2>& local, Rng& rng, RansacStats& stats,
+                                       int floor = 0) const;
 
   const MapMatcher& matcher() const { return matcher_; }
 

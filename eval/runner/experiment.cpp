@@ -87,9 +87,13 @@ std::uint64_t model_hash(const Scenario& s, const LayoutDef& layout, const std::
   Scenario r = reduced(s, layout);
   r.methods = {method};
   r.domain_shift.test_environments = DomainShiftDef{}.test_environments;  // test-only
-  r.localization = LocalizationDef{};                                     // test-only
   r.nnql.unseen = NnqlDef{}.unseen;                                       // test-only
-  return fnv1a64(to_yaml(r));
+  // The localization section is test-only: left out of the text, so a new localization
+  // key (or value) never makes a trained model stale.
+  std::string y = to_yaml(r);
+  const std::size_t from = y.find("\nlocalization:\n"), to = y.find("\nmethods:", from + 1);
+  if (from != std::string::npos && to != std::string::npos) y.erase(from, to - from);
+  return fnv1a64(y);
 }
 
 Scenario replicate_scenario(const Scenario& s, int k) {

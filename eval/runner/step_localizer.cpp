@@ -14,8 +14,9 @@ StepLocalizer::StepLocalizer(const std::vector<std::unique_ptr<RansacLocalizer>>
                              Rng rng, std::vector<std::uint8_t>& success, EpisodeRecord* record)
     : maps_(maps), def_(validated(def)), rng_(rng), success_(success), record_(record), tracks_(maps.size()) {}
 
-bool StepLocalizer::track(std::size_t m, std::vector<PoseHypothesis>& out) {
+bool StepLocalizer::track(std::size_t m, std::vector<PoseHypothesis>& out, int& bound) {
   Track& tr = tracks_[m];
+  bound = -1;
   if (!tr.valid) return false;
   // Landmarks a hypothesis the last search did not keep may have gained since: the new
   // ones and those that moved.
@@ -33,26 +34,45 @@ bool StepLocalizer::track(std::size_t m, std::vector<PoseHypothesis>& out) {
     refined.push_back(matcher.refine(h.pose, local_));
     best = std::max(best, refined.back().inliers);
   }
+  bound = std::max(best, tr.unlisted + changed);
+  tr.hyps = refined;
   // Strictly above the bound: no hypothesis outside the list can even tie the best.
   if (!(best > tr.unlisted + changed)) return false;
-  tr.hyps = refined;
   out = rank_hypotheses(std::move(refined), local_, matcher.def());
   return true;
 }
 
-std::vector<PoseHypothesis> StepLocalizer::localize_map(std::size_t m, int& searched) {
+std::vector<PoseHypothesis> StepLocalizer::localize_map(std::size_t m, int rival, StepOutcome& o) {
+  RansacStats stats;
   if (!def_.tracking || frame_moved_) {
-    ++searched;
-    return maps_[m]->localize(local_, rng_);
-  }
-  std::vector<PoseHypothesis> hyps;
-  if (local_.size() >= 2 && track(m, hyps)) {
-    rng_.next_u64();  // the draw the full search would have taken: the stream stays aligned
+    // Searched every step: with a rival, only for hypotheses that could rival it.
+    ++o.searched;
+    const int floor = rival > 0 ? contender_floor(maps_[m]->matcher().def(), rival, local_.size()) : 0;
+    std::vector<PoseHypothesis> hyps = maps_[m]->localize(local_, rng_, stats, floor);
+    o.lookups += stats.tests;
     return hyps;
   }
-  ++searched;
-  RansacStats stats;
+  std::vector<PoseHypothesis> hyps;
+  if (local_.size() >= 2) {
+    int bound = -1;
+    const bool decided = track(m, hyps, bound);
+    // Decided by its carried hypotheses, or unable to reach the rival's inliers (so it can
+    // neither beat nor tie it): no search. Either way the stream stays aligned with the
+    // draw the full search would have taken.
+    if (decided || (rival > 0 && bound >= 0 && bound < rival)) {
+      rng_.next_u64();
+      if (!decided) {
+        ++o.skipped;
+        hyps.clear();
+      }
+      return hyps;
+    }
+  }
+  // Searched without a floor: its own list bounds the map more tightly at later steps
+  // (a floored search's threshold starts at the floor) than a floor saves now.
+  ++o.searched;
   hyps = maps_[m]->localize(local_, rng_, stats);
+  o.lookups += stats.tests;
   Track& tr = tracks_[m];
   tr.valid = !hyps.empty();
   if (tr.valid) {
@@ -98,8 +118,11 @@ void StepLocalizer::on_step(int, const World&, const Scan& scan, const Perceptio
   o.local = static_cast<int>(local_.size());
   o.frame_moved = frame_moved_;
   std::vector<ScoredPose> on_prior;
+  int best_inliers = 0;  // of the maps looked at so far: the rival bound's B
   for (std::size_t m = 0; m < maps_.size(); ++m) {
-    const std::vector<PoseHypothesis> hyps = localize_map(m, o.searched);
+    const int rival = def_.rival_bound && m > 0 ? best_inliers : 0;
+    const std::vector<PoseHypothesis> hyps = localize_map(m, rival, o);
+    if (!hyps.empty()) best_inliers = std::max(best_inliers, hyps.front().inliers);
     if (m == 0 && record_) {
       for (const PoseHypothesis& h : hyps) on_prior.push_back({h.pose.compose(step.odometry), h.score});
     }

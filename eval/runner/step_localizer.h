@@ -22,6 +22,17 @@
 // pose, against step 0's) and, once the frame has moved (odometry noise), drops the
 // tracks and searches every map at every step, exactly as the reference does. The true
 // pose decides only that, never which hypothesis wins.
+//
+// Rival bound (LocalizationDef::rival_bound, the default): the maps are looked at in
+// order, the a-priori map first, and a later map matters to the step only if it can
+// rival the best hypothesis of the maps before it, with B inliers (beat it or tie it).
+// With tracking, a map whose tracking bound (its best carried hypothesis re-scored, and
+// the bound on every other) is below B is not searched that step. A map searched at
+// every step (tracking off, or the frame has moved) is searched with the floor
+// contender_floor(B) (HypothesisSearch: raw hypotheses below it are not kept; RANSAC's
+// adaptive stop then asks for hypotheses of that size). The a-priori map is never
+// bounded, so its hypotheses (what figures draw) do not depend on the option.
+// docs/LOCALIZATION.md, "Rival bound".
 #pragma once
 
 #include <cstdint>
@@ -49,7 +60,9 @@ struct StepOutcome {
   PoseHypothesis best;   // that hypothesis (the local frame in map best_map)
   Pose2 estimate;        // the robot pose it implies: best.pose.compose(odometry)
   int local = 0;         // local landmarks matched
-  int searched = 0;      // candidate maps searched afresh at this step (the others tracked)
+  int searched = 0;      // candidate maps searched afresh at this step (the others tracked or skipped)
+  int skipped = 0;       // of the others, maps neither searched nor tracked: they could not rival the best
+  std::uint64_t lookups = 0;  // landmark lookups scoring the hypotheses of this step's searches (the work)
   bool frame_moved = false;  // the odometry frame has left step 0's place: tracking is off
 };
 
@@ -70,10 +83,16 @@ class StepLocalizer final : public EpisodeObserver {
     bool valid = false;
     std::vector<PoseHypothesis> hyps;  // the last search's list, each re-refined every step since
     int unlisted = 0;                  // inliers bound, at that search, of every hypothesis not in hyps
+                                       // (hyps may be empty after a search with a floor)
     std::vector<Vec2> snapshot;        // by local-map index: the landmark as matched then (NaN: not matched)
   };
-  std::vector<PoseHypothesis> localize_map(std::size_t m, int& searched);
-  bool track(std::size_t m, std::vector<PoseHypothesis>& out);
+  // `rival`: the inliers of the best hypothesis of the maps before m, under the rival
+  // bound (0: none).
+  std::vector<PoseHypothesis> localize_map(std::size_t m, int rival, StepOutcome& o);
+  // True when the carried hypotheses decide map m; `bound` is then, or otherwise, the most
+  // inliers any hypothesis of map m can have (the carried ones re-scored, the bound on
+  // the rest); -1 when nothing is carried.
+  bool track(std::size_t m, std::vector<PoseHypothesis>& out, int& bound);
 
   const std::vector<std::unique_ptr<RansacLocalizer>>& maps_;
   const LocalizationDef& def_;

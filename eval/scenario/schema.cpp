@@ -152,7 +152,8 @@ const Fields<LocalizationDef>& localization_fields() {  // and the section ransa
       {"success_radius", &LocalizationDef::success_radius, Range::positive(1000)},
       {"dummy_maps", &LocalizationDef::dummy_maps, Range::closed(0, 100)},
       {"local_radius", &LocalizationDef::local_radius, Range::closed(0, 100000)},
-      {"tracking", &LocalizationDef::tracking}};
+      {"tracking", &LocalizationDef::tracking},
+      {"rival_bound", &LocalizationDef::rival_bound}};
   return f;
 }
 
