@@ -296,32 +296,43 @@ int ranks_one_to_k(const Rrf& rrf) {
   return k;
 }
 
-// One of 32 bits for a class (a Fibonacci hash's top 5 bits).
-std::uint32_t class_bit(std::int32_t cls) { return 1u << ((static_cast<std::uint32_t>(cls) * 2654435761u) >> 27); }
+// One of 64 bits for a class: its id mod 64, so distinct classes below 64 (a scenario's
+// 50 place classes) never share a bit and the signature is the exact class set.
+int class_bit_index(std::int32_t cls) { return static_cast<int>(static_cast<std::uint32_t>(cls) & 63u); }
+std::uint64_t class_bit(std::int32_t cls) { return 1ULL << class_bit_index(cls); }
 
 std::uint64_t posting_key(std::int32_t cls, std::int32_t rank) {
   return (static_cast<std::uint64_t>(static_cast<std::uint32_t>(cls)) << 8) | static_cast<std::uint64_t>(rank);
 }
 
-// The query's classes by rank and a small open-addressing table class -> rank.
+// The query's classes by rank, its classes below 64 by direct lookup and the others in
+// a small open-addressing table class -> rank.
 struct QueryTable {
   static constexpr int kSlots = 128;  // > 2 x kMaxRrfRank: short probes
   std::int32_t cls[kSlots];
-  std::int32_t rank[kSlots];
+  std::int32_t rank[kSlots];           // 0: an empty slot
+  std::int8_t small[64];               // rank of class c < 64, or 0
+  bool any_large = false;              // a class >= 64 (or negative) is in the table
   std::int32_t by_rank[kMaxRrfRank + 1];
-  std::uint32_t mask = 0;              // the bits of the query's classes
-  std::int64_t weight[32];             // per bit: the sum of 1/j (units) of the query ranks j on it
+  std::uint64_t mask = 0;              // the bits of the query's classes
+  std::int64_t weight[64];             // per bit: the sum of 1/j (units) of the query ranks j on it
   void build(const Rrf& q) {
-    std::fill(cls, cls + kSlots, -1);
-    std::fill(weight, weight + 32, 0);
+    std::fill(rank, rank + kSlots, 0);
+    std::fill(weight, weight + 64, 0);
+    std::fill(small, small + 64, 0);
     mask = 0;
+    any_large = false;
     for (const RrfEntry& e : q.entries) {
       by_rank[e.rank] = e.cls;
-      const std::uint32_t b = class_bit(e.cls);
-      mask |= b;
-      weight[std::countr_zero(b)] += kRrfUnit / e.rank;
+      mask |= class_bit(e.cls);
+      weight[class_bit_index(e.cls)] += kRrfUnit / e.rank;
+      if (static_cast<std::uint32_t>(e.cls) < 64) {
+        small[e.cls] = static_cast<std::int8_t>(e.rank);
+        continue;
+      }
+      any_large = true;
       std::uint32_t h = slot(e.cls);
-      while (cls[h] >= 0) h = (h + 1) & (kSlots - 1);
+      while (rank[h] != 0) h = (h + 1) & (kSlots - 1);
       cls[h] = e.cls;
       rank[h] = e.rank;
     }
@@ -330,9 +341,39 @@ struct QueryTable {
     return (static_cast<std::uint32_t>(c) * 2654435761u) >> 25;  // top 7 bits
   }
   std::int32_t find(std::int32_t c) const {  // rank, or 0
+    if (static_cast<std::uint32_t>(c) < 64) return small[c];
+    if (!any_large) return 0;
     for (std::uint32_t h = slot(c);; h = (h + 1) & (kSlots - 1)) {
+      if (rank[h] == 0) return 0;  // an empty slot: any class value can be stored
       if (cls[h] == c) return rank[h];
-      if (cls[h] < 0) return 0;
+    }
+  }
+};
+
+// Per-thread marks of the rows that passed the bound, one bit per row: read back in
+// row order they come out deduplicated and ascending without a sort. Every word is
+// zero between queries (the reader clears what it reads).
+struct RowMarks {
+  std::vector<std::uint64_t> words;
+  std::size_t lo = 0, hi = 0;  // the words [lo, hi) may be non-zero
+  void begin(std::size_t rows) {
+    if (words.size() < rows / 64 + 1) words.resize(rows / 64 + 1, 0);
+    lo = words.size();
+    hi = 0;
+  }
+  void mark(std::int32_t row) {
+    const auto w = static_cast<std::size_t>(row) >> 6;
+    words[w] |= 1ULL << (static_cast<unsigned>(row) & 63u);
+    lo = std::min(lo, w);
+    hi = std::max(hi, w + 1);
+  }
+  template <class F>
+  void drain(F&& f) {  // f(row) for each marked row, ascending; clears the marks
+    for (std::size_t w = lo; w < hi; ++w) {
+      for (std::uint64_t bits = words[w]; bits; bits &= bits - 1) {
+        f(static_cast<std::int32_t>(w * 64 + static_cast<std::size_t>(std::countr_zero(bits))));
+      }
+      words[w] = 0;
     }
   }
 };
@@ -357,11 +398,11 @@ std::int32_t InvertedRrfIndex::add(const Rrf& rrf) {
   g.ids.push_back(id);
   const std::size_t base = g.classes.size();
   g.classes.resize(base + static_cast<std::size_t>(k));
-  std::uint32_t signature = 0;
+  std::uint64_t signature = 0;
   for (const RrfEntry& e : rrf.entries) signature |= class_bit(e.cls);
   for (const RrfEntry& e : rrf.entries) {
     g.classes[base + static_cast<std::size_t>(e.rank - 1)] = e.cls;
-    g.postings[posting_key(e.cls, e.rank)].emplace_back(row, signature);
+    g.postings[posting_key(e.cls, e.rank)].push_back({signature, row});
   }
   return id;
 }
@@ -378,6 +419,7 @@ void InvertedRrfIndex::query(const Rrf& rrf, std::int64_t radius_units, std::vec
   table.build(rrf);
   const std::int64_t mq = rrf_mass_units(rrf);
   thread_local std::map<PlanKey, RrfVisitPlan> plans;
+  int sources = irregular_.empty() ? 0 : 1;  // groups and irregular states that can add ids
   for (std::size_t k = 0; k < groups_.size(); ++k) {
     const Group& g = groups_[k];
     if (g.ids.empty()) continue;
@@ -400,41 +442,43 @@ void InvertedRrfIndex::query(const Rrf& rrf, std::int64_t radius_units, std::vec
       }
       if (2 * shared >= need) out.push_back(g.ids[static_cast<std::size_t>(row)]);
     };
+    ++sources;
     if (plan.scan_all) {
       for (std::size_t row = 0; row < g.ids.size(); ++row) verify(static_cast<std::int32_t>(row));
       continue;
     }
     // Before reading a row, its signature bounds S: the pair of the list itself, plus
     // 1/j for every other query rank j whose class's bit the row has (a shared class
-    // always has its bit; min(1/j, 1/r) <= 1/j). Most rows that share only the list's
-    // class fail it. The rows that pass are collected and prefetched first, then
-    // deduplicated (a row in several lists) and verified, so their cache misses overlap.
-    thread_local std::vector<std::int32_t> passed;
-    passed.clear();
+    // always has its bit; min(1/j, 1/r) <= 1/j). With classes below 64 the signature is
+    // the row's class set, so only rows sharing enough of the query's best classes
+    // pass. The rows that pass are prefetched and marked (a row in several lists once),
+    // then verified in row order, so their cache misses overlap and the ids come out
+    // ascending.
+    thread_local RowMarks marks;
+    marks.begin(g.ids.size());
     for (const auto& [j, r] : plan.pairs) {
       const auto p = g.postings.find(posting_key(table.by_rank[j], r));
       if (p == g.postings.end()) continue;
       // The list's own class has its bit in every row here: its 1/j is taken out once.
       const std::int64_t own = kUnits.by_rank[std::max(j, r)] - kUnits.by_rank[j];
-      for (const auto& [row, signature] : p->second) {
+      for (const Posting& e : p->second) {
         std::int64_t bound = own;
-        for (std::uint32_t bits = signature & table.mask; bits; bits &= bits - 1) bound += table.weight[std::countr_zero(bits)];
+        for (std::uint64_t bits = e.signature & table.mask; bits; bits &= bits - 1) bound += table.weight[std::countr_zero(bits)];
         if (2 * bound >= need) {
-          const std::int32_t* cls = g.classes.data() + static_cast<std::size_t>(row) * k;
+          const std::int32_t* cls = g.classes.data() + static_cast<std::size_t>(e.row) * k;
           __builtin_prefetch(cls);
           __builtin_prefetch(cls + k - 1);
-          passed.push_back(row);
+          marks.mark(e.row);
         }
       }
     }
-    std::sort(passed.begin(), passed.end());
-    passed.erase(std::unique(passed.begin(), passed.end()), passed.end());
-    for (const std::int32_t row : passed) verify(row);
+    marks.drain(verify);
   }
   for (const std::int32_t id : irregular_) {
     if (l1_units(states_[static_cast<std::size_t>(id)], rrf) <= radius_units) out.push_back(id);
   }
-  std::sort(out.begin(), out.end());
+  // Each group's ids come out ascending; several groups or irregular states interleave.
+  if (sources > 1) std::sort(out.begin(), out.end());
 }
 
 std::size_t InvertedRrfIndex::bytes() const {

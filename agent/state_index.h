@@ -135,11 +135,15 @@ class InvertedRrfIndex final : public StoredRrfs {
   std::size_t bytes() const override;
 
  private:
+  struct Posting {
+    std::uint64_t signature;  // bit (c mod 64) for each class c of the row
+    std::int32_t row;         // in the group
+  };
   struct Group {
     std::vector<std::int32_t> ids;  // state ids of the group, ascending
     std::vector<std::int32_t> classes;  // k per state: the class at rank 1, 2, ..., k
-    // (class, rank) -> (group row, the row's class signature: bit h(c) for each class c).
-    std::unordered_map<std::uint64_t, std::vector<std::pair<std::int32_t, std::uint32_t>>> postings;
+    // (class, rank) -> the group's rows holding that class at that rank.
+    std::unordered_map<std::uint64_t, std::vector<Posting>> postings;
   };
   std::vector<Group> groups_;            // index k (1..kMaxRrfRank); empty groups unused
   std::vector<std::int32_t> irregular_;  // ids of states that are not ranks 1..k

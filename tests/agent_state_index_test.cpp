@@ -189,34 +189,37 @@ TEST(RrfIndex, VisitPlansAreSoundAndTight) {
   EXPECT_LE(p.pairs.size(), 9u);
 }
 
+namespace {
+
 // Adversarial data: few classes (every item shares most classes with every query), many
-// sizes (top 0..14), states that are not ranks 1..k, and radii at the exact distances
-// that occur (and one unit either side).
-TEST(RrfIndex, InvertedEqualsBruteForceAdversarial) {
-  Rng rng(31);
+// sizes (top 0..n), states that are not ranks 1..k, and radii at the exact distances
+// that occur (and one unit either side). `ids` are the class ids in play: the engine's
+// signature has one bit per class id mod 64, exact below 64 and shared above.
+void check_adversarial(const std::vector<std::int32_t>& ids, std::uint64_t seed) {
+  Rng rng(seed);
+  const int n = static_cast<int>(ids.size());
   BruteForceRrfIndex brute;
   InvertedRrfIndex inv;
   std::vector<Rrf> pool;
-  auto random_ranked = [&](int classes, int top) {
-    std::vector<std::int32_t> r(static_cast<std::size_t>(classes));
-    for (int i = 0; i < classes; ++i) r[static_cast<std::size_t>(i)] = i;
-    for (int i = classes - 1; i > 0; --i) std::swap(r[static_cast<std::size_t>(i)], r[rng.below(static_cast<std::uint64_t>(i) + 1)]);
-    r.resize(static_cast<std::size_t>(std::min(top, classes)));
+  auto random_ranked = [&](int top) {
+    std::vector<std::int32_t> r = ids;
+    for (int i = n - 1; i > 0; --i) std::swap(r[static_cast<std::size_t>(i)], r[rng.below(static_cast<std::uint64_t>(i) + 1)]);
+    r.resize(static_cast<std::size_t>(std::min({top, n, kMaxRrfRank})));
     return by_rank(r);
   };
   for (int i = 0; i < 1500; ++i) {
     Rrf r;
     const int kind = static_cast<int>(rng.below(10));
     if (kind < 6) {
-      r = random_ranked(14, 10);
+      r = random_ranked(10);
     } else if (kind < 8) {
-      r = random_ranked(14, static_cast<int>(rng.below(15)));  // 0..14 entries
+      r = random_ranked(static_cast<int>(rng.below(15)));  // 0..14 entries
     } else {
       // Not ranks 1..k: arbitrary distinct classes with arbitrary ranks (repeats allowed).
-      const int n = static_cast<int>(rng.below(6));
+      const int m = static_cast<int>(rng.below(6));
       std::vector<std::int32_t> cls;
-      while (static_cast<int>(cls.size()) < n) {
-        const auto c = static_cast<std::int32_t>(rng.below(14));
+      while (static_cast<int>(cls.size()) < std::min(m, n)) {
+        const std::int32_t c = ids[rng.below(ids.size())];
         if (std::find(cls.begin(), cls.end(), c) == cls.end()) cls.push_back(c);
       }
       std::sort(cls.begin(), cls.end());
@@ -229,7 +232,7 @@ TEST(RrfIndex, InvertedEqualsBruteForceAdversarial) {
   std::vector<std::int32_t> a, b;
   long total = 0;
   for (int q = 0; q < 120; ++q) {
-    const Rrf query = q % 7 == 6 ? pool[rng.below(pool.size())] : random_ranked(14, q % 5 == 0 ? static_cast<int>(rng.below(15)) : 10);
+    const Rrf query = q % 7 == 6 ? pool[rng.below(pool.size())] : random_ranked(q % 5 == 0 ? static_cast<int>(rng.below(15)) : 10);
     std::vector<std::int64_t> radii{0, kRrfUnit, 2 * kRrfUnit, 3 * kRrfUnit};
     for (int t = 0; t < 3; ++t) {
       const std::int64_t d = l1_units(query, pool[rng.below(pool.size())]);
@@ -242,7 +245,29 @@ TEST(RrfIndex, InvertedEqualsBruteForceAdversarial) {
       total += static_cast<long>(a.size());
     }
   }
-  EXPECT_GT(total, 4000);
+  EXPECT_GT(total, 4000 * 14 / std::max(n, 14));
+}
+
+std::vector<std::int32_t> id_range(std::int32_t from, std::int32_t to) {  // [from, to)
+  std::vector<std::int32_t> v;
+  for (std::int32_t c = from; c < to; ++c) v.push_back(c);
+  return v;
+}
+
+}  // namespace
+
+TEST(RrfIndex, InvertedEqualsBruteForceAdversarial) { check_adversarial(id_range(0, 14), 31); }
+
+// The training regime: 50 place classes, each its own signature bit (an exact class set).
+TEST(RrfIndex, InvertedEqualsBruteForceAdversarialFiftyClasses) { check_adversarial(id_range(0, 50), 32); }
+
+// Class ids that share signature bits (c and c + 64, c + 128), and ids far above 64.
+TEST(RrfIndex, InvertedEqualsBruteForceAdversarialSharedBits) {
+  std::vector<std::int32_t> ids = id_range(60, 68);
+  for (const std::int32_t c : id_range(124, 132)) ids.push_back(c);
+  for (const std::int32_t c : id_range(188, 190)) ids.push_back(c);
+  check_adversarial(ids, 33);
+  check_adversarial(id_range(100000, 100012), 34);
 }
 
 // Many distinct classes (the benchmark's regime: most lists are short): ranking swaps
