@@ -316,7 +316,15 @@ struct QueryTable {
   std::int32_t by_rank[kMaxRrfRank + 1];
   std::uint64_t mask = 0;              // the bits of the query's classes
   std::int64_t weight[64];             // per bit: the sum of 1/j (units) of the query ranks j on it
+  // The sum of weight[] over the set bits of byte b of a signature, by that byte's value,
+  // for the bytes with a query bit (`active`): a bound in a fixed number of loads.
+  std::int64_t byte_weight[8][256];
+  int active[8];
+  int n_active = 0;
+  std::vector<RrfEntry> built;  // the query of the tables (the 24 actions ask with one state)
   void build(const Rrf& q) {
+    if (n_active > 0 && q.entries == built) return;
+    built = q.entries;
     std::fill(rank, rank + kSlots, 0);
     std::fill(weight, weight + 64, 0);
     std::fill(small, small + 64, 0);
@@ -336,6 +344,20 @@ struct QueryTable {
       cls[h] = e.cls;
       rank[h] = e.rank;
     }
+    n_active = 0;
+    for (int b = 0; b < 8; ++b) {
+      if (((mask >> (8 * b)) & 255u) == 0) continue;
+      active[n_active++] = b;
+      std::int64_t* t = byte_weight[b];
+      t[0] = 0;
+      for (unsigned x = 1; x < 256; ++x) t[x] = t[x & (x - 1)] + weight[8 * b + std::countr_zero(x)];
+    }
+    if (n_active == 0) built.clear();  // an empty query: nothing cached (n_active marks a build)
+  }
+  std::int64_t signature_weight(std::uint64_t signature) const {
+    std::int64_t w = 0;
+    for (int i = 0; i < n_active; ++i) w += byte_weight[active[i]][(signature >> (8 * active[i])) & 255u];
+    return w;
   }
   static std::uint32_t slot(std::int32_t c) {
     return (static_cast<std::uint32_t>(c) * 2654435761u) >> 25;  // top 7 bits
@@ -356,12 +378,15 @@ struct QueryTable {
 struct RowMarks {
   std::vector<std::uint64_t> words;
   std::size_t lo = 0, hi = 0;  // the words [lo, hi) may be non-zero
+  std::size_t marked = 0;      // mark() calls since begin(): at least the rows marked
   void begin(std::size_t rows) {
     if (words.size() < rows / 64 + 1) words.resize(rows / 64 + 1, 0);
     lo = words.size();
     hi = 0;
+    marked = 0;
   }
   void mark(std::int32_t row) {
+    ++marked;
     const auto w = static_cast<std::size_t>(row) >> 6;
     words[w] |= 1ULL << (static_cast<unsigned>(row) & 63u);
     lo = std::min(lo, w);
@@ -383,6 +408,18 @@ using PlanKey = std::tuple<int, int, std::int64_t>;
 // kRrfUnit / m without a 64-bit division per shared class (vpr/rrf.h).
 constexpr const auto& kUnits = detail::kRrfUnits;
 
+// min(1/j, 1/r) in units for query rank j and item rank r, 0 when j = 0 (the class is
+// not the query's): a shared class's part of S by one load, without a branch.
+struct SharedUnitTable {
+  std::int64_t v[kMaxRrfRank + 1][kMaxRrfRank + 1] = {};
+  constexpr SharedUnitTable() {
+    for (int j = 1; j <= kMaxRrfRank; ++j) {
+      for (int r = 1; r <= kMaxRrfRank; ++r) v[j][r] = kRrfUnit / std::max(j, r);
+    }
+  }
+};
+constexpr SharedUnitTable kShared{};
+
 }  // namespace
 
 std::int32_t InvertedRrfIndex::add(const Rrf& rrf) {
@@ -401,6 +438,7 @@ std::int32_t InvertedRrfIndex::add(const Rrf& rrf) {
   std::uint64_t signature = 0;
   for (const RrfEntry& e : rrf.entries) signature |= class_bit(e.cls);
   for (const RrfEntry& e : rrf.entries) {
+    if (static_cast<std::uint32_t>(e.cls) >= 64) g.small_classes = false;
     g.classes[base + static_cast<std::size_t>(e.rank - 1)] = e.cls;
     g.postings[posting_key(e.cls, e.rank)].push_back({signature, row});
   }
@@ -433,18 +471,26 @@ void InvertedRrfIndex::query(const Rrf& rrf, std::int64_t radius_units, std::vec
     std::int64_t mk = 0;
     for (std::size_t r = 1; r <= k; ++r) mk += kUnits.by_rank[r];
     const std::int64_t need = mq + mk - radius_units;  // inside iff 2 S >= need
+    // Exact S of a row, written to `out` unconditionally and kept when inside (no
+    // branch on the outcome); a group whose classes are all below 64 looks each one up
+    // directly.
+    std::size_t n = out.size();
     auto verify = [&](std::int32_t row) {
       const std::int32_t* cls = g.classes.data() + static_cast<std::size_t>(row) * k;
       std::int64_t shared = 0;
-      for (std::size_t r = 0; r < k; ++r) {
-        const std::int32_t j = table.find(cls[r]);
-        if (j) shared += kUnits.by_rank[std::max<std::size_t>(static_cast<std::size_t>(j), r + 1)];
+      if (g.small_classes) {
+        for (std::size_t r = 0; r < k; ++r) shared += kShared.v[table.small[cls[r]]][r + 1];
+      } else {
+        for (std::size_t r = 0; r < k; ++r) shared += kShared.v[table.find(cls[r])][r + 1];
       }
-      if (2 * shared >= need) out.push_back(g.ids[static_cast<std::size_t>(row)]);
+      out[n] = g.ids[static_cast<std::size_t>(row)];
+      n += 2 * shared >= need ? 1 : 0;
     };
     ++sources;
     if (plan.scan_all) {
+      out.resize(n + g.ids.size());
       for (std::size_t row = 0; row < g.ids.size(); ++row) verify(static_cast<std::int32_t>(row));
+      out.resize(n);
       continue;
     }
     // Before reading a row, its signature bounds S: the pair of the list itself, plus
@@ -462,9 +508,7 @@ void InvertedRrfIndex::query(const Rrf& rrf, std::int64_t radius_units, std::vec
       // The list's own class has its bit in every row here: its 1/j is taken out once.
       const std::int64_t own = kUnits.by_rank[std::max(j, r)] - kUnits.by_rank[j];
       for (const Posting& e : p->second) {
-        std::int64_t bound = own;
-        for (std::uint64_t bits = e.signature & table.mask; bits; bits &= bits - 1) bound += table.weight[std::countr_zero(bits)];
-        if (2 * bound >= need) {
+        if (2 * (own + table.signature_weight(e.signature)) >= need) {
           const std::int32_t* cls = g.classes.data() + static_cast<std::size_t>(e.row) * k;
           __builtin_prefetch(cls);
           __builtin_prefetch(cls + k - 1);
@@ -472,7 +516,9 @@ void InvertedRrfIndex::query(const Rrf& rrf, std::int64_t radius_units, std::vec
         }
       }
     }
+    out.resize(n + marks.marked);  // room for every marked row
     marks.drain(verify);
+    out.resize(n);
   }
   for (const std::int32_t id : irregular_) {
     if (l1_units(states_[static_cast<std::size_t>(id)], rrf) <= radius_units) out.push_back(id);

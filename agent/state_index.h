@@ -142,6 +142,7 @@ class InvertedRrfIndex final : public StoredRrfs {
   struct Group {
     std::vector<std::int32_t> ids;  // state ids of the group, ascending
     std::vector<std::int32_t> classes;  // k per state: the class at rank 1, 2, ..., k
+    bool small_classes = true;          // every class in 0..63
     // (class, rank) -> the group's rows holding that class at that rank.
     std::unordered_map<std::uint64_t, std::vector<Posting>> postings;
   };
