@@ -1,5 +1,6 @@
 #include "agent/action_memory.h"
 
+#include <algorithm>
 #include <bit>
 #include <cmath>
 
@@ -32,6 +33,17 @@ bool ActionMemory::within(const NnqlState& s, std::int32_t id, double radius) co
     return std::popcount(codes_->state(id) ^ s.code) <= static_cast<int>(std::floor(radius + 1e-9));
   }
   return l1_units(rrfs_->state(id), s.rrf) <= rrf_radius_units(radius);
+}
+
+void ActionMemory::neighbours_from(const NnqlState& s, double radius, std::int32_t first,
+                                   std::vector<std::int32_t>& out) const {
+  if (kind_ == StateKind::Rrf) {
+    rrfs_->query_from(s.rrf, rrf_radius_units(radius), first, out);
+    return;
+  }
+  for (std::int32_t id = std::max(first, 0); id < static_cast<std::int32_t>(size()); ++id) {
+    if (within(s, id, radius)) out.push_back(id);
+  }
 }
 
 std::uint64_t state_hash(StateKind kind, const NnqlState& s) {

@@ -37,6 +37,9 @@ class ActionMemory {
   void neighbours(const NnqlState& s, double radius, std::vector<std::int32_t>& out) const;
   // Whether item `id` lies within `radius` of s, by the same rule as neighbours().
   bool within(const NnqlState& s, std::int32_t id, double radius) const;
+  // Appends the ids from `first` on within `radius` of s, ascending (the items appended
+  // since a neighbours() call; each tested in turn).
+  void neighbours_from(const NnqlState& s, double radius, std::int32_t first, std::vector<std::int32_t>& out) const;
   std::int32_t insert(const NnqlState& s, double q);
   // Whether a state identical to s is stored (distance 0): a hash lookup.
   bool contains(const NnqlState& s) const;

@@ -21,6 +21,7 @@ NeighbourCache::Key NeighbourCache::key_of(const NnqlState& s) const {
 void NeighbourCache::clear() {
   std::unordered_map<Key, std::vector<List>, KeyHash>().swap(lists_);  // frees the buckets too
   bytes_ = 0;
+  last_ = nullptr;
 }
 
 const std::vector<std::int32_t>& NeighbourCache::neighbours(const ActionMemory& m, int action, const NnqlState& s) {
@@ -30,13 +31,20 @@ const std::vector<std::int32_t>& NeighbourCache::neighbours(const ActionMemory& 
     return uncached_;
   }
   if (bytes_ > def_.budget_bytes) clear();
-  Key key = key_of(s);
-  auto it = lists_.find(key);
-  if (it == lists_.end()) {
-    bytes_ += sizeof(Key) + key.rrf.capacity() * sizeof(RrfEntry) + 4 * sizeof(void*);
-    it = lists_.emplace(std::move(key), std::vector<List>()).first;
+  // The actions of one step ask with one state: its lists are found once (no key built).
+  const bool same = last_ && (kind_ == StateKind::Code ? s.code == last_code_ : s.rrf.entries == last_rrf_);
+  if (!same) {
+    Key key = key_of(s);
+    auto it = lists_.find(key);
+    if (it == lists_.end()) {
+      bytes_ += sizeof(Key) + key.rrf.capacity() * sizeof(RrfEntry) + 4 * sizeof(void*);
+      it = lists_.emplace(std::move(key), std::vector<List>()).first;
+    }
+    last_ = &it->second;  // a node's value: stable while the map grows
+    last_code_ = s.code;
+    last_rrf_ = s.rrf.entries;
   }
-  std::vector<List>& per_action = it->second;
+  std::vector<List>& per_action = *last_;
   if (per_action.size() <= static_cast<std::size_t>(action)) {
     bytes_ += (static_cast<std::size_t>(action) + 1 - per_action.size()) * sizeof(List);
     per_action.resize(static_cast<std::size_t>(action) + 1);
@@ -51,9 +59,7 @@ const std::vector<std::int32_t>& NeighbourCache::neighbours(const ActionMemory& 
   } else {
     ++hits_;
     // Appended items have larger ids than every listed one: appending keeps the order.
-    for (std::size_t id = list.seen; id < size; ++id) {
-      if (m.within(s, static_cast<std::int32_t>(id), radius_)) list.ids.push_back(static_cast<std::int32_t>(id));
-    }
+    m.neighbours_from(s, radius_, static_cast<std::int32_t>(list.seen), list.ids);
   }
   list.seen = size;
   bytes_ += (list.ids.capacity() - before) * sizeof(std::int32_t);

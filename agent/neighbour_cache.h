@@ -64,6 +64,9 @@ class NeighbourCache {
   double radius_;
   NeighbourCacheDef def_;
   std::unordered_map<Key, std::vector<List>, KeyHash> lists_;
+  std::vector<List>* last_ = nullptr;  // the lists of the state asked last (in lists_)
+  std::uint64_t last_code_ = 0;
+  std::vector<RrfEntry> last_rrf_;
   std::size_t bytes_ = 0;
   long hits_ = 0, misses_ = 0;
   std::vector<std::int32_t> uncached_;

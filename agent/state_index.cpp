@@ -56,6 +56,13 @@ void StoredRrfs::scan(const Rrf& rrf, std::int64_t radius_units, std::vector<std
   }
 }
 
+void StoredRrfs::query_from(const Rrf& rrf, std::int64_t radius_units, std::int32_t first,
+                            std::vector<std::int32_t>& out) const {
+  for (auto i = static_cast<std::size_t>(std::max(first, 0)); i < states_.size(); ++i) {
+    if (l1_units(states_[i], rrf) <= radius_units) out.push_back(static_cast<std::int32_t>(i));
+  }
+}
+
 std::size_t StoredRrfs::stored_bytes() const {
   std::size_t b = states_.capacity() * sizeof(Rrf);
   for (const Rrf& r : states_) b += r.entries.capacity() * sizeof(RrfEntry);
@@ -372,6 +379,8 @@ struct QueryTable {
   }
 };
 
+thread_local QueryTable t_query;  // the last query's tables (kept while it repeats)
+
 // Per-thread marks of the rows that passed the bound, one bit per row: read back in
 // row order they come out deduplicated and ascending without a sort. Every word is
 // zero between queries (the reader clears what it reads).
@@ -422,17 +431,35 @@ constexpr SharedUnitTable kShared{};
 
 }  // namespace
 
+namespace {
+// S of row `row` of a group of size k against the query of `table`: one table load per
+// class (a group whose classes are all below 64 looks each one up directly).
+template <class Group>
+std::int64_t row_shared(const Group& g, std::size_t k, std::int32_t row, const QueryTable& table) {
+  const std::int32_t* cls = g.classes.data() + static_cast<std::size_t>(row) * k;
+  std::int64_t shared = 0;
+  if (g.small_classes) {
+    for (std::size_t r = 0; r < k; ++r) shared += kShared.v[table.small[cls[r]]][r + 1];
+  } else {
+    for (std::size_t r = 0; r < k; ++r) shared += kShared.v[table.find(cls[r])][r + 1];
+  }
+  return shared;
+}
+}  // namespace
+
 std::int32_t InvertedRrfIndex::add(const Rrf& rrf) {
   const std::int32_t id = store(rrf);
   const int k = ranks_one_to_k(rrf);
   if (k < 0) {
     irregular_.push_back(id);
+    where_.emplace_back(-1, 0);
     return id;
   }
   if (groups_.size() <= static_cast<std::size_t>(k)) groups_.resize(static_cast<std::size_t>(k) + 1);
   Group& g = groups_[static_cast<std::size_t>(k)];
   const auto row = static_cast<std::int32_t>(g.ids.size());
   g.ids.push_back(id);
+  where_.emplace_back(k, row);
   const std::size_t base = g.classes.size();
   g.classes.resize(base + static_cast<std::size_t>(k));
   std::uint64_t signature = 0;
@@ -453,7 +480,7 @@ void InvertedRrfIndex::query(const Rrf& rrf, std::int64_t radius_units, std::vec
     scan(rrf, radius_units, out);
     return;
   }
-  thread_local QueryTable table;
+  QueryTable& table = t_query;
   table.build(rrf);
   const std::int64_t mq = rrf_mass_units(rrf);
   thread_local std::map<PlanKey, RrfVisitPlan> plans;
@@ -471,26 +498,21 @@ void InvertedRrfIndex::query(const Rrf& rrf, std::int64_t radius_units, std::vec
     std::int64_t mk = 0;
     for (std::size_t r = 1; r <= k; ++r) mk += kUnits.by_rank[r];
     const std::int64_t need = mq + mk - radius_units;  // inside iff 2 S >= need
-    // Exact S of a row, written to `out` unconditionally and kept when inside (no
-    // branch on the outcome); a group whose classes are all below 64 looks each one up
-    // directly.
-    std::size_t n = out.size();
+    // Exact S of a row; its id is written to a scratch buffer unconditionally and kept
+    // when inside (no branch on the outcome), then the kept ones are appended to `out`
+    // (whose capacity thus follows its size: the neighbour cache keeps these lists).
+    thread_local std::vector<std::int32_t> found;
+    std::size_t n = 0;
     auto verify = [&](std::int32_t row) {
-      const std::int32_t* cls = g.classes.data() + static_cast<std::size_t>(row) * k;
-      std::int64_t shared = 0;
-      if (g.small_classes) {
-        for (std::size_t r = 0; r < k; ++r) shared += kShared.v[table.small[cls[r]]][r + 1];
-      } else {
-        for (std::size_t r = 0; r < k; ++r) shared += kShared.v[table.find(cls[r])][r + 1];
-      }
-      out[n] = g.ids[static_cast<std::size_t>(row)];
-      n += 2 * shared >= need ? 1 : 0;
+      found[n] = g.ids[static_cast<std::size_t>(row)];
+      n += 2 * row_shared(g, k, row, table) >= need ? 1 : 0;
     };
+    auto keep = [&] { out.insert(out.end(), found.begin(), found.begin() + static_cast<std::ptrdiff_t>(n)); };
     ++sources;
     if (plan.scan_all) {
-      out.resize(n + g.ids.size());
+      if (found.size() < g.ids.size()) found.resize(g.ids.size());
       for (std::size_t row = 0; row < g.ids.size(); ++row) verify(static_cast<std::int32_t>(row));
-      out.resize(n);
+      keep();
       continue;
     }
     // Before reading a row, its signature bounds S: the pair of the list itself, plus
@@ -516,9 +538,9 @@ void InvertedRrfIndex::query(const Rrf& rrf, std::int64_t radius_units, std::vec
         }
       }
     }
-    out.resize(n + marks.marked);  // room for every marked row
+    if (found.size() < marks.marked) found.resize(marks.marked);  // room for every marked row
     marks.drain(verify);
-    out.resize(n);
+    keep();
   }
   for (const std::int32_t id : irregular_) {
     if (l1_units(states_[static_cast<std::size_t>(id)], rrf) <= radius_units) out.push_back(id);
@@ -527,8 +549,34 @@ void InvertedRrfIndex::query(const Rrf& rrf, std::int64_t radius_units, std::vec
   if (sources > 1) std::sort(out.begin(), out.end());
 }
 
+void InvertedRrfIndex::query_from(const Rrf& rrf, std::int64_t radius_units, std::int32_t first,
+                                  std::vector<std::int32_t>& out) const {
+  const int kq = ranks_one_to_k(rrf);
+  if (kq < 0 || radius_units < 0) {
+    if (radius_units >= 0) StoredRrfs::query_from(rrf, radius_units, first, out);
+    return;
+  }
+  QueryTable& table = t_query;
+  table.build(rrf);
+  const std::int64_t mq = rrf_mass_units(rrf);
+  for (auto id = static_cast<std::size_t>(std::max(first, 0)); id < states_.size(); ++id) {
+    const auto [k, row] = where_[id];
+    bool inside;
+    if (k < 0) {
+      inside = l1_units(states_[id], rrf) <= radius_units;
+    } else {
+      std::int64_t mk = 0;
+      for (int r = 1; r <= k; ++r) mk += kUnits.by_rank[r];
+      inside = 2 * row_shared(groups_[static_cast<std::size_t>(k)], static_cast<std::size_t>(k), row, table) >=
+               mq + mk - radius_units;
+    }
+    if (inside) out.push_back(static_cast<std::int32_t>(id));
+  }
+}
+
 std::size_t InvertedRrfIndex::bytes() const {
-  std::size_t b = stored_bytes() + irregular_.capacity() * sizeof(std::int32_t) + groups_.capacity() * sizeof(Group);
+  std::size_t b = stored_bytes() + irregular_.capacity() * sizeof(std::int32_t) + groups_.capacity() * sizeof(Group) +
+                  where_.capacity() * sizeof(where_[0]);
   for (const Group& g : groups_) {
     b += (g.ids.capacity() + g.classes.capacity()) * sizeof(std::int32_t);
     b += g.postings.bucket_count() * sizeof(void*);

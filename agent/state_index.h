@@ -43,6 +43,10 @@ class RrfIndex {
   virtual std::int32_t add(const Rrf& rrf) = 0;
   // `radius_units`: the L1 radius times kRrfUnit.
   virtual void query(const Rrf& rrf, std::int64_t radius_units, std::vector<std::int32_t>& out) const = 0;
+  // Appends to `out` the ids from `first` on within the radius, ascending (each stored
+  // state tested in turn: for the few appended since a query).
+  virtual void query_from(const Rrf& rrf, std::int64_t radius_units, std::int32_t first,
+                          std::vector<std::int32_t>& out) const = 0;
   virtual std::size_t size() const = 0;
   virtual const Rrf& state(std::int32_t id) const = 0;
   virtual std::size_t bytes() const = 0;
@@ -63,6 +67,8 @@ class StoredCodes : public CodeIndex {
 
 class StoredRrfs : public RrfIndex {
  public:
+  void query_from(const Rrf& rrf, std::int64_t radius_units, std::int32_t first,
+                  std::vector<std::int32_t>& out) const override;  // by l1_units
   std::size_t size() const override { return states_.size(); }
   const Rrf& state(std::int32_t id) const override { return states_[static_cast<std::size_t>(id)]; }
 
@@ -132,6 +138,9 @@ class InvertedRrfIndex final : public StoredRrfs {
  public:
   std::int32_t add(const Rrf& rrf) override;
   void query(const Rrf& rrf, std::int64_t radius_units, std::vector<std::int32_t>& out) const override;
+  // From the rows of the groups (the query's table built once), not by l1_units.
+  void query_from(const Rrf& rrf, std::int64_t radius_units, std::int32_t first,
+                  std::vector<std::int32_t>& out) const override;
   std::size_t bytes() const override;
 
  private:
@@ -148,6 +157,7 @@ class InvertedRrfIndex final : public StoredRrfs {
   };
   std::vector<Group> groups_;            // index k (1..kMaxRrfRank); empty groups unused
   std::vector<std::int32_t> irregular_;  // ids of states that are not ranks 1..k
+  std::vector<std::pair<std::int32_t, std::int32_t>> where_;  // per id: (k, row), k = -1 irregular
 };
 
 // Total reciprocal-rank mass of an RRF, in units.

@@ -243,6 +243,13 @@ void check_adversarial(const std::vector<std::int32_t>& ids, std::uint64_t seed)
       inv.query(query, units, b);
       ASSERT_EQ(a, b) << "query " << q << " radius units " << units;
       total += static_cast<long>(a.size());
+      // The ids from `first` on, appended after what `out` holds.
+      const auto first = static_cast<std::int32_t>(rng.below(pool.size() + 2));
+      a.assign(1, -7);
+      b.assign(1, -7);
+      brute.query_from(query, units, first, a);
+      inv.query_from(query, units, first, b);
+      ASSERT_EQ(a, b) << "query_from " << first << ", query " << q << " radius units " << units;
     }
   }
   EXPECT_GT(total, 4000 * 14 / std::max(n, 14));
