@@ -6,7 +6,8 @@
 // 10,000 classes, each a base ranking (n/20 bases) with a few swaps among its first 12
 // places. Queries are drawn the same way, so a query has some tens of neighbours within
 // radius 2 at any n (a memory of distinct states does not hold hundreds of near copies
-// of one state; with a fixed number of bases the answers themselves grow with n).
+// of one state; with a fixed number of bases the answers themselves grow with n). The
+// 50-class runs draw the base rankings from 50 classes, as the scenarios' vpr.classes.
 #include <benchmark/benchmark.h>
 
 #include <algorithm>
@@ -44,11 +45,11 @@ std::vector<std::uint64_t> code_bases(Rng& rng, std::size_t n) {
   return bases;
 }
 
-// The index that fill(index, n) fills with n items, built once per (call site, n).
+// The index that fill(index, n) fills with n items, built once per (call site, n, classes).
 template <class Index, class Fill>
-Index& cached_index(std::size_t n, Fill fill) {
-  static std::map<std::size_t, std::unique_ptr<Index>> cache;
-  auto& slot = cache[n];
+Index& cached_index(std::size_t n, Fill fill, int classes = 0) {
+  static std::map<std::pair<std::size_t, int>, std::unique_ptr<Index>> cache;
+  auto& slot = cache[{n, classes}];
   if (!slot) {
     slot = std::make_unique<Index>();
     fill(*slot, n);
@@ -82,12 +83,15 @@ void BM_CodeQuery(benchmark::State& state) {
   state.counters["bytes_per_item"] = static_cast<double>(index.bytes()) / static_cast<double>(n);
 }
 
-std::vector<std::vector<std::int32_t>> rrf_bases(std::size_t n) {
+// n/20 base rankings (12 classes each) over `classes` classes: 10,000 (the paper's
+// codebook) or 50 (the scenarios' vpr.classes, where every item holds a fifth of the
+// classes and a query has hundreds of neighbours).
+std::vector<std::vector<std::int32_t>> rrf_bases(std::size_t n, int classes = 10000) {
   Rng rng(2);
   std::vector<std::vector<std::int32_t>> bases(n / 20);
   for (auto& b : bases) {
     while (b.size() < 12) {
-      const auto c = static_cast<std::int32_t>(rng.below(10000));
+      const auto c = static_cast<std::int32_t>(rng.below(static_cast<std::uint64_t>(classes)));
       if (std::find(b.begin(), b.end(), c) == b.end()) b.push_back(c);
     }
   }
@@ -95,12 +99,15 @@ std::vector<std::vector<std::int32_t>> rrf_bases(std::size_t n) {
 }
 
 template <class Index>
-Index& rrf_index(std::size_t n) {
-  return cached_index<Index>(n, [](Index& index, std::size_t size) {
-    const auto bases = rrf_bases(size);
-    Rng rng(3);
-    for (std::size_t i = 0; i < size; ++i) index.add(near_rrf(bases, rng));
-  });
+Index& rrf_index(std::size_t n, int classes = 10000) {
+  return cached_index<Index>(
+      n,
+      [classes](Index& index, std::size_t size) {
+        const auto bases = rrf_bases(size, classes);
+        Rng rng(3);
+        for (std::size_t i = 0; i < size; ++i) index.add(near_rrf(bases, rng));
+      },
+      classes);
 }
 
 template <class Index>
@@ -131,10 +138,11 @@ double thread_cpu_us() {
 
 void BM_RrfCompare(benchmark::State& state) {
   const auto n = static_cast<std::size_t>(state.range(0));
-  const auto& brute = rrf_index<BruteForceRrfIndex>(n);
-  const auto& lists = rrf_index<ClassListRrfIndex>(n);
-  const auto& inv = rrf_index<InvertedRrfIndex>(n);
-  const auto bases = rrf_bases(n);
+  const int classes = state.range(1) > 0 ? static_cast<int>(state.range(1)) : 10000;
+  const auto& brute = rrf_index<BruteForceRrfIndex>(n, classes);
+  const auto& lists = rrf_index<ClassListRrfIndex>(n, classes);
+  const auto& inv = rrf_index<InvertedRrfIndex>(n, classes);
+  const auto bases = rrf_bases(n, classes);
   Rng q(8);
   std::vector<Rrf> queries;
   for (int i = 0; i < 50; ++i) queries.push_back(near_rrf(bases, q));
@@ -163,6 +171,45 @@ void BM_RrfCompare(benchmark::State& state) {
   state.counters["x_vs_classlists"] = t_lists / t_inv;
   state.counters["bytes_item_classlists"] = static_cast<double>(lists.bytes()) / static_cast<double>(n);
   state.counters["bytes_item_rank_pairs"] = static_cast<double>(inv.bytes()) / static_cast<double>(n);
+  std::size_t found = 0;
+  for (const auto& v : c) found += v.size();
+  state.counters["neighbours"] = static_cast<double>(found) / static_cast<double>(queries.size());
+}
+
+// What the neighbour cache does on a repeat: test the last 256 items appended, by
+// l1_units on the stored states (RrfIndex's linear path, which the cache used before) and
+// from InvertedRrfIndex's rows against the query's table, on the same queries in the
+// same run; fails if the two disagree.
+void BM_RrfAppendedCompare(benchmark::State& state) {
+  const auto n = static_cast<std::size_t>(state.range(0));
+  const int classes = static_cast<int>(state.range(1));
+  const auto& brute = rrf_index<BruteForceRrfIndex>(n, classes);
+  const auto& inv = rrf_index<InvertedRrfIndex>(n, classes);
+  const auto bases = rrf_bases(n, classes);
+  Rng q(8);
+  std::vector<Rrf> queries;
+  for (int i = 0; i < 200; ++i) queries.push_back(near_rrf(bases, q));
+  const auto first = static_cast<std::int32_t>(n - std::min<std::size_t>(n, 256));
+  std::vector<std::vector<std::int32_t>> a(queries.size()), b(queries.size());
+  auto run = [&](const RrfIndex& index, std::vector<std::vector<std::int32_t>>& out) {
+    const double t0 = thread_cpu_us();
+    for (std::size_t i = 0; i < queries.size(); ++i) {
+      out[i].clear();
+      index.query_from(queries[i], 2 * kRrfUnit, first, out[i]);
+    }
+    return thread_cpu_us() - t0;
+  };
+  run(inv, b);  // warm-up
+  double t_l1 = 0, t_rows = 0;
+  for (auto _ : state) {
+    for (int rep = 0; rep < 10; ++rep) t_l1 += run(brute, a);
+    for (int rep = 0; rep < 10; ++rep) t_rows += run(inv, b);
+    if (a != b) state.SkipWithError("query_from paths disagree");
+  }
+  const double r = 10.0 * static_cast<double>(state.iterations()) * static_cast<double>(queries.size());
+  state.counters["l1_units_us"] = t_l1 / r;
+  state.counters["rows_us"] = t_rows / r;
+  state.counters["x_rows_vs_l1"] = t_l1 / t_rows;
 }
 
 }  // namespace
@@ -172,7 +219,11 @@ BENCHMARK(BM_CodeQuery<MultiIndexCodeIndex>)->Name("CodeRadius2/MultiIndexHash")
 BENCHMARK(BM_RrfQuery<BruteForceRrfIndex>)->Name("RrfL1le2/BruteForce")->Arg(100000)->Arg(1000000)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_RrfQuery<ClassListRrfIndex>)->Name("RrfL1le2/ClassLists")->Arg(100000)->Arg(1000000)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_RrfQuery<InvertedRrfIndex>)->Name("RrfL1le2/RankPairLists")->Arg(100000)->Arg(1000000)->Unit(benchmark::kMicrosecond);
-BENCHMARK(BM_RrfCompare)->Name("RrfL1le2/SameQueries")->Arg(10000)->Arg(100000)->Arg(1000000)->Iterations(1)->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_RrfCompare)->Name("RrfL1le2/SameQueries")->Args({10000, 0})->Args({100000, 0})->Args({1000000, 0})->Iterations(1)->Unit(benchmark::kMicrosecond);
+// 50 classes: one action memory at the end of paper-scale training (~3,000 items) and a
+// whole memory's distinct states (~55,000).
+BENCHMARK(BM_RrfCompare)->Name("RrfL1le2/SameQueries50Classes")->Args({3000, 50})->Args({55000, 50})->Iterations(1)->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_RrfAppendedCompare)->Name("RrfL1le2/Last256Appended50Classes")->Args({3000, 50})->Iterations(3)->Unit(benchmark::kMicrosecond);
 // Q-learning steps with the neighbour-list cache against asking the index every step, on
 // the same stream: 16 actions, states a random walk over codes with 14 bits in play
 // (Hamming rho = 2), so states recur as in training with coarse place classes.
