@@ -56,6 +56,13 @@ void StoredRrfs::scan(const Rrf& rrf, std::int64_t radius_units, std::vector<std
   }
 }
 
+void StoredRrfs::query_from(const Rrf& rrf, std::int64_t radius_units, std::int32_t first,
+                            std::vector<std::int32_t>& out) const {
+  for (auto i = static_cast<std::size_t>(std::max(first, 0)); i < states_.size(); ++i) {
+    if (l1_units(states_[i], rrf) <= radius_units) out.push_back(static_cast<std::int32_t>(i));
+  }
+}
+
 std::size_t StoredRrfs::stored_bytes() const {
   std::size_t b = states_.capacity() * sizeof(Rrf);
   for (const Rrf& r : states_) b += r.entries.capacity() * sizeof(RrfEntry);
@@ -296,43 +303,111 @@ int ranks_one_to_k(const Rrf& rrf) {
   return k;
 }
 
-// One of 32 bits for a class (a Fibonacci hash's top 5 bits).
-std::uint32_t class_bit(std::int32_t cls) { return 1u << ((static_cast<std::uint32_t>(cls) * 2654435761u) >> 27); }
+// One of 64 bits for a class: its id mod 64, so distinct classes below 64 (a scenario's
+// 50 place classes) never share a bit and the signature is the exact class set.
+int class_bit_index(std::int32_t cls) { return static_cast<int>(static_cast<std::uint32_t>(cls) & 63u); }
+std::uint64_t class_bit(std::int32_t cls) { return 1ULL << class_bit_index(cls); }
 
 std::uint64_t posting_key(std::int32_t cls, std::int32_t rank) {
   return (static_cast<std::uint64_t>(static_cast<std::uint32_t>(cls)) << 8) | static_cast<std::uint64_t>(rank);
 }
 
-// The query's classes by rank and a small open-addressing table class -> rank.
+// The query's classes by rank, its classes below 64 by direct lookup and the others in
+// a small open-addressing table class -> rank.
 struct QueryTable {
   static constexpr int kSlots = 128;  // > 2 x kMaxRrfRank: short probes
   std::int32_t cls[kSlots];
-  std::int32_t rank[kSlots];
+  std::int32_t rank[kSlots];           // 0: an empty slot
+  std::int8_t small[64];               // rank of class c < 64, or 0
+  bool any_large = false;              // a class >= 64 (or negative) is in the table
   std::int32_t by_rank[kMaxRrfRank + 1];
-  std::uint32_t mask = 0;              // the bits of the query's classes
-  std::int64_t weight[32];             // per bit: the sum of 1/j (units) of the query ranks j on it
+  std::uint64_t mask = 0;              // the bits of the query's classes
+  std::int64_t weight[64];             // per bit: the sum of 1/j (units) of the query ranks j on it
+  // The sum of weight[] over the set bits of byte b of a signature, by that byte's value,
+  // for the bytes with a query bit (`active`): a bound in a fixed number of loads.
+  std::int64_t byte_weight[8][256];
+  int active[8];
+  int n_active = 0;
+  std::vector<RrfEntry> built;  // the query of the tables (the 24 actions ask with one state)
   void build(const Rrf& q) {
-    std::fill(cls, cls + kSlots, -1);
-    std::fill(weight, weight + 32, 0);
+    if (n_active > 0 && q.entries == built) return;
+    built = q.entries;
+    std::fill(rank, rank + kSlots, 0);
+    std::fill(weight, weight + 64, 0);
+    std::fill(small, small + 64, 0);
     mask = 0;
+    any_large = false;
     for (const RrfEntry& e : q.entries) {
       by_rank[e.rank] = e.cls;
-      const std::uint32_t b = class_bit(e.cls);
-      mask |= b;
-      weight[std::countr_zero(b)] += kRrfUnit / e.rank;
+      mask |= class_bit(e.cls);
+      weight[class_bit_index(e.cls)] += kRrfUnit / e.rank;
+      if (static_cast<std::uint32_t>(e.cls) < 64) {
+        small[e.cls] = static_cast<std::int8_t>(e.rank);
+        continue;
+      }
+      any_large = true;
       std::uint32_t h = slot(e.cls);
-      while (cls[h] >= 0) h = (h + 1) & (kSlots - 1);
+      while (rank[h] != 0) h = (h + 1) & (kSlots - 1);
       cls[h] = e.cls;
       rank[h] = e.rank;
     }
+    n_active = 0;
+    for (int b = 0; b < 8; ++b) {
+      if (((mask >> (8 * b)) & 255u) == 0) continue;
+      active[n_active++] = b;
+      std::int64_t* t = byte_weight[b];
+      t[0] = 0;
+      for (unsigned x = 1; x < 256; ++x) t[x] = t[x & (x - 1)] + weight[8 * b + std::countr_zero(x)];
+    }
+    if (n_active == 0) built.clear();  // an empty query: nothing cached (n_active marks a build)
+  }
+  std::int64_t signature_weight(std::uint64_t signature) const {
+    std::int64_t w = 0;
+    for (int i = 0; i < n_active; ++i) w += byte_weight[active[i]][(signature >> (8 * active[i])) & 255u];
+    return w;
   }
   static std::uint32_t slot(std::int32_t c) {
     return (static_cast<std::uint32_t>(c) * 2654435761u) >> 25;  // top 7 bits
   }
   std::int32_t find(std::int32_t c) const {  // rank, or 0
+    if (static_cast<std::uint32_t>(c) < 64) return small[c];
+    if (!any_large) return 0;
     for (std::uint32_t h = slot(c);; h = (h + 1) & (kSlots - 1)) {
+      if (rank[h] == 0) return 0;  // an empty slot: any class value can be stored
       if (cls[h] == c) return rank[h];
-      if (cls[h] < 0) return 0;
+    }
+  }
+};
+
+thread_local QueryTable t_query;  // the last query's tables (kept while it repeats)
+
+// Per-thread marks of the rows that passed the bound, one bit per row: read back in
+// row order they come out deduplicated and ascending without a sort. Every word is
+// zero between queries (the reader clears what it reads).
+struct RowMarks {
+  std::vector<std::uint64_t> words;
+  std::size_t lo = 0, hi = 0;  // the words [lo, hi) may be non-zero
+  std::size_t marked = 0;      // mark() calls since begin(): at least the rows marked
+  void begin(std::size_t rows) {
+    if (words.size() < rows / 64 + 1) words.resize(rows / 64 + 1, 0);
+    lo = words.size();
+    hi = 0;
+    marked = 0;
+  }
+  void mark(std::int32_t row) {
+    ++marked;
+    const auto w = static_cast<std::size_t>(row) >> 6;
+    words[w] |= 1ULL << (static_cast<unsigned>(row) & 63u);
+    lo = std::min(lo, w);
+    hi = std::max(hi, w + 1);
+  }
+  template <class F>
+  void drain(F&& f) {  // f(row) for each marked row, ascending; clears the marks
+    for (std::size_t w = lo; w < hi; ++w) {
+      for (std::uint64_t bits = words[w]; bits; bits &= bits - 1) {
+        f(static_cast<std::int32_t>(w * 64 + static_cast<std::size_t>(std::countr_zero(bits))));
+      }
+      words[w] = 0;
     }
   }
 };
@@ -342,6 +417,34 @@ using PlanKey = std::tuple<int, int, std::int64_t>;
 // kRrfUnit / m without a 64-bit division per shared class (vpr/rrf.h).
 constexpr const auto& kUnits = detail::kRrfUnits;
 
+// min(1/j, 1/r) in units for query rank j and item rank r, 0 when j = 0 (the class is
+// not the query's): a shared class's part of S by one load, without a branch.
+struct SharedUnitTable {
+  std::int64_t v[kMaxRrfRank + 1][kMaxRrfRank + 1] = {};
+  constexpr SharedUnitTable() {
+    for (int j = 1; j <= kMaxRrfRank; ++j) {
+      for (int r = 1; r <= kMaxRrfRank; ++r) v[j][r] = kRrfUnit / std::max(j, r);
+    }
+  }
+};
+constexpr SharedUnitTable kShared{};
+
+}  // namespace
+
+namespace {
+// S of row `row` of a group of size k against the query of `table`: one table load per
+// class (a group whose classes are all below 64 looks each one up directly).
+template <class Group>
+std::int64_t row_shared(const Group& g, std::size_t k, std::int32_t row, const QueryTable& table) {
+  const std::int32_t* cls = g.classes.data() + static_cast<std::size_t>(row) * k;
+  std::int64_t shared = 0;
+  if (g.small_classes) {
+    for (std::size_t r = 0; r < k; ++r) shared += kShared.v[table.small[cls[r]]][r + 1];
+  } else {
+    for (std::size_t r = 0; r < k; ++r) shared += kShared.v[table.find(cls[r])][r + 1];
+  }
+  return shared;
+}
 }  // namespace
 
 std::int32_t InvertedRrfIndex::add(const Rrf& rrf) {
@@ -349,19 +452,22 @@ std::int32_t InvertedRrfIndex::add(const Rrf& rrf) {
   const int k = ranks_one_to_k(rrf);
   if (k < 0) {
     irregular_.push_back(id);
+    where_.emplace_back(-1, 0);
     return id;
   }
   if (groups_.size() <= static_cast<std::size_t>(k)) groups_.resize(static_cast<std::size_t>(k) + 1);
   Group& g = groups_[static_cast<std::size_t>(k)];
   const auto row = static_cast<std::int32_t>(g.ids.size());
   g.ids.push_back(id);
+  where_.emplace_back(k, row);
   const std::size_t base = g.classes.size();
   g.classes.resize(base + static_cast<std::size_t>(k));
-  std::uint32_t signature = 0;
+  std::uint64_t signature = 0;
   for (const RrfEntry& e : rrf.entries) signature |= class_bit(e.cls);
   for (const RrfEntry& e : rrf.entries) {
+    if (static_cast<std::uint32_t>(e.cls) >= 64) g.small_classes = false;
     g.classes[base + static_cast<std::size_t>(e.rank - 1)] = e.cls;
-    g.postings[posting_key(e.cls, e.rank)].emplace_back(row, signature);
+    g.postings[posting_key(e.cls, e.rank)].push_back({signature, row});
   }
   return id;
 }
@@ -374,10 +480,11 @@ void InvertedRrfIndex::query(const Rrf& rrf, std::int64_t radius_units, std::vec
     scan(rrf, radius_units, out);
     return;
   }
-  thread_local QueryTable table;
+  QueryTable& table = t_query;
   table.build(rrf);
   const std::int64_t mq = rrf_mass_units(rrf);
   thread_local std::map<PlanKey, RrfVisitPlan> plans;
+  int sources = irregular_.empty() ? 0 : 1;  // groups and irregular states that can add ids
   for (std::size_t k = 0; k < groups_.size(); ++k) {
     const Group& g = groups_[k];
     if (g.ids.empty()) continue;
@@ -391,54 +498,85 @@ void InvertedRrfIndex::query(const Rrf& rrf, std::int64_t radius_units, std::vec
     std::int64_t mk = 0;
     for (std::size_t r = 1; r <= k; ++r) mk += kUnits.by_rank[r];
     const std::int64_t need = mq + mk - radius_units;  // inside iff 2 S >= need
+    // Exact S of a row; its id is written to a scratch buffer unconditionally and kept
+    // when inside (no branch on the outcome), then the kept ones are appended to `out`
+    // (whose capacity thus follows its size: the neighbour cache keeps these lists).
+    thread_local std::vector<std::int32_t> found;
+    std::size_t n = 0;
     auto verify = [&](std::int32_t row) {
-      const std::int32_t* cls = g.classes.data() + static_cast<std::size_t>(row) * k;
-      std::int64_t shared = 0;
-      for (std::size_t r = 0; r < k; ++r) {
-        const std::int32_t j = table.find(cls[r]);
-        if (j) shared += kUnits.by_rank[std::max<std::size_t>(static_cast<std::size_t>(j), r + 1)];
-      }
-      if (2 * shared >= need) out.push_back(g.ids[static_cast<std::size_t>(row)]);
+      found[n] = g.ids[static_cast<std::size_t>(row)];
+      n += 2 * row_shared(g, k, row, table) >= need ? 1 : 0;
     };
+    auto keep = [&] { out.insert(out.end(), found.begin(), found.begin() + static_cast<std::ptrdiff_t>(n)); };
+    ++sources;
     if (plan.scan_all) {
+      if (found.size() < g.ids.size()) found.resize(g.ids.size());
       for (std::size_t row = 0; row < g.ids.size(); ++row) verify(static_cast<std::int32_t>(row));
+      keep();
       continue;
     }
     // Before reading a row, its signature bounds S: the pair of the list itself, plus
     // 1/j for every other query rank j whose class's bit the row has (a shared class
-    // always has its bit; min(1/j, 1/r) <= 1/j). Most rows that share only the list's
-    // class fail it. The rows that pass are collected and prefetched first, then
-    // deduplicated (a row in several lists) and verified, so their cache misses overlap.
-    thread_local std::vector<std::int32_t> passed;
-    passed.clear();
+    // always has its bit; min(1/j, 1/r) <= 1/j). With classes below 64 the signature is
+    // the row's class set, so only rows sharing enough of the query's best classes
+    // pass. The rows that pass are prefetched and marked (a row in several lists once),
+    // then verified in row order, so their cache misses overlap and the ids come out
+    // ascending.
+    thread_local RowMarks marks;
+    marks.begin(g.ids.size());
     for (const auto& [j, r] : plan.pairs) {
       const auto p = g.postings.find(posting_key(table.by_rank[j], r));
       if (p == g.postings.end()) continue;
       // The list's own class has its bit in every row here: its 1/j is taken out once.
       const std::int64_t own = kUnits.by_rank[std::max(j, r)] - kUnits.by_rank[j];
-      for (const auto& [row, signature] : p->second) {
-        std::int64_t bound = own;
-        for (std::uint32_t bits = signature & table.mask; bits; bits &= bits - 1) bound += table.weight[std::countr_zero(bits)];
-        if (2 * bound >= need) {
-          const std::int32_t* cls = g.classes.data() + static_cast<std::size_t>(row) * k;
+      for (const Posting& e : p->second) {
+        if (2 * (own + table.signature_weight(e.signature)) >= need) {
+          const std::int32_t* cls = g.classes.data() + static_cast<std::size_t>(e.row) * k;
           __builtin_prefetch(cls);
           __builtin_prefetch(cls + k - 1);
-          passed.push_back(row);
+          marks.mark(e.row);
         }
       }
     }
-    std::sort(passed.begin(), passed.end());
-    passed.erase(std::unique(passed.begin(), passed.end()), passed.end());
-    for (const std::int32_t row : passed) verify(row);
+    if (found.size() < marks.marked) found.resize(marks.marked);  // room for every marked row
+    marks.drain(verify);
+    keep();
   }
   for (const std::int32_t id : irregular_) {
     if (l1_units(states_[static_cast<std::size_t>(id)], rrf) <= radius_units) out.push_back(id);
   }
-  std::sort(out.begin(), out.end());
+  // Each group's ids come out ascending; several groups or irregular states interleave.
+  if (sources > 1) std::sort(out.begin(), out.end());
+}
+
+void InvertedRrfIndex::query_from(const Rrf& rrf, std::int64_t radius_units, std::int32_t first,
+                                  std::vector<std::int32_t>& out) const {
+  const int kq = ranks_one_to_k(rrf);
+  if (kq < 0 || radius_units < 0) {
+    if (radius_units >= 0) StoredRrfs::query_from(rrf, radius_units, first, out);
+    return;
+  }
+  QueryTable& table = t_query;
+  table.build(rrf);
+  const std::int64_t mq = rrf_mass_units(rrf);
+  for (auto id = static_cast<std::size_t>(std::max(first, 0)); id < states_.size(); ++id) {
+    const auto [k, row] = where_[id];
+    bool inside;
+    if (k < 0) {
+      inside = l1_units(states_[id], rrf) <= radius_units;
+    } else {
+      std::int64_t mk = 0;
+      for (int r = 1; r <= k; ++r) mk += kUnits.by_rank[r];
+      inside = 2 * row_shared(groups_[static_cast<std::size_t>(k)], static_cast<std::size_t>(k), row, table) >=
+               mq + mk - radius_units;
+    }
+    if (inside) out.push_back(static_cast<std::int32_t>(id));
+  }
 }
 
 std::size_t InvertedRrfIndex::bytes() const {
-  std::size_t b = stored_bytes() + irregular_.capacity() * sizeof(std::int32_t) + groups_.capacity() * sizeof(Group);
+  std::size_t b = stored_bytes() + irregular_.capacity() * sizeof(std::int32_t) + groups_.capacity() * sizeof(Group) +
+                  where_.capacity() * sizeof(where_[0]);
   for (const Group& g : groups_) {
     b += (g.ids.capacity() + g.classes.capacity()) * sizeof(std::int32_t);
     b += g.postings.bucket_count() * sizeof(void*);
