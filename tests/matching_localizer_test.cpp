@@ -324,10 +324,23 @@ TEST(Localizer, RansacWithAFloorStopsOnceAHypothesisOfThatSizeWouldHaveShown) {
     EXPECT_TRUE(h2.empty());
     const RansacDef& d = loc.matcher().def();
     const int bound = ransac_iterations(static_cast<double>(floor) / n, d.confidence);
-    ASSERT_GE(static_cast<double>(floor) / n, d.stop_score);
     EXPECT_EQ(high.iterations, std::min({high.local_pairs, d.max_iterations, bound}));
     EXPECT_LT(high.tests, plain.tests);
     EXPECT_EQ(r0.next_u64(), r2.next_u64());  // one draw either way
   }
   EXPECT_GE(cases, 10);
+  // A floor below the stop score (a drifting local map's best may explain less than half
+  // of it): still a bounded search, not max_iterations. 32 points that are no place of
+  // the map; a chance alignment reaches 8 inliers with negligible probability.
+  Rng g(100);
+  const std::vector<Vec2> nowhere = random_points(g, 32, {{0, 0}, {25, 25}});
+  RansacStats low;
+  Rng r(5);
+  const int weak = 8;
+  EXPECT_TRUE(loc.localize(nowhere, r, low, weak).empty());
+  const RansacDef& d = loc.matcher().def();
+  const int bound = ransac_iterations(weak / 32.0, d.confidence);
+  ASSERT_LT(weak / 32.0, d.stop_score);
+  ASSERT_LT(bound, std::min(low.local_pairs, d.max_iterations));
+  EXPECT_EQ(low.iterations, bound);
 }

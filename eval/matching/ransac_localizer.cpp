@@ -40,7 +40,13 @@ std::vector<PoseHypothesis> RansacLocalizer::localize(const std::vector<Vec2>& l
     std::swap(pairs[k], pairs[k + r.below(pairs.size() - k)]);
     search.try_pair(pairs[k].first, pairs[k].second);
     ++stats.iterations;
-    const double w = std::max(search.best_inliers(), floor) / n;
+    const int best = search.best_inliers();
+    if (best < floor) {
+      // Nothing reaches the floor yet: stop once a hypothesis that did would have shown.
+      if (stats.iterations >= ransac_iterations(floor / n, d.confidence)) break;
+      continue;
+    }
+    const double w = best / n;
     if (w >= d.stop_score && stats.iterations >= ransac_iterations(w, d.confidence)) break;
   }
   stats.hypotheses = search.hypotheses_tried();

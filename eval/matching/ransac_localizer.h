@@ -9,10 +9,12 @@
 // number from the caller's Rng.
 //
 // With a floor (the step localizer's rival bound, docs/LOCALIZATION.md "Rival bound") only
-// raw hypotheses with at least `floor` inliers are kept, and the adaptive stop asks the
-// question the caller has: with w = max(best, floor) / n, stop once the iterations reach
-// the bound for w, by which a hypothesis with w n inliers, if there is one, has had an
-// all-inlier sample with probability `confidence`. floor = 0 is the plain search.
+// raw hypotheses with at least `floor` inliers are kept, and while none is, the adaptive
+// stop asks the question the caller has: is there one? It stops once the iterations reach
+// the bound for w = floor / n, by which a hypothesis with that many inliers, if there is
+// one, has had an all-inlier sample with probability `confidence` (stop_score does not
+// apply: the caller wants nothing weaker). Once one is kept, the plain rule applies.
+// floor = 0 is the plain search.
 #pragma once
 
 #include <cstdint>
