@@ -35,7 +35,11 @@ struct OutputDef {
   // Resamples of the paired bootstrap behind comparisons.csv (docs/DESIGN.md,
   // "Statistics").
   int bootstrap_resamples = 10000;
-  // Throws InputError unless episodes is in [0, 1000] and bootstrap_resamples at least 1
+  // Comparisons also over the window `early`: the mean over steps 0..early_steps (the
+  // curves' rising phase; the "t = 0..30"); 0 (default): no such window.
+  int early_steps = 0;
+  // Throws InputError unless episodes is in [0, 1000], bootstrap_resamples at least 1 and
+  // early_steps at least 0
   // (the loader asks for [100, 10^6]). Baselines are checked against the methods by the
   // loader.
   void validate() const;

@@ -8,6 +8,7 @@
 #include "core/rng.h"
 #include "core/text.h"
 #include "eval/runner/experiment.h"
+#include "eval/runner/stages.h"
 
 using namespace amm;
 
@@ -111,10 +112,21 @@ TEST(Experiment, ModelHashIgnoresTestOnlySettings) {
   t.localization.ransac.inlier_radius = 0.3;
   t.domain_shift.test_environments = 7;
   t.nnql.unseen = NnqlUnseen::Q0;
+  t.output.early_steps = 30;
+  t.output.bootstrap_resamples = 500;
+  t.output.episodes = 3;
   EXPECT_EQ(model_hash(t, t.layouts[0], "lmd_rrt_axis"), h);
   t.nnql.gamma = 0.5;  // training does depend on this
   EXPECT_NE(model_hash(t, t.layouts[0], "lmd_rrt_axis"), h);
   EXPECT_NE(model_hash(s, s.layouts[0], "lmd_rrt_none"), h);
+  // A test stage depends on localization, not on the output settings.
+  const std::uint64_t st = runner_detail::stage_hash(s, s.layouts[0]);
+  Scenario o = s;
+  o.output.early_steps = 30;
+  o.output.baselines = {"random"};
+  EXPECT_EQ(runner_detail::stage_hash(o, o.layouts[0]), st);
+  o.localization.rival_bound = !o.localization.rival_bound;
+  EXPECT_NE(runner_detail::stage_hash(o, o.layouts[0]), st);
 }
 
 TEST(Experiment, InterruptedRunResumesToTheSameBytes) {
@@ -174,7 +186,7 @@ TEST(Experiment, QuickScenarioIsPinned) {
   for (const auto& e : std::filesystem::directory_iterator(out + "/models")) models += e.is_regular_file();
   EXPECT_EQ(models, 3u * 4u);  // three layouts, four learned methods
   EXPECT_EQ(fnv1a64(csv), 16735560058413196537ULL) << "quick curves hash changed";
-  EXPECT_EQ(fnv1a64(read_file(out + "/models/circular__lmd_rrt_axis_origin__seed1.ammmodel")), 152743632411273312ULL)
+  EXPECT_EQ(fnv1a64(read_file(out + "/models/circular__lmd_rrt_axis_origin__seed1.ammmodel")), 13619081008457278803ULL)
       << "quick model hash changed";
   std::filesystem::remove_all(dir);
 }
@@ -273,9 +285,11 @@ TEST(Replicates, CurvesAreMeansOverReplicatesWithTIntervals) {
 TEST(Replicates, ComparisonsArePairedDifferences) {
   Scenario s = replicated_scenario();
   s.output.baselines = {"forward"};
+  s.output.early_steps = 3;
   const ExperimentResult r = run_experiment(s, RunOptions{2, "", ""});
-  // random is a baseline of the other two; forward of the other two: 4 pairs x 2 x 2.
-  ASSERT_EQ(r.comparisons.size(), 16u);
+  // random is a baseline of the other two; forward of the other two: 4 pairs x 2 metrics x
+  // 3 windows (final, mean, early).
+  ASSERT_EQ(r.comparisons.size(), 24u);
   const std::string csv = comparisons_csv(r);
   EXPECT_EQ(csv.substr(0, csv.find('\n')), "layout,method,baseline,metric,window,diff,lo,hi");
   for (const Comparison& c : r.comparisons) {
@@ -291,10 +305,11 @@ TEST(Replicates, ComparisonsArePairedDifferences) {
         const auto value = [&](const EpisodeOutcome& o) {
           double v = 0;
           const std::size_t n = o.detected.size();
-          for (std::size_t t = (c.window == "final" ? n - 1 : 0); t < n; ++t) {
+          const std::size_t last = c.window == "early" ? 4 : n;  // steps 0..3
+          for (std::size_t t = (c.window == "final" ? n - 1 : 0); t < last; ++t) {
             v += c.metric == "detected" ? o.detected_pct(t) : 100.0 * o.localized[t];
           }
-          return c.window == "final" ? v : v / static_cast<double>(n);
+          return c.window == "final" ? v : v / static_cast<double>(last);
         };
         sum += value(a.episodes[e]) - value(b.episodes[e]);
       }

@@ -78,14 +78,17 @@ void interval_series(const std::vector<std::vector<double>>& per_seed, std::vect
   }
 }
 
-// An episode's value of a metric over a window (docs/DESIGN.md, "Statistics").
-double episode_value(const EpisodeOutcome& o, const std::string& metric, const std::string& window) {
+// An episode's value of a metric over a window (docs/DESIGN.md, "Statistics"): `final`
+// (t = T), `mean` (over 0..T) or `early` (over 0..min(early_steps, T)).
+double episode_value(const EpisodeOutcome& o, const std::string& metric, const std::string& window,
+                     int early_steps) {
   const std::size_t n = o.detected.size();
   const auto at = [&](std::size_t t) { return metric == "detected" ? o.detected_pct(t) : 100.0 * o.localized[t]; };
   if (window == "final") return at(n - 1);
+  const std::size_t last = window == "early" ? std::min(n, static_cast<std::size_t>(early_steps) + 1) : n;
   double sum = 0;
-  for (std::size_t t = 0; t < n; ++t) sum += at(t);
-  return sum / static_cast<double>(n);
+  for (std::size_t t = 0; t < last; ++t) sum += at(t);
+  return sum / static_cast<double>(last);
 }
 
 }  // namespace
@@ -133,7 +136,8 @@ void aggregate(const Scenario& s, ExperimentResult& r, int threads) {
       for (std::size_t m = 0; m < methods; ++m) {
         if (m == bi) continue;
         for (const char* metric : {"detected", "localization"}) {
-          for (const char* window : {"final", "mean"}) {
+          for (const char* window : {"final", "mean", "early"}) {
+            if (std::string(window) == "early" && s.output.early_steps <= 0) continue;
             Comparison c;
             c.layout = s.layouts[l].name;
             c.method = s.methods[m];
@@ -155,8 +159,8 @@ void aggregate(const Scenario& s, ExperimentResult& r, int threads) {
       const MethodRun& a = run_at(s, r, k, l, m);
       const MethodRun& z = run_at(s, r, k, l, b);
       for (std::size_t e = 0; e < a.episodes.size(); ++e) {
-        d[k].push_back(episode_value(a.episodes[e], c.metric, c.window) -
-                       episode_value(z.episodes[e], c.metric, c.window));
+        d[k].push_back(episode_value(a.episodes[e], c.metric, c.window, s.output.early_steps) -
+                       episode_value(z.episodes[e], c.metric, c.window, s.output.early_steps));
       }
     }
     if (d.front().empty()) return;

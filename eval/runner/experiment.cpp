@@ -88,12 +88,9 @@ std::uint64_t model_hash(const Scenario& s, const LayoutDef& layout, const std::
   r.methods = {method};
   r.domain_shift.test_environments = DomainShiftDef{}.test_environments;  // test-only
   r.nnql.unseen = NnqlDef{}.unseen;                                       // test-only
-  // The localization section is test-only: left out of the text, so a new localization
-  // key (or value) never makes a trained model stale.
-  std::string y = to_yaml(r);
-  const std::size_t from = y.find("\nlocalization:\n"), to = y.find("\nmethods:", from + 1);
-  if (from != std::string::npos && to != std::string::npos) y.erase(from, to - from);
-  return fnv1a64(y);
+  // The localization and output sections are test-only: left out of the text, so a new
+  // key (or value) there never makes a trained model stale.
+  return fnv1a64(yaml_without(r, {"localization", "output"}));
 }
 
 Scenario replicate_scenario(const Scenario& s, int k) {

@@ -1,5 +1,7 @@
 #include "eval/runner/stages.h"
 
+#include <string_view>
+
 #include "core/binary_io.h"
 #include "core/text.h"
 
@@ -14,8 +16,29 @@ Scenario reduced(const Scenario& s, const LayoutDef& layout) {
   return r;
 }
 
+std::string yaml_without(const Scenario& s, std::initializer_list<const char*> sections) {
+  const std::string y = to_yaml(s);
+  std::string out;
+  bool skipping = false;
+  for (std::size_t at = 0; at < y.size();) {
+    std::size_t end = y.find('\n', at);
+    end = end == std::string::npos ? y.size() : end + 1;
+    const std::string_view line(y.data() + at, end - at);
+    if (!line.empty() && line[0] != ' ' && line[0] != '#') {  // a top-level key
+      skipping = false;
+      for (const char* name : sections) {
+        const std::string key = std::string(name) + ":";
+        if (line.substr(0, key.size()) == key) skipping = true;
+      }
+    }
+    if (!skipping) out.append(line);
+    at = end;
+  }
+  return out;
+}
+
 std::uint64_t stage_hash(const Scenario& s, const LayoutDef& layout) {
-  return fnv1a64(to_yaml(reduced(s, layout)));
+  return fnv1a64(yaml_without(reduced(s, layout), {"output"}));
 }
 
 std::string stage_path(const RunOptions& o, const LayoutDef& layout, std::uint64_t seed) {

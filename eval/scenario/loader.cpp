@@ -33,6 +33,7 @@ WorldDef Scenario::world_def(const LayoutDef& layout) const { return episode_set
 void OutputDef::validate() const {
   check_closed(episodes, 0, 1000, "output.episodes");
   check_at_least(bootstrap_resamples, 1, "output.bootstrap_resamples");
+  check_at_least(early_steps, 0, "output.early_steps");
 }
 
 void LocalizationDef::validate() const {

@@ -184,6 +184,7 @@ const Fields<OutputDef>& output_fields() {
       {"dir", &OutputDef::dir},
       {"episodes", &OutputDef::episodes, Range::closed(0, 1000)},
       {"bootstrap_resamples", &OutputDef::bootstrap_resamples, Range::closed(100, 1000000)},
+      {"early_steps", &OutputDef::early_steps, Range::closed(0, 100000)},
   };
   return f;
 }
