@@ -330,7 +330,9 @@ TEST(StepLocalizer, RivalBoundNeverSkipsARealRival) {
       ++steps;
       rival_seen += g.tied || g.best_map == 1;
       ref_rival_seen += f.tied || f.best_map == 1;
-      if (g.tied) EXPECT_FALSE(g.localized);
+      if (g.tied) {
+        EXPECT_FALSE(g.localized);
+      }
     }
   }
   ASSERT_GT(steps, 40);
