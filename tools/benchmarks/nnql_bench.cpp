@@ -136,16 +136,21 @@ double thread_cpu_us() {
   return static_cast<double>(t.tv_sec) * 1e6 + static_cast<double>(t.tv_nsec) * 1e-3;
 }
 
+// `count` query states near the bases (the same fixed stream for every benchmark).
+std::vector<Rrf> near_queries(const std::vector<std::vector<std::int32_t>>& bases, int count) {
+  Rng q(8);
+  std::vector<Rrf> out;
+  for (int i = 0; i < count; ++i) out.push_back(near_rrf(bases, q));
+  return out;
+}
+
 void BM_RrfCompare(benchmark::State& state) {
   const auto n = static_cast<std::size_t>(state.range(0));
   const int classes = state.range(1) > 0 ? static_cast<int>(state.range(1)) : 10000;
   const auto& brute = rrf_index<BruteForceRrfIndex>(n, classes);
   const auto& lists = rrf_index<ClassListRrfIndex>(n, classes);
   const auto& inv = rrf_index<InvertedRrfIndex>(n, classes);
-  const auto bases = rrf_bases(n, classes);
-  Rng q(8);
-  std::vector<Rrf> queries;
-  for (int i = 0; i < 50; ++i) queries.push_back(near_rrf(bases, q));
+  const std::vector<Rrf> queries = near_queries(rrf_bases(n, classes), 50);
   std::vector<std::vector<std::int32_t>> a(queries.size()), b(queries.size()), c(queries.size());
   double t_brute = 0, t_lists = 0, t_inv = 0;
   auto run = [&](const RrfIndex& index, std::vector<std::vector<std::int32_t>>& out) {
@@ -185,10 +190,7 @@ void BM_RrfAppendedCompare(benchmark::State& state) {
   const int classes = static_cast<int>(state.range(1));
   const auto& brute = rrf_index<BruteForceRrfIndex>(n, classes);
   const auto& inv = rrf_index<InvertedRrfIndex>(n, classes);
-  const auto bases = rrf_bases(n, classes);
-  Rng q(8);
-  std::vector<Rrf> queries;
-  for (int i = 0; i < 200; ++i) queries.push_back(near_rrf(bases, q));
+  const std::vector<Rrf> queries = near_queries(rrf_bases(n, classes), 200);
   const auto first = static_cast<std::int32_t>(n - std::min<std::size_t>(n, 256));
   std::vector<std::vector<std::int32_t>> a(queries.size()), b(queries.size());
   auto run = [&](const RrfIndex& index, std::vector<std::vector<std::int32_t>>& out) {
