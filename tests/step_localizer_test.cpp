@@ -265,6 +265,19 @@ TEST(StepLocalizer, ScenarioKey) {
   EXPECT_NE(y.find("tracking: false"), std::string::npos) << y;
   EXPECT_FALSE(load_scenario_text(y, "back.yaml").localization.tracking);
   EXPECT_THROW(load_scenario_text("layouts: [road]\nlocalization: {tracking: 1}\n", "t.yaml"), ScenarioError);
+  // The rival bound's key, and the early comparison window's (output only).
+  EXPECT_TRUE(def.localization.rival_bound);
+  const Scenario r = load_scenario_text("layouts: [road]\nlocalization: {rival_bound: false}\n", "t.yaml");
+  EXPECT_FALSE(r.localization.rival_bound);
+  EXPECT_FALSE(load_scenario_text(to_yaml(r), "back.yaml").localization.rival_bound);
+  EXPECT_THROW(load_scenario_text("layouts: [road]\nlocalization: {rival_bound: yes please}\n", "t.yaml"), ScenarioError);
+  EXPECT_EQ(load_scenario_text("layouts: [road]\noutput: {early_steps: 30}\n", "t.yaml").output.early_steps, 30);
+  try {
+    load_scenario_text("layouts: [road]\noutput: {early_steps: -1}\n", "t.yaml");
+    ADD_FAILURE() << "early_steps -1 accepted";
+  } catch (const ScenarioError& e) {
+    EXPECT_NE(std::string(e.what()).find("early_steps"), std::string::npos) << e.what();
+  }
 }
 
 // The rival bound (docs/LOCALIZATION.md, "Rival bound"): a dummy map is looked at only for
