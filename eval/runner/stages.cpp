@@ -26,10 +26,7 @@ std::string yaml_without(const Scenario& s, std::initializer_list<const char*> s
     const std::string_view line(y.data() + at, end - at);
     if (!line.empty() && line[0] != ' ' && line[0] != '#') {  // a top-level key
       skipping = false;
-      for (const char* name : sections) {
-        const std::string key = std::string(name) + ":";
-        if (line.substr(0, key.size()) == key) skipping = true;
-      }
+      for (const char* name : sections) skipping = skipping || line.starts_with(std::string(name) + ":");
     }
     if (!skipping) out.append(line);
     at = end;
