@@ -79,3 +79,4 @@ methods: [random, lmd_rrt_none, lmd_rrt_axis, lmd_rrt_axis_origin, forward, gree
 output:
   dir: ""                # "" means out/<name>
   episodes: 1            # episode figures/videos per layout and method
+  early_steps: 30        # comparisons also over steps 0..30, the curves' rising phase
