@@ -20,8 +20,11 @@ const char* ics_mode_name(IcsMode m) {
   return "?";
 }
 
+const char* ics_sign_name(IcsSign s) { return s == IcsSign::SparseSide ? "sparse_side" : "heading"; }
+
 void IcsDef::validate() const {
   if (mode != IcsMode::None && mode != IcsMode::Axis && mode != IcsMode::AxisOrigin) fail_def("ics.mode", "is not a mode");
+  if (sign != IcsSign::Heading && sign != IcsSign::SparseSide) fail_def("ics.sign", "is not a sign");
   check_positive(axis_step_deg, 180, "ics.axis_step_deg");
   check_positive(bin_size, "ics.bin_size");
   check_at_least(origin_snap, 0, "ics.origin_snap");
@@ -419,9 +422,20 @@ Pose2 compute_ics(const LocalMap& map, const Pose2& robot, const IcsDef& def, Ax
   // Histogram bins are measured from the origin, so a snapped origin fixes them too.
   const double axis = find_axis(near, frame.p, def);
   if (axis >= 0) {
-    // Of axis and axis + 180, the one closer to the heading.
+    // Of axis and axis + 180, the one closer to the heading ...
     const double diff = wrap_angle(axis - robot.theta);
-    frame.theta = std::fabs(diff) <= M_PI / 2 ? wrap_angle(axis) : wrap_angle(axis + M_PI);
+    bool flip = std::fabs(diff) > M_PI / 2;
+    if (def.sign == IcsSign::SparseSide) {
+      // ... or the one toward which fewer landmarks lie (docs/DESIGN.md, "ICS sign").
+      const Vec2 d{std::cos(axis), std::sin(axis)};
+      long balance = 0;  // landmarks ahead along d minus those behind
+      for (const Landmark& l : map.landmarks()) {
+        const double along = (l.pos - frame.p).dot(d);
+        balance += along > 0 ? 1 : along < 0 ? -1 : 0;
+      }
+      if (balance != 0) flip = balance > 0;
+    }
+    frame.theta = flip ? wrap_angle(axis + M_PI) : wrap_angle(axis);
   }
   return frame;
 }

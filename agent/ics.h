@@ -15,8 +15,11 @@
 //   (3) refine_axis: when the exact principal direction lies within one step of the
 //   winner it is the axis (so the axis turns with the robot, not in 1-degree snaps).
 //   With (1) and (2) a line of poles gives its own angle (measured: 400 of 400 random
-//   lines within 1 degree; the plain rule missed 89). Of theta and theta + 180, the one whose +x is closer to the robot's heading
-//   (exactly 90 degrees apart: theta). Fewer than two landmarks: the robot's heading.
+//   lines within 1 degree; the plain rule missed 89). Of theta and theta + 180 (the sign):
+//   sign = heading: the one whose +x is closer to the robot's heading (exactly 90 degrees
+//   apart: theta); sign = sparse_side: the one toward which fewer landmarks of the whole
+//   local map lie (projection on the axis from the origin > 0), the heading rule on a tie
+//   (docs/DESIGN.md, "ICS sign"). Fewer than two landmarks in range: the robot's heading.
 // - origin: the robot's position, moved to the nearest landmark when that one is within
 //   origin_snap (Td).
 // - mode none: the robot's own frame; axis: ICS axis at the robot's position;
@@ -33,6 +36,10 @@ namespace amm {
 enum class IcsMode { None, Axis, AxisOrigin };
 const char* ics_mode_name(IcsMode m);  // "none", "axis", "axis+origin"
 
+// Which of the two directions of the axis is +x (see the promise above).
+enum class IcsSign { Heading, SparseSide };
+const char* ics_sign_name(IcsSign s);  // "heading", "sparse_side"
+
 struct IcsDef {
   IcsMode mode = IcsMode::AxisOrigin;
   double axis_step_deg = 1.0;
@@ -42,8 +49,9 @@ struct IcsDef {
   double entropy_tolerance = 0.1;  // nats: angles this close to the maximum are ties
   int bin_phases = 4;              // bin offsets the entropy is averaged over (1..16)
   bool refine_axis = true;         // sub-step refinement to the principal direction
+  IcsSign sign = IcsSign::Heading;  // +x: nearer the heading, or toward fewer landmarks
   // Throws InputError unless axis_step_deg in (0, 180], bin_size and range positive,
-  // origin_snap and entropy_tolerance at least 0 and bin_phases in [1, 16].
+  // origin_snap and entropy_tolerance at least 0, bin_phases in [1, 16] and sign a sign.
   void validate() const;
 };
 

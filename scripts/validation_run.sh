@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # One validation run of docs/EXPERIMENTS.md (round 2 setting): seeds 101-103, 1,000
 # training / 30 test environments, random, the proposed method and forward, detection only.
-#   scripts/validation_run.sh NAME LAYOUT [--set KEY=VALUE ...]   (LAYOUT: circular, road, rectangular)
+#   [AMM=path/to/amm] scripts/validation_run.sh NAME LAYOUT [--set KEY=VALUE ...]   (LAYOUT: circular, road, rectangular)
 # Writes out/validation/NAME and prints each method's detected % at the last step with its
 # 95 % t interval, then the proposed method's value per seed (at t = T: 100 unless a
 # --set changes episode.steps).
@@ -10,7 +10,7 @@ cd "$(dirname "$0")/.."
 name="$1"; layout="$2"; shift 2
 out="out/validation/$name"
 start=$(date +%s)
-build/amm run "scenarios/fig5_$layout.yaml" --out "$out" --no-figures --quiet \
+"${AMM:-build/amm}" run "scenarios/fig5_$layout.yaml" --out "$out" --no-figures --quiet \
   --set seed=101 --set seeds=3 \
   --set domain_shift.train_environments=1000 --set domain_shift.test_environments=30 \
   --set localization.local_radius=5 --set localization.dummy_maps=0 \

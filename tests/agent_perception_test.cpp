@@ -189,6 +189,40 @@ TEST(Ics, OriginSnapsWithinTd) {
   EXPECT_EQ(compute_ics(lm, {{0.6, 0.5}, 0.2}, def), (Pose2{{0.6, 0.5}, 0.2}));
 }
 
+// ics.sign: with `heading` +x is the axis direction nearer the heading; with
+// `sparse_side` it points where fewer landmarks of the whole local map lie, whatever the
+// heading, and falls back to the heading rule when both sides hold as many.
+TEST(Ics, SignFollowsTheHeadingOrTheSparseSide) {
+  PoleMap m;  // a road: poles at x = -29.5, ..., 29.5 on y = 0
+  for (int i = -30; i < 30; ++i) m.poles.push_back({static_cast<float>(i + 0.5), 0.0f});
+  const auto map_after = [&](std::initializer_list<double> xs) {
+    LocalMap lm;
+    for (double x : xs) lm.add_scan(scan_at(m, {{x, 2}, 0}), {{x, 2}, 0});
+    return lm;
+  };
+  const LocalMap behind = map_after({-20, -10, 0});  // landmarks from -29.5 to about 9.5
+  const LocalMap even = map_after({-5, 5});          // the same number on both sides of x = 0
+  IcsDef def;
+  def.mode = IcsMode::Axis;
+  const auto theta_deg = [&](const LocalMap& lm, double heading) {
+    return rad2deg(compute_ics(lm, {{0, 2}, heading}, def).theta);
+  };
+  for (double heading : {0.0, 0.3, M_PI, -2.0}) {
+    const double toward_heading = std::cos(heading) > 0 ? 0.0 : 180.0;
+    def.sign = IcsSign::Heading;
+    EXPECT_NEAR(std::fabs(theta_deg(behind, heading)), toward_heading, 0.1) << heading;
+    EXPECT_NEAR(std::fabs(theta_deg(even, heading)), toward_heading, 0.1) << heading;
+    def.sign = IcsSign::SparseSide;
+    EXPECT_NEAR(theta_deg(behind, heading), 0.0, 0.1) << heading;  // toward the unseen +x
+    EXPECT_NEAR(std::fabs(theta_deg(even, heading)), toward_heading, 0.1) << heading;  // a tie
+  }
+  def.sign = IcsSign::SparseSide;  // mirrored: the seen side is +x, so +x turns round
+  const LocalMap ahead = map_after({20, 10, 0});
+  EXPECT_NEAR(std::fabs(theta_deg(ahead, 0.0)), 180.0, 0.1);
+  EXPECT_STREQ(ics_sign_name(IcsSign::Heading), "heading");
+  EXPECT_STREQ(ics_sign_name(IcsSign::SparseSide), "sparse_side");
+}
+
 TEST(Ics, PlateauTieBreakIsTheMiddleOfTheLongestRun) {
   // Two points 3 m apart along x: every angle whose projection separates them into
   // different bins is maximal; the run is centred on the x-axis direction (0 deg) by

@@ -299,6 +299,38 @@ TEST_F(Cli, RenderWritesAFigureAndAVideo) {
   EXPECT_EQ(run("render " + scenario_ + " --episode test:1").code, 2);  // nothing to write
 }
 
+// --trace writes one row per step 0..T whose poses chain by their moves and whose new
+// poles add up to the detected count.
+TEST_F(Cli, RenderWritesATrace) {
+  const std::string trace = (dir_ / "ep.csv").string();
+  ASSERT_EQ(run("render " + scenario_ + " --episode test:1 --method forward --trace " + trace).code, 0) << last_stderr();
+  const std::string text = amm::read_file(trace);
+  const std::vector<std::string_view> lines = amm::split(text, '\n');
+  ASSERT_GE(lines.size(), 3u);
+  EXPECT_EQ(lines[0], "step,x,y,heading_deg,move_x,move_y,new_poles,detected,localized");
+  int rows = 0, total = 0;
+  double x = 0, y = 0;
+  for (std::size_t i = 1; i < lines.size(); ++i) {
+    if (lines[i].empty()) continue;
+    const std::vector<std::string_view> sv = amm::split(lines[i], ',');
+    const std::vector<std::string> f(sv.begin(), sv.end());
+    ASSERT_EQ(f.size(), 9u) << lines[i];
+    EXPECT_EQ(std::stoi(f[0]), rows);
+    const double px = std::stod(f[1]), py = std::stod(f[2]);
+    if (rows > 0) {
+      EXPECT_NEAR(px, x + std::stod(f[4]), 1e-5);
+      EXPECT_NEAR(py, y + std::stod(f[5]), 1e-5);
+    }
+    x = px;
+    y = py;
+    total += std::stoi(f[6]);
+    EXPECT_EQ(std::stoi(f[7]), total);
+    EXPECT_TRUE(f[8] == "0" || f[8] == "1") << lines[i];
+    ++rows;
+  }
+  EXPECT_EQ(rows, 21);  // tiny.yaml: episode.steps 20
+}
+
 // ------------------------------------------------------------------------------------
 // Hardening (docs/RELIABILITY.md): every input bounded, every output safe, every file
 // checked, Ctrl-C everywhere. One test per defect class.

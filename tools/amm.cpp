@@ -227,7 +227,7 @@ std::vector<int> parse_steps(const std::string& text) {
 }
 
 struct RenderArgs {
-  std::string episode = "test:0", method = "lmd_rrt_axis_origin", models, steps, png, video, size;
+  std::string episode = "test:0", method = "lmd_rrt_axis_origin", models, steps, png, video, size, trace;
   bool rays = false;
 };
 
@@ -237,11 +237,13 @@ int cmd_render(const std::string& scenario, const std::string& layout, const Ren
   const EnvRef ref = parse_env_ref(a.episode, s.domain_shift, "--episode");
   if (ref.kind != EnvRef::Test) throw UsageError("--episode: expected test:K, got '" + a.episode + "'");
   if (!find_method_spec(a.method)) throw UsageError("--method: unknown method '" + a.method + "'");
-  if (a.png.empty() && a.video.empty()) throw UsageError("nothing to write: give --png FILE and/or --video FILE");
+  if (a.png.empty() && a.video.empty() && a.trace.empty())
+    throw UsageError("nothing to write: give --png FILE, --video FILE and/or --trace FILE");
   check_models_dir(a.models);
   // Outputs are checked before the episode is replayed (which may train a model).
   if (!a.png.empty()) check_output_path(a.png, true);
   if (!a.video.empty()) check_output_path(a.video, false);
+  if (!a.trace.empty()) check_output_path(a.trace, true);
   EpisodeFigureDef fig;
   if (!a.steps.empty()) {
     fig.steps = parse_steps(a.steps);
@@ -265,6 +267,10 @@ int cmd_render(const std::string& scenario, const std::string& layout, const Ren
   }
   const EpisodeRecord record = record_test_episode(s, l, a.method, ref.index, RunOptions{c.threads, "", a.models});
   const EpisodeHistory& input = record.history;
+  if (!a.trace.empty()) {
+    write_file_atomic(a.trace, episode_trace_csv(record));
+    if (!c.quiet) std::fprintf(stderr, "wrote %s\n", a.trace.c_str());
+  }
   if (!a.png.empty()) {
     if (width > 0) {
       // The figure fits in WxH: square frames, `columns` per row.
@@ -365,7 +371,7 @@ int main(int argc, char** argv) {
   run->add_flag("--no-figures", no_figures, "Skip fig5.png and the episode figures and videos");
 
   RenderArgs render_args;
-  auto* render = app.add_subcommand("render", "Draw a test episode: a figure like Fig. 3 (PNG) and/or a video (MP4)");
+  auto* render = app.add_subcommand("render", "Draw a test episode: a figure like Fig. 3 (PNG), a video (MP4) and/or a trace (CSV)");
   render->add_option("scenario", scenario, "Scenario file")->required();
   render->add_option("--episode", render_args.episode, "test:K")->capture_default_str();
   render->add_option("--method", render_args.method, "Method")->capture_default_str();
@@ -376,6 +382,8 @@ int main(int argc, char** argv) {
   render->add_option("--video", render_args.video, "Episode video to write (MP4, or the fallback codec's file)");
   render->add_option("--size", render_args.size, "WxH: the figure fits in it; video frames are min(W,H) square");
   render->add_flag("--rays", render_args.rays, "Draw the rays of each frame's step");
+  render->add_option("--trace", render_args.trace,
+                     "Episode trace to write (CSV per step: pose, move, new poles, detected, localized)");
   add_common(render, common);
 
   std::string method, model_out;

@@ -21,4 +21,11 @@ struct EpisodeRecord {
   std::vector<std::uint8_t> localized;  // per step
 };
 
+// The record as CSV, one row per step 0..T (`amm render --trace`):
+// step,x,y,heading_deg,move_x,move_y,new_poles,detected,localized — the true pose (world
+// frame; heading in degrees, (-180, 180]), the move that led to it (world frame; 0 at step
+// 0), the poles hit for the first time at that step, the poles hit so far, and 1/0 for a
+// localized step (empty when the record has no localization for the step).
+std::string episode_trace_csv(const EpisodeRecord& record);
+
 }  // namespace amm

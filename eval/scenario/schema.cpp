@@ -100,6 +100,7 @@ const Fields<IcsDef>& ics_fields() {
       {"entropy_tolerance", &IcsDef::entropy_tolerance, Range::closed(0, 100)},
       {"bin_phases", &IcsDef::bin_phases, Range::closed(1, 16)},
       {"refine_axis", &IcsDef::refine_axis},
+      {"sign", choice(&IcsDef::sign, {IcsSign::Heading, IcsSign::SparseSide}, ics_sign_name)},
   };
   return f;
 }

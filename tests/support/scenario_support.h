@@ -102,6 +102,7 @@ inline void expect_same(const Scenario& a, const Scenario& b) {
   EXPECT_EQ(pa.ics.entropy_tolerance, pb.ics.entropy_tolerance);
   EXPECT_EQ(pa.ics.bin_phases, pb.ics.bin_phases);
   EXPECT_EQ(pa.ics.refine_axis, pb.ics.refine_axis);
+  EXPECT_EQ(pa.ics.sign, pb.ics.sign);
   EXPECT_EQ(pa.descriptor.grid, pb.descriptor.grid);
   EXPECT_EQ(pa.descriptor.cell, pb.descriptor.cell);
   EXPECT_EQ(pa.descriptor.projection_rows, pb.descriptor.projection_rows);
