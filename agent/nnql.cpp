@@ -25,7 +25,14 @@ NnqlPlanner::NnqlPlanner(std::string name, const NnqlDef& def, StateKind kind, i
   if (kind == StateKind::Rrf && !recognizer_) throw std::invalid_argument("NNQL on RRF states needs a place recognizer");
 }
 
-const char* nnql_unseen_name(NnqlUnseen u) { return u == NnqlUnseen::ActionMean ? "action_mean" : "q0"; }
+const char* nnql_unseen_name(NnqlUnseen u) {
+  switch (u) {
+    case NnqlUnseen::Q0: return "q0";
+    case NnqlUnseen::ActionMean: return "action_mean";
+    case NnqlUnseen::KnownFirst: return "known_first";
+  }
+  return "?";
+}
 
 std::unique_ptr<NnqlPlanner> NnqlPlanner::test_copy(NnqlUnseen unseen) const {
   auto copy = std::make_unique<NnqlPlanner>(*this);
@@ -33,7 +40,7 @@ std::unique_ptr<NnqlPlanner> NnqlPlanner::test_copy(NnqlUnseen unseen) const {
   copy->pending_ = false;
   copy->def_.unseen = unseen;
   copy->action_mean_.clear();
-  if (unseen == NnqlUnseen::ActionMean) {
+  if (unseen == NnqlUnseen::ActionMean || unseen == NnqlUnseen::KnownFirst) {
     for (int a = 0; a < memory_->actions(); ++a) {
       const std::vector<double>& q = memory_->action(a).q;
       double sum = 0;
@@ -59,11 +66,12 @@ NnqlState NnqlPlanner::state_of(std::uint64_t code) const {
   return s;
 }
 
-double NnqlPlanner::q_value(const NnqlState& s, int action) const {
+double NnqlPlanner::q_value(const NnqlState& s, int action, bool* seen) const {
   const ActionMemory& m = memory_->action(action);
   const std::vector<std::int32_t>& ids = neighbours_.neighbours(m, action, s);
+  if (seen) *seen = !ids.empty();
   if (ids.empty()) {
-    if (!training_ && def_.unseen == NnqlUnseen::ActionMean && !action_mean_.empty()) {
+    if (!training_ && def_.unseen != NnqlUnseen::Q0 && !action_mean_.empty()) {
       return action_mean_[static_cast<std::size_t>(action)];
     }
     return def_.q0;
@@ -107,9 +115,20 @@ int NnqlPlanner::choose(const PlanContext& ctx, Rng& rng) {
   // Q of every executable action: for the TD target of the pending step and the choice.
   double best = -std::numeric_limits<double>::infinity();
   top_.clear();
+  // known_first (test only): once an executable action has neighbours, actions without
+  // any are out of the running.
+  const bool known_first = !training_ && def_.unseen == NnqlUnseen::KnownFirst;
+  bool any_seen = false;
   for (std::size_t a = 0; a < exec.size(); ++a) {
     if (!exec[a]) continue;
-    const double q = q_value(s, static_cast<int>(a));
+    bool seen = false;
+    const double q = q_value(s, static_cast<int>(a), &seen);
+    if (known_first && seen != any_seen) {
+      if (!seen) continue;
+      any_seen = true;  // the first action with neighbours: start again among those
+      best = -std::numeric_limits<double>::infinity();
+      top_.clear();
+    }
     if (q > best) {
       best = q;
       top_.assign(1, static_cast<std::int32_t>(a));

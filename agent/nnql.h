@@ -26,9 +26,12 @@ namespace amm {
 
 // What a greedy (test) planner takes as Q(s, a) when engine a has no item within rho of
 // s (docs/DESIGN.md, "NNQL"): q0 (the paper's rule), or the mean q of every item of
-// engine a (the action's value regardless of state: a back-off to the marginal).
-enum class NnqlUnseen : std::uint32_t { Q0 = 0, ActionMean = 1 };
-const char* nnql_unseen_name(NnqlUnseen u);  // "q0", "action_mean"
+// engine a (the action's value regardless of state: a back-off to the marginal), or
+// known_first: an action without neighbours is chosen only when no executable action has
+// any (then by the action mean), so a value measured near s is never weighed against one
+// averaged over all states.
+enum class NnqlUnseen : std::uint32_t { Q0 = 0, ActionMean = 1, KnownFirst = 2 };
+const char* nnql_unseen_name(NnqlUnseen u);  // "q0", "action_mean", "known_first"
 
 struct NnqlDef {
   double alpha = 0.1;
@@ -66,8 +69,8 @@ class NnqlPlanner final : public Planner {
   void observe(int action, double reward) override;
   void end_episode() override;
 
-  // Q(s, a) for a state.
-  double q_value(const NnqlState& s, int action) const;
+  // Q(s, a) for a state; *seen (when given) says whether engine a has a neighbour of s.
+  double q_value(const NnqlState& s, int action, bool* seen = nullptr) const;
   NnqlState state_of(std::uint64_t code) const;
 
   QMemory& memory() { return *memory_; }

@@ -187,6 +187,48 @@ TEST(Nnql, UnseenActionsBackOffToTheActionMeanOnlyWhenAsked) {
   EXPECT_STREQ(nnql_unseen_name(NnqlUnseen::ActionMean), "action_mean");
 }
 
+// known_first: an action with neighbours of s beats every action without, however
+// high the latter's action mean; only when no executable action has neighbours do the
+// action means decide.
+TEST(Nnql, KnownFirstPrefersActionsWithNeighbours) {
+  NnqlDef def;
+  def.rho = 2;
+  def.q0 = 0.5;
+  NnqlPlanner trained("t", def, StateKind::Code, 3, nullptr);
+  const std::uint64_t query = 0x0123456789abcdefULL;
+  trained.memory().action(0).insert(trained.state_of(~query), 10.0);  // far: mean 11
+  trained.memory().action(0).insert(trained.state_of(~query ^ 0xff), 12.0);
+  trained.memory().action(1).insert(trained.state_of(query ^ 1), 7.0);  // a neighbour
+  PlanContext ctx;
+  ctx.step = 1;
+  ctx.code = query;
+  Rng rng(3);
+  std::vector<std::uint8_t> all{1, 1, 1};
+  ctx.executable = &all;
+  ctx.executable_count = 3;
+  EXPECT_EQ(trained.test_copy(NnqlUnseen::ActionMean)->choose(ctx, rng), 0);  // 11 > 7
+  const auto known = trained.test_copy(NnqlUnseen::KnownFirst);
+  EXPECT_EQ(known->choose(ctx, rng), 1);
+  bool seen = true;
+  EXPECT_EQ(known->q_value(trained.state_of(query), 0, &seen), 11.0);  // still the mean
+  EXPECT_FALSE(seen);
+  EXPECT_EQ(known->q_value(trained.state_of(query), 1, &seen), 7.0);
+  EXPECT_TRUE(seen);
+  // Without action 1, the means decide: action 0 (11) over the empty action 2 (q0).
+  std::vector<std::uint8_t> unseen_only{1, 0, 1};
+  ctx.executable = &unseen_only;
+  ctx.executable_count = 2;
+  EXPECT_EQ(known->choose(ctx, rng), 0);
+  // Order does not matter: a seen action listed last still wins.
+  NnqlPlanner last("t", def, StateKind::Code, 3, nullptr);
+  last.memory().action(0).insert(last.state_of(~query), 10.0);
+  last.memory().action(2).insert(last.state_of(query ^ 2), 1.0);
+  ctx.executable = &all;
+  ctx.executable_count = 3;
+  EXPECT_EQ(last.test_copy(NnqlUnseen::KnownFirst)->choose(ctx, rng), 2);
+  EXPECT_STREQ(nnql_unseen_name(NnqlUnseen::KnownFirst), "known_first");
+}
+
 // The neighbour-list cache changes no byte of training: the same choices, the same
 // memory and the same q values as asking the index every time. States are a random walk
 // over codes a few bits apart (Hamming rho = 2: many neighbours, many repeats).

@@ -143,7 +143,7 @@ const Fields<NnqlDef>& nnql_fields() {
       {"epsilon_offset", &NnqlDef::epsilon_offset, Range{0, 1e9, true, false}},
       {"epochs", &NnqlDef::epochs, Range::closed(1, 1000)},
       {"fast_index", &NnqlDef::fast_index},
-      {"unseen", choice(&NnqlDef::unseen, {NnqlUnseen::Q0, NnqlUnseen::ActionMean}, nnql_unseen_name)},
+      {"unseen", choice(&NnqlDef::unseen, {NnqlUnseen::Q0, NnqlUnseen::ActionMean, NnqlUnseen::KnownFirst}, nnql_unseen_name)},
   };
   return f;
 }
