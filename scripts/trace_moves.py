@@ -5,7 +5,7 @@
 
 Per method: episodes and mean final detections; moves by length (10, 14 = 10 x 10
 diagonal, 20, 22 = 20 x 10, 28 = 20 x 20 m); each move against the one before it:
-continue (cosine > 0.7), turn, reverse (cosine < -0.7); reversals per episode, the new
+continue (less than 30 degrees), turn, reverse (more than 150 degrees); reversals per episode, the new
 poles of the step before a reversal, and the steps from a reversal until a step detects
 3 or more new poles again; the steps that detect fewer than 3 new poles ("wasted"), by
 the kind of move that led to them, with (--road-ends) how many lie within 20 m of x = X0
@@ -17,6 +17,8 @@ import glob
 import math
 import os
 import sys
+
+COS30 = math.cos(math.radians(30))  # continue below 30 degrees, reverse above 150
 
 
 def analyse(files, ends):
@@ -36,7 +38,7 @@ def analyse(files, ends):
             lengths[round(length)] += 1
             if prev is not None:
                 c = (m[0] * prev[0] + m[1] * prev[1]) / (length * math.hypot(*prev))
-                kind = "continue" if c > 0.7 else "reverse" if c < -0.7 else "turn"
+                kind = "continue" if c > COS30 else "reverse" if c < -COS30 else "turn"
                 kinds[kind] += 1
                 if int(rows[t]["new_poles"]) < 3:
                     wasted[kind] += 1
@@ -72,7 +74,7 @@ def main(argv):
         n = sum(v for k, v in kinds.items() if k != "stay")
         print(f"{method}: {len(files)} episodes, mean final detected {sum(final) / len(final):.1f}")
         print("  moves by length (m):", ", ".join(f"{k}: {v}" for k, v in sorted(lengths.items())))
-        print("  against the previous move:", ", ".join(f"{k} {100 * kinds[k] / max(1, n):.1f} %"
+        print("  against the previous move:", ", ".join(f"{k} {kinds[k]} ({100 * kinds[k] / max(1, n):.1f} %)"
                                                       for k in ("continue", "turn", "reverse")),
               f"(stays {kinds['stay']})")
         if before_rev:
