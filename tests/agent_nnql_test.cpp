@@ -1,5 +1,7 @@
 #include <gtest/gtest.h>
 
+#include <algorithm>
+
 #include <cmath>
 
 #include "agent/nnql.h"
@@ -151,11 +153,26 @@ TEST(Nnql, BruteForceAndFastMemoriesTrainTheSame) {
   EXPECT_GT(fast.size(), 100u);
 }
 
-TEST(Nnql, UnseenActionsBackOffToTheActionMeanOnlyWhenAsked) {
+// Three actions on 64-bit code states, rho = 2 and q0 = 0.5, memories empty.
+NnqlPlanner three_action_planner() {
   NnqlDef def;
   def.rho = 2;
   def.q0 = 0.5;
-  NnqlPlanner trained("t", def, StateKind::Code, 3, nullptr);
+  return NnqlPlanner("t", def, StateKind::Code, 3, nullptr);
+}
+
+// A test decision at `code` among the actions `exec` marks.
+PlanContext decision_at(std::uint64_t code, const std::vector<std::uint8_t>& exec) {
+  PlanContext ctx;
+  ctx.step = 1;
+  ctx.executable = &exec;
+  ctx.executable_count = static_cast<int>(std::count(exec.begin(), exec.end(), 1));
+  ctx.code = code;
+  return ctx;
+}
+
+TEST(Nnql, UnseenActionsBackOffToTheActionMeanOnlyWhenAsked) {
+  NnqlPlanner trained = three_action_planner();
   // Action 0: items q = 1 and 3 far from the query; action 1: one item q = 7 near it;
   // action 2: empty.
   const std::uint64_t query = 0x0123456789abcdefULL;
@@ -173,12 +190,8 @@ TEST(Nnql, UnseenActionsBackOffToTheActionMeanOnlyWhenAsked) {
   EXPECT_EQ(backoff->q_value(s, 2), 0.5);  // an empty memory has no mean: q0
   // It chooses by those values: action 1 (7) over 0 (2) over 2 (0.5); without action 1,
   // action 0, where the paper's rule ties 0 and 2.
-  std::vector<std::uint8_t> exec{1, 0, 1};
-  PlanContext ctx;
-  ctx.step = 1;
-  ctx.executable = &exec;
-  ctx.executable_count = 2;
-  ctx.code = query;
+  const std::vector<std::uint8_t> exec{1, 0, 1};
+  PlanContext ctx = decision_at(query, exec);
   Rng rng(3);
   EXPECT_EQ(backoff->choose(ctx, rng), 0);
   // Training never uses the back-off (exploration keeps q0).
@@ -191,21 +204,14 @@ TEST(Nnql, UnseenActionsBackOffToTheActionMeanOnlyWhenAsked) {
 // high the latter's action mean; only when no executable action has neighbours do the
 // action means decide.
 TEST(Nnql, KnownFirstPrefersActionsWithNeighbours) {
-  NnqlDef def;
-  def.rho = 2;
-  def.q0 = 0.5;
-  NnqlPlanner trained("t", def, StateKind::Code, 3, nullptr);
+  NnqlPlanner trained = three_action_planner();
   const std::uint64_t query = 0x0123456789abcdefULL;
   trained.memory().action(0).insert(trained.state_of(~query), 10.0);  // far: mean 11
   trained.memory().action(0).insert(trained.state_of(~query ^ 0xff), 12.0);
   trained.memory().action(1).insert(trained.state_of(query ^ 1), 7.0);  // a neighbour
-  PlanContext ctx;
-  ctx.step = 1;
-  ctx.code = query;
+  const std::vector<std::uint8_t> all{1, 1, 1}, unseen_only{1, 0, 1};
+  PlanContext ctx = decision_at(query, all);
   Rng rng(3);
-  std::vector<std::uint8_t> all{1, 1, 1};
-  ctx.executable = &all;
-  ctx.executable_count = 3;
   EXPECT_EQ(trained.test_copy(NnqlUnseen::ActionMean)->choose(ctx, rng), 0);  // 11 > 7
   const auto known = trained.test_copy(NnqlUnseen::KnownFirst);
   EXPECT_EQ(known->choose(ctx, rng), 1);
@@ -215,16 +221,13 @@ TEST(Nnql, KnownFirstPrefersActionsWithNeighbours) {
   EXPECT_EQ(known->q_value(trained.state_of(query), 1, &seen), 7.0);
   EXPECT_TRUE(seen);
   // Without action 1, the means decide: action 0 (11) over the empty action 2 (q0).
-  std::vector<std::uint8_t> unseen_only{1, 0, 1};
-  ctx.executable = &unseen_only;
-  ctx.executable_count = 2;
+  ctx = decision_at(query, unseen_only);
   EXPECT_EQ(known->choose(ctx, rng), 0);
   // Order does not matter: a seen action listed last still wins.
-  NnqlPlanner last("t", def, StateKind::Code, 3, nullptr);
+  NnqlPlanner last = three_action_planner();
   last.memory().action(0).insert(last.state_of(~query), 10.0);
   last.memory().action(2).insert(last.state_of(query ^ 2), 1.0);
-  ctx.executable = &all;
-  ctx.executable_count = 3;
+  ctx = decision_at(query, all);
   EXPECT_EQ(last.test_copy(NnqlUnseen::KnownFirst)->choose(ctx, rng), 2);
   EXPECT_STREQ(nnql_unseen_name(NnqlUnseen::KnownFirst), "known_first");
 }
