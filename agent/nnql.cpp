@@ -16,7 +16,10 @@ void NnqlDef::validate() const {
   check_at_least(epsilon_slope, 0, "nnql.epsilon_slope");
   check_positive(epsilon_offset, "nnql.epsilon_offset");
   check_closed(epochs, 1, 1e9, "nnql.epochs");
+  if (target != NnqlTarget::Td && target != NnqlTarget::MonteCarlo) fail_def("nnql.target", "is not a target");
 }
+
+const char* nnql_target_name(NnqlTarget t) { return t == NnqlTarget::MonteCarlo ? "monte_carlo" : "td"; }
 
 NnqlPlanner::NnqlPlanner(std::string name, const NnqlDef& def, StateKind kind, int actions,
                          const PlaceRecognizer* recognizer, const RrfDef& rrf)
@@ -81,11 +84,14 @@ double NnqlPlanner::q_value(const NnqlState& s, int action, bool* seen) const {
   return sum / static_cast<double>(ids.size());
 }
 
-void NnqlPlanner::begin_episode() { pending_ = false; }
+void NnqlPlanner::begin_episode() {
+  pending_ = false;
+  episode_.clear();
+}
 
-void NnqlPlanner::update(double target) {
-  ActionMemory& m = memory_->action(a_);
-  const std::vector<std::int32_t>& ids = neighbours_.neighbours(m, a_, s_);
+void NnqlPlanner::update(const NnqlState& s, int action, double target) {
+  ActionMemory& m = memory_->action(action);
+  const std::vector<std::int32_t>& ids = neighbours_.neighbours(m, action, s);
   for (const std::int32_t id : ids) {
     double& q = m.q[static_cast<std::size_t>(id)];
     q += def_.alpha * (target - q);
@@ -95,16 +101,16 @@ void NnqlPlanner::update(double target) {
   if (def_.rho_insert >= def_.rho) {
     close = !ids.empty();
   } else if (def_.rho_insert == 0.0) {  // distance 0 is identity: a hash lookup
-    close = m.contains(s_);
+    close = m.contains(s);
   } else {
     for (const std::int32_t id : ids) {
-      if (m.within(s_, id, def_.rho_insert)) {
+      if (m.within(s, id, def_.rho_insert)) {
         close = true;
         break;
       }
     }
   }
-  if (!close) m.insert(s_, target);
+  if (!close) m.insert(s, target);
   ++updates_;
   pending_ = false;
 }
@@ -136,7 +142,7 @@ int NnqlPlanner::choose(const PlanContext& ctx, Rng& rng) {
       top_.push_back(static_cast<std::int32_t>(a));
     }
   }
-  if (training_ && pending_) update(r_ + def_.gamma * best);
+  if (training_ && pending_) update(s_, a_, r_ + def_.gamma * best);  // td only (see observe)
 
   int chosen;
   if (training_ && rng.bernoulli(epsilon_)) {
@@ -160,12 +166,27 @@ int NnqlPlanner::choose(const PlanContext& ctx, Rng& rng) {
 
 void NnqlPlanner::observe(int action, double reward) {
   if (!training_ || action != a_) return;
+  if (def_.target == NnqlTarget::MonteCarlo) {
+    episode_.push_back({s_, a_, reward});  // its target is known when the episode ends
+    return;
+  }
   r_ = reward;
   pending_ = true;
 }
 
 void NnqlPlanner::end_episode() {
-  if (training_ && pending_) update(r_);
+  if (!training_) return;
+  if (pending_) update(s_, a_, r_);
+  if (episode_.empty()) return;
+  // Monte Carlo: G_t = r_t + gamma * G_{t+1}, applied to the steps in order.
+  std::vector<double> returns(episode_.size());
+  double g = 0;
+  for (std::size_t t = episode_.size(); t-- > 0;) {
+    g = episode_[t].reward + def_.gamma * g;
+    returns[t] = g;
+  }
+  for (std::size_t t = 0; t < episode_.size(); ++t) update(episode_[t].s, episode_[t].action, returns[t]);
+  episode_.clear();
 }
 
 }  // namespace amm

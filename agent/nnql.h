@@ -33,6 +33,13 @@ namespace amm {
 enum class NnqlUnseen : std::uint32_t { Q0 = 0, ActionMean = 1, KnownFirst = 2 };
 const char* nnql_unseen_name(NnqlUnseen u);  // "q0", "action_mean", "known_first"
 
+// The target a training step moves Q(s, a) toward (docs/DESIGN.md, "NNQL"): `td`, the
+// paper's one-step target r + gamma * max Q(s', a'), applied at the next decision; or
+// `monte_carlo`, the discounted return the episode actually collected from s on,
+// applied to every step in order when the episode ends (no bootstrap from Q).
+enum class NnqlTarget : std::uint32_t { Td = 0, MonteCarlo = 1 };
+const char* nnql_target_name(NnqlTarget t);  // "td", "monte_carlo"
+
 struct NnqlDef {
   double alpha = 0.1;
   double gamma = 0.9;
@@ -44,9 +51,11 @@ struct NnqlDef {
   double epsilon_slope = 0.1;
   double epsilon_offset = 1.0;
   int epochs = 1;           // passes over the training environments
+  NnqlTarget target = NnqlTarget::Td;  // training only: not stored in model files
   bool fast_index = true;   // multi-index hash / inverted lists (false: brute force)
   // What the planner relies on: alpha, gamma in [0, 1]; radii in [0, 64]; q0 finite;
-  // epsilon_slope >= 0 and epsilon_offset > 0 (epsilon's divisor is never 0); epochs >= 1.
+  // epsilon_slope >= 0 and epsilon_offset > 0 (epsilon's divisor is never 0); epochs >= 1;
+  // target a target.
   void validate() const;
 };
 
@@ -84,7 +93,7 @@ class NnqlPlanner final : public Planner {
   const NeighbourCache& neighbour_cache() const { return neighbours_; }
 
  private:
-  void update(double target);
+  void update(const NnqlState& s, int action, double target);
 
   std::string name_;
   NnqlDef def_;
@@ -103,6 +112,13 @@ class NnqlPlanner final : public Planner {
   mutable NeighbourCache neighbours_;  // radius rho; exact (agent/neighbour_cache.h)
   std::vector<std::int32_t> top_;
   std::vector<double> action_mean_;  // per action, for unseen = action_mean (test copies)
+  // target = monte_carlo: the episode's steps so far, updated when it ends.
+  struct Step {
+    NnqlState s;
+    int action;
+    double reward;
+  };
+  std::vector<Step> episode_;
 };
 
 }  // namespace amm

@@ -5,6 +5,7 @@
 #include <cmath>
 
 #include "agent/nnql.h"
+#include "core/error.h"
 #include "core/rng.h"
 
 using namespace amm;
@@ -230,6 +231,42 @@ TEST(Nnql, KnownFirstPrefersActionsWithNeighbours) {
   ctx = decision_at(query, all);
   EXPECT_EQ(last.test_copy(NnqlUnseen::KnownFirst)->choose(ctx, rng), 2);
   EXPECT_STREQ(nnql_unseen_name(NnqlUnseen::KnownFirst), "known_first");
+}
+
+// nnql.target: with `td` each step's item holds r + gamma * max Q(s'); with
+// `monte_carlo` the discounted return from that step to the episode's end, written when
+// the episode ends. Three far-apart states, one executable action, rewards 1, 2, 4.
+TEST(Nnql, MonteCarloTargetIsTheDiscountedReturn) {
+  const auto train = [](NnqlTarget target) {
+    NnqlDef def;
+    def.rho = 2;
+    def.gamma = 0.5;
+    def.target = target;
+    NnqlPlanner p("t", def, StateKind::Code, 2, nullptr);
+    p.set_training(true, 1000000);  // epsilon ~ 0: greedy, and one action is executable
+    const std::vector<std::uint8_t> only0{1, 0};
+    const std::uint64_t codes[3] = {0, ~0ULL, 0x00000000ffffffffULL};
+    const double rewards[3] = {1, 2, 4};
+    Rng rng(1);
+    p.begin_episode();
+    for (int t = 0; t < 3; ++t) {
+      PlanContext ctx = decision_at(codes[t], only0);
+      EXPECT_EQ(p.choose(ctx, rng), 0);
+      p.observe(0, rewards[t]);
+      if (target == NnqlTarget::MonteCarlo) EXPECT_EQ(p.memory().action(0).q.size(), 0u);  // nothing before the end
+    }
+    p.end_episode();
+    return p.memory().action(0).q;
+  };
+  // td: every s' is new (Q = q0 = 0), so the items hold the rewards.
+  EXPECT_EQ(train(NnqlTarget::Td), (std::vector<double>{1, 2, 4}));
+  // monte_carlo: G2 = 4, G1 = 2 + 0.5 * 4, G0 = 1 + 0.5 * 4.
+  EXPECT_EQ(train(NnqlTarget::MonteCarlo), (std::vector<double>{3, 4, 4}));
+  EXPECT_STREQ(nnql_target_name(NnqlTarget::Td), "td");
+  EXPECT_STREQ(nnql_target_name(NnqlTarget::MonteCarlo), "monte_carlo");
+  NnqlDef bad;
+  bad.target = static_cast<NnqlTarget>(7);
+  EXPECT_THROW(bad.validate(), InputError);
 }
 
 // The neighbour-list cache changes no byte of training: the same choices, the same

@@ -142,6 +142,7 @@ const Fields<NnqlDef>& nnql_fields() {
       {"epsilon_slope", &NnqlDef::epsilon_slope, Range::closed(0, 1e9)},
       {"epsilon_offset", &NnqlDef::epsilon_offset, Range{0, 1e9, true, false}},
       {"epochs", &NnqlDef::epochs, Range::closed(1, 1000)},
+      {"target", choice(&NnqlDef::target, {NnqlTarget::Td, NnqlTarget::MonteCarlo}, nnql_target_name)},
       {"fast_index", &NnqlDef::fast_index},
       {"unseen", choice(&NnqlDef::unseen, {NnqlUnseen::Q0, NnqlUnseen::ActionMean, NnqlUnseen::KnownFirst}, nnql_unseen_name)},
   };

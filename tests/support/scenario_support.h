@@ -123,6 +123,8 @@ inline void expect_same(const Scenario& a, const Scenario& b) {
   EXPECT_EQ(a.nnql.epsilon_offset, b.nnql.epsilon_offset);
   EXPECT_EQ(a.nnql.epochs, b.nnql.epochs);
   EXPECT_EQ(a.nnql.fast_index, b.nnql.fast_index);
+  EXPECT_EQ(a.nnql.target, b.nnql.target);
+  EXPECT_EQ(a.nnql.unseen, b.nnql.unseen);
   const RansacDef &ra = a.localization.ransac, &rb = b.localization.ransac;
   EXPECT_EQ(a.localization.success_radius, b.localization.success_radius);
   EXPECT_EQ(a.localization.tracking, b.localization.tracking);
