@@ -112,7 +112,6 @@ void NnqlPlanner::update(const NnqlState& s, int action, double target) {
   }
   if (!close) m.insert(s, target);
   ++updates_;
-  pending_ = false;
 }
 
 int NnqlPlanner::choose(const PlanContext& ctx, Rng& rng) {
@@ -142,7 +141,10 @@ int NnqlPlanner::choose(const PlanContext& ctx, Rng& rng) {
       top_.push_back(static_cast<std::int32_t>(a));
     }
   }
-  if (training_ && pending_) update(s_, a_, r_ + def_.gamma * best);  // td only (see observe)
+  if (training_ && pending_) {  // td only (see observe)
+    update(s_, a_, r_ + def_.gamma * best);
+    pending_ = false;
+  }
 
   int chosen;
   if (training_ && rng.bernoulli(epsilon_)) {
@@ -176,16 +178,15 @@ void NnqlPlanner::observe(int action, double reward) {
 
 void NnqlPlanner::end_episode() {
   if (!training_) return;
-  if (pending_) update(s_, a_, r_);
-  if (episode_.empty()) return;
-  // Monte Carlo: G_t = r_t + gamma * G_{t+1}, applied to the steps in order.
-  std::vector<double> returns(episode_.size());
-  double g = 0;
-  for (std::size_t t = episode_.size(); t-- > 0;) {
-    g = episode_[t].reward + def_.gamma * g;
-    returns[t] = g;
+  if (pending_) {
+    update(s_, a_, r_);
+    pending_ = false;
   }
-  for (std::size_t t = 0; t < episode_.size(); ++t) update(episode_[t].s, episode_[t].action, returns[t]);
+  // Monte Carlo: each step's reward becomes its return G_t = r_t + gamma * G_{t+1}, then
+  // the steps are updated in order.
+  double g = 0;
+  for (auto it = episode_.rbegin(); it != episode_.rend(); ++it) it->reward = g = it->reward + def_.gamma * g;
+  for (const Step& step : episode_) update(step.s, step.action, step.reward);
   episode_.clear();
 }
 

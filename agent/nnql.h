@@ -116,7 +116,7 @@ class NnqlPlanner final : public Planner {
   struct Step {
     NnqlState s;
     int action;
-    double reward;
+    double reward;  // at the episode's end: the return from this step on
   };
   std::vector<Step> episode_;
 };

@@ -429,9 +429,16 @@ struct SharedUnitTable {
 };
 constexpr SharedUnitTable kShared{};
 
-}  // namespace
+// The mass of an item with ranks 1..k in units (the sum of 1/r), for k up to kMaxRrfRank:
+// the M_k of a group's inside test.
+struct RankMassTable {
+  std::int64_t v[kMaxRrfRank + 1] = {};
+  constexpr RankMassTable() {
+    for (int k = 1; k <= kMaxRrfRank; ++k) v[k] = v[k - 1] + kRrfUnit / k;
+  }
+};
+constexpr RankMassTable kRankMass{};
 
-namespace {
 // S of row `row` of a group of size k against the query of `table`: one table load per
 // class (a group whose classes are all below 64 looks each one up directly).
 template <class Group>
@@ -495,9 +502,7 @@ void InvertedRrfIndex::query(const Rrf& rrf, std::int64_t radius_units, std::vec
       it = plans.emplace(key, plan_rrf_visits(kq, static_cast<int>(k), radius_units)).first;
     }
     const RrfVisitPlan& plan = it->second;
-    std::int64_t mk = 0;
-    for (std::size_t r = 1; r <= k; ++r) mk += kUnits.by_rank[r];
-    const std::int64_t need = mq + mk - radius_units;  // inside iff 2 S >= need
+    const std::int64_t need = mq + kRankMass.v[k] - radius_units;  // inside iff 2 S >= need
     // Exact S of a row; its id is written to a scratch buffer unconditionally and kept
     // when inside (no branch on the outcome), then the kept ones are appended to `out`
     // (whose capacity thus follows its size: the neighbour cache keeps these lists).
@@ -565,10 +570,8 @@ void InvertedRrfIndex::query_from(const Rrf& rrf, std::int64_t radius_units, std
     if (k < 0) {
       inside = l1_units(states_[id], rrf) <= radius_units;
     } else {
-      std::int64_t mk = 0;
-      for (int r = 1; r <= k; ++r) mk += kUnits.by_rank[r];
       inside = 2 * row_shared(groups_[static_cast<std::size_t>(k)], static_cast<std::size_t>(k), row, table) >=
-               mq + mk - radius_units;
+               mq + kRankMass.v[k] - radius_units;
     }
     if (inside) out.push_back(static_cast<std::int32_t>(id));
   }

@@ -451,7 +451,9 @@ EpisodeRecord record_test_episode(const Scenario& s, const LayoutDef& layout, co
   record.history.poles = env.map.positions();
   const auto maps = candidate_localizers(s, envs, seed, k);
   std::vector<std::uint8_t> localized;
-  play_test_episode(s, layout, env, maps, *planner, method, seed, static_cast<std::size_t>(k), localized, &record);
+  record.steps =
+      play_test_episode(s, layout, env, maps, *planner, method, seed, static_cast<std::size_t>(k), localized, &record)
+          .steps;
   return record;
 }
 

@@ -16,26 +16,14 @@ namespace amm {
 namespace fs = std::filesystem;
 
 std::string episode_trace_csv(const EpisodeRecord& record) {
-  const EpisodeHistory& h = record.history;
   std::string out = "step,x,y,heading_deg,move_x,move_y,new_poles,detected,localized\n";
-  std::vector<std::uint8_t> seen(h.poles.size(), 0);
-  int detected = 0;
-  for (std::size_t t = 0; t < h.poses.size(); ++t) {
-    int fresh = 0;
-    if (t < h.detected.size()) {
-      for (const int id : h.detected[t]) {
-        if (id >= 0 && static_cast<std::size_t>(id) < seen.size() && !seen[static_cast<std::size_t>(id)]) {
-          seen[static_cast<std::size_t>(id)] = 1;
-          ++fresh;
-        }
-      }
-    }
-    detected += fresh;
-    const Pose2& p = h.poses[t];
-    const Vec2 move = t == 0 ? Vec2{0, 0} : p.p - h.poses[t - 1].p;
+  for (std::size_t t = 0; t < record.steps.size(); ++t) {
+    const EpisodeStep& step = record.steps[t];
+    const Pose2& p = step.pose;
+    const Vec2 move = t == 0 ? Vec2{0, 0} : p.p - record.steps[t - 1].pose.p;
     out += std::to_string(t) + ',' + format_fixed(p.p.x) + ',' + format_fixed(p.p.y) + ',' +
            format_fixed(rad2deg(wrap_angle(p.theta))) + ',' + format_fixed(move.x) + ',' + format_fixed(move.y) + ',' +
-           std::to_string(fresh) + ',' + std::to_string(detected) + ',' +
+           std::to_string(step.reward) + ',' + std::to_string(step.detected) + ',' +
            (t < record.localized.size() ? std::to_string(record.localized[t]) : std::string()) + '\n';
   }
   return out;
