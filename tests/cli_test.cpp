@@ -461,6 +461,7 @@ TEST_F(Hardening, SpecialFilesAreNotReplaced) {
   // The CLI refuses a FIFO as a figure before it replays anything, and a video over a
   // device (the encoder's temporary file would be renamed over it).
   EXPECT_EQ(run("render " + scenario_ + " --method random --png " + fifo.string()).code, 2);
+  EXPECT_EQ(run("render " + scenario_ + " --method random --trace " + fifo.string()).code, 2);
   EXPECT_TRUE(is_fifo_path(fifo));
   const fs::path vlink = dir_ / "v.mp4";
   fs::create_symlink("/dev/null", vlink);
@@ -659,7 +660,9 @@ TEST_F(Hardening, OutputsAndArgumentsAreCheckedBeforeWork) {
   for (const std::string& args : {"run " + slow + " --out " + file, "run " + slow + " --out " + file + "/sub",
                                   "train " + slow + " --method lmd_code --out " + (dir_ / "no/such/m").string(),
                                   "render " + slow + " --method lmd_code --png " + (dir_ / "no/x.png").string(),
-                                  "render " + slow + " --method lmd_code --video " + (dir_ / "no/x.mp4").string()}) {
+                                  "render " + slow + " --method lmd_code --video " + (dir_ / "no/x.mp4").string(),
+                                  "render " + slow + " --method lmd_code --trace " + (dir_ / "no/x.csv").string(),
+                                  "render " + slow + " --method lmd_code --trace " + dir_.string()}) {
     EXPECT_EQ(wait_exit(spawn(args), 60), 2) << args;
     expect_one_line(one_err(), args);
   }

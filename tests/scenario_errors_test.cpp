@@ -113,6 +113,15 @@ const BadCase kBadCases[] = {
      "'actions.translation_steps.1' repeats 'actions.translation_steps.0'"},
     {"layouts: [circular]\nactions: {rotations_deg: [90, -270]}\n", 2, "-270",
      "'actions.rotations_deg.1' repeats 'actions.rotations_deg.0'"},
+    // choices added in round 4 of docs/EXPERIMENTS.md
+    {"layouts: [road]\nics: {sign: sparse_sid}\n", 2, "sparse_sid",
+     "unknown value 'sparse_sid' for 'ics.sign'; did you mean 'sparse_side'?"},
+    {"layouts: [road]\nics:\n  sign: forward\n", 3, "forward",
+     "unknown value 'forward' for 'ics.sign'; valid values: heading, sparse_side"},
+    {"layouts: [road]\nnnql: {target: montecarlo}\n", 2, "montecarlo",
+     "unknown value 'montecarlo' for 'nnql.target'; did you mean 'monte_carlo'?"},
+    {"layouts: [road]\nnnql: {unseen: known}\n", 2, "known",
+     "unknown value 'known' for 'nnql.unseen'"},
     // names
     {"name: a b\nlayouts: [circular]\n", 1, "a b", "'name' must be 1 to 64 characters from [A-Za-z0-9_.-]"},
     {"name: ..\nlayouts: [circular]\n", 1, "..", "(not '.' or '..'), got '..'"},
