@@ -94,13 +94,13 @@ function(amm_module name)
   add_library(amm::${name} ALIAS amm_${name})
 endfunction()
 
-add_subdirectory(core)
-add_subdirectory(sim)
-add_subdirectory(vpr)
-add_subdirectory(agent)
-add_subdirectory(eval)
-add_subdirectory(render)
-add_subdirectory(tools)
+# One folder per pipeline stage, each its own library, listed from the ground floor up
+# (docs/DESIGN.md, "Modules": a folder includes only folders listed before it).
+foreach(module IN ITEMS core sim vpr perception episode learning matching config cluster
+                        experiment sweep render figures app bench)
+  add_subdirectory(${module})
+endforeach()
+add_subdirectory(cli)
 
 if(AMM_BUILD_TESTS)
   enable_testing()

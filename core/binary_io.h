@@ -4,7 +4,7 @@
 // ByteReader reads them back and throws FormatError("...truncated...") instead of
 // reading past the end, so a damaged file can never crash a loader; load_le() reads one
 // integer at an offset the caller has checked. fnv1a64() is the checksum of the
-// envelope that model files (agent/model.h) and place-classes files
+// envelope that model files (learning/model.h) and place-classes files
 // (vpr/place_classes.h) share:
 //   8-byte magic | u32 version | body | u64 FNV-1a 64 of every byte before it.
 // Each reader checks the envelope's parts in its own order, with its own messages.
@@ -20,7 +20,7 @@
 namespace amm {
 
 // Bytes that do not decode. A file's reader adds the file's name and throws its own
-// input error (agent/model.h); bytes between ranks that do not decode are our failure.
+// input error (learning/model.h); bytes between ranks that do not decode are our failure.
 struct FormatError : Error {
   using Error::Error;
 };

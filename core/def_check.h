@@ -4,7 +4,7 @@
 // when the value breaks the rule (NaN breaks every one) and does nothing otherwise. A
 // Def's validate() states what its consumer relies on (sizes it indexes by, divisors,
 // loop steps), so a Def built in code is refused as clearly as one read from a scenario
-// file; the scenario loader's ranges (eval/scenario/schema.cpp) are the user-facing,
+// file; the scenario loader's ranges (config/schema.cpp) are the user-facing,
 // often stricter, limits (docs/DESIGN.md, "Configuration").
 #pragma once
 

@@ -1,6 +1,6 @@
 // What one episode looked like, step by step, as plain data: what episode figures and
 // videos draw (render/episode_figure.h) and what the runner records of a test episode
-// (eval/runner/episode_record.h), one type for both.
+// (episode/episode_record.h), one type for both.
 //
 // Promise: plain values in the world frame, no ids beyond pole indices; every per-step
 // vector is indexed by step 0..T (T = poses.size() - 1) and may be shorter than the
@@ -15,7 +15,7 @@ namespace amm {
 
 // A robot pose hypothesis in the world frame with its score in [0, 1]. (A localizer's
 // PoseHypothesis is the local frame's origin in the map; the robot is
-// H.pose.compose(odometry): eval/runner/step_localizer.cpp converts, in one place.)
+// H.pose.compose(odometry): experiment/step_localizer.cpp converts, in one place.)
 struct ScoredPose {
   Pose2 pose;
   double score = 0;

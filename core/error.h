@@ -1,7 +1,7 @@
 // The one error hierarchy of amm.
 //
 // Promise: everything amm throws on purpose is an amm::Error. Its two kinds decide the
-// program's exit status (tools/amm.cpp): an InputError is bad usage or bad input (a file,
+// program's exit status (cli/amm.cpp): an InputError is bad usage or bad input (a file,
 // a path, a value; exit 2, the message alone), a Cancelled is the user's Ctrl-C (exit
 // 130), any other Error (and any other exception) is a failure of ours (exit 1). Each
 // module derives its own error from one of the two (ScenarioError, LayoutError,

@@ -5,9 +5,10 @@ find_package(Python3 COMPONENTS Interpreter Development.Module REQUIRED)
 find_package(pybind11 CONFIG REQUIRED)
 
 set(AMM_PY_DIR ${PROJECT_BINARY_DIR}/python/amm)
-# tools/cli_env.cpp: the command line's environment and scan helpers, shared with `amm`.
-pybind11_add_module(amm_python MODULE NO_EXTRAS amm_module.cpp ${PROJECT_SOURCE_DIR}/tools/cli_env.cpp)
-target_link_libraries(amm_python PRIVATE amm::render amm::eval)
+# Links the libraries only: app/ holds the environment, scan and localize helpers it
+# shares with the `amm` program.
+pybind11_add_module(amm_python MODULE NO_EXTRAS amm_module.cpp)
+target_link_libraries(amm_python PRIVATE amm::app amm::experiment amm::render)
 set_target_properties(amm_python PROPERTIES
   OUTPUT_NAME _amm
   LIBRARY_OUTPUT_DIRECTORY ${AMM_PY_DIR})

@@ -1,5 +1,5 @@
 // The Python extension amm._amm (docs/PYTHON.md): the library's tools as functions, and
-// the C++ half of amm.Env (EnvCore), which steps an agent/episode_runner.h Episode and
+// the C++ half of amm.Env (EnvCore), which steps an episode/episode_runner.h Episode and
 // hands observations to NumPy.
 //
 // Every call goes to the library; nothing here re-implements it. Errors of bad input
@@ -19,18 +19,18 @@
 #include <string>
 #include <vector>
 
-#include "agent/episode_runner.h"
-#include "agent/model.h"
+#include "episode/episode_runner.h"
+#include "learning/model.h"
 #include "core/atomic_file.h"
-#include "eval/runner/experiment.h"
-#include "eval/matching/localizer.h"
-#include "eval/matching/localizer_cli.h"
-#include "eval/method.h"
-#include "eval/scenario.h"
+#include "experiment/experiment.h"
+#include "matching/localizer.h"
+#include "app/localizer_cli.h"
+#include "config/method.h"
+#include "config/scenario.h"
 #include "render/canvas.h"
 #include "render/episode_figure.h"
 #include "sim/layout.h"
-#include "tools/cli_env.h"
+#include "app/cli_env.h"
 #include "vpr/error.h"
 #include "vpr/rrf.h"
 

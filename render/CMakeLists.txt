@@ -17,7 +17,7 @@ amm_module(render
   video.cpp)
 # render draws from its own plain input structs (render/episode_figure.h,
 # render/result_figure.h) and needs only core; the bridge from the runner's records to
-# them is tools/experiment_figures.cpp.
+# them is figures/experiment_figures.cpp.
 target_link_libraries(amm_render PUBLIC amm::core
   PRIVATE PkgConfig::OSMESA opencv_core opencv_imgproc opencv_imgcodecs opencv_videoio)
 target_include_directories(amm_render PRIVATE ${OpenCV_INCLUDE_DIRS})

@@ -1,5 +1,5 @@
 # The built-in quick scenario: `amm run` with no file runs this (compiled in from this
-# file by eval/CMakeLists.txt; keep it free of at-signs, which CMake would substitute).
+# file by config/CMakeLists.txt; keep it free of at-signs, which CMake would substitute).
 # It takes well under a minute: the paper's three layouts and every method, with fewer
 # environments and place classes than the paper (scenarios/fig5.yaml is the full scale).
 # Every key is documented in docs/SCENARIOS.md; keys not given keep their defaults.

@@ -1,5 +1,5 @@
 # vpr: place classes (k-means codebook), ranking, reciprocal-rank features (docs/VPR.md).
-# Knows only descriptors: nothing here includes sim/, agent/ or eval/.
+# Knows only descriptors: nothing here includes sim/ or anything above it.
 #
 # faiss comes from Debian's libfaiss-dev (a static library whose CMake config needs
 # OpenMP::OpenMP_CXX and links the system BLAS/LAPACK; with libopenblas0-pthread

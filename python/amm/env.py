@@ -1,7 +1,7 @@
 """amm.Env: one robot among poles as a Gymnasium-style environment (docs/PYTHON.md).
 
 All the work happens in C++ (amm._amm.EnvCore drives the library's stepping episode,
-agent/episode_runner.h); this class adds the Gymnasium interface around it.
+episode/episode_runner.h); this class adds the Gymnasium interface around it.
 """
 
 import numpy as np

@@ -3,6 +3,6 @@
 # Run them with scripts/fuzz.sh TARGET SECONDS; seed corpora are in tests/fuzz/corpus/.
 foreach(target scenario pole_csv model)
   add_executable(${target}_fuzz ${target}_fuzz.cpp)
-  target_link_libraries(${target}_fuzz PRIVATE amm::eval)
+  target_link_libraries(${target}_fuzz PRIVATE amm::app amm::config)
   target_link_options(${target}_fuzz PRIVATE -fsanitize=fuzzer)
 endforeach()

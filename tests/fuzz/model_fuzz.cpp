@@ -1,4 +1,4 @@
-// libFuzzer target for the model loader (agent/model.h deserialize_model()).
+// libFuzzer target for the model loader (learning/model.h deserialize_model()).
 //
 // Input: a model file. So that the fuzzer gets past the envelope, an input whose first
 // byte is odd is "sealed" first: its last 8 bytes are replaced by the right checksum
@@ -14,7 +14,7 @@
 #include <string>
 #include <vector>
 
-#include "agent/model.h"
+#include "learning/model.h"
 #include "core/binary_io.h"
 #include "tests/fuzz/fuzz_checks.h"
 

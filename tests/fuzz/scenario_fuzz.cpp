@@ -1,4 +1,4 @@
-// libFuzzer target for the scenario loader (eval/scenario.h).
+// libFuzzer target for the scenario loader (config/scenario.h).
 //
 // Input: scenario text, optionally followed by NUL-separated --set overrides. The loader
 // must either return a scenario or throw ScenarioError with a one-line message located
@@ -12,7 +12,7 @@
 #include <string>
 #include <vector>
 
-#include "eval/scenario.h"
+#include "config/scenario.h"
 #include "tests/fuzz/fuzz_checks.h"
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {

@@ -4,8 +4,8 @@
 #include <cstdint>
 #include <vector>
 
-#include "agent/episode.h"
-#include "agent/ics.h"
+#include "episode/episode.h"
+#include "perception/ics.h"
 #include "tests/support/scenes.h"
 
 namespace amm::test {

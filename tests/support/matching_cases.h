@@ -13,7 +13,7 @@
 
 #include "core/geometry.h"
 #include "core/rng.h"
-#include "eval/matching/localizer.h"
+#include "matching/localizer.h"
 
 namespace amm::test {
 

@@ -13,7 +13,7 @@
 #include <string>
 #include <vector>
 
-#include "eval/scenario.h"
+#include "config/scenario.h"
 
 namespace amm::test {
 

@@ -1,0 +1,495 @@
+// The `amm` command-line program: argument parsing and calls into the libraries below.
+#include <CLI/CLI.hpp>
+#include <unistd.h>
+
+#include <cstdio>
+#include <cerrno>
+#include <cstdlib>
+#include <cstring>
+#include <filesystem>
+#include <iostream>
+#include <memory>
+#include <optional>
+#include <new>
+
+#include "core/atomic_file.h"
+#include "core/cancel.h"
+#include "core/error.h"
+#include "core/progress.h"
+#include "core/text.h"
+#include "perception/perception.h"
+#include "experiment/experiment.h"
+#include "matching/localizer.h"
+#include "app/localizer_cli.h"
+#include "config/method.h"
+#include "sweep/sweep.h"
+#include "cluster/work_split.h"
+#include "figures/experiment_figures.h"
+#include "render/image.h"
+#include "render/video.h"
+#include "sim/layout.h"
+#include "sim/range_finder.h"
+#include "sim/world.h"
+#include "bench/bench.h"
+#include "app/cli_env.h"
+
+namespace {
+
+using namespace amm;
+namespace fs = std::filesystem;
+
+// "a, b, c" with `last` before the last name (", " or " or ").
+std::string name_list(const std::vector<std::string>& names, const char* last) {
+  std::string out;
+  for (std::size_t i = 0; i < names.size(); ++i) out += (i == 0 ? "" : i + 1 == names.size() ? last : ", ") + names[i];
+  return out;
+}
+
+// Output folders are checked before any work: an existing folder we may write into, or
+// a new path whose nearest existing ancestor is one.
+void check_out_dir(const std::string& dir, const std::string& flag) {
+  std::error_code ec;
+  const fs::path p = fs::absolute(fs::path(dir), ec);
+  if (ec) throw UsageError(flag + " " + dir + ": " + ec.message());
+  fs::path a = p;
+  while (!a.empty() && !fs::exists(a, ec)) {
+    if (a == a.parent_path()) break;
+    a = a.parent_path();
+  }
+  if (!fs::is_directory(a, ec)) throw UsageError(flag + " " + dir + ": " + a.string() + " is not a folder");
+  if (::access(a.c_str(), W_OK | X_OK) != 0)
+    throw UsageError(flag + " " + dir + ": cannot write in " + a.string() + ": " + std::strerror(errno));
+}
+
+// --models: an existing folder (a file or a missing folder is an error, not ignored).
+void check_models_dir(const std::string& dir) {
+  if (dir.empty()) return;
+  std::error_code ec;
+  if (!fs::exists(dir, ec)) throw UsageError("--models " + dir + ": no such folder");
+  if (!fs::is_directory(dir, ec)) throw UsageError("--models " + dir + ": not a folder");
+}
+
+struct Common {
+  std::vector<std::string> sets;
+  int threads = 0;
+  bool quiet = false;
+};
+
+void add_common(CLI::App* cmd, Common& c) {
+  cmd->add_option("--set", c.sets, "Override one scenario value, KEY.PATH=VALUE (repeatable)");
+}
+
+Scenario load(const std::string& path, const Common& c) {
+  return path.empty() ? builtin_scenario(c.sets) : load_scenario_file(path, c.sets);
+}
+
+int cmd_validate(const std::vector<std::string>& files, const Common& c) {
+  int status = 0;
+  for (const std::string& f : files) {
+    try {
+      load_scenario_file(f, c.sets);
+      std::cout << "ok " << f << "\n";
+    } catch (const ScenarioError& e) {
+      std::cerr << "amm: " << one_line(e.what()) << "\n";
+      status = 2;
+    }
+  }
+  return status;
+}
+
+int cmd_poles(const std::string& scenario, const std::string& env, const std::string& layout, const Common& c) {
+  const Scenario s = load(scenario, c);
+  const LayoutDef& l = pick_layout(s, layout);
+  const EnvRef ref = parse_env_ref(env, s.domain_shift);
+  const PoleMap map = resolve_env(make_environment_set(s, l), ref);
+  std::string out = "pole,x,y\n";
+  for (std::size_t i = 0; i < map.size(); ++i) {
+    out += std::to_string(i) + "," + format_fixed(map.poles[i].x) + "," + format_fixed(map.poles[i].y) + "\n";
+  }
+  std::cout << out;
+  return 0;
+}
+
+int cmd_scan(const std::string& scenario, const std::string& env, const std::string& pose_text,
+             const std::string& layout, const Common& c) {
+  const Scenario s = load(scenario, c);
+  const LayoutDef& l = pick_layout(s, layout);
+  const EnvRef ref = parse_env_ref(env, s.domain_shift);
+  const Pose2 pose = parse_pose(pose_text);
+  const Scan scan = scan_at(s, l, resolve_env(make_environment_set(s, l), ref), pose);
+  std::string out = "ray,angle_deg,range,hit_x,hit_y,pole\n";
+  for (int k = 0; k < scan.rays(); ++k) {
+    const Vec2 e = scan.end_point(k);
+    out += std::to_string(k) + "," + format_fixed(rad2deg(scan.angle(k))) + "," +
+           format_fixed(scan.range[static_cast<std::size_t>(k)]) + "," + format_fixed(e.x) + "," +
+           format_fixed(e.y) + "," + std::to_string(scan.pole[static_cast<std::size_t>(k)]) + "\n";
+  }
+  std::cout << out;
+  return 0;
+}
+
+IcsMode parse_ics_mode(const std::string& text) {
+  for (IcsMode m : {IcsMode::None, IcsMode::Axis, IcsMode::AxisOrigin}) {
+    if (text == ics_mode_name(m)) return m;
+  }
+  throw UsageError("--ics: expected none, axis or axis+origin, got '" + text + "'");
+}
+
+int cmd_describe(const std::string& scenario, const std::string& env, const std::string& pose_text,
+                 const std::string& layout, const std::string& ics, const Common& c) {
+  const Scenario s = load(scenario, c);
+  const LayoutDef& l = pick_layout(s, layout);
+  const EnvRef ref = parse_env_ref(env, s.domain_shift);
+  const Pose2 pose = parse_pose(pose_text);
+  const IcsMode mode = parse_ics_mode(ics);
+  const Scan scan = scan_at(s, l, resolve_env(make_environment_set(s, l), ref), pose);
+  // A fresh local map: the odometry frame is the pose itself.
+  Perception perception(s.episode_setup(l, mode).perception);
+  perception.update(scan, Pose2{});
+  const Pose2 frame = pose.compose(perception.frame());
+  double axis = std::fmod(rad2deg(frame.theta), 180.0);
+  if (axis < 0) axis += 180.0;
+  if (axis >= 180.0) axis -= 180.0;
+  char code[24];
+  std::snprintf(code, sizeof code, "0x%016llx", static_cast<unsigned long long>(perception.code()));
+  std::cout << "{\"origin\":[" << format_fixed(frame.p.x) << "," << format_fixed(frame.p.y)
+            << "],\"axis_deg\":" << format_fixed(axis) << ",\"landmarks\":" << perception.local_map().landmarks().size()
+            << ",\"code\":\"" << code << "\"}\n";
+  return 0;
+}
+
+// Under MPI rank 0 reads the scenario and the others get its resolved text, so only
+// rank 0 needs the file (docs/SCALING.md).
+Scenario load_shared(const std::string& path, const Common& c, Cluster& cluster) {
+  std::optional<Scenario> here;
+  const std::string text = checked_broadcast(cluster, [&] {
+    here = load(path, c);
+    return cluster.size() > 1 ? to_yaml(*here) : std::string();
+  });
+  return here ? std::move(*here) : load_scenario_text(text, "<scenario from rank 0>");
+}
+
+int cmd_run(const std::string& scenario, std::string out_dir, const std::string& models_dir, bool figures,
+            const Common& c, Cluster& cluster) {
+  const Scenario s = load_shared(scenario, c, cluster);
+  if (out_dir.empty()) out_dir = s.output.dir.empty() ? "out/" + s.name : s.output.dir;
+  // Rank 0 writes every output, so it alone checks the paths; a refusal there is
+  // raised on every rank (one message, no rank left waiting).
+  checked_broadcast(cluster, [&] {
+    check_out_dir(out_dir, "--out");
+    check_models_dir(models_dir);
+    return std::string();
+  });
+  RunOptions options{c.threads, out_dir, models_dir, &cluster};
+  const ExperimentResult r = run_experiment(s, options);
+  if (!cluster.root()) return 0;  // rank 0 writes every output
+  options.cluster = nullptr;
+  write_outputs(out_dir, s, r);
+  RunFigures fig;
+  if (figures) fig = write_run_figures(out_dir, s, r, options);
+  if (!c.quiet) {
+    std::fprintf(stderr,
+                 "wrote %s/{scenario.yaml,curves.csv,curves_by_seed.csv,comparisons.csv,summary.json%s} in %.2f s "
+                 "(%zu replicate%s)\n",
+                 out_dir.c_str(), figures ? ",fig5.png,episodes/" : "", r.total_seconds, r.seeds.size(),
+                 r.seeds.size() == 1 ? "" : "s");
+    for (const std::string& note : fig.notes) std::fprintf(stderr, "  note: %s\n", note.c_str());
+    std::fputs(results_table(r).c_str(), stderr);
+  }
+  return 0;
+}
+
+int cmd_sweep(const std::string& file, std::string out_dir, const Common& c, Cluster& cluster) {
+  // Rank 0 reads and checks the sweep and its scenarios; the others get them as bytes.
+  std::optional<Sweep> here;
+  const std::string bytes = checked_broadcast(cluster, [&] {
+    here = load_sweep_file(file, c.sets);
+    return cluster.size() > 1 ? encode_sweep(*here) : std::string();
+  });
+  const Sweep sweep = here ? std::move(*here) : decode_sweep(bytes);
+  if (out_dir.empty()) out_dir = "out/" + sweep.name;
+  const RunOptions options{c.threads, "", "", &cluster};
+  const std::vector<ExperimentResult> results = run_sweep(sweep, out_dir, options, !c.quiet);
+  if (!cluster.root()) return 0;
+  write_file_atomic(out_dir + "/sweep.csv", sweep_csv(sweep, results));
+  if (!c.quiet) std::fprintf(stderr, "wrote %s/sweep.csv (%zu points)\n", out_dir.c_str(), sweep.points.size());
+  return 0;
+}
+
+std::vector<int> parse_steps(const std::string& text) {
+  std::vector<int> steps;
+  for (auto part : split(text, ',')) {
+    const auto v = parse_int(part);
+    if (!v || *v < 0 || *v > 1000000) throw UsageError("--steps: expected step numbers like 1,4,6, got '" + text + "'");
+    steps.push_back(static_cast<int>(*v));
+  }
+  return steps;
+}
+
+struct RenderArgs {
+  std::string episode = "test:0", method = "lmd_rrt_axis_origin", models, steps, png, video, size, trace;
+  bool rays = false;
+};
+
+int cmd_render(const std::string& scenario, const std::string& layout, const RenderArgs& a, const Common& c) {
+  const Scenario s = load(scenario, c);
+  const LayoutDef& l = pick_layout(s, layout);
+  const EnvRef ref = parse_env_ref(a.episode, s.domain_shift, "--episode");
+  if (ref.kind != EnvRef::Test) throw UsageError("--episode: expected test:K, got '" + a.episode + "'");
+  if (!find_method_spec(a.method)) throw UsageError("--method: unknown method '" + a.method + "'");
+  if (a.png.empty() && a.video.empty() && a.trace.empty())
+    throw UsageError("nothing to write: give --png FILE, --video FILE and/or --trace FILE");
+  check_models_dir(a.models);
+  // Outputs are checked before the episode is replayed (which may train a model).
+  if (!a.png.empty()) check_output_path(a.png, true);
+  if (!a.video.empty()) check_output_path(a.video, false);
+  if (!a.trace.empty()) check_output_path(a.trace, true);
+  EpisodeFigureDef fig;
+  if (!a.steps.empty()) {
+    fig.steps = parse_steps(a.steps);
+    for (const int t : fig.steps) {
+      if (t > s.episode.steps)
+        throw UsageError("--steps: step " + std::to_string(t) + " is past the episode's last step (episode.steps = " +
+                         std::to_string(s.episode.steps) + ")");
+    }
+  }
+  fig.show_rays = a.rays;
+  int width = 0, height = 0;
+  if (!a.size.empty()) {
+    const auto parts = split(a.size, 'x');
+    const auto w = parts.size() == 2 ? parse_int(parts[0]) : std::nullopt;
+    const auto h = parts.size() == 2 ? parse_int(parts[1]) : std::nullopt;
+    if (!w || !h || *w < 64 || *h < 64 || *w > 8192 || *h > 8192) {
+      throw UsageError("--size: expected WxH in pixels (64..8192), got '" + a.size + "'");
+    }
+    width = static_cast<int>(*w);
+    height = static_cast<int>(*h);
+  }
+  const EpisodeRecord record = record_test_episode(s, l, a.method, ref.index, RunOptions{c.threads, "", a.models});
+  const EpisodeHistory& input = record.history;
+  if (!a.trace.empty()) {
+    write_file_atomic(a.trace, episode_trace_csv(record));
+    if (!c.quiet) std::fprintf(stderr, "wrote %s\n", a.trace.c_str());
+  }
+  if (!a.png.empty()) {
+    if (width > 0) {
+      // The figure fits in WxH: square frames, `columns` per row.
+      const int frames = static_cast<int>(episode_figure_steps(input, fig).size());
+      const int cols = std::max(1, std::min(fig.columns, frames));
+      const int rows = std::max(1, (frames + cols - 1) / cols);
+      fig.frame_size = std::max(64, std::min(width / cols, height / rows));
+    }
+    write_png(render_episode_figure(input, fig), a.png);
+    if (!c.quiet) std::fprintf(stderr, "wrote %s\n", a.png.c_str());
+  }
+  if (!a.video.empty()) {
+    VideoDef vd;
+    vd.frame.show_rays = a.rays;
+    if (width > 0) vd.frame_size = std::min(width, height);
+    const VideoResult v = write_episode_video(a.video, input, vd);
+    if (!c.quiet) {
+      std::fprintf(stderr, "wrote %s (%d frames, %dx%d, codec %s%s)\n", v.path.c_str(), v.frames, v.width, v.height,
+                   v.fourcc.c_str(), v.fallback ? ", a fallback" : "");
+    }
+  }
+  return 0;
+}
+
+int cmd_train(const std::string& scenario, const std::string& method, const std::string& out,
+              const std::string& layout, const Common& c) {
+  const Scenario s = load(scenario, c);
+  const LayoutDef& l = pick_layout(s, layout);
+  const MethodSpec* spec = find_method_spec(method);
+  if (!spec || !spec->learned) {
+    throw UsageError("--method: '" + method + "' is not a learned method (" +
+                     name_list(learned_method_names(), ", ") + ")");
+  }
+  check_output_path(out, true);  // before training, not after
+  const TrainedModelInfo info = train_and_save(s, l, method, out, RunOptions{c.threads, "", ""});
+  if (!c.quiet) {
+    std::fprintf(stderr, "wrote %s: %zu memory items, %zu bytes in memory, %ld training steps in %.2f s\n",
+                 out.c_str(), info.items, info.bytes, info.steps, info.seconds);
+  }
+  return 0;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  // OpenCV's and GStreamer's own messages are not ours to print (a user's setting wins).
+  ::setenv("OPENCV_LOG_LEVEL", "ERROR", 0);
+  ::setenv("OPENCV_VIDEOIO_PRIORITY_GSTREAMER", "0", 0);
+  ::setenv("OPENCV_FFMPEG_LOGLEVEL", "-8", 0);
+  install_interrupt_handler();  // first thing: Ctrl-C is 130 from here on
+  CLI::App app{"amm: active map-matching simulator and learning engine"};
+  app.set_version_flag("--version", std::string("amm ") + AMM_VERSION);
+  app.require_subcommand(1);
+  app.fallthrough();  // --threads and --quiet may also follow the subcommand
+  Common common;
+  app.add_option("--threads", common.threads, "Worker threads (0 = all cores); results do not depend on it")
+      ->check(CLI::Range(0, 1024));
+  app.add_flag("--quiet,-q", common.quiet, "No progress output");
+
+  std::vector<std::string> validate_files;
+  auto* validate = app.add_subcommand("validate", "Check scenario files; prints 'ok FILE' for each valid one");
+  validate->add_option("files", validate_files, "Scenario files")->required();
+  add_common(validate, common);
+
+  std::string scenario, env = "prototype", pose, layout, out_dir;
+  auto* poles = app.add_subcommand("poles", "Print an environment's poles as CSV (pole,x,y)");
+  poles->add_option("scenario", scenario, "Scenario file")->required();
+  poles->add_option("--env", env, "prototype, train:K, test:K or source:K")->capture_default_str();
+  poles->add_option("--layout", layout, "Layout name (default: the scenario's first)");
+  add_common(poles, common);
+
+  auto* scan = app.add_subcommand("scan", "One ORF scan as CSV (ray,angle_deg,range,hit_x,hit_y,pole)");
+  scan->add_option("scenario", scenario, "Scenario file")->required();
+  scan->add_option("--env", env, "prototype, train:K, test:K or source:K")->capture_default_str();
+  scan->add_option("--pose", pose, "X,Y,THETA_DEG in the world frame")->required();
+  scan->add_option("--layout", layout, "Layout name (default: the scenario's first)");
+  add_common(scan, common);
+
+  std::string ics = "axis+origin";
+  auto* describe = app.add_subcommand("describe", "ICS and local map descriptor of one scan at a pose, as JSON");
+  describe->add_option("scenario", scenario, "Scenario file")->required();
+  describe->add_option("--env", env, "prototype, train:K, test:K or source:K")->capture_default_str();
+  describe->add_option("--pose", pose, "X,Y,THETA_DEG in the world frame")->required();
+  describe->add_option("--ics", ics, "none, axis or axis+origin")->capture_default_str();
+  describe->add_option("--layout", layout, "Layout name (default: the scenario's first)");
+  add_common(describe, common);
+
+  auto* run = app.add_subcommand("run", "Run a whole experiment (default: the built-in quick scenario)");
+  run->add_option("scenario", scenario, "Scenario file");
+  run->add_option("--out", out_dir, "Output folder (default: output.dir, else out/<scenario name>)");
+  std::string models_dir;
+  run->add_option("--models", models_dir, "Reuse trained models from this folder (else OUT/models; trained when missing)");
+  add_common(run, common);
+  std::string seeds;
+  run->add_option("--seeds", seeds, "Replicates: replicate k uses seed + k (the same as --set seeds=N)");
+
+  bool no_figures = false;
+  run->add_flag("--no-figures", no_figures, "Skip fig5.png and the episode figures and videos");
+
+  RenderArgs render_args;
+  auto* render = app.add_subcommand("render", "Draw a test episode: a figure like Fig. 3 (PNG), a video (MP4) and/or a trace (CSV)");
+  render->add_option("scenario", scenario, "Scenario file")->required();
+  render->add_option("--episode", render_args.episode, "test:K")->capture_default_str();
+  render->add_option("--method", render_args.method, "Method")->capture_default_str();
+  render->add_option("--layout", layout, "Layout name (default: the scenario's first)");
+  render->add_option("--models", render_args.models, "Use trained models from this folder (trained when missing)");
+  render->add_option("--steps", render_args.steps, "Steps of the figure's frames, e.g. 1,4,6,9,19,26,28,29,31");
+  render->add_option("--png", render_args.png, "Episode figure to write");
+  render->add_option("--video", render_args.video, "Episode video to write (MP4, or the fallback codec's file)");
+  render->add_option("--size", render_args.size, "WxH: the figure fits in it; video frames are min(W,H) square");
+  render->add_flag("--rays", render_args.rays, "Draw the rays of each frame's step");
+  render->add_option("--trace", render_args.trace,
+                     "Episode trace to write (CSV per step: pose, move, new poles, detected, localized)");
+  add_common(render, common);
+
+  std::string method, model_out;
+  auto* train = app.add_subcommand("train", "Train one method's model on one layout and write the model file");
+  train->add_option("scenario", scenario, "Scenario file")->required();
+  train->add_option("--method", method, "Method: " + name_list(learned_method_names(), " or "))->required();
+  train->add_option("--out", model_out, "Model file to write")->required();
+  train->add_option("--layout", layout, "Layout name (default: the scenario's first)");
+  add_common(train, common);
+
+  std::string map_csv, local_csv;
+  int top_k = 10;
+  auto* localize = app.add_subcommand("localize", "Match local landmarks against a map: ranked pose hypotheses as CSV");
+  localize->add_option("--map", map_csv, "Map CSV (x,y per line; a header names the columns: x,y or pole,x,y)")->required();
+  localize->add_option("--local", local_csv, "Local landmarks CSV (as --map)")->required();
+  localize->add_option("--top", top_k, "Hypotheses to print")->check(CLI::Range(1, 1000))->capture_default_str();
+
+  std::string sweep_file, sweep_out, sweep_seeds;
+  auto* sweep = app.add_subcommand("sweep", "Run every point of a sweep file (a base scenario and --set overrides); writes sweep.csv");
+  sweep->add_option("sweep", sweep_file, "Sweep file (docs/SWEEPS.md)")->required();
+  sweep->add_option("--out", sweep_out, "Output folder (default: out/<sweep name>); point K runs in OUT/pointK");
+  sweep->add_option("--seeds", sweep_seeds, "Replicates of every point (the same as --set seeds=N)");
+  add_common(sweep, common);
+
+  BenchOptions bench_options;
+  auto* bench = app.add_subcommand("bench", "Measure the simulator against its baselines (same run)");
+  bench->add_option("--scans", bench_options.scans, "Scans per layout and implementation")
+      ->check(CLI::Range(1, 10000000));
+  bench->add_option("--episodes", bench_options.episodes, "Random-policy episodes")->check(CLI::Range(1, 1000000));
+  bench->add_option("--poles-csv", bench_options.pole_csv, "Also measure a real pole map (x,y CSV)");
+  bench->add_flag("--localization", bench_options.localization,
+                  "Instead: the step localizer's tracking against the full search on --episodes road test episodes");
+  bench->add_option("--noisy-episodes", bench_options.noisy_episodes,
+                    "--localization: also this many episodes with odometry noise")
+      ->check(CLI::Range(0, 1000000));
+
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::CallForHelp& e) {
+    return app.exit(e);
+  } catch (const CLI::CallForAllHelp& e) {
+    return app.exit(e);
+  } catch (const CLI::CallForVersion& e) {
+    return app.exit(e);
+  } catch (const CLI::ParseError& e) {
+    std::cerr << "amm: " << one_line(e.what()) << " (see amm --help)\n";
+    return 2;
+  }
+
+  // Commands that print their result only when it is complete stop at the first Ctrl-C.
+  set_interrupt_exits(*validate || *poles || *scan || *describe || *localize);
+  if (common.quiet) set_progress_mode(ProgressMode::Off);
+  // Under mpirun or srun the run and sweep commands split their work over the ranks.
+  std::unique_ptr<Cluster> cluster =
+      (*run || *sweep) ? make_cluster(argc, argv) : std::unique_ptr<Cluster>(std::make_unique<LocalCluster>());
+  if (!cluster->root()) set_progress_mode(ProgressMode::Off);  // rank 0 speaks for the run
+  // An error's kind is its exit status (core/error.h): bad usage or input 2 with the
+  // message alone, anything else (our failure) 1 with "error: ". The message is one
+  // line, escaped and cut (docs/RELIABILITY.md). A rank other than 0 that fails alone
+  // (not a failure the ranks settled together) ends them all.
+  const auto fail = [&](const std::exception& e, int status, bool ours) {
+    if (!cluster->root()) {
+      std::cerr << "amm: rank " << cluster->rank() << ": " << one_line(e.what()) << "\n";
+      cluster->abort(status);
+    }
+    std::cerr << "amm: " << (ours ? "error: " : "") << one_line(e.what()) << "\n";
+    return status;
+  };
+  try {
+    if (*validate) return cmd_validate(validate_files, common);
+    if (*poles) return cmd_poles(scenario, env, layout, common);
+    if (*scan) return cmd_scan(scenario, env, pose, layout, common);
+    if (*describe) return cmd_describe(scenario, env, pose, layout, ics, common);
+    if (*run) {
+      if (!seeds.empty()) common.sets.push_back("seeds=" + seeds);
+      return cmd_run(scenario, out_dir, models_dir, !no_figures, common, *cluster);
+    }
+    if (*sweep) {
+      if (!sweep_seeds.empty()) common.sets.push_back("seeds=" + sweep_seeds);
+      return cmd_sweep(sweep_file, sweep_out, common, *cluster);
+    }
+    if (*render) return cmd_render(scenario, layout, render_args, common);
+    if (*train) return cmd_train(scenario, method, model_out, layout, common);
+    if (*localize) return run_localize(map_csv, local_csv, top_k, std::cout);
+    if (*bench) {
+      bench_options.threads = common.threads;
+      return bench_options.localization ? run_localization_bench(bench_options) : run_bench(bench_options);
+    }
+  } catch (const Cancelled&) {
+    if (cluster->root()) std::cerr << "amm: interrupted; finished outputs were kept, nothing partial was written\n";
+    return 130;
+  } catch (const RankFailed& e) {
+    // Every rank stops together; rank 0 prints the failing rank's message.
+    if (cluster->root()) std::cerr << "amm: " << (e.input ? "" : "error: ") << e.what() << "\n";
+    return e.input ? 2 : 1;
+  } catch (const std::bad_alloc&) {
+    std::cerr << "amm: error: out of memory\n";
+    return 1;
+  } catch (const InputError& e) {
+    return fail(e, 2, false);
+  } catch (const fs::filesystem_error& e) {  // a path the user gave
+    return fail(e, 2, false);
+  } catch (const RenderError& e) {  // says what could not be drawn or encoded
+    return fail(e, 1, false);
+  } catch (const std::exception& e) {
+    return fail(e, 1, true);
+  }
+  return 2;
+}

@@ -1,0 +1,83 @@
+#include "config/method.h"
+
+#include <stdexcept>
+
+#include "episode/reference_planners.h"
+#include "episode/action_set.h"
+#include "core/error.h"
+#include "config/scenario.h"
+
+namespace amm {
+
+const std::vector<MethodSpec>& method_specs() {
+  static const std::vector<MethodSpec> specs{
+      {"random", "RANDOM", false, StateKind::Rrf, IcsMode::None, PlannerKind::Random, false},
+      {"lmd_rrt_none", "LMD+RRT w/o adjust", true, StateKind::Rrf, IcsMode::None, PlannerKind::Nnql, false},
+      {"lmd_rrt_axis", "LMD+RRT w/ adjust axis", true, StateKind::Rrf, IcsMode::Axis, PlannerKind::Nnql, false},
+      {"lmd_rrt_axis_origin", "LMD+RRT w/ adjust axis+origin", true, StateKind::Rrf, IcsMode::AxisOrigin,
+       PlannerKind::Nnql, false},
+      {"lmd_code", "LMD code (no VPR)", true, StateKind::Code, IcsMode::AxisOrigin, PlannerKind::Nnql, false},
+      // Reference policies share the proposed method's action frame (the ICS with axis
+      // and origin), so they bound what a planner with its action set can reach.
+      {"forward", "FORWARD (reference)", false, StateKind::Rrf, IcsMode::AxisOrigin, PlannerKind::Forward, true},
+      {"greedy_oracle", "GREEDY ORACLE (reference)", false, StateKind::Rrf, IcsMode::AxisOrigin,
+       PlannerKind::GreedyOracle, true},
+  };
+  return specs;
+}
+
+namespace {
+std::vector<std::string> names_of(bool learned_only) {
+  std::vector<std::string> v;
+  for (const MethodSpec& m : method_specs()) {
+    if (m.learned || !learned_only) v.push_back(m.name);
+  }
+  return v;
+}
+}  // namespace
+
+const std::vector<std::string>& method_names() {
+  static const std::vector<std::string> names = names_of(false);
+  return names;
+}
+
+const std::vector<std::string>& learned_method_names() {
+  static const std::vector<std::string> names = names_of(true);
+  return names;
+}
+
+const MethodSpec* find_method_spec(const std::string& name) {
+  for (const MethodSpec& m : method_specs()) {
+    if (m.name == name) return &m;
+  }
+  return nullptr;
+}
+
+const MethodSpec& method_spec(const std::string& name) {
+  if (const MethodSpec* m = find_method_spec(name)) return *m;
+  throw Error("unknown method '" + name + "'");
+}
+
+std::unique_ptr<Planner> make_unlearned_planner(const MethodSpec& spec) {
+  switch (spec.planner) {
+    case PlannerKind::Random: return std::make_unique<RandomPlanner>();
+    case PlannerKind::Forward: return std::make_unique<ForwardPlanner>();
+    case PlannerKind::GreedyOracle: return std::make_unique<GreedyOraclePlanner>();
+    case PlannerKind::Nnql: break;
+  }
+  throw std::logic_error("method '" + spec.name + "' needs a trained model");
+}
+
+ModelExpectation model_expectation(const Scenario& s, const std::string& method) {
+  const MethodSpec& spec = method_spec(method);
+  ModelExpectation e;
+  e.method = spec.name;
+  e.kind = spec.state;
+  e.ics = spec.ics;
+  e.actions = ActionSet(s.actions).size();
+  e.nnql = s.nnql;
+  e.rrf = s.rrf;
+  return e;
+}
+
+}  // namespace amm

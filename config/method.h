@@ -1,0 +1,53 @@
+// The NBV methods the experiment compares.
+//
+// Promise: every method name maps to one fixed recipe: its planner (random or NNQL),
+// its state (RRF of the LMD, or the raw code) and the ICS mode of its perception
+// (which is also its action frame).
+#pragma once
+
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "perception/ics.h"
+#include "learning/model.h"
+#include "learning/nnql.h"
+#include "episode/planner.h"
+
+namespace amm {
+
+enum class PlannerKind { Random, Nnql, Forward, GreedyOracle };
+
+struct MethodSpec {
+  std::string name;     // as in scenario files and curves.csv
+  std::string display;  // as in figures (the paper's names)
+  bool learned = false;  // an NNQL planner with a trained model
+  StateKind state = StateKind::Rrf;
+  IcsMode ics = IcsMode::None;
+  PlannerKind planner = PlannerKind::Random;
+  // A reference policy (forward, greedy_oracle): drawn dashed, listed apart, never one
+  // of the paper's methods (docs/DESIGN.md, "Reference policies").
+  bool reference = false;
+};
+
+// The one list of methods; every other list of method names derives from it.
+const std::vector<MethodSpec>& method_specs();
+// The names of method_specs(), in its order: every method's, and the learned ones'.
+const std::vector<std::string>& method_names();
+const std::vector<std::string>& learned_method_names();
+// The method named `name`, or null: what callers with a user's name ask.
+const MethodSpec* find_method_spec(const std::string& name);
+// For names already checked (a loaded scenario's methods): an unknown name is our
+// failure, an amm::Error (core/error.h).
+const MethodSpec& method_spec(const std::string& name);
+
+// A fresh planner of a method that needs no model (random and the reference policies);
+// std::logic_error for a learned method.
+std::unique_ptr<Planner> make_unlearned_planner(const MethodSpec& spec);
+
+struct Scenario;
+// What a model file of learned method `method` must hold for scenario `s` (its state
+// kind, ICS mode, action count, NNQL and RRF parameters): a model is data from outside.
+ModelExpectation model_expectation(const Scenario& s, const std::string& method);
+
+}  // namespace amm

@@ -1,0 +1,175 @@
+// What a run's episodes add up to: per-step curves, their intervals over replicates and
+// the paired comparisons (docs/DESIGN.md, "Statistics").
+#include "experiment/experiment.h"
+
+#include <algorithm>
+#include <array>
+#include <map>
+
+#include "core/parallel.h"
+#include "core/rng.h"
+#include "core/statistics.h"
+
+namespace amm {
+
+namespace {
+
+// Per step t: scale * (the sum over episodes of what add() puts in out[t]) / episodes.
+template <class AddEpisode>
+std::vector<double> mean_over_episodes(const std::vector<EpisodeOutcome>& episodes, double scale, AddEpisode add) {
+  std::vector<double> out;
+  if (episodes.empty()) return out;
+  out.assign(episodes.front().detected.size(), 0.0);
+  for (const EpisodeOutcome& o : episodes) add(o, out);
+  for (double& v : out) v = scale * v / static_cast<double>(episodes.size());
+  return out;
+}
+
+}  // namespace
+
+std::vector<double> MethodRun::detected_pct() const {
+  return mean_over_episodes(episodes, 1.0, [](const EpisodeOutcome& o, std::vector<double>& out) {
+    for (std::size_t t = 0; t < out.size(); ++t) out[t] += o.detected_pct(t);
+  });
+}
+
+std::vector<double> MethodRun::localization_pct() const {
+  return mean_over_episodes(episodes, 100.0, [](const EpisodeOutcome& o, std::vector<double>& out) {
+    for (std::size_t t = 0; t < out.size(); ++t) out[t] += o.localized[t];
+  });
+}
+
+std::vector<double> MethodRun::localized_ever_pct() const {
+  return mean_over_episodes(episodes, 100.0, [](const EpisodeOutcome& o, std::vector<double>& out) {
+    bool ever = false;
+    for (std::size_t t = 0; t < out.size(); ++t) {
+      ever = ever || o.localized[t];
+      out[t] += ever;
+    }
+  });
+}
+
+std::vector<std::string> comparison_baselines(const Scenario& s) {
+  std::vector<std::string> out;
+  if (std::find(s.methods.begin(), s.methods.end(), "random") != s.methods.end()) out.push_back("random");
+  for (const std::string& b : s.output.baselines) {
+    if (std::find(out.begin(), out.end(), b) == out.end()) out.push_back(b);
+  }
+  return out;
+}
+
+namespace {
+
+// Per-step means over replicates with their t intervals.
+void interval_series(const std::vector<std::vector<double>>& per_seed, std::vector<double>& mean,
+                     std::vector<double>& lo, std::vector<double>& hi) {
+  mean.clear();
+  lo.clear();
+  hi.clear();
+  if (per_seed.empty()) return;
+  const std::size_t steps = per_seed.front().size();
+  std::vector<double> v(per_seed.size());
+  for (std::size_t t = 0; t < steps; ++t) {
+    for (std::size_t k = 0; k < per_seed.size(); ++k) v[k] = per_seed[k][t];
+    const Interval i = t_interval(v);
+    mean.push_back(i.mean);
+    lo.push_back(i.lo);
+    hi.push_back(i.hi);
+  }
+}
+
+// An episode's value of a metric over a window (docs/DESIGN.md, "Statistics"): `final`
+// (t = T), `mean` (over 0..T) or `early` (over 0..min(early_steps, T)).
+double episode_value(const EpisodeOutcome& o, const std::string& metric, const std::string& window,
+                     int early_steps) {
+  const std::size_t n = o.detected.size();
+  const auto at = [&](std::size_t t) { return metric == "detected" ? o.detected_pct(t) : 100.0 * o.localized[t]; };
+  if (window == "final") return at(n - 1);
+  const std::size_t last = window == "early" ? std::min(n, static_cast<std::size_t>(early_steps) + 1) : n;
+  double sum = 0;
+  for (std::size_t t = 0; t < last; ++t) sum += at(t);
+  return sum / static_cast<double>(last);
+}
+
+}  // namespace
+
+void aggregate(const Scenario& s, ExperimentResult& r, int threads) {
+  const std::size_t seeds = r.seeds.size(), layouts = s.layouts.size(), methods = s.methods.size();
+  if (r.runs.size() != seeds * layouts * methods) throw std::logic_error("aggregate: runs do not match the scenario");
+  r.curves.clear();
+  for (std::size_t l = 0; l < layouts; ++l) {
+    for (std::size_t m = 0; m < methods; ++m) {
+      MethodCurve c;
+      c.layout = s.layouts[l].name;
+      c.method = s.methods[m];
+      std::vector<std::vector<double>> det, loc, ever;
+      c.seconds.reused = true;
+      for (std::size_t k = 0; k < seeds; ++k) {
+        const MethodRun& run = run_at(s, r, k, l, m);
+        det.push_back(run.detected_pct());
+        loc.push_back(run.localization_pct());
+        ever.push_back(run.localized_ever_pct());
+        c.seconds.explore += run.seconds.explore;
+        c.seconds.cluster += run.seconds.cluster;
+        c.seconds.train += run.seconds.train;
+        c.seconds.test += run.seconds.test;
+        c.seconds.reused = c.seconds.reused && run.seconds.reused;
+      }
+      interval_series(det, c.detected_pct, c.detected_lo, c.detected_hi);
+      interval_series(loc, c.localization_pct, c.localization_lo, c.localization_hi);
+      interval_series(ever, c.localized_ever_pct, c.localized_ever_lo, c.localized_ever_hi);
+      const MethodRun& first = run_at(s, r, 0, l, m);
+      c.model_items = first.model_items;
+      c.model_bytes = first.model_bytes;
+      c.train_steps = first.train_steps;
+      r.curves.push_back(std::move(c));
+    }
+  }
+
+  // Paired comparisons, each from its own bootstrap stream (any thread count, same bytes).
+  r.comparisons.clear();
+  std::vector<std::array<std::size_t, 2>> pairs;  // (layout, method) x baseline index
+  const std::vector<std::string> baselines = comparison_baselines(s);
+  for (std::size_t l = 0; l < layouts; ++l) {
+    for (const std::string& b : baselines) {
+      const std::size_t bi = static_cast<std::size_t>(std::find(s.methods.begin(), s.methods.end(), b) - s.methods.begin());
+      for (std::size_t m = 0; m < methods; ++m) {
+        if (m == bi) continue;
+        for (const char* metric : {"detected", "localization"}) {
+          for (const char* window : {"final", "mean", "early"}) {
+            if (std::string(window) == "early" && s.output.early_steps <= 0) continue;
+            Comparison c;
+            c.layout = s.layouts[l].name;
+            c.method = s.methods[m];
+            c.baseline = b;
+            c.metric = metric;
+            c.window = window;
+            r.comparisons.push_back(c);
+            pairs.push_back({l * methods + m, l * methods + bi});
+          }
+        }
+      }
+    }
+  }
+  parallel_for(r.comparisons.size(), threads, [&](std::size_t i) {
+    Comparison& c = r.comparisons[i];
+    const std::size_t l = pairs[i][0] / methods, m = pairs[i][0] % methods, b = pairs[i][1] % methods;
+    std::vector<std::vector<double>> d(seeds);
+    for (std::size_t k = 0; k < seeds; ++k) {
+      const MethodRun& a = run_at(s, r, k, l, m);
+      const MethodRun& z = run_at(s, r, k, l, b);
+      for (std::size_t e = 0; e < a.episodes.size(); ++e) {
+        d[k].push_back(episode_value(a.episodes[e], c.metric, c.window, s.output.early_steps) -
+                       episode_value(z.episodes[e], c.metric, c.window, s.output.early_steps));
+      }
+    }
+    if (d.front().empty()) return;
+    Rng rng = Rng::stream(s.seed, "bootstrap/" + c.layout + "/" + c.method + "/" + c.baseline + "/" + c.metric + "/" + c.window, 0);
+    const Interval iv = paired_bootstrap(d, s.output.bootstrap_resamples, rng);
+    c.diff = iv.mean;
+    c.lo = iv.lo;
+    c.hi = iv.hi;
+  });
+}
+
+}  // namespace amm

@@ -1,0 +1,473 @@
+#include "experiment/experiment.h"
+
+#include <algorithm>
+#include <array>
+#include <chrono>
+#include <cstdio>
+#include <filesystem>
+#include <map>
+#include <optional>
+#include <sstream>
+
+#include "learning/model.h"
+#include "learning/training.h"
+#include "core/atomic_file.h"
+#include "core/binary_io.h"
+#include "core/parallel.h"
+#include "core/progress.h"
+#include "core/statistics.h"
+#include "core/text.h"
+#include "episode/episode_record.h"
+#include "config/method.h"
+#include "matching/ransac_localizer.h"
+#include "experiment/step_localizer.h"
+#include "cluster/work_split.h"
+#include "experiment/models.h"
+#include "experiment/stages.h"
+
+namespace amm {
+
+using namespace runner_detail;
+
+namespace {
+
+namespace fs = std::filesystem;
+
+// The candidate maps' localizers of test environment k.
+std::vector<std::unique_ptr<RansacLocalizer>> candidate_localizers(const Scenario& s, const EnvironmentSet& envs,
+                                                                   std::uint64_t seed, int k) {
+  std::vector<std::unique_ptr<RansacLocalizer>> maps;
+  for (const int id : candidate_maps(s, envs, seed, k)) {
+    maps.push_back(std::make_unique<RansacLocalizer>(envs.train(id).map, s.localization.ransac));
+  }
+  return maps;
+}
+
+// One test episode of one method, exactly as the runner plays it.
+EpisodeTrace play_test_episode(const Scenario& s, const LayoutDef& layout, const Environment& env,
+                               const std::vector<std::unique_ptr<RansacLocalizer>>& maps, Planner& planner,
+                               const std::string& method, std::uint64_t seed, std::size_t k,
+                               std::vector<std::uint8_t>& localized, EpisodeRecord* record) {
+  Rng start = Rng::stream(seed, "test-start", k);
+  Rng rng = Rng::stream(seed, "test/" + method, k);
+  StepLocalizer observer(maps, s.localization, Rng::stream(seed, "localize/" + method, k), localized, record);
+  return run_episode(env.map, method_setup(s, layout, method), planner, start, rng, &observer);
+}
+
+}  // namespace
+
+std::uint64_t layout_seed(const Scenario& s, const LayoutDef& layout) {
+  return Rng::stream(s.seed, "layout/" + layout.name, 0).next_u64();
+}
+
+EnvironmentSet make_environment_set(const Scenario& s, const LayoutDef& layout) {
+  const std::uint64_t seed = layout_seed(s, layout);
+  Rng rng = Rng::stream(seed, "prototype", 0);
+  return EnvironmentSet(make_prototype(layout, rng), s.domain_shift, seed, s.robot.orf.max_range);
+}
+
+std::vector<int> candidate_maps(const Scenario& s, const EnvironmentSet& envs, std::uint64_t seed, int k) {
+  const int source = envs.test_source(k);
+  std::vector<int> ids{source};
+  const int available = envs.def().train_environments - 1;
+  const int want = std::min(s.localization.dummy_maps, available);
+  Rng rng = Rng::stream(seed, "dummy-maps", static_cast<std::uint64_t>(k));
+  while (static_cast<int>(ids.size()) < 1 + want) {
+    const int id = static_cast<int>(rng.below(static_cast<std::uint64_t>(envs.def().train_environments)));
+    if (std::find(ids.begin(), ids.end(), id) == ids.end()) ids.push_back(id);
+  }
+  return ids;
+}
+
+EpisodeSetup method_setup(const Scenario& s, const LayoutDef& layout, const std::string& method) {
+  return s.episode_setup(layout, method_spec(method).ics);
+}
+
+std::uint64_t model_hash(const Scenario& s, const LayoutDef& layout, const std::string& method) {
+  Scenario r = reduced(s, layout);
+  r.methods = {method};
+  r.domain_shift.test_environments = DomainShiftDef{}.test_environments;  // test-only
+  r.nnql.unseen = NnqlDef{}.unseen;                                       // test-only
+  // The localization and output sections are test-only: left out of the text, so a new
+  // key (or value) there never makes a trained model stale.
+  return fnv1a64(yaml_without(r, {"localization", "output"}));
+}
+
+Scenario replicate_scenario(const Scenario& s, int k) {
+  Scenario r = s;
+  r.seed = s.seed + static_cast<std::uint64_t>(k);
+  r.seeds = 1;
+  return r;
+}
+
+namespace {
+
+// The planner of one test episode: a test copy of the trained model, or a fresh
+// planner for the methods without one.
+std::unique_ptr<Planner> test_planner(const Scenario& s, const MethodSpec& spec, const TrainedMethod* trained) {
+  if (spec.learned) return trained->model.planner->test_copy(s.nnql.unseen);
+  return make_unlearned_planner(spec);
+}
+
+// One (replicate, layout): its scenario, environments and trained models.
+struct LayoutUnit {
+  Scenario scenario;  // the replicate's
+  const LayoutDef* layout = nullptr;
+  std::optional<EnvironmentSet> envs;
+  std::vector<std::unique_ptr<TrainedMethod>> trained;  // per method (null: no model)
+};
+
+// A learned model of one unit.
+struct ModelJob {
+  std::size_t unit, method;
+};
+
+std::vector<ModelJob> model_jobs(std::vector<LayoutUnit>& units) {
+  std::vector<ModelJob> jobs;
+  for (std::size_t u = 0; u < units.size(); ++u) {
+    units[u].trained.resize(units[u].scenario.methods.size());
+    for (std::size_t m = 0; m < units[u].scenario.methods.size(); ++m) {
+      if (method_spec(units[u].scenario.methods[m]).learned) jobs.push_back({u, m});
+    }
+  }
+  return jobs;
+}
+
+// Trains (or loads) the models of `jobs`. Models are independent, so with more models
+// than threads they train side by side, one thread each; otherwise one after another on
+// all threads. Either way every byte is the same.
+void obtain_models(std::vector<LayoutUnit>& units, const std::vector<ModelJob>& jobs, const RunOptions& options) {
+  const int threads = resolve_threads(options.threads);
+  const auto run = [&](const ModelJob& j, const RunOptions& o, bool progress) {
+    LayoutUnit& u = units[j.unit];
+    u.trained[j.method] = std::make_unique<TrainedMethod>(
+        obtain_model(u.scenario, *u.layout, method_spec(u.scenario.methods[j.method]), *u.envs, o, progress));
+  };
+  if (static_cast<int>(jobs.size()) < 2 || threads < 2) {
+    for (const ModelJob& j : jobs) run(j, options, true);
+    return;
+  }
+  RunOptions one = options;
+  one.threads = 1;
+  ProgressBar bar("models (" + std::to_string(jobs.size()) + ", side by side)", jobs.size());
+  parallel_for(jobs.size(), threads, [&](std::size_t i) { run(jobs[i], one, false); }, &bar);
+  bar.finish();
+}
+
+
+// The models of every unit on every rank of a cluster of two or more (docs/SCALING.md):
+// rank 0 loads the finished ones; the i-th model still to train is trained by rank
+// owner(i, ranks) without touching any file; rank 0 writes the new model files and sends
+// every model to every rank, which rebuilds it from its bytes.
+void obtain_models_across(Cluster& cluster, std::vector<LayoutUnit>& units, const RunOptions& options) {
+  const std::vector<ModelJob> jobs = model_jobs(units);
+  const auto spec_of = [&](const ModelJob& j) -> const MethodSpec& {
+    return method_spec(units[j.unit].scenario.methods[j.method]);
+  };
+  const auto hash_of = [&](const ModelJob& j) {
+    return model_hash(units[j.unit].scenario, *units[j.unit].layout, spec_of(j).name);
+  };
+  const std::string todo_bytes = checked_broadcast(cluster, [&] {
+    ByteWriter w;
+    for (std::size_t j = 0; j < jobs.size(); ++j) {
+      LayoutUnit& u = units[jobs[j].unit];
+      if (auto found = find_model(u.scenario, *u.layout, spec_of(jobs[j]), options)) {
+        u.trained[jobs[j].method] = std::make_unique<TrainedMethod>(std::move(*found));
+      } else {
+        w.u32(static_cast<std::uint32_t>(j));
+      }
+    }
+    return w.data();
+  });
+  ByteReader todo_reader(todo_bytes);
+  std::vector<std::size_t> todo;  // indices into jobs
+  while (todo_reader.remaining() > 0) todo.push_back(todo_reader.u32());
+  const auto share = [&](int rank) {
+    std::vector<ModelJob> out;
+    for (std::size_t i = 0; i < todo.size(); ++i) {
+      if (owner(i, cluster.size()) == rank) out.push_back(jobs[todo[i]]);
+    }
+    return out;
+  };
+
+  RunOptions bare = options;  // train only: no file is read or written here
+  bare.out_dir.clear();
+  bare.models_dir.clear();
+  const std::vector<std::string> trained = checked_gather(cluster, [&] {
+    const std::vector<ModelJob> mine = share(cluster.rank());
+    obtain_models(units, mine, bare);
+    ByteWriter w;
+    for (const ModelJob& j : mine) {
+      const TrainedMethod& t = *units[j.unit].trained[j.method];
+      encode_model(w, t, serialize_model(t.model, hash_of(j)));
+    }
+    return w.data();
+  });
+
+  const std::string all = checked_broadcast(cluster, [&] {
+    // The models trained on the other ranks, by job.
+    std::vector<std::unique_ptr<TrainedMethod>> remote(jobs.size());
+    std::vector<std::string> remote_bytes(jobs.size());
+    for (int r = 1; r < cluster.size(); ++r) {
+      ByteReader in(trained[static_cast<std::size_t>(r)]);
+      for (std::size_t i = 0; i < todo.size(); ++i) {
+        if (owner(i, cluster.size()) != r) continue;
+        remote[todo[i]] = std::make_unique<TrainedMethod>();
+        remote_bytes[todo[i]] = std::string(decode_model(in, *remote[todo[i]]));
+      }
+    }
+    ByteWriter w;
+    for (std::size_t j = 0; j < jobs.size(); ++j) {
+      const LayoutUnit& u = units[jobs[j].unit];
+      const TrainedMethod* here = u.trained[jobs[j].method].get();  // found, or trained here
+      const std::string bytes = here ? serialize_model(here->model, hash_of(jobs[j])) : remote_bytes[j];
+      encode_model(w, here ? *here : *remote[j], bytes);
+      if (!options.out_dir.empty() && !(here && here->seconds.reused)) {
+        fs::create_directories(options.out_dir + "/models");
+        write_file_atomic(model_path(options.out_dir + "/models", *u.layout, spec_of(jobs[j]).name, u.scenario.seed),
+                          bytes);
+      }
+    }
+    return w.data();
+  });
+
+  ByteReader in(all);
+  for (const ModelJob& j : jobs) {
+    LayoutUnit& u = units[j.unit];
+    auto t = std::make_unique<TrainedMethod>();
+    const std::string_view b = decode_model(in, *t);
+    if (u.trained[j.method]) continue;  // found or trained on this rank
+    t->model = deserialize_model(b, u.layout->name + "/" + spec_of(j).name, hash_of(j));
+    u.trained[j.method] = std::move(t);
+  }
+}
+
+// Empty runs of every method of one unit, for its n test episodes.
+std::vector<MethodRun> unit_runs(const LayoutUnit& u) {
+  std::vector<MethodRun> runs(u.scenario.methods.size());
+  for (std::size_t m = 0; m < runs.size(); ++m) {
+    runs[m].seed = u.scenario.seed;
+    runs[m].layout = u.layout->name;
+    runs[m].method = u.scenario.methods[m];
+    runs[m].episodes.resize(static_cast<std::size_t>(u.scenario.domain_shift.test_environments));
+  }
+  return runs;
+}
+
+// Test episodes `ks` of one unit, every method on each, into their slots of `runs`.
+void test_unit(const LayoutUnit& u, const std::vector<std::size_t>& ks, const RunOptions& options,
+               std::vector<MethodRun>& runs) {
+  const Scenario& s = u.scenario;
+  const LayoutDef& layout = *u.layout;
+  const std::uint64_t seed = layout_seed(s, layout);
+  const std::size_t methods = s.methods.size();
+  const int steps = s.episode.steps;
+  ProgressBar bar(layout.name + " seed " + std::to_string(s.seed) + " test episodes", ks.size());
+  parallel_for(ks.size(), options.threads, [&](std::size_t i) {
+    const std::size_t k = ks[i];
+    const Environment env = u.envs->test(static_cast<int>(k));
+    const auto maps = candidate_localizers(s, *u.envs, seed, static_cast<int>(k));
+    for (std::size_t m = 0; m < methods; ++m) {
+      const MethodSpec& spec = method_spec(s.methods[m]);
+      const std::unique_ptr<Planner> planner = test_planner(s, spec, u.trained[m].get());
+      EpisodeOutcome& o = runs[m].episodes[k];
+      const EpisodeTrace trace =
+          play_test_episode(s, layout, env, maps, *planner, spec.name, seed, k, o.localized, nullptr);
+      o.poles = trace.pole_count;
+      for (int t = 0; t <= steps; ++t) o.detected.push_back(trace.steps[static_cast<std::size_t>(t)].detected);
+    }
+  }, &bar);
+  bar.finish();
+}
+
+// Episodes `ks` of every method, as they travel to rank 0.
+std::string encode_episodes(const std::vector<MethodRun>& runs, const std::vector<std::size_t>& ks) {
+  ByteWriter w;
+  for (const std::size_t k : ks) {
+    for (const MethodRun& r : runs) {
+      const EpisodeOutcome& o = r.episodes[k];
+      w.i32(o.poles);
+      w.u32(static_cast<std::uint32_t>(o.detected.size()));
+      for (std::size_t t = 0; t < o.detected.size(); ++t) {
+        w.i32(o.detected[t]);
+        w.u8(o.localized[t]);
+      }
+    }
+  }
+  return w.data();
+}
+
+void decode_episodes(const std::string& bytes, const std::vector<std::size_t>& ks, std::vector<MethodRun>& runs) {
+  ByteReader in(bytes);
+  for (const std::size_t k : ks) {
+    for (MethodRun& r : runs) {
+      EpisodeOutcome& o = r.episodes[k];
+      o.poles = in.i32();
+      const std::uint32_t n = in.u32();
+      for (std::uint32_t t = 0; t < n; ++t) {
+        o.detected.push_back(in.i32());
+        o.localized.push_back(in.u8());
+      }
+    }
+  }
+}
+
+}  // namespace
+
+ExperimentResult run_experiment(const Scenario& s, const RunOptions& options) {
+  const auto t_start = std::chrono::steady_clock::now();
+  s.output.validate();  // the rest is checked where it is consumed (layouts, localization, agent Defs)
+  LocalCluster local;
+  Cluster& cluster = options.cluster ? *options.cluster : local;
+  ExperimentResult result;
+  std::vector<LayoutUnit> units;
+  for (int k = 0; k < s.seeds; ++k) {
+    result.seeds.push_back(s.seed + static_cast<std::uint64_t>(k));
+    for (const LayoutDef& layout : s.layouts) {
+      LayoutUnit u;
+      u.scenario = replicate_scenario(s, k);
+      u.layout = &layout;
+      u.envs.emplace(make_environment_set(u.scenario, layout));
+      units.push_back(std::move(u));
+    }
+  }
+
+  // Test stages already finished are read first (on rank 0, which alone keeps files):
+  // their units need no models. Every rank learns which units are still to test.
+  const bool keep = !options.out_dir.empty();
+  std::vector<std::optional<std::vector<MethodRun>>> finished(units.size());
+  const std::string pending_bytes = checked_broadcast(cluster, [&] {
+    ByteWriter w;
+    for (std::size_t i = 0; i < units.size(); ++i) {
+      const LayoutUnit& u = units[i];
+      const std::string path = stage_path(options, *u.layout, u.scenario.seed);
+      if (keep && fs::exists(path)) {
+        std::vector<MethodRun> runs(u.scenario.methods.size());
+        for (std::size_t m = 0; m < runs.size(); ++m) {
+          runs[m].seed = u.scenario.seed;
+          runs[m].layout = u.layout->name;
+          runs[m].method = u.scenario.methods[m];
+        }
+        const std::string why = decode_stage(read_file(path), stage_hash(u.scenario, *u.layout),
+                                             u.scenario.domain_shift.test_environments, u.scenario.episode.steps, runs);
+        if (why.empty()) {
+          for (MethodRun& r : runs) r.seconds.reused = true;
+          finished[i] = std::move(runs);
+          continue;
+        }
+        std::fprintf(stderr, "amm: not reusing %s: %s\n", path.c_str(), why.c_str());
+      }
+      w.u32(static_cast<std::uint32_t>(i));
+    }
+    return w.data();
+  });
+
+  // Models of the units still to test (loaded when finished, trained otherwise).
+  std::vector<LayoutUnit> pending;
+  std::vector<std::size_t> pending_index;
+  ByteReader pending_reader(pending_bytes);
+  while (pending_reader.remaining() > 0) {
+    pending_index.push_back(pending_reader.u32());
+    pending.push_back(std::move(units[pending_index.back()]));
+  }
+  if (cluster.size() == 1) {
+    obtain_models(pending, model_jobs(pending), options);
+  } else {
+    obtain_models_across(cluster, pending, options);
+  }
+
+  // Test episodes: episode k of the p-th pending unit is the (n_0 + ... + n_{p-1} + k)-th
+  // of the run, done by its owner(); rank 0 collects each unit's and writes its stage.
+  std::size_t first_episode = 0;
+  for (std::size_t p = 0; p < pending.size(); ++p) {
+    LayoutUnit& u = pending[p];
+    const auto t0 = std::chrono::steady_clock::now();
+    const std::size_t n = static_cast<std::size_t>(u.scenario.domain_shift.test_environments);
+    const auto share = [&](int rank) {
+      std::vector<std::size_t> ks;
+      for (std::size_t k = 0; k < n; ++k) {
+        if (owner(first_episode + k, cluster.size()) == rank) ks.push_back(k);
+      }
+      return ks;
+    };
+    first_episode += n;
+    std::vector<MethodRun> runs = unit_runs(u);
+    const std::vector<std::string> shards = checked_gather(cluster, [&] {
+      const std::vector<std::size_t> mine = share(cluster.rank());
+      test_unit(u, mine, options, runs);
+      return cluster.root() ? std::string() : encode_episodes(runs, mine);
+    });
+    for (int r = 1; r < static_cast<int>(shards.size()); ++r) {
+      decode_episodes(shards[static_cast<std::size_t>(r)], share(r), runs);
+    }
+    const double test_seconds = seconds_since(t0);
+    for (std::size_t m = 0; m < runs.size(); ++m) {
+      runs[m].seconds.test = test_seconds;
+      if (const TrainedMethod* t = u.trained[m].get()) {
+        runs[m].seconds.explore = t->seconds.explore;
+        runs[m].seconds.cluster = t->seconds.cluster;
+        runs[m].seconds.train = t->seconds.train;
+        runs[m].seconds.reused = t->seconds.reused;
+        runs[m].model_items = t->items;
+        runs[m].model_bytes = t->bytes;
+        runs[m].train_steps = t->train_steps;
+      }
+    }
+    checked_broadcast(cluster, [&] {
+      if (keep) {
+        fs::create_directories(options.out_dir + "/stages");
+        write_file_atomic(stage_path(options, *u.layout, u.scenario.seed),
+                          encode_stage(stage_hash(u.scenario, *u.layout), runs));
+      }
+      return std::string();
+    });
+    finished[pending_index[p]] = std::move(runs);
+    u.trained.clear();  // free the memories
+  }
+
+  // Only rank 0 has every episode: the others return the replicate seeds alone.
+  if (!cluster.root()) return result;
+  for (std::size_t i = 0; i < finished.size(); ++i) {
+    for (MethodRun& r : *finished[i]) result.runs.push_back(std::move(r));
+  }
+  aggregate(s, result, options.threads);
+  result.total_seconds = seconds_since(t_start);
+  return result;
+}
+
+EpisodeRecord record_test_episode(const Scenario& s, const LayoutDef& layout, const std::string& method, int k,
+                                  const RunOptions& options) {
+  const EnvironmentSet envs = make_environment_set(s, layout);
+  const std::uint64_t seed = layout_seed(s, layout);
+  const MethodSpec& spec = method_spec(method);
+  std::unique_ptr<TrainedMethod> trained;
+  if (spec.learned) trained = std::make_unique<TrainedMethod>(obtain_model(s, layout, spec, envs, options));
+  const std::unique_ptr<Planner> planner = test_planner(s, spec, trained.get());
+  EpisodeRecord record;
+  record.layout = layout.name;
+  record.method = method;
+  record.test_index = k;
+  const Environment env = envs.test(k);
+  record.history.poles = env.map.positions();
+  const auto maps = candidate_localizers(s, envs, seed, k);
+  std::vector<std::uint8_t> localized;
+  record.steps =
+      play_test_episode(s, layout, env, maps, *planner, method, seed, static_cast<std::size_t>(k), localized, &record)
+          .steps;
+  return record;
+}
+
+TrainedModelInfo train_and_save(const Scenario& s, const LayoutDef& layout, const std::string& method,
+                                const std::string& path, const RunOptions& options) {
+  const auto t0 = std::chrono::steady_clock::now();
+  const EnvironmentSet envs = make_environment_set(s, layout);
+  RunOptions fresh = options;
+  fresh.out_dir.clear();
+  fresh.models_dir.clear();
+  const TrainedMethod trained = obtain_model(s, layout, method_spec(method), envs, fresh);
+  save_model(path, trained.model, model_hash(s, layout, method));
+  return {trained.model.planner->memory().items(), trained.model.planner->memory().bytes(), trained.train_steps,
+          seconds_since(t0)};
+}
+
+}  // namespace amm

@@ -1,0 +1,153 @@
+#include "experiment/models.h"
+
+#include <algorithm>
+#include <array>
+#include <chrono>
+#include <cstdio>
+#include <filesystem>
+#include <map>
+#include <optional>
+#include <sstream>
+
+#include "learning/model.h"
+#include "learning/training.h"
+#include "core/atomic_file.h"
+#include "core/binary_io.h"
+#include "core/parallel.h"
+#include "core/progress.h"
+#include "core/statistics.h"
+#include "core/text.h"
+#include "episode/episode_record.h"
+#include "config/method.h"
+#include "matching/ransac_localizer.h"
+#include "experiment/step_localizer.h"
+#include "cluster/work_split.h"
+
+namespace amm::runner_detail {
+
+namespace fs = std::filesystem;
+
+std::string model_path(const std::string& dir, const LayoutDef& layout, const std::string& method,
+                       std::uint64_t seed) {
+  return dir + "/" + layout.name + "__" + method + "__seed" + std::to_string(seed) + ".ammmodel";
+}
+
+long planned_train_steps(const Scenario& s) {
+  return static_cast<long>(s.domain_shift.train_environments) * s.nnql.epochs * s.episode.steps;
+}
+
+namespace {
+
+void note_sizes(TrainedMethod& t) {
+  t.items = t.model.planner->memory().items();
+  t.bytes = t.model.planner->memory().bytes();
+}
+
+}  // namespace
+
+std::optional<TrainedMethod> find_model(const Scenario& s, const LayoutDef& layout, const MethodSpec& spec,
+                                        const RunOptions& options) {
+  const std::uint64_t hash = model_hash(s, layout, spec.name);
+  std::vector<std::string> candidates;
+  if (!options.models_dir.empty()) {
+    candidates.push_back(model_path(options.models_dir, layout, spec.name, s.seed));
+    // A model written by `amm train --out DIR/<layout>__<method>.ammmodel`.
+    candidates.push_back(options.models_dir + "/" + layout.name + "__" + spec.name + ".ammmodel");
+  }
+  if (!options.out_dir.empty()) candidates.push_back(model_path(options.out_dir + "/models", layout, spec.name, s.seed));
+  for (const std::string& path : candidates) {
+    if (!fs::exists(path)) continue;
+    try {
+      TrainedMethod out;
+      out.train_steps = planned_train_steps(s);
+      const ModelExpectation expect = model_expectation(s, spec.name);
+      out.model = load_model(path, hash, &expect);
+      out.seconds.reused = true;
+      note_sizes(out);
+      return out;
+    } catch (const InputError& e) {
+      // A stale model (another scenario) is retrained; a damaged or unreadable one too,
+      // said aloud (ModelError, IoError).
+      std::fprintf(stderr, "amm: not reusing %s: %s\n", path.c_str(), e.what());
+    }
+  }
+  return std::nullopt;
+}
+
+TrainedMethod obtain_model(const Scenario& s, const LayoutDef& layout, const MethodSpec& spec,
+                           const EnvironmentSet& envs, const RunOptions& options, bool show_progress) {
+  if (std::optional<TrainedMethod> found = find_model(s, layout, spec, options)) return std::move(*found);
+  const std::uint64_t hash = model_hash(s, layout, spec.name);
+  TrainedMethod out;
+
+  const std::uint64_t seed = layout_seed(s, layout) ^ hash_name(spec.name);
+  const EpisodeSetup setup = method_setup(s, layout, spec.name);
+  const std::string label = layout.name + "/" + spec.name;
+  auto t0 = std::chrono::steady_clock::now();
+  out.model.method = spec.name;
+  out.model.ics = spec.ics;
+  if (spec.state == StateKind::Rrf) {
+    std::vector<std::uint64_t> codes;
+    {
+      std::optional<ProgressBar> bar;
+      if (show_progress) bar.emplace(label + " explore", static_cast<std::size_t>(envs.def().train_environments));
+      codes = collect_descriptors(envs, setup, seed, options.threads, bar ? &*bar : nullptr);
+      if (bar) bar->finish();
+    }
+    out.seconds.explore = seconds_since(t0);
+    t0 = std::chrono::steady_clock::now();
+    std::optional<ProgressBar> bar;
+    if (show_progress) bar.emplace(label + " place classes", static_cast<std::size_t>(s.vpr.iterations));
+    Rng rng = Rng::stream(seed, "place-classes", 0);
+    PlaceClasses classes = build_place_classes(codes, s.vpr, rng, options.threads, nullptr, bar ? &*bar : nullptr);
+    if (bar) bar->finish();
+    out.model.recognizer = std::make_unique<KMeansPlaceRecognizer>(std::move(classes));
+    out.seconds.cluster = seconds_since(t0);
+  }
+  t0 = std::chrono::steady_clock::now();
+  const ActionSet actions(setup.actions);
+  out.model.planner = std::make_unique<NnqlPlanner>(spec.name, s.nnql, spec.state, actions.size(),
+                                                    out.model.recognizer.get(), s.rrf);
+  {
+    std::optional<ProgressBar> bar;
+    if (show_progress) {
+      bar.emplace(label + " Q-learning",
+                  static_cast<std::size_t>(envs.def().train_environments) * static_cast<std::size_t>(s.nnql.epochs));
+    }
+    const TrainingStats stats = train_q(*out.model.planner, envs, setup, seed, s.nnql.epochs, bar ? &*bar : nullptr);
+    if (bar) bar->finish();
+    out.train_steps = stats.steps;
+  }
+  out.seconds.train = seconds_since(t0);
+  note_sizes(out);
+  if (!options.out_dir.empty()) {
+    fs::create_directories(options.out_dir + "/models");
+    save_model(model_path(options.out_dir + "/models", layout, spec.name, s.seed), out.model, hash);
+  }
+  return out;
+}
+
+void encode_model(ByteWriter& w, const TrainedMethod& t, const std::string& bytes) {
+  w.u8(t.seconds.reused ? 1 : 0);
+  w.f64(t.seconds.explore);
+  w.f64(t.seconds.cluster);
+  w.f64(t.seconds.train);
+  w.u64(static_cast<std::uint64_t>(t.train_steps));
+  w.u64(t.items);
+  w.u64(t.bytes);
+  w.u64(bytes.size());
+  w.bytes(bytes);
+}
+
+std::string_view decode_model(ByteReader& r, TrainedMethod& t) {
+  t.seconds.reused = r.u8() != 0;
+  t.seconds.explore = r.f64();
+  t.seconds.cluster = r.f64();
+  t.seconds.train = r.f64();
+  t.train_steps = static_cast<long>(r.u64());
+  t.items = r.u64();
+  t.bytes = r.u64();
+  return r.bytes(r.u64());
+}
+
+}  // namespace amm::runner_detail

@@ -1,0 +1,47 @@
+// The model cache of the runner: a learned method's model is found in the run's folders
+// (a matching file is reused, a stale or damaged one said aloud and retrained) or
+// trained and saved; between ranks a model travels as its bytes and its stage report.
+#pragma once
+
+#include <chrono>
+#include <optional>
+#include <string>
+#include <string_view>
+
+#include "learning/model.h"
+#include "core/binary_io.h"
+#include "config/method.h"
+#include "experiment/experiment.h"
+
+namespace amm::runner_detail {
+
+inline double seconds_since(std::chrono::steady_clock::time_point t0) {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+}
+
+struct TrainedMethod {
+  NnqlModel model;
+  StageSeconds seconds;
+  long train_steps = 0;
+  // The memory's size as trained or loaded here (a model moved between ranks reports
+  // the sizes of the one it was made from).
+  std::size_t items = 0, bytes = 0;
+};
+
+// models/<layout>__<method>__seed<S>.ammmodel: one folder holds every replicate's.
+std::string model_path(const std::string& dir, const LayoutDef& layout, const std::string& method,
+                       std::uint64_t seed);
+long planned_train_steps(const Scenario& s);
+// A finished model from options' folders (models_dir first, then out_dir/models), if one
+// matches the scenario.
+std::optional<TrainedMethod> find_model(const Scenario& s, const LayoutDef& layout, const MethodSpec& spec,
+                                        const RunOptions& options);
+// `show_progress` false: no bars (models trained side by side share one outer bar).
+TrainedMethod obtain_model(const Scenario& s, const LayoutDef& layout, const MethodSpec& spec,
+                           const EnvironmentSet& envs, const RunOptions& options, bool show_progress = true);
+// A model as it travels between ranks: what the stage reports of it, then its bytes.
+void encode_model(ByteWriter& w, const TrainedMethod& t, const std::string& bytes);
+// Reads one model written by encode_model(); returns its bytes, fills the rest of `t`.
+std::string_view decode_model(ByteReader& r, TrainedMethod& t);
+
+}  // namespace amm::runner_detail

@@ -1,0 +1,127 @@
+#include "experiment/stages.h"
+
+#include <string_view>
+
+#include "core/binary_io.h"
+#include "core/text.h"
+
+namespace amm::runner_detail {
+
+Scenario reduced(const Scenario& s, const LayoutDef& layout) {
+  Scenario r = s;
+  r.name = "stage";
+  r.seeds = 1;
+  r.layouts = {layout};
+  r.output = OutputDef{};
+  return r;
+}
+
+std::string yaml_without(const Scenario& s, std::initializer_list<const char*> sections) {
+  const std::string y = to_yaml(s);
+  std::string out;
+  bool skipping = false;
+  for (std::size_t at = 0; at < y.size();) {
+    std::size_t end = y.find('\n', at);
+    end = end == std::string::npos ? y.size() : end + 1;
+    const std::string_view line(y.data() + at, end - at);
+    if (!line.empty() && line[0] != ' ' && line[0] != '#') {  // a top-level key
+      skipping = false;
+      for (const char* name : sections) skipping = skipping || line.starts_with(std::string(name) + ":");
+    }
+    if (!skipping) out.append(line);
+    at = end;
+  }
+  return out;
+}
+
+std::uint64_t stage_hash(const Scenario& s, const LayoutDef& layout) {
+  return fnv1a64(yaml_without(reduced(s, layout), {"output"}));
+}
+
+std::string stage_path(const RunOptions& o, const LayoutDef& layout, std::uint64_t seed) {
+  return o.out_dir + "/stages/" + layout.name + "__seed" + std::to_string(seed) + ".test.csv";
+}
+
+namespace {
+constexpr const char* kStageMagic = "# amm test stage v2";
+}  // namespace
+
+std::string encode_stage(std::uint64_t hash, const std::vector<MethodRun>& runs) {
+  std::string body;
+  for (const MethodRun& r : runs) {
+    // The model's sizes travel with the stage, so a resumed run reports what the first
+    // one did without loading the models.
+    body += "model," + r.method + ',' + std::to_string(r.model_items) + ',' + std::to_string(r.model_bytes) + ',' +
+            std::to_string(r.train_steps) + '\n';
+    for (std::size_t e = 0; e < r.episodes.size(); ++e) {
+      const EpisodeOutcome& o = r.episodes[e];
+      body += r.method + ',' + std::to_string(e) + ',' + std::to_string(o.poles) + ',';
+      for (std::size_t t = 0; t < o.detected.size(); ++t) body += (t ? " " : "") + std::to_string(o.detected[t]);
+      body += ',';
+      for (const std::uint8_t l : o.localized) body += l ? '1' : '0';
+      body += '\n';
+    }
+  }
+  return std::string(kStageMagic) + " hash=" + hex(hash) + " body=" + hex(fnv1a64(body)) + "\n" + body;
+}
+
+std::string decode_stage(const std::string& text, std::uint64_t hash, int episodes, int steps,
+                         std::vector<MethodRun>& runs) {
+  const std::size_t eol = text.find('\n');
+  if (eol == std::string::npos) return "no header line";
+  const std::string header = text.substr(0, eol);
+  const std::string body = text.substr(eol + 1);
+  if (header.rfind(kStageMagic, 0) != 0) return "not an amm test stage (v2)";
+  if (header != std::string(kStageMagic) + " hash=" + hex(hash) + " body=" + hex(fnv1a64(body))) {
+    return header.find("hash=" + hex(hash)) == std::string::npos ? "made by another scenario"
+                                                                    : "checksum mismatch (the file was changed)";
+  }
+  const auto lines = split(body, '\n');
+  const std::size_t want = runs.size() * (1 + static_cast<std::size_t>(episodes));
+  if (lines.size() != want + 1 || !lines.back().empty()) return "wrong number of lines";
+  std::size_t line = 0;
+  for (MethodRun& r : runs) {
+    {
+      const auto f = split(lines[line], ',');
+      const auto items = f.size() == 5 ? parse_int(f[2]) : std::nullopt;
+      const auto bytes = f.size() == 5 ? parse_int(f[3]) : std::nullopt;
+      const auto train = f.size() == 5 ? parse_int(f[4]) : std::nullopt;
+      if (f.size() != 5 || f[0] != "model" || f[1] != r.method || !items || !bytes || !train || *items < 0 ||
+          *bytes < 0 || *train < 0) {
+        return "line " + std::to_string(line + 2) + ": expected model," + r.method + ",ITEMS,BYTES,STEPS";
+      }
+      r.model_items = static_cast<std::size_t>(*items);
+      r.model_bytes = static_cast<std::size_t>(*bytes);
+      r.train_steps = static_cast<long>(*train);
+      ++line;
+    }
+    r.episodes.assign(static_cast<std::size_t>(episodes), EpisodeOutcome{});
+    for (int e = 0; e < episodes; ++e, ++line) {
+      const auto f = split(lines[line], ',');
+      const std::string where = "line " + std::to_string(line + 2) + ": ";
+      if (f.size() != 5 || f[0] != r.method || parse_int(f[1]) != e) return where + "expected " + r.method + "," + std::to_string(e);
+      const auto poles = parse_int(f[2]);
+      if (!poles || *poles < 0 || *poles > 100'000'000) return where + "bad pole count";
+      EpisodeOutcome& o = r.episodes[static_cast<std::size_t>(e)];
+      o.poles = static_cast<int>(*poles);
+      const auto counts = split(f[3], ' ');
+      if (counts.size() != static_cast<std::size_t>(steps) + 1 || f[4].size() != counts.size()) {
+        return where + "expected " + std::to_string(steps + 1) + " steps";
+      }
+      int last = 0;
+      for (const auto c : counts) {
+        const auto v = parse_int(c);
+        if (!v || *v < last || *v > *poles) return where + "bad detected count";
+        last = static_cast<int>(*v);
+        o.detected.push_back(last);
+      }
+      for (const char ch : f[4]) {
+        if (ch != '0' && ch != '1') return where + "bad localized flags";
+        o.localized.push_back(ch == '1');
+      }
+    }
+  }
+  return "";
+}
+
+}  // namespace amm::runner_detail

@@ -1,0 +1,167 @@
+// The run's outputs: curves.csv, curves_by_seed.csv, comparisons.csv, summary.json,
+// the results table and scenario.yaml.
+#include "experiment/experiment.h"
+
+#include <cstdio>
+#include <filesystem>
+#include <sstream>
+
+#include "core/atomic_file.h"
+#include "core/statistics.h"
+#include "core/text.h"
+#include "config/method.h"
+
+namespace amm {
+
+namespace fs = std::filesystem;
+
+std::string episode_trace_csv(const EpisodeRecord& record) {
+  std::string out = "step,x,y,heading_deg,move_x,move_y,new_poles,detected,localized\n";
+  for (std::size_t t = 0; t < record.steps.size(); ++t) {
+    const EpisodeStep& step = record.steps[t];
+    const Pose2& p = step.pose;
+    const Vec2 move = t == 0 ? Vec2{0, 0} : p.p - record.steps[t - 1].pose.p;
+    out += std::to_string(t) + ',' + format_fixed(p.p.x) + ',' + format_fixed(p.p.y) + ',' +
+           format_fixed(rad2deg(wrap_angle(p.theta))) + ',' + format_fixed(move.x) + ',' + format_fixed(move.y) + ',' +
+           std::to_string(step.reward) + ',' + std::to_string(step.detected) + ',' +
+           (t < record.localized.size() ? std::to_string(record.localized[t]) : std::string()) + '\n';
+  }
+  return out;
+}
+
+std::string curves_csv(const ExperimentResult& r) {
+  std::string out = "layout,method,step,detected_pct,localization_pct,detected_lo,detected_hi,localization_lo,localization_hi\n";
+  for (const MethodCurve& c : r.curves) {
+    for (std::size_t t = 0; t < c.detected_pct.size(); ++t) {
+      out += c.layout + ',' + c.method + ',' + std::to_string(t) + ',' + format_fixed(c.detected_pct[t]) + ',' +
+             format_fixed(c.localization_pct[t]) + ',' + format_fixed(c.detected_lo[t]) + ',' +
+             format_fixed(c.detected_hi[t]) + ',' + format_fixed(c.localization_lo[t]) + ',' +
+             format_fixed(c.localization_hi[t]) + '\n';
+    }
+  }
+  return out;
+}
+
+std::string curves_by_seed_csv(const ExperimentResult& r) {
+  std::string out = "seed,layout,method,step,detected_pct,localization_pct,localized_ever_pct\n";
+  for (const MethodRun& run : r.runs) {
+    const std::vector<double> det = run.detected_pct(), loc = run.localization_pct(), ever = run.localized_ever_pct();
+    for (std::size_t t = 0; t < det.size(); ++t) {
+      out += std::to_string(run.seed) + ',' + run.layout + ',' + run.method + ',' + std::to_string(t) + ',' +
+             format_fixed(det[t]) + ',' + format_fixed(loc[t]) + ',' + format_fixed(ever[t]) + '\n';
+    }
+  }
+  return out;
+}
+
+std::string comparisons_csv(const ExperimentResult& r) {
+  std::string out = "layout,method,baseline,metric,window,diff,lo,hi\n";
+  for (const Comparison& c : r.comparisons) {
+    out += c.layout + ',' + c.method + ',' + c.baseline + ',' + c.metric + ',' + c.window + ',' + format_fixed(c.diff) +
+           ',' + format_fixed(c.lo) + ',' + format_fixed(c.hi) + '\n';
+  }
+  return out;
+}
+
+namespace {
+
+// The mean over steps of each replicate's curve, as an interval over replicates.
+Interval mean_over_steps(const Scenario& s, const ExperimentResult& r, std::size_t l, std::size_t m,
+                         std::vector<double> (MethodRun::*series)() const) {
+  std::vector<double> v;
+  for (std::size_t k = 0; k < r.seeds.size(); ++k) v.push_back(mean_of((run_at(s, r, k, l, m).*series)()));
+  return t_interval(v);
+}
+
+std::string json_interval(const char* key, double mean, double lo, double hi) {
+  return std::string("\"") + key + "\": " + format_fixed(mean) + ", \"" + key + "_lo\": " + format_fixed(lo) + ", \"" +
+         key + "_hi\": " + format_fixed(hi);
+}
+
+}  // namespace
+
+std::string summary_json(const Scenario& s, const ExperimentResult& r, bool with_seconds) {
+  std::ostringstream out;
+  out << "{\n  \"scenario\": \"" << json_escape(s.name) << "\",\n  \"seed\": " << s.seed << ",\n  \"seeds\": [";
+  for (std::size_t k = 0; k < r.seeds.size(); ++k) out << (k ? ", " : "") << r.seeds[k];
+  out << "],\n  \"steps\": " << s.episode.steps << ",\n  \"train_environments\": " << s.domain_shift.train_environments
+      << ",\n  \"test_environments\": " << s.domain_shift.test_environments
+      << ",\n  \"confidence\": 0.95,\n  \"results\": [";
+  const std::size_t methods = s.methods.size();
+  for (std::size_t i = 0; i < r.curves.size(); ++i) {
+    const MethodCurve& c = r.curves[i];
+    const std::size_t l = i / methods, m = i % methods;
+    const Interval dm = mean_over_steps(s, r, l, m, &MethodRun::detected_pct);
+    const Interval lm = mean_over_steps(s, r, l, m, &MethodRun::localization_pct);
+    out << (i ? "," : "") << "\n    {\"layout\": \"" << json_escape(c.layout) << "\", \"method\": \""
+        << json_escape(c.method) << "\", \"reference\": " << (method_spec(c.method).reference ? "true" : "false")
+        << ", " << json_interval("detected_pct_final", c.detected_pct.back(), c.detected_lo.back(), c.detected_hi.back())
+        << ", " << json_interval("detected_pct_mean", dm.mean, dm.lo, dm.hi) << ", "
+        << json_interval("localization_pct_final", c.localization_pct.back(), c.localization_lo.back(),
+                         c.localization_hi.back())
+        << ", " << json_interval("localization_pct_mean", lm.mean, lm.lo, lm.hi) << ", "
+        << json_interval("localized_ever_pct_final", c.localized_ever_pct.back(), c.localized_ever_lo.back(),
+                         c.localized_ever_hi.back())
+        << ", \"model_items\": " << c.model_items << ", \"model_bytes\": " << c.model_bytes
+        << ", \"train_steps\": " << c.train_steps;
+    if (with_seconds) {
+      out << ", \"seconds\": {\"explore\": " << format_fixed(c.seconds.explore, 3)
+          << ", \"cluster\": " << format_fixed(c.seconds.cluster, 3) << ", \"train\": " << format_fixed(c.seconds.train, 3)
+          << ", \"test_layout\": " << format_fixed(c.seconds.test, 3)
+          << ", \"reused\": " << (c.seconds.reused ? "true" : "false") << "}";
+    }
+    out << "}";
+  }
+  out << "\n  ],\n  \"comparisons\": [";
+  for (std::size_t i = 0; i < r.comparisons.size(); ++i) {
+    const Comparison& c = r.comparisons[i];
+    out << (i ? "," : "") << "\n    {\"layout\": \"" << json_escape(c.layout) << "\", \"method\": \""
+        << json_escape(c.method) << "\", \"baseline\": \"" << json_escape(c.baseline) << "\", \"metric\": \""
+        << c.metric << "\", \"window\": \"" << c.window << "\", \"diff\": " << format_fixed(c.diff)
+        << ", \"lo\": " << format_fixed(c.lo) << ", \"hi\": " << format_fixed(c.hi) << "}";
+  }
+  out << "\n  ]";
+  if (with_seconds) out << ",\n  \"seconds_total\": " << format_fixed(r.total_seconds, 3);
+  out << "\n}\n";
+  return out.str();
+}
+
+std::string results_table(const ExperimentResult& r) {
+  std::string out;
+  char buf[256];
+  std::snprintf(buf, sizeof buf, "  %-12s %-20s %-26s %-26s\n", "layout", "method", "detected % (t=T) [95% CI]",
+                "localized % (t=T) [95% CI]");
+  out += buf;
+  for (const MethodCurve& c : r.curves) {
+    std::snprintf(buf, sizeof buf, "  %-12s %-20s %6.2f [%6.2f, %6.2f]     %6.2f [%6.2f, %6.2f]\n", c.layout.c_str(),
+                  c.method.c_str(), c.detected_pct.back(), c.detected_lo.back(), c.detected_hi.back(),
+                  c.localization_pct.back(), c.localization_lo.back(), c.localization_hi.back());
+    out += buf;
+  }
+  bool header = false;
+  for (const Comparison& c : r.comparisons) {
+    if (c.window != "final") continue;
+    if (!header) {
+      out += "  paired differences at t=T, method - baseline [95% bootstrap CI] (* excludes 0):\n";
+      header = true;
+    }
+    const bool sig = c.lo > 0 || c.hi < 0;
+    std::snprintf(buf, sizeof buf, "  %-12s %-20s - %-14s %-12s %+7.2f [%+7.2f, %+7.2f]%s\n", c.layout.c_str(),
+                  c.method.c_str(), c.baseline.c_str(), c.metric.c_str(), c.diff, c.lo, c.hi, sig ? " *" : "");
+    out += buf;
+  }
+  return out;
+}
+
+void write_outputs(const std::string& dir, const Scenario& s, const ExperimentResult& r) {
+  std::error_code ec;
+  fs::create_directories(dir, ec);
+  if (ec) throw IoError("cannot create " + dir + ": " + ec.message());
+  write_file_atomic(dir + "/scenario.yaml", to_yaml(s));
+  write_file_atomic(dir + "/curves.csv", curves_csv(r));
+  write_file_atomic(dir + "/curves_by_seed.csv", curves_by_seed_csv(r));
+  write_file_atomic(dir + "/comparisons.csv", comparisons_csv(r));
+  write_file_atomic(dir + "/summary.json", summary_json(s, r));
+}
+
+}  // namespace amm

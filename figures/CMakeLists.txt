@@ -1,0 +1,3 @@
+# figures/: an experiment's results and episodes drawn with render/.
+amm_module(figures experiment_figures.cpp)
+target_link_libraries(amm_figures PUBLIC amm::experiment amm::render)

@@ -1,0 +1,36 @@
+// Figures of what the experiment runner produced: the bridge from eval's records and
+// curves to the episode figure, the video and the result figure.
+//
+// Promise: an episode figure draws the recorded episode's history as is (hypotheses
+// are robot poses on the a-priori map); the result figure's column for a layout shows the
+// a-priori map of test environment 0, that environment (the target) and its first two
+// dummy candidate maps, in a window of at most 200 m around the prototype's centre
+// (the road: a portion), and one line per method with the paper's method names.
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include "episode/episode_record.h"
+#include "experiment/experiment.h"
+#include "render/episode_figure.h"
+#include "render/result_figure.h"
+
+namespace amm {
+
+ResultFigureInput result_figure_input(const Scenario& s, const ExperimentResult& result);
+
+// What write_run_figures() wrote.
+struct RunFigures {
+  std::vector<std::string> files;
+  std::vector<std::string> notes;  // e.g. a video codec fallback
+};
+
+// `amm run`'s figures in `dir`: fig5.png, and for each layout and method the episode
+// figure (episodes/<layout>__<method>__test<K>.png) and video (.mp4, or the fallback
+// codec's container) of the first s.output.episodes test episodes, replayed with the
+// models under dir/models.
+RunFigures write_run_figures(const std::string& dir, const Scenario& s, const ExperimentResult& result,
+                             const RunOptions& options);
+
+}  // namespace amm

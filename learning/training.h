@@ -1,0 +1,36 @@
+// The two training stages: exploration episodes that collect descriptors
+// for the place classes, then Q-learning, one episode per training environment.
+//
+// Promise: collect_descriptors() runs its episodes on `threads` threads into fixed
+// slots (environment order), so its output does not depend on the thread count;
+// train_q() is one fixed-order sequence of episodes, so the learned memory is a pure
+// function of its inputs. Streams: (seed, "explore-start"/"explore", k) and
+// (seed, "train-start"/"train", epoch * N + k).
+#pragma once
+
+#include <cstdint>
+#include <vector>
+
+#include "episode/episode.h"
+#include "learning/nnql.h"
+#include "sim/environment.h"
+
+namespace amm {
+
+class ProgressBar;
+
+// The LMD code of every step (0..T) of one random-policy episode per training
+// environment, with the setup's perception (its ICS mode decides the codes).
+std::vector<std::uint64_t> collect_descriptors(const EnvironmentSet& envs, const EpisodeSetup& setup,
+                                               std::uint64_t seed, int threads, ProgressBar* progress = nullptr);
+
+struct TrainingStats {
+  long episodes = 0;
+  long steps = 0;
+  double seconds = 0;
+};
+
+TrainingStats train_q(NnqlPlanner& planner, const EnvironmentSet& envs, const EpisodeSetup& setup,
+                      std::uint64_t seed, int epochs, ProgressBar* progress = nullptr);
+
+}  // namespace amm

@@ -1,0 +1,46 @@
+// Sweeps: one base scenario run at many points, each a list of --set overrides
+// (docs/SWEEPS.md).
+//
+// Promise: load_sweep_file() either returns every point with its scenario loaded and
+// validated, or throws ScenarioError "FILE:LINE:COL: ..." naming the sweep file's node
+// (a bad override of a point names the point and the scenario loader's message). Sizes
+// are capped. run_sweep() runs the points in order, point K in OUT/pointK exactly as
+// `amm run` would (so a re-run reuses its stages and models), on every rank of the
+// cluster when there is one; sweep_csv() has one row per point, layout and method.
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include "experiment/experiment.h"
+#include "config/scenario.h"
+
+namespace amm {
+
+struct SweepPoint {
+  std::vector<std::string> overrides;  // the point's own (the sweep's `set` applies to every point)
+  Scenario scenario;
+};
+
+struct Sweep {
+  std::string name;
+  std::vector<SweepPoint> points;
+};
+
+// `extra`: overrides applied after every point's (the command line's --set).
+Sweep load_sweep_file(const std::string& path, const std::vector<std::string>& extra = {});
+// The sweep as bytes (rank 0 sends it to the others, which need no file) and back.
+std::string encode_sweep(const Sweep& sweep);
+Sweep decode_sweep(const std::string& bytes);
+
+std::string point_dir(const std::string& out_dir, std::size_t point);
+// Runs every point; rank 0 writes each point's outputs (no figures) and returns every
+// result, the other ranks return empty results.
+std::vector<ExperimentResult> run_sweep(const Sweep& sweep, const std::string& out_dir, const RunOptions& options,
+                                        bool progress);
+// point,overrides,layout,method,seeds,detected_final,detected_lo,detected_hi,
+// localization_final,localization_lo,localization_hi,detected_mean,detected_mean_lo,
+// detected_mean_hi,localization_mean,localization_mean_lo,localization_mean_hi
+std::string sweep_csv(const Sweep& sweep, const std::vector<ExperimentResult>& results);
+
+}  // namespace amm

@@ -1,0 +1,2 @@
+amm_test(core_test SOURCES core_test.cpp statistics_test.cpp
+  LIBS amm::core)

@@ -1,0 +1,365 @@
+#include <gtest/gtest.h>
+
+#include <filesystem>
+
+#include "learning/model.h"
+#include "core/atomic_file.h"
+#include "core/binary_io.h"
+#include "core/rng.h"
+#include "core/text.h"
+#include "experiment/experiment.h"
+#include "experiment/stages.h"
+
+using namespace amm;
+
+namespace {
+Scenario small_scenario() {
+  Scenario s;
+  s.name = "small";
+  s.seed = 3;
+  for (LayoutType t : {LayoutType::Circular, LayoutType::Road}) {
+    LayoutDef d;
+    d.type = t;
+    d.name = layout_type_name(t);
+    s.layouts.push_back(d);
+  }
+  s.domain_shift.train_environments = 20;
+  s.domain_shift.test_environments = 12;
+  s.episode.steps = 30;
+  return s;
+}
+}  // namespace
+
+TEST(Experiment, CurvesAreIdenticalForAnyThreadCount) {
+  const Scenario s = small_scenario();
+  const std::string one = curves_csv(run_experiment(s, RunOptions{1, "", ""}));
+  const std::string two = curves_csv(run_experiment(s, RunOptions{2, "", ""}));
+  const std::string five = curves_csv(run_experiment(s, RunOptions{5, "", ""}));
+  EXPECT_EQ(one, two);
+  EXPECT_EQ(one, five);
+  Scenario other = s;
+  other.seed = 4;
+  EXPECT_NE(one, curves_csv(run_experiment(other, RunOptions{2, "", ""})));
+}
+
+TEST(Experiment, CurvesShape) {
+  const Scenario s = small_scenario();
+  const ExperimentResult r = run_experiment(s, RunOptions{2, "", ""});
+  ASSERT_EQ(r.curves.size(), 2u);
+  for (const MethodCurve& c : r.curves) {
+    ASSERT_EQ(c.detected_pct.size(), 31u);
+    EXPECT_GT(c.detected_pct[0], 0.0);
+    for (std::size_t t = 1; t < c.detected_pct.size(); ++t) EXPECT_GE(c.detected_pct[t], c.detected_pct[t - 1]);
+    EXPECT_GT(c.detected_pct.back(), c.detected_pct.front());
+    EXPECT_LE(c.detected_pct.back(), 100.0);
+  }
+  const std::string csv = curves_csv(r);
+  EXPECT_EQ(csv.substr(0, csv.find('\n')),
+            "layout,method,step,detected_pct,localization_pct,detected_lo,detected_hi,localization_lo,localization_hi");
+  EXPECT_EQ(std::count(csv.begin(), csv.end(), '\n'), 1 + 2 * 31);
+  const std::string json = summary_json(s, r);
+  EXPECT_NE(json.find("\"detected_pct_final\""), std::string::npos);
+}
+
+TEST(Experiment, LayoutsHaveIndependentStreams) {
+  const Scenario s = small_scenario();
+  EXPECT_NE(layout_seed(s, s.layouts[0]), layout_seed(s, s.layouts[1]));
+  const EnvironmentSet a = make_environment_set(s, s.layouts[0]);
+  const EnvironmentSet b = make_environment_set(s, s.layouts[0]);
+  EXPECT_EQ(a.test(3).map.hash(), b.test(3).map.hash());
+}
+
+namespace {
+Scenario learned_scenario() {
+  Scenario s = small_scenario();
+  s.layouts.resize(1);
+  s.domain_shift.train_environments = 30;
+  s.domain_shift.test_environments = 6;
+  s.episode.steps = 15;
+  s.vpr.classes = 50;
+  s.methods = {"random", "lmd_rrt_axis_origin", "lmd_code"};
+  return s;
+}
+}  // namespace
+
+TEST(Experiment, ModelsAreByteIdenticalForAnyThreadCount) {
+  const Scenario s = learned_scenario();
+  const auto dir = std::filesystem::temp_directory_path() / ("amm_exp_models_" + std::to_string(::getpid()));
+  std::filesystem::create_directories(dir);
+  for (const std::string method : {"lmd_rrt_axis_origin", "lmd_code"}) {
+    const std::string a = (dir / (method + "_1")).string(), b = (dir / (method + "_2")).string();
+    RunOptions one{1, "", ""}, two{2, "", ""};
+    const TrainedModelInfo info = train_and_save(s, s.layouts[0], method, a, one);
+    train_and_save(s, s.layouts[0], method, b, two);
+    EXPECT_GT(info.items, 50u);
+    EXPECT_EQ(read_file(a), read_file(b)) << method;
+    // A model of another scenario is refused.
+    Scenario other = s;
+    other.nnql.alpha = 0.3;
+    EXPECT_THROW(load_model(a, model_hash(other, other.layouts[0], method)), ModelError);
+    EXPECT_NO_THROW(load_model(a, model_hash(s, s.layouts[0], method)));
+  }
+  std::filesystem::remove_all(dir);
+}
+
+TEST(Experiment, ModelHashIgnoresTestOnlySettings) {
+  const Scenario s = learned_scenario();
+  const std::uint64_t h = model_hash(s, s.layouts[0], "lmd_rrt_axis");
+  Scenario t = s;
+  t.localization.rival_bound = !t.localization.rival_bound;
+  t.localization.tracking = !t.localization.tracking;
+  t.localization.dummy_maps = 0;
+  t.localization.ransac.inlier_radius = 0.3;
+  t.domain_shift.test_environments = 7;
+  t.nnql.unseen = NnqlUnseen::Q0;
+  t.output.early_steps = 30;
+  t.output.bootstrap_resamples = 500;
+  t.output.episodes = 3;
+  EXPECT_EQ(model_hash(t, t.layouts[0], "lmd_rrt_axis"), h);
+  t.nnql.gamma = 0.5;  // training does depend on this
+  EXPECT_NE(model_hash(t, t.layouts[0], "lmd_rrt_axis"), h);
+  EXPECT_NE(model_hash(s, s.layouts[0], "lmd_rrt_none"), h);
+  // A test stage depends on localization, not on the output settings.
+  const std::uint64_t st = runner_detail::stage_hash(s, s.layouts[0]);
+  Scenario o = s;
+  o.output.early_steps = 30;
+  o.output.baselines = {"random"};
+  EXPECT_EQ(runner_detail::stage_hash(o, o.layouts[0]), st);
+  o.localization.rival_bound = !o.localization.rival_bound;
+  EXPECT_NE(runner_detail::stage_hash(o, o.layouts[0]), st);
+}
+
+TEST(Experiment, InterruptedRunResumesToTheSameBytes) {
+  Scenario s = learned_scenario();
+  s.layouts = small_scenario().layouts;  // two layouts: the second can be "unfinished"
+  const auto dir = std::filesystem::temp_directory_path() / ("amm_exp_resume_" + std::to_string(::getpid()));
+  const std::string full = (dir / "full").string(), part = (dir / "part").string();
+  const ExperimentResult first = run_experiment(s, RunOptions{2, full, ""});
+  const std::string reference = curves_csv(first);
+  // Simulate a run stopped after the first layout: its stage and models exist, the
+  // second layout's do not.
+  run_experiment(s, RunOptions{1, part, ""});
+  std::filesystem::remove(part + "/stages/road__seed3.test.csv");
+  std::filesystem::remove(part + "/models/road__lmd_code__seed3.ammmodel");
+  const ExperimentResult resumed = run_experiment(s, RunOptions{2, part, ""});
+  EXPECT_EQ(curves_csv(resumed), reference);
+  EXPECT_TRUE(resumed.curves[0].seconds.reused);
+  EXPECT_FALSE(resumed.curves.back().seconds.reused);
+  EXPECT_TRUE(std::filesystem::exists(part + "/models/road__lmd_code__seed3.ammmodel"));
+  // Every output but the wall times is the same after a resume (train steps and model
+  // sizes included: they travel with the stage).
+  EXPECT_EQ(summary_json(s, resumed, false), summary_json(s, first, false));
+  std::filesystem::remove_all(dir);
+}
+
+TEST(Experiment, LearnedMethodsHaveCurvesAndLocalization) {
+  const ExperimentResult r = run_experiment(learned_scenario(), RunOptions{2, "", ""});
+  ASSERT_EQ(r.curves.size(), 3u);
+  for (const MethodCurve& c : r.curves) {
+    ASSERT_EQ(c.localization_pct.size(), c.detected_pct.size());
+    for (double v : c.localization_pct) {
+      EXPECT_GE(v, 0.0);
+      EXPECT_LE(v, 100.0);
+    }
+  }
+  EXPECT_GT(r.curves[1].model_items, 0u);
+}
+
+// Fixed-seed regression: a change to any stream, layout, domain shift, sensor, episode
+// rule, perception, NNQL or localizer shows here. Update the number only for a
+// deliberate change, and say so in the commit.
+TEST(Experiment, FixedSeedRegression) {
+  const std::string csv = curves_csv(run_experiment(learned_scenario(), RunOptions{2, "", ""}));
+  EXPECT_EQ(fnv1a64(csv), 341583718036195367ULL) << "curves hash changed:\n" << csv.substr(0, 600);
+}
+
+// The built-in quick scenario (scenarios/quick.yaml): every method on the three layouts,
+// its curves and one model pinned. (Thread independence is tested on the smaller
+// scenarios above, which run the same code paths.) Update the numbers only for a
+// deliberate change, and say so in the commit.
+TEST(Experiment, QuickScenarioIsPinned) {
+  const Scenario s = builtin_scenario();
+  const auto dir = std::filesystem::temp_directory_path() / ("amm_exp_quick_" + std::to_string(::getpid()));
+  const std::string out = (dir / "out").string();
+  const std::string csv = curves_csv(run_experiment(s, RunOptions{2, out, ""}));
+  std::size_t models = 0;
+  for (const auto& e : std::filesystem::directory_iterator(out + "/models")) models += e.is_regular_file();
+  EXPECT_EQ(models, 3u * 4u);  // three layouts, four learned methods
+  EXPECT_EQ(fnv1a64(csv), 16735560058413196537ULL) << "quick curves hash changed";
+  EXPECT_EQ(fnv1a64(read_file(out + "/models/circular__lmd_rrt_axis_origin__seed1.ammmodel")), 3469805524914086037ULL)
+      << "quick model hash changed";
+  std::filesystem::remove_all(dir);
+}
+
+// ---------------------------------------------------------------------------------
+// Replicates, intervals and paired comparisons (docs/DESIGN.md, "Statistics").
+
+namespace {
+Scenario replicated_scenario() {
+  Scenario s = learned_scenario();
+  s.domain_shift.train_environments = 15;
+  s.domain_shift.test_environments = 5;
+  s.episode.steps = 8;
+  s.vpr.classes = 20;
+  s.methods = {"random", "lmd_rrt_axis_origin", "forward"};
+  s.output.bootstrap_resamples = 300;
+  s.seeds = 3;
+  return s;
+}
+
+std::vector<std::string> rows_of_seed(const std::string& csv, std::uint64_t seed) {
+  std::vector<std::string> out;
+  for (auto line : split(csv, '\n')) {
+    if (line.rfind(std::to_string(seed) + ",", 0) == 0) out.emplace_back(line);
+  }
+  return out;
+}
+}  // namespace
+
+TEST(Replicates, ReplicateKEqualsTheSingleRunWithSeedPlusK) {
+  const Scenario s = replicated_scenario();
+  const ExperimentResult all = run_experiment(s, RunOptions{2, "", ""});
+  ASSERT_EQ(all.seeds, (std::vector<std::uint64_t>{s.seed, s.seed + 1, s.seed + 2}));
+  const std::string by_seed = curves_by_seed_csv(all);
+  for (int k = 0; k < s.seeds; ++k) {
+    Scenario one = s;
+    one.seed = s.seed + static_cast<std::uint64_t>(k);
+    one.seeds = 1;
+    const ExperimentResult single = run_experiment(one, RunOptions{1, "", ""});
+    const auto rows = rows_of_seed(by_seed, one.seed);
+    EXPECT_EQ(rows.size(), 3u * 9u);
+    EXPECT_EQ(rows, rows_of_seed(curves_by_seed_csv(single), one.seed)) << "replicate " << k;
+    EXPECT_EQ(replicate_scenario(s, k).seed, one.seed);
+    // Its curves are that run's per-replicate means (one replicate: lo = hi = mean).
+    EXPECT_EQ(single.curves[1].detected_lo, single.curves[1].detected_pct);
+  }
+  // A different replicate really differs.
+  EXPECT_NE(rows_of_seed(by_seed, s.seed).front().substr(2), rows_of_seed(by_seed, s.seed + 1).front().substr(2));
+}
+
+TEST(Replicates, OutputsAreIdenticalForAnyThreadCount) {
+  const Scenario s = replicated_scenario();
+  const ExperimentResult one = run_experiment(s, RunOptions{1, "", ""});
+  const ExperimentResult two = run_experiment(s, RunOptions{2, "", ""});
+  const ExperimentResult three = run_experiment(s, RunOptions{3, "", ""});
+  for (const ExperimentResult* r : {&two, &three}) {
+    EXPECT_EQ(curves_csv(one), curves_csv(*r));
+    EXPECT_EQ(curves_by_seed_csv(one), curves_by_seed_csv(*r));
+    EXPECT_EQ(comparisons_csv(one), comparisons_csv(*r));
+    EXPECT_EQ(summary_json(s, one, false), summary_json(s, *r, false));
+  }
+}
+
+TEST(Replicates, CurvesAreMeansOverReplicatesWithTIntervals) {
+  const Scenario s = replicated_scenario();
+  const ExperimentResult r = run_experiment(s, RunOptions{2, "", ""});
+  ASSERT_EQ(r.runs.size(), 3u * 1u * 3u);
+  ASSERT_EQ(r.curves.size(), 3u);
+  for (std::size_t m = 0; m < 3; ++m) {
+    const MethodCurve& c = r.curves[m];
+    for (std::size_t t = 0; t < c.detected_pct.size(); ++t) {
+      std::vector<double> det, loc;
+      for (std::size_t k = 0; k < 3; ++k) {
+        det.push_back(r.runs[k * 3 + m].detected_pct()[t]);
+        loc.push_back(r.runs[k * 3 + m].localization_pct()[t]);
+      }
+      // Hand computation: mean, s, t(0.975, 2) = 4.302652729911275.
+      const double mean = (det[0] + det[1] + det[2]) / 3;
+      double ss = 0;
+      for (double v : det) ss += (v - mean) * (v - mean);
+      const double half = 4.302652729911275 * std::sqrt(ss / 2) / std::sqrt(3.0);
+      EXPECT_NEAR(c.detected_pct[t], mean, 1e-9);
+      EXPECT_NEAR(c.detected_lo[t], mean - half, 1e-6);
+      EXPECT_NEAR(c.detected_hi[t], mean + half, 1e-6);
+      EXPECT_NEAR(c.localization_pct[t], (loc[0] + loc[1] + loc[2]) / 3, 1e-9);
+      EXPECT_LE(c.localization_lo[t], c.localization_pct[t]);
+      EXPECT_LE(c.localized_ever_pct[t], 100.0);
+      EXPECT_GE(c.localized_ever_pct[t], c.localization_pct[t] - 1e-9);
+      if (t) {
+        EXPECT_GE(c.localized_ever_pct[t], c.localized_ever_pct[t - 1]);
+      }
+    }
+  }
+}
+
+TEST(Replicates, ComparisonsArePairedDifferences) {
+  Scenario s = replicated_scenario();
+  s.output.baselines = {"forward"};
+  s.output.early_steps = 3;
+  const ExperimentResult r = run_experiment(s, RunOptions{2, "", ""});
+  // random is a baseline of the other two; forward of the other two: 4 pairs x 2 metrics x
+  // 3 windows (final, mean, early).
+  ASSERT_EQ(r.comparisons.size(), 24u);
+  const std::string csv = comparisons_csv(r);
+  EXPECT_EQ(csv.substr(0, csv.find('\n')), "layout,method,baseline,metric,window,diff,lo,hi");
+  for (const Comparison& c : r.comparisons) {
+    const auto idx = [&](const std::string& m) {
+      return static_cast<std::size_t>(std::find(s.methods.begin(), s.methods.end(), m) - s.methods.begin());
+    };
+    double diff = 0;
+    for (std::size_t k = 0; k < 3; ++k) {
+      const MethodRun& a = r.runs[k * 3 + idx(c.method)];
+      const MethodRun& b = r.runs[k * 3 + idx(c.baseline)];
+      double sum = 0;
+      for (std::size_t e = 0; e < a.episodes.size(); ++e) {
+        const auto value = [&](const EpisodeOutcome& o) {
+          double v = 0;
+          const std::size_t n = o.detected.size();
+          const std::size_t last = c.window == "early" ? 4 : n;  // steps 0..3
+          for (std::size_t t = (c.window == "final" ? n - 1 : 0); t < last; ++t) {
+            v += c.metric == "detected" ? o.detected_pct(t) : 100.0 * o.localized[t];
+          }
+          return c.window == "final" ? v : v / static_cast<double>(last);
+        };
+        sum += value(a.episodes[e]) - value(b.episodes[e]);
+      }
+      diff += sum / static_cast<double>(a.episodes.size()) / 3.0;
+    }
+    EXPECT_NEAR(c.diff, diff, 1e-9) << c.method << " - " << c.baseline << " " << c.metric << " " << c.window;
+    EXPECT_LE(c.lo, c.diff + 1e-9);
+    EXPECT_GE(c.hi, c.diff - 1e-9);
+  }
+  // Forward against random on detection at t=T is a large, certain gain on circular.
+  const auto it = std::find_if(r.comparisons.begin(), r.comparisons.end(), [](const Comparison& c) {
+    return c.method == "forward" && c.baseline == "random" && c.metric == "detected" && c.window == "final";
+  });
+  ASSERT_NE(it, r.comparisons.end());
+  EXPECT_GT(it->lo, 0.0);
+}
+
+TEST(Replicates, AChangedStageFileIsRecomputedNotTrusted) {
+  Scenario s = replicated_scenario();
+  s.seeds = 2;
+  const auto dir = std::filesystem::temp_directory_path() / ("amm_exp_stage_" + std::to_string(::getpid()));
+  const std::string out = (dir / "out").string();
+  const ExperimentResult first = run_experiment(s, RunOptions{2, out, ""});
+  const std::string stage = out + "/stages/circular__seed4.test.csv";
+  ASSERT_TRUE(std::filesystem::exists(stage));
+  ASSERT_TRUE(std::filesystem::exists(out + "/models/circular__lmd_rrt_axis_origin__seed4.ammmodel"));
+  // A re-run reuses every stage and gives the same bytes.
+  const ExperimentResult again = run_experiment(s, RunOptions{2, out, ""});
+  EXPECT_TRUE(again.curves[0].seconds.reused);
+  EXPECT_EQ(curves_by_seed_csv(again), curves_by_seed_csv(first));
+  EXPECT_EQ(summary_json(s, again, false), summary_json(s, first, false));
+  // One changed digit: the checksum no longer matches, the stage is recomputed.
+  std::string text = read_file(stage);
+  const std::size_t pos = text.find(",0,", text.find('\n'));
+  ASSERT_NE(pos, std::string::npos);
+  text[pos + 1] = '7';
+  write_file_atomic(stage, text);
+  testing::internal::CaptureStderr();
+  const ExperimentResult third = run_experiment(s, RunOptions{2, out, ""});
+  const std::string err = testing::internal::GetCapturedStderr();
+  EXPECT_NE(err.find("not reusing " + stage + ": checksum mismatch"), std::string::npos) << err;
+  EXPECT_FALSE(third.runs[3].seconds.reused);  // replicate 1 (seed 4), random: its stage was recomputed
+  EXPECT_TRUE(third.runs[0].seconds.reused);
+  EXPECT_EQ(curves_by_seed_csv(third), curves_by_seed_csv(first));
+  EXPECT_NE(read_file(stage), text);
+  // Garbage in place of a stage is recomputed too.
+  write_file_atomic(stage, "garbage\n");
+  testing::internal::CaptureStderr();
+  const ExperimentResult fourth = run_experiment(s, RunOptions{1, out, ""});
+  EXPECT_NE(testing::internal::GetCapturedStderr().find("not an amm test stage"), std::string::npos);
+  EXPECT_EQ(curves_by_seed_csv(fourth), curves_by_seed_csv(first));
+  std::filesystem::remove_all(dir);
+}

@@ -1,0 +1,2 @@
+amm_test(matching_test SOURCES grid_index_test.cpp localizer_test.cpp map_matcher_test.cpp rigid_fit_test.cpp
+  LIBS amm::matching)

@@ -1,0 +1,2 @@
+amm_test(perception_test SOURCES perception_test.cpp
+  LIBS amm::perception)

@@ -1,0 +1,122 @@
+// Sweep files (sweep/sweep.h) and the work split's one-process cluster (cluster/work_split.h).
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+
+#include "core/cancel.h"
+#include "sweep/sweep.h"
+#include "cluster/work_split.h"
+
+using namespace amm;
+
+namespace {
+
+namespace fs = std::filesystem;
+
+struct SweepFiles : ::testing::Test {
+  fs::path dir = fs::temp_directory_path() / ("amm_sweep_test_" + std::to_string(::getpid()));
+  void SetUp() override {
+    fs::create_directories(dir);
+    write("base.yaml", "name: base\nlayouts: [circular]\nmethods: [random]\n");
+  }
+  void TearDown() override { fs::remove_all(dir); }
+  std::string write(const std::string& name, const std::string& text) {
+    std::ofstream(dir / name) << text;
+    return (dir / name).string();
+  }
+  // The ScenarioError message of loading `text` as a sweep file.
+  std::string error(const std::string& text) {
+    const std::string path = write("s.yaml", text);
+    try {
+      load_sweep_file(path);
+    } catch (const ScenarioError& e) {
+      const std::string what = e.what();
+      return what.rfind(path, 0) == 0 ? what.substr(path.size()) : what;
+    }
+    return "no error";
+  }
+};
+
+TEST_F(SweepFiles, PointsAndGrid) {
+  const Sweep p = load_sweep_file(
+      write("p.yaml", "scenario: base.yaml\nset: [episode.steps=7]\npoints:\n  - nnql.epochs=2\n  - [seed=4, seeds=2]\n"));
+  EXPECT_EQ(p.name, "p");
+  ASSERT_EQ(p.points.size(), 2u);
+  EXPECT_EQ(p.points[0].overrides, std::vector<std::string>{"nnql.epochs=2"});
+  EXPECT_EQ(p.points[0].scenario.nnql.epochs, 2);
+  EXPECT_EQ(p.points[0].scenario.episode.steps, 7);
+  EXPECT_EQ(p.points[1].scenario.seed, 4u);
+  EXPECT_EQ(p.points[1].scenario.seeds, 2);
+
+  // The first key varies slowest; the command line's overrides come last.
+  const Sweep g = load_sweep_file(write("g.yaml", "name: grid\nscenario: base.yaml\ngrid:\n  seed: [1, 2]\n  "
+                                                  "episode.steps: [5, 6, 7]\n"),
+                                  {"nnql.epochs=3"});
+  EXPECT_EQ(g.name, "grid");
+  ASSERT_EQ(g.points.size(), 6u);
+  EXPECT_EQ(g.points[1].overrides, (std::vector<std::string>{"seed=1", "episode.steps=6"}));
+  EXPECT_EQ(g.points[3].scenario.seed, 2u);
+  EXPECT_EQ(g.points[3].scenario.episode.steps, 5);
+  EXPECT_EQ(g.points[5].scenario.nnql.epochs, 3);
+
+  // The bytes rank 0 sends give the same points.
+  const Sweep back = decode_sweep(encode_sweep(g));
+  ASSERT_EQ(back.points.size(), g.points.size());
+  for (std::size_t i = 0; i < g.points.size(); ++i) {
+    EXPECT_EQ(back.points[i].overrides, g.points[i].overrides);
+    EXPECT_EQ(to_yaml(back.points[i].scenario), to_yaml(g.points[i].scenario));
+  }
+}
+
+TEST_F(SweepFiles, ErrorsNameLineAndColumn) {
+  EXPECT_EQ(error("scenario: base.yaml\npoint:\n  - seed=2\n"), ":2:1: unknown key 'point' in the sweep; did you mean 'points'?");
+  EXPECT_EQ(error("points:\n  - seed=2\n"),
+            ":1:1: missing required key 'scenario' (the base scenario file, relative to the sweep file)");
+  EXPECT_EQ(error("scenario: base.yaml\npoints:\n  - seed\n"),
+            ":3:5: expected an override KEY.PATH=VALUE for 'points.0', got 'seed'");
+  EXPECT_NE(error("scenario: base.yaml\npoints:\n  - [episode.steps=abc]\n").find(":3:5: point 0: --set episode.steps=abc: "),
+            std::string::npos);
+  EXPECT_NE(error("scenario: base.yaml\ngrid:\n  episode.steps: [3, -1]\n").find(":3:22: 'episode.steps=-1': --set"),
+            std::string::npos);
+  EXPECT_EQ(error("scenario: base.yaml\npoints: [seed=1]\ngrid: {seed: [1]}\n"),
+            ":2:9: give exactly one of 'points' (a list of override lists) and 'grid' (values per key)");
+  EXPECT_EQ(error("scenario: base.yaml\npoints: [seed=1]\npoints: [seed=2]\n"),
+            ":3:1: duplicate key 'points' (first given at line 2, column 1)");
+  EXPECT_EQ(error("scenario: base.yaml\nname: a/b\npoints: [seed=1]\n"),
+            ":2:7: 'name' must be 1 to 64 characters from [A-Za-z0-9_.-] (not '.' or '..'), got 'a/b'");
+  // Size limits: at most 1000 points.
+  std::string big = "scenario: base.yaml\ngrid:\n  seed: [";
+  for (int i = 0; i < 40; ++i) big += std::to_string(i) + (i < 39 ? ", " : "]\n");
+  big += "  episode.steps: [";
+  for (int i = 1; i <= 30; ++i) big += std::to_string(i) + (i < 30 ? ", " : "]\n");
+  EXPECT_EQ(error(big), ":4:18: the grid has more than 1000 points");
+  // The base scenario's own errors name its file.
+  write("bad.yaml", "layouts: [circular]\nepisode: {steps: x}\n");
+  EXPECT_NE(error("scenario: bad.yaml\npoints: [seed=1]\n").find("bad.yaml:2:18: expected an integer"), std::string::npos);
+}
+
+TEST(Sweeps, TheShippedExampleLoads) {
+  const Sweep s = load_sweep_file(std::string(AMM_SOURCE_DIR) + "/scenarios/sweeps/example.yaml");
+  EXPECT_EQ(s.name, "sweep_example");
+  ASSERT_EQ(s.points.size(), 4u);
+  EXPECT_EQ(s.points[3].overrides, (std::vector<std::string>{"nnql.epochs=3", "localization.dummy_maps=2"}));
+  EXPECT_EQ(s.points[3].scenario.seeds, 2);
+}
+
+TEST(WorkSplit, OwnerIsRoundRobin) {
+  EXPECT_EQ(owner(0, 1), 0);
+  EXPECT_EQ(owner(5, 1), 0);
+  EXPECT_EQ(owner(4, 3), 1);
+  EXPECT_EQ(owner(8, 3), 2);
+}
+
+TEST(WorkSplit, OneProcessClusterRethrowsTheOriginalError) {
+  LocalCluster one;
+  EXPECT_EQ(checked_gather(one, [] { return std::string("x"); }), std::vector<std::string>{"x"});
+  EXPECT_EQ(checked_broadcast(one, [] { return std::string("y"); }), "y");
+  EXPECT_THROW(checked_gather(one, []() -> std::string { throw ScenarioError("bad"); }), ScenarioError);
+  EXPECT_THROW(checked_broadcast(one, []() -> std::string { throw Cancelled(); }), Cancelled);
+}
+
+}  // namespace
