@@ -41,7 +41,11 @@ void LocalizationDef::validate() const {
   check_positive(success_radius, "localization.success_radius");
   check_closed(dummy_maps, 0, 100, "localization.dummy_maps");
   check_at_least(local_radius, 0, "localization.local_radius");
+  if (mode != LocalizationMode::Global && mode != LocalizationMode::Track) fail_def("localization.mode", "is not a mode");
+  tracker().validate();
 }
+
+const char* localization_mode_name(LocalizationMode m) { return m == LocalizationMode::Track ? "track" : "global"; }
 
 Scenario load_scenario_text(const std::string& text, const std::string& origin,
                             const std::vector<std::string>& overrides) {

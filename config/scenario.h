@@ -17,6 +17,7 @@
 #include "learning/nnql.h"
 #include "perception/perception.h"
 #include "core/error.h"
+#include "matching/pose_tracker.h"
 #include "matching/ransac_def.h"
 #include "sim/environment.h"
 #include "sim/layout.h"
@@ -46,6 +47,9 @@ struct OutputDef {
 };
 
 // How test episodes are localized and scored.
+enum class LocalizationMode { Global, Track };
+const char* localization_mode_name(LocalizationMode m);  // "global", "track"
+
 struct LocalizationDef {
   RansacDef ransac;
   double success_radius = 1.0;  // m: a step is localized when the position error is below
@@ -71,8 +75,24 @@ struct LocalizationDef {
   // looked at first); false: every map is searched without a floor (the reference).
   // docs/LOCALIZATION.md, "Rival bound".
   bool rival_bound = true;
+  // How a step is localized (docs/LOCALIZATION.md): global, the paper's reading (the
+  // whole local map, or its local_radius window, matched against every candidate map at
+  // every step; tracking and rival_bound are its fast paths); track, the drift
+  // localizer (matching/pose_tracker.h: a global search of the window until a hypothesis
+  // is confirmed, then a track per candidate map corrected near its prediction, evidence
+  // over steps, re-localization after a loss).
+  LocalizationMode mode = LocalizationMode::Global;
+  // The drift localizer's parameters (mode track; keys track_*): TrackerDef's.
+  int track_window_scans = TrackerDef{}.window_scans;
+  int track_min_inliers = TrackerDef{}.min_inliers;
+  double track_min_score = TrackerDef{}.min_score;
+  int track_evidence_steps = TrackerDef{}.evidence_steps;
+  int track_lost_after = TrackerDef{}.lost_after;
+  TrackerDef tracker() const {
+    return {track_window_scans, track_min_inliers, track_min_score, track_evidence_steps, track_lost_after};
+  }
   // Throws InputError unless the RANSAC parameters are valid, success_radius is positive,
-  // dummy_maps in [0, 100] and local_radius at least 0.
+  // dummy_maps in [0, 100], local_radius at least 0 and the tracker's values valid.
   void validate() const;
 };
 

@@ -81,13 +81,15 @@ const Fields<EpisodeDef>& episode_fields() {
   return f;
 }
 
-// Perception: not keys are the local map's pole radius (the layout's), the ICS range (the
-// ORF's) and the ICS mode (the method's); make_episode_setup() (episode/episode.h) fills them in.
+// Perception: not keys are the local map's pole radius (the layout's) and odometry model
+// (robot.odometry), the ICS range (the ORF's) and the ICS mode (the method's); make_episode_setup() (episode/episode.h) fills them in.
 const Fields<LocalMapDef>& local_map_fields() {
   static const Fields<LocalMapDef> f = {
       {"merge_radius", &LocalMapDef::merge_radius, Range::closed(0.001, 100)},
       {"cluster_gap", &LocalMapDef::cluster_gap, Range::positive(100)},
       {"free_resolution", &LocalMapDef::free_resolution, Range::closed(0.01, 10)},
+      {"registration", choice(&LocalMapDef::registration, {Registration::None, Registration::ScanToMap}, registration_name)},
+      {"registration_sigma", &LocalMapDef::registration_sigma, Range::closed(0.001, 10)},
   };
   return f;
 }
@@ -155,7 +157,13 @@ const Fields<LocalizationDef>& localization_fields() {  // and the section ransa
       {"dummy_maps", &LocalizationDef::dummy_maps, Range::closed(0, 100)},
       {"local_radius", &LocalizationDef::local_radius, Range::closed(0, 100000)},
       {"tracking", &LocalizationDef::tracking},
-      {"rival_bound", &LocalizationDef::rival_bound}};
+      {"rival_bound", &LocalizationDef::rival_bound},
+      {"mode", choice(&LocalizationDef::mode, {LocalizationMode::Global, LocalizationMode::Track}, localization_mode_name)},
+      {"track_window_scans", &LocalizationDef::track_window_scans, Range::closed(1, 100000)},
+      {"track_min_inliers", &LocalizationDef::track_min_inliers, Range::closed(2, 1000000)},
+      {"track_min_score", &LocalizationDef::track_min_score, kUnit},
+      {"track_evidence_steps", &LocalizationDef::track_evidence_steps, Range::closed(1, 100000)},
+      {"track_lost_after", &LocalizationDef::track_lost_after, Range::closed(1, 100000)}};
   return f;
 }
 

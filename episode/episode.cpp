@@ -67,6 +67,9 @@ void EpisodeSetup::validate() const {
     fail_def("perception.local_map.pole_radius", "must equal the setup's pole_radius (use make_episode_setup)");
   if (perception.ics.range != robot.orf.max_range)
     fail_def("perception.ics.range", "must equal robot.orf.max_range (use make_episode_setup)");
+  if (perception.local_map.odometry.translation_noise != robot.odometry.translation_noise ||
+      perception.local_map.odometry.rotation_noise_deg != robot.odometry.rotation_noise_deg)
+    fail_def("perception.local_map.odometry", "must equal robot.odometry (use make_episode_setup)");
 }
 
 EpisodeSetup make_episode_setup(double pole_radius, const RobotDef& robot, const ActionSetDef& actions,
@@ -79,6 +82,7 @@ EpisodeSetup make_episode_setup(double pole_radius, const RobotDef& robot, const
   setup.perception = perception;
   setup.perception.local_map.pole_radius = pole_radius;  // the sensor model knows the poles
   setup.perception.ics.range = robot.orf.max_range;     // landmarks within the ORF range
+  setup.perception.local_map.odometry = robot.odometry;  // the registration's prior
   setup.perception.ics.mode = mode;                      // the method's (also its action frame)
   return setup;
 }
@@ -111,9 +115,11 @@ const EpisodeStep& Episode::reset(Rng& start_rng) {
   detected_count_ = 0;
 
   const int first = observe();
-  trace_.steps.push_back({pose_, odometry_.estimate(), -1, first, detected_count_, 0});
+  trace_.steps.push_back({pose_, odometry_.estimate(), -1, first, detected_count_, 0, own_pose()});
   return trace_.steps.back();
 }
+
+Pose2 Episode::own_pose() const { return setup_.perceive ? perception_.robot() : odometry_.estimate(); }
 
 // Observe at the current pose; returns the newly detected poles.
 int Episode::observe() {
@@ -132,7 +138,6 @@ PlanContext Episode::plan_context(int t) {
   const World& world = world_;
   const ActionSet& actions = actions_;
   const Perception& perception = perception_;
-  const Odometry& odometry = odometry_;
   const Pose2& pose = pose_;
   const double range = range_;
   const std::vector<std::uint8_t>& detected = detected_;
@@ -145,8 +150,8 @@ PlanContext Episode::plan_context(int t) {
   // itself, so it is placed in the world through the true pose.
   Pose2 frame = pose;
   if (setup.perceive) {
-    const Pose2& odo = odometry.estimate();
-    frame.theta = wrap_angle(pose.theta + perception.frame().theta - odo.theta);
+    const Pose2& own = perception.robot();  // the robot's own pose in its local-map frame
+    frame.theta = wrap_angle(pose.theta + perception.frame().theta - own.theta);
   }
   // Detected poles that could be within range of some destination.
   world.poles_near(pose.p, actions.reach() + range, near, /*sorted=*/false);
@@ -211,7 +216,7 @@ const EpisodeStep& Episode::step(int action) {
     world_.set_robot(pose_);
   }
   const int reward = observe();
-  trace_.steps.push_back({pose_, odometry_.estimate(), action, reward, detected_count_, ctx.executable_count});
+  trace_.steps.push_back({pose_, odometry_.estimate(), action, reward, detected_count_, ctx.executable_count, own_pose()});
   ctx_step_ = -1;
   return trace_.steps.back();
 }

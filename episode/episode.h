@@ -38,7 +38,8 @@ struct EpisodeDef {
 // values are derived from others and filled in by make_episode_setup() alone: the
 // sensor model's pole radius (perception.local_map.pole_radius = pole_radius), the
 // ICS range (perception.ics.range = robot.orf.max_range) and the ICS mode (the
-// method's). The defaults agree with each other.
+// method's); and the registration's odometry model (perception.local_map.odometry =
+// robot.odometry). The defaults agree with each other.
 struct EpisodeSetup {
   double pole_radius = 0.1;  // the layout's, every pole
   RobotDef robot;
@@ -67,6 +68,10 @@ struct EpisodeStep {
   int reward = 0;   // poles detected for the first time at this step (step 0: at the start)
   int detected = 0; // poles detected so far
   int executable = 0;  // executable actions at this step's decision (0 at step 0)
+  // The robot's own pose estimate in its local-map frame (the odometry pose, or the
+  // registered one under local_map.registration = scan_to_map; the odometry pose when
+  // the setup does not perceive).
+  Pose2 local;
 };
 
 struct EpisodeTrace {

@@ -22,13 +22,22 @@ struct EpisodeRecord {
   EpisodeHistory history;               // poles of the test environment, then per step
   std::vector<std::uint8_t> localized;  // per step
   std::vector<EpisodeStep> steps;       // per step, as the episode ran it
+  // Per step, the localizer's answer: the robot pose it reports (world frame) and the
+  // candidate map it lies on (0: the a-priori map, k: the k-th dummy map, -1: none).
+  std::vector<Pose2> estimates;
+  std::vector<int> estimate_maps;
 };
 
 // The record as CSV, one row per step 0..T (`amm render --trace`):
 // step,x,y,heading_deg,move_x,move_y,new_poles,detected,localized — the true pose (world
 // frame; heading in degrees, (-180, 180]), the move that led to it (world frame; 0 at step
 // 0), the step's reward (poles hit for the first time), the poles hit so far, and 1/0 for
-// a localized step (empty when the record has no localization for the step). From `steps`.
+// a localized step (empty when the record has no localization for the step); then
+// est_x,est_y,est_heading_deg,est_map (the localizer's reported pose, world frame, and its
+// candidate map: 0 the a-priori map, k the k-th dummy, -1 none: the pose columns empty)
+// and frame_x,frame_y,frame_heading_deg (the robot's own pose estimate in its local-map
+// frame, EpisodeStep::local, mapped to the world by the episode's start pose, so its drift
+// can be read against x,y,heading_deg). From `steps`.
 std::string episode_trace_csv(const EpisodeRecord& record);
 
 }  // namespace amm

@@ -68,6 +68,7 @@ class Episode {
  private:
   int observe();
   PlanContext plan_context(int t);
+  Pose2 own_pose() const;  // EpisodeStep::local
 
   EpisodeSetup setup_;
   Rng& rng_;

@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <array>
+#include <cmath>
 #include <map>
 
 #include "core/parallel.h"
@@ -47,6 +48,64 @@ std::vector<double> MethodRun::localized_ever_pct() const {
       out[t] += ever;
     }
   });
+}
+
+namespace {
+
+// The nearest-rank p-quantile of v (sorted in place); NaN for none.
+double nearest_rank(std::vector<double>& v, double p) {
+  if (v.empty()) return NAN;
+  std::sort(v.begin(), v.end());
+  const double rank = std::ceil(p * static_cast<double>(v.size()));
+  const std::size_t i = rank < 1 ? 0 : static_cast<std::size_t>(rank) - 1;
+  return v[std::min(i, v.size() - 1)];
+}
+
+}  // namespace
+
+LocalizationQuality localization_quality(const Scenario& s, const ExperimentResult& r, std::size_t l, std::size_t m) {
+  LocalizationQuality q;
+  std::vector<double> error, heading, own_final, first;
+  long episodes = 0, never = 0, losses = 0, held = 0, held_of = 0;
+  constexpr std::size_t kHold = 10;
+  for (std::size_t k = 0; k < r.seeds.size(); ++k) {
+    for (const EpisodeOutcome& o : run_at(s, r, k, l, m).episodes) {
+      ++episodes;
+      const std::size_t steps = o.localized.size();
+      int first_t = -1;
+      for (std::size_t t = 0; t < steps; ++t) {
+        if (!o.localized[t]) {
+          if (t > 0 && o.localized[t - 1]) ++losses;
+          continue;
+        }
+        if (first_t < 0) first_t = static_cast<int>(t);
+        if (t < o.position_error.size()) error.push_back(o.position_error[t]);
+        if (t < o.heading_error.size()) heading.push_back(o.heading_error[t]);
+        if (t + kHold < steps) {
+          ++held_of;
+          held += o.localized[t + kHold];
+        }
+      }
+      if (first_t < 0) {
+        ++never;
+      } else {
+        first.push_back(first_t);
+      }
+      if (!o.own_error.empty()) own_final.push_back(o.own_error.back());
+    }
+  }
+  if (episodes == 0) return q;
+  q.error_median_m = nearest_rank(error, 0.5);
+  q.error_p95_m = nearest_rank(error, 0.95);
+  q.heading_median_deg = nearest_rank(heading, 0.5);
+  q.heading_p95_deg = nearest_rank(heading, 0.95);
+  if (!first.empty()) q.first_localized_step_mean = mean_of(first);
+  q.never_localized_pct = 100.0 * static_cast<double>(never) / static_cast<double>(episodes);
+  q.losses_per_episode = static_cast<double>(losses) / static_cast<double>(episodes);
+  if (held_of > 0) q.held_10_pct = 100.0 * static_cast<double>(held) / static_cast<double>(held_of);
+  q.own_error_median_final_m = nearest_rank(own_final, 0.5);
+  q.own_error_p95_final_m = nearest_rank(own_final, 0.95);
+  return q;
 }
 
 std::vector<std::string> comparison_baselines(const Scenario& s) {

@@ -47,11 +47,29 @@ std::vector<std::unique_ptr<RansacLocalizer>> candidate_localizers(const Scenari
 EpisodeTrace play_test_episode(const Scenario& s, const LayoutDef& layout, const Environment& env,
                                const std::vector<std::unique_ptr<RansacLocalizer>>& maps, Planner& planner,
                                const std::string& method, std::uint64_t seed, std::size_t k,
-                               std::vector<std::uint8_t>& localized, EpisodeRecord* record) {
+                               EpisodeOutcome& outcome, EpisodeRecord* record) {
   Rng start = Rng::stream(seed, "test-start", k);
   Rng rng = Rng::stream(seed, "test/" + method, k);
-  StepLocalizer observer(maps, s.localization, Rng::stream(seed, "localize/" + method, k), localized, record);
-  return run_episode(env.map, method_setup(s, layout, method), planner, start, rng, &observer);
+  StepLocalizer observer(maps, s.localization, Rng::stream(seed, "localize/" + method, k), outcome.localized, record);
+  observer.set_motion_noise(s.robot.odometry);
+  EpisodeTrace trace = run_episode(env.map, method_setup(s, layout, method), planner, start, rng, &observer);
+  outcome.poles = trace.pole_count;
+  outcome.detected.clear();
+  outcome.position_error.clear();
+  outcome.heading_error.clear();
+  outcome.own_error.clear();
+  for (std::size_t t = 0; t < trace.steps.size(); ++t) {
+    outcome.detected.push_back(trace.steps[t].detected);
+    const StepOutcome& o = observer.outcomes()[t];
+    const bool on_prior = o.best_map == 0 && !o.tied;
+    const Pose2& truth = trace.steps[t].pose;
+    outcome.position_error.push_back(on_prior ? static_cast<float>((o.estimate.p - truth.p).norm()) : NAN);
+    outcome.heading_error.push_back(
+        on_prior ? static_cast<float>(std::fabs(rad2deg(wrap_angle(o.estimate.theta - truth.theta)))) : NAN);
+    const Pose2 own = trace.steps.front().pose.compose(trace.steps[t].local);
+    outcome.own_error.push_back(static_cast<float>((own.p - truth.p).norm()));
+  }
+  return trace;
 }
 
 }  // namespace
@@ -261,7 +279,6 @@ void test_unit(const LayoutUnit& u, const std::vector<std::size_t>& ks, const Ru
   const LayoutDef& layout = *u.layout;
   const std::uint64_t seed = layout_seed(s, layout);
   const std::size_t methods = s.methods.size();
-  const int steps = s.episode.steps;
   ProgressBar bar(layout.name + " seed " + std::to_string(s.seed) + " test episodes", ks.size());
   parallel_for(ks.size(), options.threads, [&](std::size_t i) {
     const std::size_t k = ks[i];
@@ -270,11 +287,7 @@ void test_unit(const LayoutUnit& u, const std::vector<std::size_t>& ks, const Ru
     for (std::size_t m = 0; m < methods; ++m) {
       const MethodSpec& spec = method_spec(s.methods[m]);
       const std::unique_ptr<Planner> planner = test_planner(s, spec, u.trained[m].get());
-      EpisodeOutcome& o = runs[m].episodes[k];
-      const EpisodeTrace trace =
-          play_test_episode(s, layout, env, maps, *planner, spec.name, seed, k, o.localized, nullptr);
-      o.poles = trace.pole_count;
-      for (int t = 0; t <= steps; ++t) o.detected.push_back(trace.steps[static_cast<std::size_t>(t)].detected);
+      play_test_episode(s, layout, env, maps, *planner, spec.name, seed, k, runs[m].episodes[k], nullptr);
     }
   }, &bar);
   bar.finish();
@@ -291,6 +304,9 @@ std::string encode_episodes(const std::vector<MethodRun>& runs, const std::vecto
       for (std::size_t t = 0; t < o.detected.size(); ++t) {
         w.i32(o.detected[t]);
         w.u8(o.localized[t]);
+        w.f64(o.position_error[t]);
+        w.f64(o.heading_error[t]);
+        w.f64(o.own_error[t]);
       }
     }
   }
@@ -307,6 +323,9 @@ void decode_episodes(const std::string& bytes, const std::vector<std::size_t>& k
       for (std::uint32_t t = 0; t < n; ++t) {
         o.detected.push_back(in.i32());
         o.localized.push_back(in.u8());
+        o.position_error.push_back(static_cast<float>(in.f64()));
+        o.heading_error.push_back(static_cast<float>(in.f64()));
+        o.own_error.push_back(static_cast<float>(in.f64()));
       }
     }
   }
@@ -450,9 +469,9 @@ EpisodeRecord record_test_episode(const Scenario& s, const LayoutDef& layout, co
   const Environment env = envs.test(k);
   record.history.poles = env.map.positions();
   const auto maps = candidate_localizers(s, envs, seed, k);
-  std::vector<std::uint8_t> localized;
+  EpisodeOutcome outcome;
   record.steps =
-      play_test_episode(s, layout, env, maps, *planner, method, seed, static_cast<std::size_t>(k), localized, &record)
+      play_test_episode(s, layout, env, maps, *planner, method, seed, static_cast<std::size_t>(k), outcome, &record)
           .steps;
   return record;
 }

@@ -14,6 +14,7 @@
 // stopped and ends with the same bytes (docs/DESIGN.md, "Runs, stages, figures").
 #pragma once
 
+#include <cmath>
 #include <cstdint>
 #include <memory>
 #include <string>
@@ -49,6 +50,12 @@ struct EpisodeOutcome {
   int poles = 0;                        // poles in the test environment
   std::vector<int> detected;            // poles detected in steps 0..t
   std::vector<std::uint8_t> localized;  // step t localized (0/1)
+  // Step t's reported pose on the a-priori map: its position error (m) and heading error
+  // (degrees, absolute); NaN when the localizer reported no pose on the a-priori map.
+  std::vector<float> position_error, heading_error;
+  // Step t's own pose error (m): the robot's pose in its local-map frame, mapped to the
+  // world by the start pose, against the true pose (the local map's drift).
+  std::vector<float> own_error;
   double detected_pct(std::size_t t) const { return poles ? 100.0 * detected[t] / poles : 0.0; }
 };
 
@@ -89,6 +96,19 @@ struct Comparison {
   double diff = 0, lo = 0, hi = 0;  // mean paired difference (points) and its 95 % CI
 };
 
+// How well localization held, pooled over every replicate's test episodes of one layout
+// and method (summary.json "localization_quality"; docs/LOCALIZATION.md "Metrics").
+// Percentiles are nearest-rank over the pooled values; NaN where there is no value.
+struct LocalizationQuality {
+  double error_median_m = NAN, error_p95_m = NAN;        // position error of localized steps
+  double heading_median_deg = NAN, heading_p95_deg = NAN;  // heading error of localized steps
+  double first_localized_step_mean = NAN;  // over the episodes localized at some step
+  double never_localized_pct = NAN;        // episodes never localized
+  double losses_per_episode = NAN;         // steps t with t-1 localized and t not, per episode
+  double held_10_pct = NAN;                // of steps t localized (t + 10 <= T): localized at t + 10 too
+  double own_error_median_final_m = NAN, own_error_p95_final_m = NAN;  // own pose error at t = T
+};
+
 struct ExperimentResult {
   std::vector<std::uint64_t> seeds;  // replicate k's seed
   // Replicate-major, then layouts in scenario order, then methods in scenario order.
@@ -97,6 +117,8 @@ struct ExperimentResult {
   std::vector<Comparison> comparisons;
   double total_seconds = 0;
 };
+
+LocalizationQuality localization_quality(const Scenario& s, const ExperimentResult& r, std::size_t l, std::size_t m);
 
 // Replicate k's run of layout l and method m.
 inline const MethodRun& run_at(const Scenario& s, const ExperimentResult& r, std::size_t k, std::size_t l,

@@ -1,5 +1,7 @@
 #include "experiment/stages.h"
 
+#include <cmath>
+#include <cstdio>
 #include <string_view>
 
 #include "core/binary_io.h"
@@ -43,7 +45,31 @@ std::string stage_path(const RunOptions& o, const LayoutDef& layout, std::uint64
 }
 
 namespace {
-constexpr const char* kStageMagic = "# amm test stage v2";
+constexpr const char* kStageMagic = "# amm test stage v3";
+
+// A per-step error: "-" for none (NaN), else the float's shortest exact text (9 digits).
+std::string error_text(float v) {
+  if (std::isnan(v)) return "-";
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%.9g", static_cast<double>(v));
+  return buf;
+}
+
+// Reads what error_text wrote: a finite value in [0, limit], or "-".
+bool parse_errors(std::string_view text, std::size_t want, double limit, std::vector<float>& out) {
+  const auto items = split(text, ' ');
+  if (items.size() != want) return false;
+  for (const auto item : items) {
+    if (item == "-") {
+      out.push_back(NAN);
+      continue;
+    }
+    const auto v = parse_double(item);
+    if (!v || !(*v >= 0 && *v <= limit)) return false;
+    out.push_back(static_cast<float>(*v));
+  }
+  return true;
+}
 }  // namespace
 
 std::string encode_stage(std::uint64_t hash, const std::vector<MethodRun>& runs) {
@@ -56,9 +82,19 @@ std::string encode_stage(std::uint64_t hash, const std::vector<MethodRun>& runs)
     for (std::size_t e = 0; e < r.episodes.size(); ++e) {
       const EpisodeOutcome& o = r.episodes[e];
       body += r.method + ',' + std::to_string(e) + ',' + std::to_string(o.poles) + ',';
-      for (std::size_t t = 0; t < o.detected.size(); ++t) body += (t ? " " : "") + std::to_string(o.detected[t]);
+      for (std::size_t t = 0; t < o.detected.size(); ++t) {
+        if (t) body += ' ';
+        body += std::to_string(o.detected[t]);
+      }
       body += ',';
       for (const std::uint8_t l : o.localized) body += l ? '1' : '0';
+      for (const std::vector<float>* errors : {&o.position_error, &o.heading_error, &o.own_error}) {
+        body += ',';
+        for (std::size_t t = 0; t < errors->size(); ++t) {
+          if (t) body += ' ';
+          body += error_text((*errors)[t]);
+        }
+      }
       body += '\n';
     }
   }
@@ -71,7 +107,7 @@ std::string decode_stage(const std::string& text, std::uint64_t hash, int episod
   if (eol == std::string::npos) return "no header line";
   const std::string header = text.substr(0, eol);
   const std::string body = text.substr(eol + 1);
-  if (header.rfind(kStageMagic, 0) != 0) return "not an amm test stage (v2)";
+  if (header.rfind(kStageMagic, 0) != 0) return "not an amm test stage (v3)";
   if (header != std::string(kStageMagic) + " hash=" + hex(hash) + " body=" + hex(fnv1a64(body))) {
     return header.find("hash=" + hex(hash)) == std::string::npos ? "made by another scenario"
                                                                     : "checksum mismatch (the file was changed)";
@@ -99,7 +135,7 @@ std::string decode_stage(const std::string& text, std::uint64_t hash, int episod
     for (int e = 0; e < episodes; ++e, ++line) {
       const auto f = split(lines[line], ',');
       const std::string where = "line " + std::to_string(line + 2) + ": ";
-      if (f.size() != 5 || f[0] != r.method || parse_int(f[1]) != e) return where + "expected " + r.method + "," + std::to_string(e);
+      if (f.size() != 8 || f[0] != r.method || parse_int(f[1]) != e) return where + "expected " + r.method + "," + std::to_string(e);
       const auto poles = parse_int(f[2]);
       if (!poles || *poles < 0 || *poles > 100'000'000) return where + "bad pole count";
       EpisodeOutcome& o = r.episodes[static_cast<std::size_t>(e)];
@@ -119,6 +155,10 @@ std::string decode_stage(const std::string& text, std::uint64_t hash, int episod
         if (ch != '0' && ch != '1') return where + "bad localized flags";
         o.localized.push_back(ch == '1');
       }
+      // Errors: positions within the coordinate range, headings within [0, 180] degrees.
+      if (!parse_errors(f[5], counts.size(), 1e9, o.position_error)) return where + "bad position errors";
+      if (!parse_errors(f[6], counts.size(), 180, o.heading_error)) return where + "bad heading errors";
+      if (!parse_errors(f[7], counts.size(), 1e9, o.own_error)) return where + "bad own pose errors";
     }
   }
   return "";

@@ -12,7 +12,9 @@ namespace amm {
 
 StepLocalizer::StepLocalizer(const std::vector<std::unique_ptr<RansacLocalizer>>& maps, const LocalizationDef& def,
                              Rng rng, std::vector<std::uint8_t>& success, EpisodeRecord* record)
-    : maps_(maps), def_(validated(def)), rng_(rng), success_(success), record_(record), tracks_(maps.size()) {}
+    : maps_(maps), def_(validated(def)), rng_(rng), success_(success), record_(record), tracks_(maps.size()) {
+  if (def_.mode == LocalizationMode::Track) tracker_.emplace(maps_, def_.tracker());
+}
 
 bool StepLocalizer::track(std::size_t m, std::vector<PoseHypothesis>& out, int& bound) {
   Track& tr = tracks_[m];
@@ -91,9 +93,10 @@ std::vector<PoseHypothesis> StepLocalizer::localize_map(std::size_t m, int rival
 
 void StepLocalizer::on_step(int, const World&, const Scan& scan, const Perception& perception, const EpisodeStep& step) {
   throw_if_cancelled();  // a road test episode can run for seconds: Ctrl-C stops it at a step
-  // Where the odometry frame lies in the world (pose = frame o odometry).
-  const double ft = wrap_angle(step.pose.theta - step.odometry.theta);
-  const Pose2 frame{step.pose.p - rotate(step.odometry.p, ft), ft};
+  const Pose2& own = step.local;  // the robot's own pose in the local-map frame
+  // Where the local-map frame lies in the world (pose = frame o own).
+  const double ft = wrap_angle(step.pose.theta - own.theta);
+  const Pose2 frame{step.pose.p - rotate(own.p, ft), ft};
   if (!have_frame_) {
     frame_ = frame;
     have_frame_ = true;
@@ -104,39 +107,65 @@ void StepLocalizer::on_step(int, const World&, const Scan& scan, const Perceptio
   }
   local_.clear();
   ids_.clear();
+  const bool track_mode = tracker_.has_value();
   const double r2 = def_.local_radius * def_.local_radius;
+  const int recent = perception.local_map().scans() - def_.track_window_scans;  // mode track: seen after this scan
   const std::vector<Landmark>& landmarks = perception.local_map().landmarks();
   for (std::size_t i = 0; i < landmarks.size(); ++i) {
     const Landmark& l = landmarks[i];
-    if (def_.local_radius <= 0 || (l.pos - step.odometry.p).norm2() <= r2) {
+    if (track_mode ? l.seen > recent : def_.local_radius <= 0 || (l.pos - own.p).norm2() <= r2) {
       local_.push_back(l.pos);
       ids_.push_back(static_cast<int>(i));
     }
   }
-  // The best hypothesis over all candidate maps (score, then lower RMS).
   StepOutcome o;
   o.local = static_cast<int>(local_.size());
   o.frame_moved = frame_moved_;
   std::vector<ScoredPose> on_prior;
-  int best_inliers = 0;  // of the maps looked at so far: the rival bound's B
-  for (std::size_t m = 0; m < maps_.size(); ++m) {
-    const int rival = def_.rival_bound && m > 0 ? best_inliers : 0;
-    const std::vector<PoseHypothesis> hyps = localize_map(m, rival, o);
-    if (!hyps.empty()) best_inliers = std::max(best_inliers, hyps.front().inliers);
-    if (m == 0 && record_) {
-      for (const PoseHypothesis& h : hyps) on_prior.push_back({h.pose.compose(step.odometry), h.score});
-    }
-    if (hyps.empty()) continue;
-    const PoseHypothesis& h = hyps.front();
-    if (o.best_map < 0 || h.score > o.best.score || (h.score == o.best.score && h.rms < o.best.rms)) {
-      o.tied = o.best_map >= 0 && h.score == o.best.score && h.rms == o.best.rms;
-      o.best = h;
-      o.best_map = static_cast<int>(m);
-    } else if (h.score == o.best.score && h.rms == o.best.rms) {
-      o.tied = true;
+  Pose2 tracked_pose;
+  if (track_mode) {
+    TrackerInput in;
+    in.window = &local_;
+    in.scan = &perception.local_map().last_estimates();
+    in.rays = &scan;
+    in.robot = own;
+    const Vec2 moved = have_own_ ? last_own_.inverse_apply(own.p) : Vec2{};
+    in.sigma_t = motion_noise_.translation_noise * moved.norm();
+    in.sigma_r = deg2rad(motion_noise_.rotation_noise_deg);
+    const PoseTracker::Step r = tracker_->step(in, rng_);
+    o.best_map = r.best_map;
+    o.tied = r.tied;
+    o.best = r.best;
+    o.searched = r.searched;
+    o.lookups = r.lookups;
+    o.losses = r.losses;
+    tracked_pose = r.pose;
+    const PoseTracker::MapState& prior = tracker_->states().front();
+    if (record_ && prior.tracking) on_prior.push_back({prior.pose, prior.hypothesis.score});
+  } else {
+    // The best hypothesis over all candidate maps (score, then lower RMS).
+    int best_inliers = 0;  // of the maps looked at so far: the rival bound's B
+    for (std::size_t m = 0; m < maps_.size(); ++m) {
+      const int rival = def_.rival_bound && m > 0 ? best_inliers : 0;
+      const std::vector<PoseHypothesis> hyps = localize_map(m, rival, o);
+      if (!hyps.empty()) best_inliers = std::max(best_inliers, hyps.front().inliers);
+      if (m == 0 && record_) {
+        for (const PoseHypothesis& h : hyps) on_prior.push_back({h.pose.compose(own), h.score});
+      }
+      if (hyps.empty()) continue;
+      const PoseHypothesis& h = hyps.front();
+      if (o.best_map < 0 || h.score > o.best.score || (h.score == o.best.score && h.rms < o.best.rms)) {
+        o.tied = o.best_map >= 0 && h.score == o.best.score && h.rms == o.best.rms;
+        o.best = h;
+        o.best_map = static_cast<int>(m);
+      } else if (h.score == o.best.score && h.rms == o.best.rms) {
+        o.tied = true;
+      }
     }
   }
-  if (o.best_map >= 0) o.estimate = o.best.pose.compose(step.odometry);
+  if (o.best_map >= 0) o.estimate = track_mode ? tracked_pose : o.best.pose.compose(own);
+  last_own_ = own;
+  have_own_ = true;
   if (o.best_map == 0 && !o.tied) o.localized = (o.estimate.p - step.pose.p).norm() < def_.success_radius;
   const bool ok = o.localized;
   outcomes_.push_back(o);
@@ -155,6 +184,8 @@ void StepLocalizer::on_step(int, const World&, const Scan& scan, const Perceptio
     record_->history.rays.push_back(std::move(ends));
     record_->history.hypotheses.push_back(std::move(on_prior));
     record_->localized.push_back(ok);
+    record_->estimates.push_back(o.best_map >= 0 && !o.tied ? o.estimate : Pose2{});
+    record_->estimate_maps.push_back(o.best_map >= 0 && !o.tied ? o.best_map : -1);
   }
 }
 

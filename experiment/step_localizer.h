@@ -33,16 +33,28 @@
 // adaptive stop then asks for hypotheses of that size). The a-priori map is never
 // bounded, so its hypotheses (what figures draw) do not depend on the option.
 // docs/LOCALIZATION.md, "Rival bound".
+//
+// Mode track (LocalizationDef::mode, docs/LOCALIZATION.md "Drift localizer"): the local
+// landmarks within track_window of the robot's own pose (local-map frame) go to a
+// PoseTracker (matching/pose_tracker.h) over the same candidate maps; its answer decides
+// the step as the best hypothesis does in mode global. tracking, rival_bound and
+// local_radius are mode global's and are not read.
+//
+// Every mode reads the robot's own pose in the local-map frame (EpisodeStep::local: the
+// odometry pose, or the registered one), so a hypothesis places the robot at
+// hypothesis.compose(local).
 #pragma once
 
 #include <cstdint>
 #include <memory>
+#include <optional>
 #include <vector>
 
+#include "config/scenario.h"
 #include "episode/episode.h"
 #include "episode/episode_record.h"
+#include "matching/pose_tracker.h"
 #include "matching/ransac_localizer.h"
-#include "config/scenario.h"
 
 namespace amm {
 
@@ -64,6 +76,7 @@ struct StepOutcome {
   int skipped = 0;       // of the others, maps neither searched nor tracked: they could not rival the best
   std::uint64_t lookups = 0;  // landmark lookups scoring the hypotheses of this step's searches (the work)
   bool frame_moved = false;  // the odometry frame has left step 0's place: tracking is off
+  int losses = 0;            // mode track: tracks dropped at this step
 };
 
 class StepLocalizer final : public EpisodeObserver {
@@ -73,6 +86,8 @@ class StepLocalizer final : public EpisodeObserver {
                 std::vector<std::uint8_t>& success, EpisodeRecord* record);
   void on_step(int t, const World& world, const Scan& scan, const Perception& perception,
                const EpisodeStep& step) override;
+  // Mode track: the odometry noise model that bounds each step's motion (default: exact).
+  void set_motion_noise(const OdometryDef& def) { motion_noise_ = def; }
 
   // One entry per step seen so far.
   const std::vector<StepOutcome>& outcomes() const { return outcomes_; }
@@ -102,6 +117,10 @@ class StepLocalizer final : public EpisodeObserver {
   std::vector<Vec2> local_;
   std::vector<int> ids_;  // local-map index of each entry of local_
   std::vector<Track> tracks_;
+  std::optional<PoseTracker> tracker_;  // mode track
+  OdometryDef motion_noise_;
+  Pose2 last_own_;
+  bool have_own_ = false;
   bool have_frame_ = false, frame_moved_ = false;
   Pose2 frame_;  // step 0's odometry frame in the world
   std::vector<StepOutcome> outcomes_;

@@ -2,6 +2,7 @@
 // the results table and scenario.yaml.
 #include "experiment/experiment.h"
 
+#include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <sstream>
@@ -16,7 +17,10 @@ namespace amm {
 namespace fs = std::filesystem;
 
 std::string episode_trace_csv(const EpisodeRecord& record) {
-  std::string out = "step,x,y,heading_deg,move_x,move_y,new_poles,detected,localized\n";
+  std::string out =
+      "step,x,y,heading_deg,move_x,move_y,new_poles,detected,localized,"
+      "est_x,est_y,est_heading_deg,est_map,frame_x,frame_y,frame_heading_deg\n";
+  const Pose2 start = record.steps.empty() ? Pose2{} : record.steps.front().pose;
   for (std::size_t t = 0; t < record.steps.size(); ++t) {
     const EpisodeStep& step = record.steps[t];
     const Pose2& p = step.pose;
@@ -24,7 +28,18 @@ std::string episode_trace_csv(const EpisodeRecord& record) {
     out += std::to_string(t) + ',' + format_fixed(p.p.x) + ',' + format_fixed(p.p.y) + ',' +
            format_fixed(rad2deg(wrap_angle(p.theta))) + ',' + format_fixed(move.x) + ',' + format_fixed(move.y) + ',' +
            std::to_string(step.reward) + ',' + std::to_string(step.detected) + ',' +
-           (t < record.localized.size() ? std::to_string(record.localized[t]) : std::string()) + '\n';
+           (t < record.localized.size() ? std::to_string(record.localized[t]) : std::string()) + ',';
+    const int map = t < record.estimate_maps.size() ? record.estimate_maps[t] : -1;
+    if (map >= 0) {
+      const Pose2& e = record.estimates[t];
+      out += format_fixed(e.p.x) + ',' + format_fixed(e.p.y) + ',' + format_fixed(rad2deg(wrap_angle(e.theta))) + ',';
+    } else {
+      out += ",,,";
+    }
+    out += (t < record.estimate_maps.size() ? std::to_string(map) : std::string()) + ',';
+    // The local-map frame is the odometry frame, whose origin is the start pose.
+    const Pose2 own = start.compose(step.local);
+    out += format_fixed(own.p.x) + ',' + format_fixed(own.p.y) + ',' + format_fixed(rad2deg(wrap_angle(own.theta))) + '\n';
   }
   return out;
 }
@@ -80,6 +95,24 @@ std::string json_interval(const char* key, double mean, double lo, double hi) {
 
 }  // namespace
 
+namespace {
+
+std::string json_number(double v, int digits = 4) { return std::isnan(v) ? "null" : format_fixed(v, digits); }
+
+std::string quality_json(const LocalizationQuality& q) {
+  return "\"localization_quality\": {\"error_median_m\": " + json_number(q.error_median_m) +
+         ", \"error_p95_m\": " + json_number(q.error_p95_m) + ", \"heading_median_deg\": " +
+         json_number(q.heading_median_deg) + ", \"heading_p95_deg\": " + json_number(q.heading_p95_deg) +
+         ", \"first_localized_step_mean\": " + json_number(q.first_localized_step_mean) +
+         ", \"never_localized_pct\": " + json_number(q.never_localized_pct) +
+         ", \"losses_per_episode\": " + json_number(q.losses_per_episode) +
+         ", \"held_10_pct\": " + json_number(q.held_10_pct) +
+         ", \"own_error_median_final_m\": " + json_number(q.own_error_median_final_m) +
+         ", \"own_error_p95_final_m\": " + json_number(q.own_error_p95_final_m) + "}";
+}
+
+}  // namespace
+
 std::string summary_json(const Scenario& s, const ExperimentResult& r, bool with_seconds) {
   std::ostringstream out;
   out << "{\n  \"scenario\": \"" << json_escape(s.name) << "\",\n  \"seed\": " << s.seed << ",\n  \"seeds\": [";
@@ -102,6 +135,7 @@ std::string summary_json(const Scenario& s, const ExperimentResult& r, bool with
         << ", " << json_interval("localization_pct_mean", lm.mean, lm.lo, lm.hi) << ", "
         << json_interval("localized_ever_pct_final", c.localized_ever_pct.back(), c.localized_ever_lo.back(),
                          c.localized_ever_hi.back())
+        << ", " << quality_json(localization_quality(s, r, l, m))
         << ", \"model_items\": " << c.model_items << ", \"model_bytes\": " << c.model_bytes
         << ", \"train_steps\": " << c.train_steps;
     if (with_seconds) {

@@ -1,8 +1,8 @@
 # perception/: what the agent makes of its scans: the local map, the ICS (instance-specific
-# coordinate system) and the LMD (local map descriptor). Knows sim/ and core/ only.
+# coordinate system) and the LMD (local map descriptor). Knows matching/ (scan registration), sim/ and core/.
 amm_module(perception
   local_map.cpp
   ics.cpp
   descriptor.cpp
   perception.cpp)
-target_link_libraries(amm_perception PUBLIC amm::sim amm::core)
+target_link_libraries(amm_perception PUBLIC amm::matching amm::sim amm::core)

@@ -1,5 +1,7 @@
 #include "perception/local_map.h"
 
+#include "matching/scan_registration.h"
+
 #include <algorithm>
 #include <cmath>
 #include <limits>
@@ -124,12 +126,30 @@ std::size_t FreeGrid::count() const {
   return n;
 }
 
+const char* registration_name(Registration r) { return r == Registration::ScanToMap ? "scan_to_map" : "none"; }
+
+void LocalMapDef::validate() const {
+  check_positive(merge_radius, "local_map.merge_radius");
+  check_positive(cluster_gap, "local_map.cluster_gap");
+  check_positive(free_resolution, "local_map.free_resolution");
+  check_positive(pole_radius, "local_map.pole_radius");
+  if (registration != Registration::None && registration != Registration::ScanToMap)
+    fail_def("local_map.registration", "is not a registration");
+  check_positive(registration_sigma, "local_map.registration_sigma");
+  odometry.validate();
+}
+
 LocalMap::LocalMap(const LocalMapDef& def) : def_(validated(def)), free_(def.free_resolution) {}
 
 void LocalMap::clear() {
   landmarks_.clear();
   by_cell_.clear();
   free_.clear();
+  robot_ = last_odometry_ = Pose2{};
+  have_scan_ = false;
+  scans_ = 0;
+  last_estimates_.clear();
+  registration_ = RegistrationResult{};
 }
 
 namespace {
@@ -182,7 +202,7 @@ void LocalMap::add_estimate(Vec2 p, int hits) {
   }
   if (best < 0) {
     by_cell_[cell_key(p)].push_back(static_cast<int>(landmarks_.size()));
-    landmarks_.push_back({p, hits});
+    landmarks_.push_back({p, hits, scans_});
     return;
   }
   Landmark& l = landmarks_[static_cast<std::size_t>(best)];
@@ -190,6 +210,7 @@ void LocalMap::add_estimate(Vec2 p, int hits) {
   const double w = static_cast<double>(hits) / (l.hits + hits);
   l.pos = l.pos + (p - l.pos) * w;
   l.hits += hits;
+  l.seen = scans_;
   const std::int64_t new_key = cell_key(l.pos);
   if (new_key != old_key) {
     auto& ids = by_cell_[old_key];
@@ -203,34 +224,29 @@ void LocalMap::add_estimate(Vec2 p, int hits) {
   }
 }
 
-void LocalMap::add_scan(const Scan& scan, const Pose2& odometry) {
+namespace {
+
+// Ray directions and end points of a scan taken at `pose`, in the frame `pose` is given
+// in: two trig calls and a rotation recurrence (drift ~1e-13 over 360 rays).
+void ray_geometry(const Scan& scan, const Pose2& pose, std::vector<Vec2>& dirs, std::vector<Vec2>& ends) {
   const int n = scan.rays();
-  thread_local std::vector<Vec2> dirs, ends;
   dirs.resize(static_cast<std::size_t>(n));
   ends.resize(static_cast<std::size_t>(n));
-  // Ray directions in the odometry frame: two trig calls and a rotation recurrence
-  // (drift ~1e-13 over 360 rays).
   const double c1 = std::cos(scan.resolution), s1 = std::sin(scan.resolution);
-  Vec2 dir{std::cos(odometry.theta), std::sin(odometry.theta)};
+  Vec2 dir{std::cos(pose.theta), std::sin(pose.theta)};
   for (int k = 0; k < n; ++k) {
     dirs[static_cast<std::size_t>(k)] = dir;
     const double r = scan.range[static_cast<std::size_t>(k)];
-    ends[static_cast<std::size_t>(k)] = odometry.p + dir * r;
+    ends[static_cast<std::size_t>(k)] = pose.p + dir * r;
     dir = {dir.x * c1 - dir.y * s1, dir.x * s1 + dir.y * c1};
   }
+}
 
-  // Negative part: sample each valid ray every free_resolution up to (not including) the
-  // last cell before its end point.
-  const double step = def_.free_resolution;
-  thread_local std::vector<double> swept;
-  swept.resize(static_cast<std::size_t>(n));
-  for (int k = 0; k < n; ++k) {
-    const double r = scan.range[static_cast<std::size_t>(k)];
-    swept[static_cast<std::size_t>(k)] = !scan.valid[static_cast<std::size_t>(k)] ? 0.0 : scan.hit(k) ? r - step : r;
-  }
-  free_.mark_rays(odometry.p, dirs.data(), swept.data(), n);
-
-  // Positive part: runs of adjacent hit rays whose end points are close form one pole.
+// The positive part: runs of adjacent hit rays whose end points are close form one pole.
+void cluster_poles(const Scan& scan, const Pose2& pose, const std::vector<Vec2>& ends, const LocalMapDef& def,
+                   std::vector<PoleEstimate>& out) {
+  out.clear();
+  const int n = scan.rays();
   const bool full = std::fabs(n * scan.resolution - 2.0 * M_PI) < 1e-9;
   auto is_hit = [&](int k) { return scan.hit(k); };
   // Start a run walk at a ray that does not continue a run from its predecessor, so a
@@ -240,7 +256,7 @@ void LocalMap::add_scan(const Scan& scan, const Pose2& odometry) {
     for (start = 0; start < n; ++start) {
       const int prev = (start + n - 1) % n;
       if (!is_hit(start) || !is_hit(prev) ||
-          (ends[static_cast<std::size_t>(start)] - ends[static_cast<std::size_t>(prev)]).norm() > def_.cluster_gap) {
+          (ends[static_cast<std::size_t>(start)] - ends[static_cast<std::size_t>(prev)]).norm() > def.cluster_gap) {
         break;
       }
     }
@@ -252,7 +268,7 @@ void LocalMap::add_scan(const Scan& scan, const Pose2& odometry) {
   int count = 0, first = -1, last = -1;
   auto flush = [&] {
     if (count == 0) return;
-    const double r = def_.pole_radius;
+    const double r = def.pole_radius;
     const Vec2 e1 = ends[static_cast<std::size_t>(first)], e2 = ends[static_cast<std::size_t>(last)];
     Vec2 centre;
     const Vec2 chord = e2 - e1;
@@ -260,16 +276,16 @@ void LocalMap::add_scan(const Scan& scan, const Pose2& odometry) {
     if (count >= 2 && half > 1e-9 && half < r) {
       const Vec2 mid = (e1 + e2) * 0.5;
       Vec2 normal{-chord.y / (2 * half), chord.x / (2 * half)};
-      if ((mid - odometry.p).dot(normal) < 0) normal = normal * -1.0;
+      if ((mid - pose.p).dot(normal) < 0) normal = normal * -1.0;
       centre = mid + normal * std::sqrt(r * r - half * half);
     } else {
       // One hit (or a chord no circle of radius r spans: noise): along the middle ray.
       const Vec2 mean = (e1 + e2) * 0.5;
-      const Vec2 d = mean - odometry.p;
+      const Vec2 d = mean - pose.p;
       const double dn = d.norm();
       centre = dn > 0 ? mean + d * (r / dn) : mean;
     }
-    add_estimate(centre, count);
+    out.push_back({centre, count});
     count = 0;
   };
   int prev_k = -1;
@@ -281,13 +297,83 @@ void LocalMap::add_scan(const Scan& scan, const Pose2& odometry) {
       continue;
     }
     const Vec2 e = ends[static_cast<std::size_t>(k)];
-    if (prev_k >= 0 && (e - ends[static_cast<std::size_t>(prev_k)]).norm() > def_.cluster_gap) flush();
+    if (prev_k >= 0 && (e - ends[static_cast<std::size_t>(prev_k)]).norm() > def.cluster_gap) flush();
     if (count == 0) first = k;
     last = k;
     ++count;
     prev_k = k;
   }
   flush();
+}
+
+}  // namespace
+
+void LocalMap::estimate_poles(const Scan& scan, const Pose2& pose, std::vector<PoleEstimate>& out) const {
+  thread_local std::vector<Vec2> dirs, ends;
+  ray_geometry(scan, pose, dirs, ends);
+  cluster_poles(scan, pose, ends, def_, out);
+}
+
+Pose2 LocalMap::register_scan(const Scan& scan, const Pose2& odometry) {
+  registration_ = RegistrationResult{};
+  // A noise-free odometry model is exact: the pose is the odometry's (then robot_ is the
+  // odometry pose at every scan, as under none).
+  if (!have_scan_ || (def_.odometry.translation_noise <= 0 && def_.odometry.rotation_noise_deg <= 0)) return odometry;
+  // The odometry increment since the last scan, applied to the corrected pose.
+  const Pose2 increment{last_odometry_.inverse_apply(odometry.p), wrap_angle(odometry.theta - last_odometry_.theta)};
+  const Pose2 predicted = robot_.compose(increment);
+  const double sigma_t = def_.odometry.translation_noise * increment.p.norm();
+  const double sigma_r = deg2rad(def_.odometry.rotation_noise_deg);
+  const double sigma_m = def_.registration_sigma;
+  thread_local std::vector<PoleEstimate> found;
+  thread_local std::vector<Vec2> estimates, near;
+  estimate_poles(scan, Pose2{}, found);
+  estimates.clear();
+  for (const PoleEstimate& e : found) estimates.push_back(e.pos);
+  // The landmarks an estimate's gate can reach.
+  const double lever = scan.max_range * sigma_r;
+  const double reach = scan.max_range + kGateSigmas * std::sqrt(sigma_t * sigma_t + lever * lever + sigma_m * sigma_m);
+  near.clear();
+  for (const Landmark& l : landmarks_) {
+    if ((l.pos - predicted.p).norm2() <= reach * reach) near.push_back(l.pos);
+  }
+  const ScanRegistration fit = register_scan_to_map(estimates, near, predicted, sigma_t, sigma_r, sigma_m);
+  registration_.registered = true;
+  registration_.estimates = static_cast<int>(estimates.size());
+  registration_.inliers = fit.inliers;
+  registration_.predicted = predicted;
+  return fit.pose;
+}
+
+void LocalMap::add_scan(const Scan& scan, const Pose2& odometry) {
+  const Pose2 pose = def_.registration == Registration::ScanToMap ? register_scan(scan, odometry) : odometry;
+  robot_ = pose;
+  last_odometry_ = odometry;
+  have_scan_ = true;
+  ++scans_;
+
+  const int n = scan.rays();
+  thread_local std::vector<Vec2> dirs, ends;
+  ray_geometry(scan, pose, dirs, ends);
+
+  // Negative part: sample each valid ray every free_resolution up to (not including) the
+  // last cell before its end point.
+  const double step = def_.free_resolution;
+  thread_local std::vector<double> swept;
+  swept.resize(static_cast<std::size_t>(n));
+  for (int k = 0; k < n; ++k) {
+    const double r = scan.range[static_cast<std::size_t>(k)];
+    swept[static_cast<std::size_t>(k)] = !scan.valid[static_cast<std::size_t>(k)] ? 0.0 : scan.hit(k) ? r - step : r;
+  }
+  free_.mark_rays(pose.p, dirs.data(), swept.data(), n);
+
+  thread_local std::vector<PoleEstimate> estimates;
+  cluster_poles(scan, pose, ends, def_, estimates);
+  last_estimates_.clear();
+  for (const PoleEstimate& e : estimates) {
+    add_estimate(e.pos, e.hits);
+    last_estimates_.push_back(pose.inverse_apply(e.pos));
+  }
 }
 
 }  // namespace amm

@@ -8,6 +8,17 @@
 // mean) or added. Negative part: free space swept by the rays
 // before their end points, on a fine grid of free_resolution cells (dropped rays sweep
 // nothing).
+//
+// Registration (LocalMapDef::registration, docs/LOCALIZATION.md "Registered local map"):
+// with none (the paper's reading) every scan is merged at the odometry pose it is given,
+// so the map accumulates the raw drift. With scan_to_map the scan's pole estimates are
+// first associated with the map's landmarks near the pose predicted by the odometry
+// increment (gated nearest neighbour, the gate from the odometry noise model) and the
+// increment is corrected by a robust rigid fit (a consensus over one- and two-pole
+// correspondences, then a least-squares refinement that keeps the odometry increment as a
+// prior with the model's covariance); the scan is merged, and the free space swept, at the
+// corrected pose. robot() is that pose. A noise-free odometry model is an exact prior:
+// the map is then the one `none` builds, bit for bit.
 #pragma once
 
 #include <cstdint>
@@ -16,27 +27,46 @@
 
 #include "core/def_check.h"
 #include "core/geometry.h"
+#include "sim/odometry.h"
 #include "sim/range_finder.h"
 
 namespace amm {
+
+enum class Registration { None, ScanToMap };
+const char* registration_name(Registration r);  // "none", "scan_to_map"
 
 struct LocalMapDef {
   double merge_radius = 0.25;    // m: a new estimate this close to a landmark updates it
   double cluster_gap = 0.3;      // m: adjacent hit end points closer than this are one pole
   double free_resolution = 0.25; // m: cell size of the free-space grid
   double pole_radius = 0.1;      // m: the sensor model's pole radius (centre = surface + r)
-  // Throws InputError unless every length is positive and finite.
-  void validate() const {
-    check_positive(merge_radius, "local_map.merge_radius");
-    check_positive(cluster_gap, "local_map.cluster_gap");
-    check_positive(free_resolution, "local_map.free_resolution");
-    check_positive(pole_radius, "local_map.pole_radius");
-  }
+  Registration registration = Registration::None;
+  double registration_sigma = 0.05;  // m: std dev of a pole estimate against its landmark
+  // The robot's odometry noise model: the prior of the registration. Not a key: filled
+  // in from robot.odometry by make_episode_setup() (episode/episode.h).
+  OdometryDef odometry;
+  // Throws InputError unless every length is positive and finite and the enum is known.
+  void validate() const;
+};
+
+// One pole estimate of a scan: its centre and the rays that support it.
+struct PoleEstimate {
+  Vec2 pos;
+  int hits = 0;
+};
+
+// What the latest registration did (scan_to_map only).
+struct RegistrationResult {
+  bool registered = false;  // a fit was made (the map had landmarks, the odometry is noisy)
+  int estimates = 0;        // pole estimates of the scan
+  int inliers = 0;          // of them, matched to a landmark after the fit
+  Pose2 predicted;          // the pose the odometry increment predicted (local-map frame)
 };
 
 struct Landmark {
-  Vec2 pos;      // odometry frame
+  Vec2 pos;      // local-map frame
   int hits = 0;  // rays that supported it (the running-mean weight)
+  int seen = 0;  // the latest scan that supported it (LocalMap::scans() counts from 1)
 };
 
 // A sparse bit grid of free cells, in tiles of 64 x 64 cells.
@@ -101,10 +131,21 @@ class LocalMap {
  public:
   explicit LocalMap(const LocalMapDef& def = {});
   void clear();
-  // Adds a scan taken at `odometry` (the robot's pose estimate in the odometry frame).
+  // Adds a scan taken at `odometry` (the robot's pose estimate in the odometry frame):
+  // registered first under scan_to_map, then merged at robot().
   void add_scan(const Scan& scan, const Pose2& odometry);
+  // The robot's pose at the latest scan in the local-map frame: the odometry pose under
+  // none (and before any scan), the corrected pose under scan_to_map.
+  const Pose2& robot() const { return robot_; }
+  const RegistrationResult& last_registration() const { return registration_; }
+  // The pole estimates of a scan taken at `pose`, in the frame `pose` is given in, in the
+  // order add_scan merges them.
+  void estimate_poles(const Scan& scan, const Pose2& pose, std::vector<PoleEstimate>& out) const;
 
   const std::vector<Landmark>& landmarks() const { return landmarks_; }
+  int scans() const { return scans_; }  // scans added since clear()
+  // The latest scan's pole estimates in the robot frame (relative to robot()).
+  const std::vector<Vec2>& last_estimates() const { return last_estimates_; }
   const FreeGrid& free_space() const { return free_; }
   const LocalMapDef& def() const { return def_; }
   // Index of the landmark nearest to p, or -1 when there is none.
@@ -113,8 +154,16 @@ class LocalMap {
  private:
   void add_estimate(Vec2 p, int hits);
   std::int64_t cell_key(Vec2 p) const;
+  // The scan's pose in the local-map frame under scan_to_map (see the header comment).
+  Pose2 register_scan(const Scan& scan, const Pose2& odometry);
 
   LocalMapDef def_;
+  Pose2 robot_;
+  Pose2 last_odometry_;
+  bool have_scan_ = false;
+  int scans_ = 0;
+  std::vector<Vec2> last_estimates_;
+  RegistrationResult registration_;
   std::vector<Landmark> landmarks_;
   // Landmark ids by merge cell (merge_radius cells), for merging without a full scan.
   std::unordered_map<std::int64_t, std::vector<int>> by_cell_;

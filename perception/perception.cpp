@@ -20,7 +20,7 @@ void Perception::clear() {
 
 void Perception::update(const Scan& scan, const Pose2& odometry) {
   map_.add_scan(scan, odometry);
-  robot_ = odometry;
+  robot_ = map_.robot();  // the odometry pose, or the registered one (scan_to_map)
   frame_ = compute_ics(map_, robot_, def_.ics);
   code_ = encoder_.encode(map_, frame_);
 }

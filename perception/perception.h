@@ -1,6 +1,7 @@
 // The agent's perception pipeline: scans -> local map -> ICS -> LMD code.
 //
-// Promise: everything is in the odometry frame and built from scans and odometry only.
+// Promise: everything is in the local-map frame (the odometry frame; registered under
+// local_map.registration = scan_to_map) and built from scans and odometry only.
 // update() adds one scan; frame() is the ICS (or the robot's frame for mode none) at the
 // latest pose; code() is the 64-bit descriptor in that frame. Used by episodes (one per
 // episode, cleared at its start) and by `amm describe`.
@@ -28,7 +29,9 @@ class Perception {
   void update(const Scan& scan, const Pose2& odometry);
 
   const LocalMap& local_map() const { return map_; }
-  const Pose2& robot() const { return robot_; }  // odometry frame
+  // The robot's pose in the local-map frame: the odometry pose, or under
+  // local_map.registration = scan_to_map the registered one.
+  const Pose2& robot() const { return robot_; }
   const Pose2& frame() const { return frame_; }
   std::uint64_t code() const { return code_; }
   const DescriptorEncoder& encoder() const { return encoder_; }

@@ -300,21 +300,24 @@ TEST_F(Cli, RenderWritesAFigureAndAVideo) {
 }
 
 // --trace writes one row per step 0..T whose poses chain by their moves and whose new
-// poles add up to the detected count.
+// poles add up to the detected count; a localized step reports a pose on the a-priori
+// map within the success radius; with exact odometry the own pose is the true pose.
 TEST_F(Cli, RenderWritesATrace) {
   const std::string trace = (dir_ / "ep.csv").string();
   ASSERT_EQ(run("render " + scenario_ + " --episode test:1 --method forward --trace " + trace).code, 0) << last_stderr();
   const std::string text = amm::read_file(trace);
   const std::vector<std::string_view> lines = amm::split(text, '\n');
   ASSERT_GE(lines.size(), 3u);
-  EXPECT_EQ(lines[0], "step,x,y,heading_deg,move_x,move_y,new_poles,detected,localized");
-  int rows = 0, total = 0;
+  EXPECT_EQ(lines[0],
+            "step,x,y,heading_deg,move_x,move_y,new_poles,detected,localized,"
+            "est_x,est_y,est_heading_deg,est_map,frame_x,frame_y,frame_heading_deg");
+  int rows = 0, total = 0, localized = 0;
   double x = 0, y = 0;
   for (std::size_t i = 1; i < lines.size(); ++i) {
     if (lines[i].empty()) continue;
     const std::vector<std::string_view> sv = amm::split(lines[i], ',');
     const std::vector<std::string> f(sv.begin(), sv.end());
-    ASSERT_EQ(f.size(), 9u) << lines[i];
+    ASSERT_EQ(f.size(), 16u) << lines[i];
     EXPECT_EQ(std::stoi(f[0]), rows);
     const double px = std::stod(f[1]), py = std::stod(f[2]);
     if (rows > 0) {
@@ -326,8 +329,19 @@ TEST_F(Cli, RenderWritesATrace) {
     total += std::stoi(f[6]);
     EXPECT_EQ(std::stoi(f[7]), total);
     EXPECT_TRUE(f[8] == "0" || f[8] == "1") << lines[i];
+    const int map = std::stoi(f[12]);
+    EXPECT_GE(map, -1);
+    EXPECT_EQ(f[9].empty(), map < 0) << lines[i];
+    if (f[8] == "1") {
+      ++localized;
+      EXPECT_EQ(map, 0) << lines[i];
+      EXPECT_LT(std::hypot(std::stod(f[9]) - px, std::stod(f[10]) - py), 1.0) << lines[i];
+    }
+    EXPECT_NEAR(std::stod(f[13]), px, 1e-4) << lines[i];
+    EXPECT_NEAR(std::stod(f[14]), py, 1e-4) << lines[i];
     ++rows;
   }
+  EXPECT_GT(localized, 0);
   EXPECT_EQ(rows, 21);  // tiny.yaml: episode.steps 20
 }
 
@@ -399,7 +413,12 @@ TEST_F(Hardening, ExtremeNumbersAreRefusedOrCarried) {
                        " --set robot.odometry.rotation_noise_deg=360 --set local_map.merge_radius=0.001");
   EXPECT_EQ(r.code, 0) << last_stderr();
   // The local map's integer cells saturate instead of overflowing, whatever the pose.
-  amm::LocalMap lm(amm::LocalMapDef{0.001, 0.3, 0.01, 0.1});
+  amm::LocalMapDef tiny;
+  tiny.merge_radius = 0.001;
+  tiny.cluster_gap = 0.3;
+  tiny.free_resolution = 0.01;
+  tiny.pole_radius = 0.1;
+  amm::LocalMap lm(tiny);
   amm::Scan scan;
   scan.resolution = 2 * M_PI / 8;
   scan.range.assign(8, 5.0);

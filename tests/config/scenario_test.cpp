@@ -112,7 +112,7 @@ TEST(Scenario, Fig5HasThePaperValues) {
 // size here. (Not proof: a field can hide in padding. The sizes are those of x86-64 Linux.)
 TEST(Scenario, ConfigStructsAreAllCovered) {
   const char* hint = " changed: update config/schema.cpp (its field table), docs/SCENARIOS.md and this size";
-  EXPECT_EQ(sizeof(Scenario), 704u) << "Scenario" << hint;
+  EXPECT_EQ(sizeof(Scenario), 760u) << "Scenario" << hint;
   EXPECT_EQ(sizeof(LayoutDef), 176u) << "LayoutDef" << hint;
   EXPECT_EQ(sizeof(DomainShiftDef), 32u) << "DomainShiftDef" << hint;
   EXPECT_EQ(sizeof(RobotDef), 64u) << "RobotDef" << hint;
@@ -120,14 +120,14 @@ TEST(Scenario, ConfigStructsAreAllCovered) {
   EXPECT_EQ(sizeof(OdometryDef), 16u) << "OdometryDef" << hint;
   EXPECT_EQ(sizeof(EpisodeDef), 12u) << "EpisodeDef" << hint;
   EXPECT_EQ(sizeof(ActionSetDef), 48u) << "ActionSetDef" << hint;
-  EXPECT_EQ(sizeof(PerceptionDef), 128u) << "PerceptionDef" << hint;
-  EXPECT_EQ(sizeof(LocalMapDef), 32u) << "LocalMapDef" << hint;
+  EXPECT_EQ(sizeof(PerceptionDef), 160u) << "PerceptionDef" << hint;
+  EXPECT_EQ(sizeof(LocalMapDef), 64u) << "LocalMapDef" << hint;
   EXPECT_EQ(sizeof(IcsDef), 64u) << "IcsDef" << hint;
   EXPECT_EQ(sizeof(DescriptorDef), 32u) << "DescriptorDef" << hint;
   EXPECT_EQ(sizeof(PlaceClassesDef), 20u) << "PlaceClassesDef" << hint;
   EXPECT_EQ(sizeof(RrfDef), 4u) << "RrfDef" << hint;
   EXPECT_EQ(sizeof(NnqlDef), 80u) << "NnqlDef" << hint;
-  EXPECT_EQ(sizeof(LocalizationDef), 144u) << "LocalizationDef" << hint;
+  EXPECT_EQ(sizeof(LocalizationDef), 168u) << "LocalizationDef" << hint;
   EXPECT_EQ(sizeof(RansacDef), 112u) << "RansacDef" << hint;
   EXPECT_EQ(sizeof(OutputDef), 72u) << "OutputDef" << hint;
 }

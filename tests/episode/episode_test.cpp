@@ -139,6 +139,7 @@ TEST(Episode, SameStreamsSameTrace) {
   setup.robot.orf.range_noise = 0.02;
   setup.robot.orf.dropout = 0.05;
   setup.robot.odometry.translation_noise = 0.01;
+  setup.perception.local_map.odometry = setup.robot.odometry;  // what make_episode_setup() derives
   RandomPlanner planner;
   auto run = [&](std::uint64_t a, std::uint64_t b) {
     Rng start(a), rng(b);
@@ -253,6 +254,7 @@ TEST(Episode, SteppingByHandEqualsRunEpisode) {
     setup.robot.orf.dropout = 0.05;
     setup.robot.odometry.translation_noise = 0.01;
     setup.robot.odometry.rotation_noise_deg = 0.5;
+    setup.perception.local_map.odometry = setup.robot.odometry;  // what make_episode_setup() derives
     RandomPlanner planner;
     CodeRecorder recorded;
     Rng start_a(11), rng_a(12);

@@ -186,7 +186,7 @@ TEST(Experiment, QuickScenarioIsPinned) {
   for (const auto& e : std::filesystem::directory_iterator(out + "/models")) models += e.is_regular_file();
   EXPECT_EQ(models, 3u * 4u);  // three layouts, four learned methods
   EXPECT_EQ(fnv1a64(csv), 16735560058413196537ULL) << "quick curves hash changed";
-  EXPECT_EQ(fnv1a64(read_file(out + "/models/circular__lmd_rrt_axis_origin__seed1.ammmodel")), 3469805524914086037ULL)
+  EXPECT_EQ(fnv1a64(read_file(out + "/models/circular__lmd_rrt_axis_origin__seed1.ammmodel")), 5181531079602761780ULL)
       << "quick model hash changed";
   std::filesystem::remove_all(dir);
 }

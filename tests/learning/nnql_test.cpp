@@ -253,7 +253,9 @@ TEST(Nnql, MonteCarloTargetIsTheDiscountedReturn) {
       PlanContext ctx = decision_at(codes[t], only0);
       EXPECT_EQ(p.choose(ctx, rng), 0);
       p.observe(0, rewards[t]);
-      if (target == NnqlTarget::MonteCarlo) EXPECT_EQ(p.memory().action(0).q.size(), 0u);  // nothing before the end
+      if (target == NnqlTarget::MonteCarlo) {
+        EXPECT_EQ(p.memory().action(0).q.size(), 0u);  // nothing before the end
+      }
     }
     p.end_episode();
     return p.memory().action(0).q;
