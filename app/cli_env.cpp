@@ -1,5 +1,7 @@
 #include "app/cli_env.h"
 
+#include <cmath>
+
 #include "core/text.h"
 #include "sim/world.h"
 
@@ -42,7 +44,13 @@ Pose2 parse_pose(const std::string& text) {
   const auto parts = split(text, ',');
   if (parts.size() == 3) {
     const auto x = parse_double(parts[0]), y = parse_double(parts[1]), th = parse_double(parts[2]);
-    if (x && y && th) return {{*x, *y}, wrap_angle(deg2rad(*th))};
+    if (x && y && th) {
+      // The coordinate limit of every layout and pole file (docs/RELIABILITY.md).
+      if (std::fabs(*x) > kMaxPoleCoordinate || std::fabs(*y) > kMaxPoleCoordinate)
+        throw UsageError("--pose: X and Y must lie within |v| <= 100000 m (the coordinate limit of every layout), "
+                         "got '" + text + "'");
+      return {{*x, *y}, wrap_angle(deg2rad(*th))};
+    }
   }
   throw UsageError("--pose: expected X,Y,THETA_DEG (three numbers), got '" + text + "'");
 }

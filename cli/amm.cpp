@@ -2,6 +2,7 @@
 #include <CLI/CLI.hpp>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cstdio>
 #include <cerrno>
 #include <cstdlib>
@@ -23,6 +24,7 @@
 #include "app/localizer_cli.h"
 #include "config/method.h"
 #include "sweep/sweep.h"
+#include "config/limits.h"
 #include "cluster/work_split.h"
 #include "figures/experiment_figures.h"
 #include "render/image.h"
@@ -59,6 +61,49 @@ void check_out_dir(const std::string& dir, const std::string& flag) {
   if (!fs::is_directory(a, ec)) throw UsageError(flag + " " + dir + ": " + a.string() + " is not a folder");
   if (::access(a.c_str(), W_OK | X_OK) != 0)
     throw UsageError(flag + " " + dir + ": cannot write in " + a.string() + ": " + std::strerror(errno));
+}
+
+// Every file `amm run` writes inside OUT, checked before any work: a top-level output
+// must be a regular file or a new path (a FIFO, device or folder there would only fail
+// at the end), and models/, stages/ and episodes/ folders (or new) whose outputs are
+// regular files. Temporary files of runs that were killed (SIGKILL, a power cut) are
+// removed here.
+void check_run_outputs(const std::string& dir, bool figures) {
+  std::error_code ec;
+  if (!fs::exists(dir, ec)) return;  // a new folder: check_out_dir() checked its parent
+  std::vector<std::string> files = {"scenario.yaml", "curves.csv", "curves_by_seed.csv", "comparisons.csv",
+                                    "summary.json"};
+  if (figures) files.push_back("fig5.png");
+  for (const std::string& f : files) {
+    const std::string p = dir + "/" + f;
+    if (fs::exists(fs::symlink_status(p, ec))) check_output_path(p, false);
+  }
+  remove_stale_temp_files(dir);
+  for (const char* sub : {"models", "stages", "episodes"}) {
+    const std::string p = dir + "/" + sub;
+    if (!fs::exists(fs::symlink_status(p, ec))) continue;
+    if (!fs::is_directory(p, ec)) throw UsageError("--out " + dir + ": " + p + " is not a folder");
+    if (::access(p.c_str(), W_OK | X_OK) != 0)
+      throw UsageError("--out " + dir + ": cannot write in " + p + ": " + std::strerror(errno));
+    remove_stale_temp_files(p);
+    for (const auto& e : fs::directory_iterator(p, ec)) {
+      const std::string name = e.path().filename().string();
+      for (const char* ext : {".ammmodel", ".test.csv", ".png", ".mp4", ".avi"}) {
+        if (name.size() > std::strlen(ext) && name.ends_with(ext)) {
+          check_output_path(e.path().string(), false);
+          break;
+        }
+      }
+    }
+  }
+}
+
+// --video: the extension chooses the container (and so the codecs tried).
+std::vector<VideoCodec> video_codecs_for(const std::string& path) {
+  const std::string ext = fs::path(path).extension().string();
+  if (ext == ".mp4") return default_video_codecs();  // mp4v, avc1; MJPG/.avi the documented fallback
+  if (ext == ".avi") return {{"MJPG", "avi"}};
+  throw UsageError("--video " + path + ": expected a .mp4 or .avi file name (the extension chooses the container)");
 }
 
 // --models: an existing folder (a file or a missing folder is an error, not ignored).
@@ -177,6 +222,7 @@ int cmd_run(const std::string& scenario, std::string out_dir, const std::string&
   // raised on every rank (one message, no rank left waiting).
   checked_broadcast(cluster, [&] {
     check_out_dir(out_dir, "--out");
+    check_run_outputs(out_dir, figures);
     check_models_dir(models_dir);
     return std::string();
   });
@@ -242,7 +288,11 @@ int cmd_render(const std::string& scenario, const std::string& layout, const Ren
   check_models_dir(a.models);
   // Outputs are checked before the episode is replayed (which may train a model).
   if (!a.png.empty()) check_output_path(a.png, true);
-  if (!a.video.empty()) check_output_path(a.video, false);
+  std::vector<VideoCodec> codecs;
+  if (!a.video.empty()) {
+    codecs = video_codecs_for(a.video);
+    check_output_path(a.video, false);
+  }
   if (!a.trace.empty()) check_output_path(a.trace, true);
   EpisodeFigureDef fig;
   if (!a.steps.empty()) {
@@ -284,6 +334,7 @@ int cmd_render(const std::string& scenario, const std::string& layout, const Ren
   }
   if (!a.video.empty()) {
     VideoDef vd;
+    vd.codecs = codecs;
     vd.frame.show_rays = a.rays;
     if (width > 0) vd.frame_size = std::min(width, height);
     const VideoResult v = write_episode_video(a.video, input, vd);
@@ -420,6 +471,24 @@ int main(int argc, char** argv) {
                     "--localization: also this many episodes with odometry noise")
       ->check(CLI::Range(0, 1000000));
 
+  // An unknown subcommand is named (CLI11 would only say that one is required).
+  for (int i = 1; i < argc; ++i) {
+    const std::string arg = argv[i];
+    if (arg == "--threads") {
+      ++i;
+      continue;
+    }
+    if (arg.empty() || arg[0] == '-') continue;
+    std::vector<std::string> names;
+    for (const CLI::App* sub : app.get_subcommands([](const CLI::App*) { return true; })) names.push_back(sub->get_name());
+    if (std::find(names.begin(), names.end(), arg) != names.end()) break;
+    if (launcher_rank() == 0) {
+      const auto near = closest_match(arg, names);
+      std::cerr << "amm: unknown subcommand '" << one_line(arg, 200) << "'"
+                << (near ? "; did you mean '" + *near + "'?" : "; subcommands: " + name_list(names, ", ")) << " (see amm --help)\n";
+    }
+    return 2;
+  }
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {
@@ -429,9 +498,27 @@ int main(int argc, char** argv) {
   } catch (const CLI::CallForVersion& e) {
     return app.exit(e);
   } catch (const CLI::ParseError& e) {
-    std::cerr << "amm: " << one_line(e.what()) << " (see amm --help)\n";
+    if (launcher_rank() == 0) std::cerr << "amm: " << one_line(e.what()) << " (see amm --help)\n";
     return 2;
   }
+  // --seeds N is --set seeds=N, but its errors name --seeds (checked before any rank
+  // starts; rank 0 alone says it).
+  for (std::string* text : {&seeds, &sweep_seeds}) {
+    if (text->empty()) continue;
+    const auto n = parse_int(*text);
+    if (!n || *n < 1 || *n > scenario_detail::kMaxSeeds) {
+      if (launcher_rank() == 0)
+        std::cerr << "amm: --seeds: expected a whole number of replicates in [1, " << scenario_detail::kMaxSeeds
+                  << "], got '" << one_line(*text, 200) << "'\n";
+      return 2;
+    }
+    *text = std::to_string(*n);
+  }
+
+  // Under mpirun or srun only run and sweep split their work; every other command runs
+  // on rank 0 alone (the others would print the same output again, or write one file
+  // together), and the other ranks exit 0 at once.
+  if (!(*run || *sweep) && launcher_rank() > 0) return 0;
 
   // Commands that print their result only when it is complete stop at the first Ctrl-C.
   set_interrupt_exits(*validate || *poles || *scan || *describe || *localize);

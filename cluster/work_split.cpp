@@ -95,6 +95,17 @@ std::string checked_broadcast(Cluster& cluster, const std::function<std::string(
   return record.substr(1);
 }
 
+int launcher_rank() {
+  for (const char* v : {"OMPI_COMM_WORLD_RANK", "PMIX_RANK", "PMI_RANK"}) {
+    if (const char* text = std::getenv(v)) {
+      char* end = nullptr;
+      const long r = std::strtol(text, &end, 10);
+      if (end != text && *end == '\0' && r > 0 && r < (1L << 30)) return static_cast<int>(r);
+    }
+  }
+  return 0;
+}
+
 #ifdef AMM_MPI
 
 namespace {

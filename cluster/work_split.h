@@ -50,6 +50,10 @@ bool mpi_available();
 // The MPI cluster when the process was started by mpirun or srun (and built with MPI),
 // else a LocalCluster. MPI is initialized here, once, and finalized at exit.
 std::unique_ptr<Cluster> make_cluster(int& argc, char**& argv);
+// The rank a launcher (mpirun, srun, hydra) gave this process, from its environment
+// (OMPI_COMM_WORLD_RANK, PMIX_RANK, PMI_RANK), without starting MPI; 0 when there is
+// none. The commands that do not split their work run on rank 0 alone.
+int launcher_rank();
 
 // The rank that does unit `index` of a list split over `ranks` processes (round robin).
 inline int owner(std::size_t index, int ranks) { return static_cast<int>(index % static_cast<std::size_t>(ranks)); }

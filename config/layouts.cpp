@@ -64,6 +64,13 @@ void check_layout(const MapReader& m, LayoutRead& out) {
   const LayoutDef& d = out.def;
   switch (d.type) {
     case LayoutType::Circular:
+      // Each key may be in range and the circle still reach past the limit: its extent
+      // (road and rectangular: their keys are their extent) must be within it too.
+      if (!(std::fabs(d.center.x) + d.radius <= kMaxCoordinate && std::fabs(d.center.y) + d.radius <= kMaxCoordinate))
+        m.fail(blame({m.loc("center"), m.loc("radius")}),
+               "the circle " + yaml_point(d.center) + " +- " + format_number(d.radius) + " reaches past |v| <= " +
+                   format_number(kMaxCoordinate) + " m, the coordinate limit (" + in_quotes(m.path("center")) +
+                   " and " + in_quotes(m.path("radius")) + ")");
       out.size_loc = m.loc("count");
       break;
     case LayoutType::Road:

@@ -77,6 +77,10 @@ ModelExpectation model_expectation(const Scenario& s, const std::string& method)
   e.actions = ActionSet(s.actions).size();
   e.nnql = s.nnql;
   e.rrf = s.rrf;
+  e.vpr = s.vpr;
+  // Each training step adds at most one memory item.
+  e.max_items = static_cast<std::uint64_t>(s.domain_shift.train_environments) *
+                static_cast<std::uint64_t>(s.nnql.epochs) * static_cast<std::uint64_t>(s.episode.steps);
   return e;
 }
 

@@ -152,12 +152,14 @@ Scenario parse_scenario(const Node& root, const Reader& r, const std::string& de
     if (spec.learned) run_steps += static_cast<double>(s.domain_shift.train_environments) * s.nnql.epochs;
     if (spec.learned && spec.state == StateKind::Rrf) run_steps += s.domain_shift.train_environments;
   }
-  run_steps *= static_cast<double>(s.episode.steps + 1) * static_cast<double>(s.layouts.size());
+  // Every replicate repeats all of it.
+  run_steps *= static_cast<double>(s.episode.steps + 1) * static_cast<double>(s.layouts.size()) *
+               static_cast<double>(s.seeds);
   const Loc run_blame = blame({ep.loc("steps"), ds.loc("train_environments"), ds.loc("test_environments"),
-                               nn.loc("epochs"), top.loc("methods"), top.loc("layouts")});
+                               nn.loc("epochs"), top.loc("methods"), top.loc("layouts"), top.loc("seeds")});
   if (run_steps > kMaxRunSteps)
     r.src.fail(run_blame, "the run would take " + format_number(run_steps) +
-                              " episode steps (layouts * (episode.steps + 1) * episodes of every method: "
+                              " episode steps (seeds * layouts * (episode.steps + 1) * episodes of every method: "
                               "domain_shift.test_environments, and for learned methods "
                               "domain_shift.train_environments * (nnql.epochs + 1)); the limit is " +
                               format_number(kMaxRunSteps));
@@ -171,6 +173,18 @@ Scenario parse_scenario(const Node& root, const Reader& r, const std::string& de
   read_fields(loc, s.localization, localization_fields());
   const MapReader rs = loc.section("ransac", keys_of(ransac_fields()));
   read_fields(rs, s.localization.ransac, ransac_fields());
+  // The dummy maps are other training environments: at most train_environments - 1. A
+  // value asked for is refused above that; the default is lowered to what there is.
+  const int available_maps = s.domain_shift.train_environments - 1;
+  if (loc.find("dummy_maps")) {
+    if (s.localization.dummy_maps > available_maps)
+      r.src.fail(blame({loc.loc("dummy_maps"), ds.loc("train_environments")}),
+                 "'localization.dummy_maps' (" + std::to_string(s.localization.dummy_maps) +
+                     ") must not exceed domain_shift.train_environments - 1 (" + std::to_string(available_maps) +
+                     "): the dummy maps are the other training environments");
+  } else {
+    s.localization.dummy_maps = std::min(s.localization.dummy_maps, available_maps);
+  }
   const RansacDef& a = s.localization.ransac;
   if (a.min_pair_length > a.max_pair_length)
     rs.fail(blame({rs.loc("min_pair_length"), rs.loc("max_pair_length")}),
@@ -190,6 +204,10 @@ Scenario parse_scenario(const Node& root, const Reader& r, const std::string& de
   // output
   const MapReader out = top.section("output", keys_of(output_fields(), {"baselines"}));
   read_fields(out, s.output, output_fields());
+  if (s.output.early_steps > s.episode.steps)
+    out.fail(blame({out.loc("early_steps"), ep.loc("steps")}),
+             "'output.early_steps' (" + std::to_string(s.output.early_steps) + ") must not exceed episode.steps (" +
+                 std::to_string(s.episode.steps) + "): the window 'early' is steps 0..early_steps");
   if (const Node* base = out.list("baselines", 0, kMaxMethods)) {
     s.output.baselines = read<std::vector<std::string>>(r, *base, "output.baselines");
     for (std::size_t i = 0; i < s.output.baselines.size(); ++i) {

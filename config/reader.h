@@ -146,6 +146,9 @@ template <>
 struct Read<std::string> {
   static std::string from(const Reader& r, const Node& n, const std::string& path, const Range&) {
     if (n.kind != Node::Kind::Scalar) fail_expected(r, n, path, "a string");
+    // A NUL would cut a path (or a name) short where the C library reads it.
+    if (n.scalar.find('\0') != std::string::npos)
+      r.src.fail(n.loc, "a NUL byte (\\0) in " + in_quotes(path) + " is not allowed");
     return n.scalar;
   }
 };

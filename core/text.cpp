@@ -9,7 +9,10 @@ namespace amm {
 
 std::string format_fixed(double v, int decimals) {
   if (v == 0.0) v = 0.0;  // no "-0.000000"
-  char buf[64];
+  // Room for any double: a sign, up to 309 digits before the point, the point and at
+  // most 100 decimals (a 64-byte buffer cut values of 1e63 and more).
+  decimals = std::clamp(decimals, 0, 100);
+  char buf[416];
   std::snprintf(buf, sizeof buf, "%.*f", decimals, v);
   std::string s(buf);
   // A value that rounds to zero prints without a sign.

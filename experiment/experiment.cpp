@@ -8,11 +8,13 @@
 #include <map>
 #include <optional>
 #include <sstream>
+#include <thread>
 
 #include "learning/model.h"
 #include "learning/training.h"
 #include "core/atomic_file.h"
 #include "core/binary_io.h"
+#include "core/cancel.h"
 #include "core/parallel.h"
 #include "core/progress.h"
 #include "core/statistics.h"
@@ -242,6 +244,16 @@ void obtain_models_across(Cluster& cluster, std::vector<LayoutUnit>& units, cons
   }
 }
 
+// Test hook (tests/mpi/mpi_test.sh, mode interrupt): with AMM_TEST_HOLD_AFTER_STAGE set,
+// rank 0 waits after writing a stage until it is interrupted (at most 10 minutes), so a
+// Ctrl-C sent once a stage exists always finds the run half-finished, however loaded
+// the machine is.
+void hold_after_stage_for_tests() {
+  if (!std::getenv("AMM_TEST_HOLD_AFTER_STAGE")) return;
+  for (int i = 0; i < 60000 && !cancel_requested(); ++i) std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  throw_if_cancelled();
+}
+
 // Empty runs of every method of one unit, for its n test episodes.
 std::vector<MethodRun> unit_runs(const LayoutUnit& u) {
   std::vector<MethodRun> runs(u.scenario.methods.size());
@@ -349,7 +361,7 @@ ExperimentResult run_experiment(const Scenario& s, const RunOptions& options) {
           runs[m].method = u.scenario.methods[m];
         }
         const std::string why = decode_stage(read_file(path), stage_hash(u.scenario, *u.layout),
-                                             u.scenario.domain_shift.test_environments, u.scenario.episode.steps, runs);
+                                             stage_expectation(u.scenario, &*u.envs), runs);
         if (why.empty()) {
           for (MethodRun& r : runs) r.seconds.reused = true;
           finished[i] = std::move(runs);
@@ -418,6 +430,7 @@ ExperimentResult run_experiment(const Scenario& s, const RunOptions& options) {
         fs::create_directories(options.out_dir + "/stages");
         write_file_atomic(stage_path(options, *u.layout, u.scenario.seed),
                           encode_stage(stage_hash(u.scenario, *u.layout), runs));
+        hold_after_stage_for_tests();
       }
       return std::string();
     });

@@ -4,6 +4,8 @@
 
 #include "core/binary_io.h"
 #include "core/text.h"
+#include "config/method.h"
+#include "episode/action_set.h"
 
 namespace amm::runner_detail {
 
@@ -65,8 +67,25 @@ std::string encode_stage(std::uint64_t hash, const std::vector<MethodRun>& runs)
   return std::string(kStageMagic) + " hash=" + hex(hash) + " body=" + hex(fnv1a64(body)) + "\n" + body;
 }
 
-std::string decode_stage(const std::string& text, std::uint64_t hash, int episodes, int steps,
+StageExpectation stage_expectation(const Scenario& s, const EnvironmentSet* envs) {
+  StageExpectation e;
+  e.episodes = s.domain_shift.test_environments;
+  e.steps = s.episode.steps;
+  if (envs) {
+    e.poles.reserve(static_cast<std::size_t>(e.episodes));
+    for (int k = 0; k < e.episodes; ++k) e.poles.push_back(static_cast<int>(envs->test(k).map.size()));
+  }
+  e.max_train_steps = static_cast<long>(s.domain_shift.train_environments) * s.nnql.epochs * s.episode.steps;
+  // An item: its state (a code, or an RRF of rrf.top entries with the vector's spare
+  // capacity), its q value, and its place in the index tables, all generously.
+  e.max_model_bytes_per_item = 1024 + 64 * static_cast<std::size_t>(s.rrf.top);
+  e.actions = ActionSet(s.actions).size();
+  return e;
+}
+
+std::string decode_stage(const std::string& text, std::uint64_t hash, const StageExpectation& expect,
                          std::vector<MethodRun>& runs) {
+  const int episodes = expect.episodes, steps = expect.steps;
   const std::size_t eol = text.find('\n');
   if (eol == std::string::npos) return "no header line";
   const std::string header = text.substr(0, eol);
@@ -90,6 +109,20 @@ std::string decode_stage(const std::string& text, std::uint64_t hash, int episod
           *bytes < 0 || *train < 0) {
         return "line " + std::to_string(line + 2) + ": expected model," + r.method + ",ITEMS,BYTES,STEPS";
       }
+      // What the scenario allows: no model for an unlearned method; at most the planned
+      // training steps, at most one memory item a step, a bounded size per item.
+      const std::string where = "line " + std::to_string(line + 2) + ": ";
+      const MethodSpec* spec = find_method_spec(r.method);
+      if (!spec) return where + "unknown method " + r.method;
+      if (!spec->learned && (*items != 0 || *bytes != 0 || *train != 0))
+        return where + r.method + " has no model, the stage reports one";
+      if (*train > expect.max_train_steps)
+        return where + std::to_string(*train) + " training steps, more than the scenario's " +
+               std::to_string(expect.max_train_steps);
+      if (*items > *train) return where + std::to_string(*items) + " memory items from " + std::to_string(*train) + " steps";
+      const auto max_bytes = static_cast<long double>(*items + expect.actions + 1) * expect.max_model_bytes_per_item;
+      if (static_cast<long double>(*bytes) > max_bytes)
+        return where + std::to_string(*bytes) + " memory bytes for " + std::to_string(*items) + " items";
       r.model_items = static_cast<std::size_t>(*items);
       r.model_bytes = static_cast<std::size_t>(*bytes);
       r.train_steps = static_cast<long>(*train);
@@ -102,6 +135,9 @@ std::string decode_stage(const std::string& text, std::uint64_t hash, int episod
       if (f.size() != 5 || f[0] != r.method || parse_int(f[1]) != e) return where + "expected " + r.method + "," + std::to_string(e);
       const auto poles = parse_int(f[2]);
       if (!poles || *poles < 0 || *poles > 100'000'000) return where + "bad pole count";
+      if (!expect.poles.empty() && *poles != expect.poles[static_cast<std::size_t>(e)])
+        return where + std::to_string(*poles) + " poles, test environment " + std::to_string(e) + " has " +
+               std::to_string(expect.poles[static_cast<std::size_t>(e)]);
       EpisodeOutcome& o = r.episodes[static_cast<std::size_t>(e)];
       o.poles = static_cast<int>(*poles);
       const auto counts = split(f[3], ' ');

@@ -24,9 +24,20 @@ std::string yaml_without(const Scenario& s, std::initializer_list<const char*> s
 std::uint64_t stage_hash(const Scenario& s, const LayoutDef& layout);
 std::string stage_path(const RunOptions& o, const LayoutDef& layout, std::uint64_t seed);
 std::string encode_stage(std::uint64_t hash, const std::vector<MethodRun>& runs);
+// What a stage of the scenario can hold besides its shape (episodes, steps + 1 counts per
+// episode, the methods in order): each test environment's pole count, and the model
+// lines' bounds (a method without a model reports zeros).
+struct StageExpectation {
+  int episodes = 0, steps = 0;
+  std::vector<int> poles;       // per test environment; empty: not checked
+  long max_train_steps = 0;     // planned_train_steps()
+  std::size_t max_model_bytes_per_item = 0;  // memory bytes per item (and per action memory) at most
+  int actions = 0;
+};
+StageExpectation stage_expectation(const Scenario& s, const EnvironmentSet* envs);
 // Fills runs[m].episodes from the stage text; returns an empty string on success, else
 // what was wrong.
-std::string decode_stage(const std::string& text, std::uint64_t hash, int episodes, int steps,
+std::string decode_stage(const std::string& text, std::uint64_t hash, const StageExpectation& e,
                          std::vector<MethodRun>& runs);
 
 }  // namespace amm::runner_detail

@@ -1,7 +1,10 @@
 #include "learning/model.h"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <functional>
+#include <vector>
 
 #include "core/atomic_file.h"
 #include "core/binary_io.h"
@@ -57,12 +60,41 @@ NnqlDef read_def(ByteReader& r) {
   return d;
 }
 
+constexpr std::size_t kHeadBytes = 8 + 4 + 8;  // magic, version, scenario hash
+
+// Magic, version and scenario hash of the first kHeadBytes (or fewer) bytes.
+void check_head(std::string_view bytes, std::uint64_t scenario_hash, const std::function<ModelError(const std::string&)>& fail) {
+  if (!envelope_magic_ok(bytes, kMagic)) throw fail("not an amm model (bad magic; expected \"AMMMODEL\")");
+  if (bytes.size() < kHeadBytes) throw fail("truncated");
+  const std::uint32_t version = envelope_version(bytes);
+  if (version != kModelFormatVersion)
+    throw fail("format version " + std::to_string(version) + ", this amm reads version " +
+               std::to_string(kModelFormatVersion));
+  std::uint64_t hash = 0;
+  for (int i = 7; i >= 0; --i) hash = (hash << 8) | static_cast<unsigned char>(bytes[12 + static_cast<std::size_t>(i)]);
+  if (hash != scenario_hash)
+    throw fail("trained for another scenario (hash " + hex(hash) + ", this scenario " + hex(scenario_hash) + ")");
+}
+
+// The bytes of one RRF state at most (entry count, `top` entries of class and rank).
+std::uint64_t rrf_item_bytes(int top) { return 1 + 5 * static_cast<std::uint64_t>(top); }
+
 bool same(const NnqlDef& a, const NnqlDef& b) {
   return a.alpha == b.alpha && a.gamma == b.gamma && a.rho == b.rho && a.rho_insert == b.rho_insert &&
          a.q0 == b.q0 && a.epsilon_slope == b.epsilon_slope && a.epsilon_offset == b.epsilon_offset &&
          a.epochs == b.epochs && a.fast_index == b.fast_index;
 }
 }  // namespace
+
+std::uint64_t max_model_bytes(const ModelExpectation& e) {
+  if (e.max_items == 0) return 0;
+  const std::uint64_t k = static_cast<std::uint64_t>(std::max(e.vpr.classes, 0));
+  const std::uint64_t classes =
+      e.kind == StateKind::Rrf ? 64 + k * (e.vpr.engine == PlaceEngine::KMajority ? 8 : 64 * 4) : 0;
+  const std::uint64_t item = (e.kind == StateKind::Code ? 8 : rrf_item_bytes(e.rrf.top)) + 8;
+  // header, method (<= 256), kind, ICS, NNQL, top, classes, actions, memories, checksum
+  return 1024 + classes + 8 * static_cast<std::uint64_t>(std::max(e.actions, 0)) + item * e.max_items;
+}
 
 std::string serialize_model(const NnqlModel& model, std::uint64_t scenario_hash) {
   const NnqlPlanner& p = *model.planner;
@@ -101,24 +133,17 @@ std::string serialize_model(const NnqlModel& model, std::uint64_t scenario_hash)
 
 NnqlModel deserialize_model(std::string_view bytes, const std::string& name, std::uint64_t scenario_hash,
                             const ModelExpectation* expect) {
-  auto fail = [&](const std::string& what) -> ModelError { return ModelError("model file " + name + ": " + what); };
-  if (!envelope_magic_ok(bytes, kMagic)) {
-    throw fail("not an amm model (bad magic; expected \"AMMMODEL\")");
-  }
+  const std::function<ModelError(const std::string&)> fail = [&](const std::string& what) {
+    return ModelError("model file " + name + ": " + what);
+  };
+  check_head(bytes.substr(0, std::min(bytes.size(), kHeadBytes)), scenario_hash, fail);
   try {
     ByteReader r(bytes.substr(kMagic.size()));
-    const std::uint32_t version = r.u32();
-    if (version != kModelFormatVersion) {
-      throw fail("format version " + std::to_string(version) + ", this amm reads version " +
-                 std::to_string(kModelFormatVersion));
-    }
+    r.u32();  // the version, checked
     if (bytes.size() < kMagic.size() + 12 + 8) throw fail("truncated");
     if (envelope_stored_checksum(bytes) != envelope_computed_checksum(bytes))
       throw fail("checksum mismatch (the file is damaged or truncated)");
-    const std::uint64_t hash = r.u64();
-    if (hash != scenario_hash) {
-      throw fail("trained for another scenario (hash " + hex(hash) + ", this scenario " + hex(scenario_hash) + ")");
-    }
+    r.u64();  // the scenario hash, checked
     NnqlModel model;
     model.method = r.str(256);
     if (model.method.empty() || model.method.find_first_not_of("abcdefghijklmnopqrstuvwxyz0123456789_") != std::string::npos)
@@ -151,6 +176,21 @@ NnqlModel deserialize_model(std::string_view bytes, const std::string& name, std
           deserialize_place_classes(r.bytes(static_cast<std::size_t>(classes_len)), name));
     }
     if (static_cast<StateKind>(kind) == StateKind::Rrf && !model.recognizer) throw fail("RRF states without place classes");
+    if (model.recognizer) {
+      // Centres of 0/1 bit vectors are means in [0, 1] (faiss splits an empty cluster by
+      // scaling a centre by 1 +- 1/1024); far outside, the distances overflow.
+      const PlaceClasses& pc = model.recognizer->classes();
+      for (const float f : pc.centres)
+        if (!(f >= -0.5f && f <= 1.5f)) throw fail("a place-class centre of " + format_number(f) + ", outside [-0.5, 1.5]");
+      if (expect) {
+        if (pc.engine != expect->vpr.engine)
+          throw fail(std::string("its place classes are ") + place_engine_name(pc.engine) + ", the scenario asks for " +
+                     place_engine_name(expect->vpr.engine));
+        if (pc.size() > expect->vpr.classes)
+          throw fail("it has " + std::to_string(pc.size()) + " place classes, more than vpr.classes (" +
+                     std::to_string(expect->vpr.classes) + ")");
+      }
+    }
     const std::uint32_t actions = r.u32();
     if (actions == 0 || actions > 100000) throw fail("bad action count " + std::to_string(actions));
     if (expect && static_cast<int>(actions) != expect->actions)
@@ -159,24 +199,37 @@ NnqlModel deserialize_model(std::string_view bytes, const std::string& name, std
     model.planner = std::make_unique<NnqlPlanner>(model.method, def, static_cast<StateKind>(kind),
                                                   static_cast<int>(actions), model.recognizer.get(), rrf);
     const int classes = model.recognizer ? model.recognizer->num_classes() : 0;
+    // An RRF holds the top min(top, classes) classes with the ranks 1..n once each.
+    const int max_entries = std::min(rrf.top, classes);
+    std::uint64_t total_items = 0;
+    std::vector<std::uint8_t> rank_seen;
     for (std::uint32_t a = 0; a < actions; ++a) {
       ActionMemory& m = model.planner->memory().action(static_cast<int>(a));
       const std::uint64_t items = r.u64();
       if (items > r.remaining()) throw fail("truncated action memory");
+      total_items += items;
+      if (expect && expect->max_items > 0 && total_items > expect->max_items)
+        throw fail("its memories hold more than " + std::to_string(expect->max_items) +
+                   " items, the training steps of the scenario (at most one item a step)");
       for (std::uint64_t i = 0; i < items; ++i) {
         NnqlState s;
         if (static_cast<StateKind>(kind) == StateKind::Code) {
           s.code = r.u64();
         } else {
           const std::uint8_t n = r.u8();
-          if (n > kMaxRrfRank) throw fail("an RRF with " + std::to_string(n) + " entries");
+          if (n > max_entries)
+            throw fail("an RRF with " + std::to_string(n) + " entries (RRF top " + std::to_string(rrf.top) + ", " +
+                       std::to_string(classes) + " place classes)");
+          rank_seen.assign(static_cast<std::size_t>(n) + 1, 0);
           for (std::uint8_t e = 0; e < n; ++e) {
             RrfEntry entry;
             entry.cls = r.i32();
             entry.rank = r.u8();
-            if (entry.cls < 0 || entry.cls >= classes || entry.rank < 1 || entry.rank > kMaxRrfRank) {
-              throw fail("an RRF entry out of range");
+            if (entry.cls < 0 || entry.cls >= classes || entry.rank < 1 || entry.rank > n) {
+              throw fail("an RRF entry out of range (class " + std::to_string(entry.cls) + ", rank " +
+                         std::to_string(entry.rank) + " of " + std::to_string(n) + ")");
             }
+            if (rank_seen[static_cast<std::size_t>(entry.rank)]++) throw fail("an RRF with rank " + std::to_string(entry.rank) + " twice");
             if (!s.rrf.entries.empty() && s.rrf.entries.back().cls >= entry.cls) throw fail("RRF entries out of order");
             s.rrf.entries.push_back(entry);
           }
@@ -200,7 +253,19 @@ void save_model(const std::string& path, const NnqlModel& model, std::uint64_t s
 }
 
 NnqlModel load_model(const std::string& path, std::uint64_t scenario_hash, const ModelExpectation* expect) {
-  // An unreadable file is the IoError of read_file(), unchanged.
+  // An unreadable file is the IoError of read_file(), unchanged. The header and the
+  // size first: a file that is not this scenario's model is not read whole.
+  const FileHead head = read_file_head(path, kHeadBytes, kMaxModelBytes);
+  const std::function<ModelError(const std::string&)> fail = [&](const std::string& what) {
+    return ModelError("model file " + path + ": " + what);
+  };
+  check_head(head.bytes, scenario_hash, fail);
+  if (expect) {
+    const std::uint64_t cap = max_model_bytes(*expect);
+    if (cap > 0 && head.size > cap)
+      throw fail(std::to_string(head.size) + " bytes, more than a model of this scenario can have (" +
+                 std::to_string(cap) + ")");
+  }
   return deserialize_model(read_file(path, kMaxModelBytes), path, scenario_hash, expect);
 }
 

@@ -40,6 +40,10 @@ struct NnqlModel {
 };
 
 // What the scenario asks of a model; a loaded model that differs is a ModelError.
+// Besides the fields that must be equal: the place classes must be of vpr.engine and at
+// most vpr.classes (fewer when there were fewer distinct descriptors), and the memories
+// hold at most max_items items (each training step adds at most one; 0: no bound), which
+// with the rest bounds the file's size before it is read.
 struct ModelExpectation {
   std::string method;
   StateKind kind = StateKind::Rrf;
@@ -47,14 +51,19 @@ struct ModelExpectation {
   int actions = 0;
   NnqlDef nnql;
   RrfDef rrf;
+  PlaceClassesDef vpr;
+  std::uint64_t max_items = 0;
 };
+// The largest model file `e` allows (0: no bound).
+std::uint64_t max_model_bytes(const ModelExpectation& e);
 
 std::string serialize_model(const NnqlModel& model, std::uint64_t scenario_hash);
 NnqlModel deserialize_model(std::string_view bytes, const std::string& name, std::uint64_t scenario_hash,
                             const ModelExpectation* expect = nullptr);
 void save_model(const std::string& path, const NnqlModel& model, std::uint64_t scenario_hash);
 // A file that cannot be read at all is the IoError of read_file() (core/atomic_file.h);
-// a defect of its bytes is a ModelError naming the file.
+// a defect of its bytes is a ModelError naming the file. The header (magic, version,
+// scenario hash) and the size are checked before the file is read whole.
 NnqlModel load_model(const std::string& path, std::uint64_t scenario_hash, const ModelExpectation* expect = nullptr);
 
 }  // namespace amm

@@ -1,5 +1,7 @@
 #include "render/axes.h"
 
+#include "core/text.h"
+
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
@@ -59,11 +61,7 @@ std::string format_tick(double v, double step) {
   int decimals = 0;
   for (double s = std::fabs(step); decimals < 6; ++decimals, s *= 10)
     if (std::fabs(s - std::round(s)) < 1e-6 * std::max(1.0, s)) break;
-  char buf[64];
-  std::snprintf(buf, sizeof buf, "%.*f", decimals, v);
-  std::string s = buf;
-  if (s.find_first_not_of("-0.") == std::string::npos && s[0] == '-') s.erase(0, 1);  // no "-0"
-  return s;
+  return format_fixed(v, decimals);  // any magnitude, no "-0"
 }
 
 AxesMargins axes_margins(const AxesStyle& st) {

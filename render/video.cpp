@@ -57,8 +57,7 @@ VideoWriter::VideoWriter(const std::string& path, int width, int height, double 
     std::string target;
     check_output_path(final_path.string(), false, &target);  // IoError: bad input (exit 2)
     final_path = target;
-    const fs::path tmp = final_path.parent_path() /
-                         (final_path.stem().string() + ".tmp-" + std::to_string(::getpid()) + "." + c.extension);
+    const fs::path tmp = temp_path_for(final_path.string(), c.extension);
     m.guard = std::make_unique<TempFileGuard>(tmp.string());
     const int cc = cv::VideoWriter::fourcc(c.fourcc[0], c.fourcc[1], c.fourcc[2], c.fourcc[3]);
     // The default back-end (FFmpeg when OpenCV has it); for Motion-JPEG also OpenCV's own
@@ -120,6 +119,12 @@ VideoResult VideoWriter::finish() {
   if (m.frames == 0 || ec || size == 0) {
     fs::remove(m.tmp, ec);
     throw RenderError("video " + m.final_path + (m.frames == 0 ? ": no frame was written" : ": the encoder wrote nothing"));
+  }
+  try {
+    keep_target_attributes(m.tmp, m.final_path);  // an existing file keeps its mode and owner
+  } catch (const IoError&) {
+    fs::remove(m.tmp, ec);
+    throw;
   }
   fs::rename(m.tmp, m.final_path, ec);
   if (ec) {

@@ -1,8 +1,10 @@
 #include "sim/environment.h"
 
+#include <algorithm>
 #include <cmath>
 
 #include "core/def_check.h"
+#include "sim/layout.h"
 
 namespace amm {
 
@@ -27,8 +29,22 @@ void DomainShiftDef::validate() const {
   check_closed(appearance_probability, 0, 1, "domain_shift.appearance_probability");
 }
 
+namespace {
+
+// Appearing poles stay within the coordinate limit every layout keeps (sim/layout.h).
+Box clipped_region(const PoleMap& prototype, double margin) {
+  Box b = prototype.bounds().grown(margin);
+  const double m = kMaxPoleCoordinate;
+  b.lo = {std::clamp(b.lo.x, -m, m), std::clamp(b.lo.y, -m, m)};
+  b.hi = {std::clamp(b.hi.x, -m, m), std::clamp(b.hi.y, -m, m)};
+  return b;
+}
+
+}  // namespace
+
 EnvironmentSet::EnvironmentSet(PoleMap prototype, DomainShiftDef def, std::uint64_t seed, double appearance_margin)
-    : prototype_(std::move(prototype)), def_(validated(def)), seed_(seed), region_(prototype_.bounds().grown(appearance_margin)) {}
+    : prototype_(std::move(prototype)), def_(validated(def)), seed_(seed),
+      region_(clipped_region(prototype_, appearance_margin)) {}
 
 Environment EnvironmentSet::train(int k) const {
   Rng rng = Rng::stream(seed_, "train-env", static_cast<std::uint64_t>(k));

@@ -63,6 +63,9 @@ void LayoutDef::validate() const {
       check_point(center, "layout.center.x", "layout.center.y");
       check_positive(radius, 1e5, "layout.radius");
       check_closed(count, 1, 1e6, "layout.count");
+      // The extent, not only each key: every pole within the coordinate limit.
+      if (!(std::fabs(center.x) + radius <= kMaxPoleCoordinate && std::fabs(center.y) + radius <= kMaxPoleCoordinate))
+        fail_def("layout.radius", "center +- radius must lie within |v| <= 100000 m");
       break;
     case LayoutType::Road:
       check_point(road_start, "layout.start.x", "layout.start.y");
@@ -121,7 +124,11 @@ PoleMap read_pole_csv(const std::string& path) {
   return parse_pole_csv(read_file(path, kMaxPoleCsvBytes), path);
 }
 
-PoleMap parse_pole_csv(const std::string& text, const std::string& name) {
+PoleMap parse_pole_csv(const std::string& text_in, const std::string& name) {
+  // A leading UTF-8 byte order mark (spreadsheets write one) is skipped, as the YAML
+  // reader skips it (docs/RELIABILITY.md); columns count from after it.
+  std::string_view text = text_in;
+  if (text.starts_with("\xEF\xBB\xBF")) text.remove_prefix(3);
   PoleMap m;
   int line_no = 0;
   bool first = true;

@@ -47,6 +47,7 @@ struct Reader {
   }
   std::string string(const YamlNode& n, const std::string& key) const {
     if (n.kind != YamlNode::Kind::Scalar) fail(n, "expected a string for " + yaml_quoted(key) + ", got " + what(n));
+    if (n.scalar.find('\0') != std::string::npos) fail(n, "a NUL byte (\\0) in " + yaml_quoted(key) + " is not allowed");
     return n.scalar;
   }
   // One KEY.PATH=VALUE override (the scenario loader checks the rest).

@@ -82,12 +82,15 @@ case "$mode" in
       { cat "$work/err4"; fail "sweep message"; }
     ;;
   interrupt)
-    long=(--set domain_shift.test_environments=150)  # units long enough to be interrupted, even under load
-    setsid "${mpi[@]}" -n 2 "$amm" run "$here/tiny.yaml" "${long[@]}" --seeds 2 --out "$work/int" --threads 1 \
-      --quiet --no-figures 2> "$work/err" &
+    long=(--set domain_shift.test_environments=150)
+    # AMM_TEST_HOLD_AFTER_STAGE: rank 0 waits after writing the first stage until it is
+    # interrupted, so the Ctrl-C always lands in a half-finished run, however loaded the
+    # machine is (it used to race the remaining units).
+    setsid env AMM_TEST_HOLD_AFTER_STAGE=1 "${mpi[@]}" -x AMM_TEST_HOLD_AFTER_STAGE -n 2 "$amm" run \
+      "$here/tiny.yaml" "${long[@]}" --seeds 2 --out "$work/int" --threads 1 --quiet --no-figures 2> "$work/err" &
     pid=$!
     # Interrupt once the first unit's stage is written (three units remain).
-    for _ in $(seq 1200); do
+    for _ in $(seq 3000); do
       compgen -G "$work/int/stages/*.test.csv" > /dev/null && break
       sleep 0.1
     done
