@@ -77,8 +77,9 @@ StageExpectation stage_expectation(const Scenario& s, const EnvironmentSet* envs
   }
   e.max_train_steps = static_cast<long>(s.domain_shift.train_environments) * s.nnql.epochs * s.episode.steps;
   // An item: its state (a code, or an RRF of rrf.top entries with the vector's spare
-  // capacity), its q value, and its place in the index tables, all generously.
-  e.max_model_bytes_per_item = 1024 + 64 * static_cast<std::size_t>(s.rrf.top);
+  // capacity), its q value, and its place in the index tables, all generously (measured:
+  // 160-190 bytes for a code, 510-1,010 for an RRF of 10 entries).
+  e.max_model_bytes_per_item = 4096 + 64 * static_cast<std::size_t>(s.rrf.top);
   e.actions = ActionSet(s.actions).size();
   return e;
 }
@@ -120,7 +121,8 @@ std::string decode_stage(const std::string& text, std::uint64_t hash, const Stag
         return where + std::to_string(*train) + " training steps, more than the scenario's " +
                std::to_string(expect.max_train_steps);
       if (*items > *train) return where + std::to_string(*items) + " memory items from " + std::to_string(*train) + " steps";
-      const auto max_bytes = static_cast<long double>(*items + expect.actions + 1) * expect.max_model_bytes_per_item;
+      const auto max_bytes = static_cast<long double>(*items) * expect.max_model_bytes_per_item +
+                             static_cast<long double>(expect.actions + 1) * 65536;  // and each empty memory
       if (static_cast<long double>(*bytes) > max_bytes)
         return where + std::to_string(*bytes) + " memory bytes for " + std::to_string(*items) + " items";
       r.model_items = static_cast<std::size_t>(*items);

@@ -31,7 +31,7 @@ struct StageExpectation {
   int episodes = 0, steps = 0;
   std::vector<int> poles;       // per test environment; empty: not checked
   long max_train_steps = 0;     // planned_train_steps()
-  std::size_t max_model_bytes_per_item = 0;  // memory bytes per item (and per action memory) at most
+  std::size_t max_model_bytes_per_item = 0;  // memory bytes per item at most (and 64 KiB per action memory)
   int actions = 0;
 };
 StageExpectation stage_expectation(const Scenario& s, const EnvironmentSet* envs);
