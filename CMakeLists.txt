@@ -22,11 +22,13 @@ option(AMM_BUILD_BENCHMARKS "Build the Google Benchmark programs" ON)
 # ASan-instrumented extension cannot be loaded by an uninstrumented interpreter.
 set(AMM_PYTHON_DEFAULT OFF)
 if(NOT AMM_SANITIZE AND NOT AMM_FUZZ)
-  # The interpreter: the first python3 on PATH that has NumPy (the module needs it at
-  # run time), else Debian's /usr/bin/python3; -DPython3_EXECUTABLE=... overrides.
+  # The interpreter: the project's venv .venv/ (scripts/setup.sh makes it) when it has
+  # NumPy, else the first python3 on PATH that has NumPy (the module needs it at run
+  # time), else Debian's /usr/bin/python3; -DPython3_EXECUTABLE=... overrides
+  # (docs/PYTHON.md, "The interpreter").
   if(NOT DEFINED Python3_EXECUTABLE)
     find_program(AMM_PYTHON3_ON_PATH NAMES python3)
-    foreach(candidate ${AMM_PYTHON3_ON_PATH} /usr/bin/python3)
+    foreach(candidate ${PROJECT_SOURCE_DIR}/.venv/bin/python3 ${AMM_PYTHON3_ON_PATH} /usr/bin/python3)
       if(EXISTS "${candidate}")
         execute_process(COMMAND "${candidate}" -c "import numpy" RESULT_VARIABLE numpy_missing
                         OUTPUT_QUIET ERROR_QUIET)

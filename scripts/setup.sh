@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
-# Installs the Debian packages amm needs (idempotent: installs only what is missing).
-# Runs apt-get as root, or through sudo otherwise.
+# Installs the Debian packages amm needs (idempotent: installs only what is missing), then
+# the Python environment .venv/ (docs/PYTHON.md, "The interpreter"). Runs apt-get as root,
+# or through sudo otherwise. AMM_NO_VENV=1 skips the venv.
 set -euo pipefail
 
 PACKAGES=(
@@ -10,7 +11,7 @@ PACKAGES=(
   libfaiss-dev libopenblas0-pthread libopenblas-dev
   libgtest-dev libgmock-dev libbenchmark-dev
   clang libclang-rt-14-dev
-  pybind11-dev python3-dev python3-numpy python3-pytest
+  pybind11-dev python3-dev python3-numpy python3-pytest python3-venv python3-torch
   libopenmpi-dev openmpi-bin
 )
 
@@ -23,11 +24,14 @@ done
 
 if [ ${#missing[@]} -eq 0 ]; then
   echo "setup: all ${#PACKAGES[@]} packages present"
-  exit 0
+else
+  SUDO=""
+  if [ "$(id -u)" -ne 0 ]; then SUDO="sudo"; fi
+  echo "setup: installing ${missing[*]}"
+  $SUDO apt-get update -q
+  DEBIAN_FRONTEND=noninteractive $SUDO apt-get install -y -q --no-install-recommends "${missing[@]}"
 fi
 
-SUDO=""
-if [ "$(id -u)" -ne 0 ]; then SUDO="sudo"; fi
-echo "setup: installing ${missing[*]}"
-$SUDO apt-get update -q
-DEBIAN_FRONTEND=noninteractive $SUDO apt-get install -y -q --no-install-recommends "${missing[@]}"
+if [ "${AMM_NO_VENV:-0}" = 1 ]; then exit 0; fi
+cd "$(dirname "$0")/.."
+scripts/setup_venv.sh
