@@ -204,6 +204,15 @@ const EpisodeStep& Episode::step(int action) {
     throw EpisodeError("action " + std::to_string(action) + " is not executable at step " + std::to_string(t) +
                        (ctx.executable_count > 0 ? "" : " (no action is: the robot can only stay, action -1)"));
   }
+  return advance(action, ctx.executable_count);
+}
+
+const EpisodeStep& Episode::stay() {
+  if (!started()) throw EpisodeError("episode: stay() before reset()");
+  return advance(-1, context().executable_count);
+}
+
+const EpisodeStep& Episode::advance(int action, int executable_count) {
   if (action >= 0) {
     const Pose2 dest = destinations_[static_cast<std::size_t>(action)];
     odometry_.move(pose_, dest, rng_);
@@ -211,7 +220,7 @@ const EpisodeStep& Episode::step(int action) {
     world_.set_robot(pose_);
   }
   const int reward = observe();
-  trace_.steps.push_back({pose_, odometry_.estimate(), action, reward, detected_count_, ctx.executable_count});
+  trace_.steps.push_back({pose_, odometry_.estimate(), action, reward, detected_count_, executable_count});
   ctx_step_ = -1;
   return trace_.steps.back();
 }

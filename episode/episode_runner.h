@@ -46,6 +46,10 @@ class Episode {
   // Step t() + 1: `action` must be executable, or -1 when no action is (the robot
   // stays). Throws EpisodeError otherwise, or when called before reset().
   const EpisodeStep& step(int action);
+  // Step t() + 1 without moving, whatever is executable: the robot stays and observes
+  // again (the Python environment's no-op step for a non-executable action,
+  // docs/PYTHON.md). The trace records action -1.
+  const EpisodeStep& stay();
 
   int t() const { return static_cast<int>(trace_.steps.size()) - 1; }  // steps taken (-1 before reset)
   bool started() const { return !trace_.steps.empty(); }
@@ -68,6 +72,7 @@ class Episode {
  private:
   int observe();
   PlanContext plan_context(int t);
+  const EpisodeStep& advance(int action, int executable_count);
 
   EpisodeSetup setup_;
   Rng& rng_;

@@ -14,7 +14,7 @@ set_target_properties(amm_python PROPERTIES
   LIBRARY_OUTPUT_DIRECTORY ${AMM_PY_DIR})
 
 # The pure-Python files are copied next to the extension at build time.
-set(AMM_PY_SOURCES __init__.py env.py spaces.py)
+set(AMM_PY_SOURCES __init__.py env.py spaces.py policies.py registration.py)
 foreach(f ${AMM_PY_SOURCES})
   add_custom_command(OUTPUT ${AMM_PY_DIR}/${f}
     COMMAND ${CMAKE_COMMAND} -E copy ${CMAKE_CURRENT_SOURCE_DIR}/amm/${f} ${AMM_PY_DIR}/${f}

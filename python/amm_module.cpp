@@ -13,13 +13,16 @@
 
 #include <algorithm>
 #include <chrono>
+#include <cmath>
 #include <cstring>
 #include <memory>
 #include <optional>
+#include <sstream>
 #include <string>
 #include <vector>
 
 #include "episode/episode_runner.h"
+#include "episode/reference_planners.h"
 #include "learning/model.h"
 #include "core/atomic_file.h"
 #include "experiment/experiment.h"
@@ -44,7 +47,75 @@ struct BadInput : InputError {
   using InputError::InputError;
 };
 
-// `overrides`: "key.path=value" strings, as `amm --set` takes them.
+std::string show(const py::handle& v) {
+  std::string r = py::repr(v).cast<std::string>();
+  if (r.size() > 80) r = r.substr(0, 77) + "...";
+  return r;
+}
+
+// A str argument: a Python str without NUL bytes (a C++ file name would end there).
+std::string str_arg(const py::handle& v, const std::string& what) {
+  if (!py::isinstance<py::str>(v)) throw BadInput(what + ": expected a str, got " + show(v));
+  std::string s = v.cast<std::string>();
+  if (s.find('\0') != std::string::npos) throw BadInput(what + ": contains a NUL byte: " + show(v));
+  return s;
+}
+
+// A path argument: a str or an os.PathLike (bytes paths are decoded as os.fsdecode does).
+std::string path_arg(const py::handle& v, const std::string& what) {
+  py::object text;
+  try {
+    py::module_ os = py::module_::import("os");
+    text = os.attr("fsdecode")(os.attr("fspath")(v));
+  } catch (const py::error_already_set&) {
+    throw BadInput(what + ": expected a path (str or os.PathLike), got " + show(v));
+  }
+  return str_arg(text, what);
+}
+
+// `overrides`: "key.path=value" strings, as `amm --set` takes them: a list or tuple of
+// str, or one str.
+std::vector<std::string> overrides_arg(const py::handle& v) {
+  std::vector<std::string> out;
+  if (py::isinstance<py::str>(v)) {
+    out.push_back(str_arg(v, "overrides"));
+    return out;
+  }
+  if (!py::isinstance<py::list>(v) && !py::isinstance<py::tuple>(v)) {
+    throw BadInput("overrides: expected a list of \"key.path=value\" strings, got " + show(v));
+  }
+  for (const py::handle item : v) out.push_back(str_arg(item, "overrides"));
+  return out;
+}
+
+// An int or a NumPy integer (scalar or 0-d array), never a bool (Python's or NumPy's), a
+// float (however whole), a string or a sized array: what gymnasium's Discrete contains.
+bool is_integer(const py::handle& v) {
+  if (PyBool_Check(v.ptr())) return false;
+  static PyObject* np_bool = py::object(py::module_::import("numpy").attr("bool_")).release().ptr();
+  if (PyObject_IsInstance(v.ptr(), np_bool) == 1) return false;
+  if (py::isinstance<py::array>(v)) {
+    const py::array a = py::reinterpret_borrow<py::array>(v);
+    const char kind = a.dtype().kind();
+    return a.ndim() == 0 && (kind == 'i' || kind == 'u');
+  }
+  return PyIndex_Check(v.ptr()) != 0;
+}
+
+// A seed: an integer in [0, 2^64).
+std::uint64_t seed_arg(const py::handle& v, const std::string& what) {
+  const bool integer = is_integer(v);
+  if (!integer) throw BadInput(what + ": expected an integer in [0, 2**64), got " + show(v));
+  const py::object index = py::reinterpret_steal<py::object>(PyNumber_Index(v.ptr()));
+  if (!index) throw py::error_already_set();
+  const unsigned long long x = PyLong_AsUnsignedLongLong(index.ptr());
+  if (PyErr_Occurred()) {
+    PyErr_Clear();
+    throw BadInput(what + ": " + show(index) + " is out of range [0, 2**64)");
+  }
+  return x;
+}
+
 Scenario load_scenario(const std::optional<std::string>& path, const std::vector<std::string>& overrides = {}) {
   return path ? load_scenario_file(*path, overrides) : builtin_scenario(overrides);
 }
@@ -52,18 +123,19 @@ Scenario load_scenario(const std::optional<std::string>& path, const std::vector
 // A scenario argument: None (the built-in quick scenario), a str or an os.PathLike.
 std::optional<std::string> scenario_path(const py::object& scenario) {
   if (scenario.is_none()) return std::nullopt;
-  return py::module_::import("os").attr("fspath")(scenario).cast<std::string>();
+  return path_arg(scenario, "scenario");
 }
 
 // A layout by name ("road") or by index into the scenario's layouts.
 const LayoutDef& layout_of(const Scenario& s, const py::object& layout) {
-  if (py::isinstance<py::str>(layout)) return pick_layout(s, layout.cast<std::string>());
-  if (!py::isinstance<py::int_>(layout) || py::isinstance<py::bool_>(layout)) {
-    throw BadInput("layout: expected a name or an index, got " + py::repr(layout).cast<std::string>());
-  }
-  const long i = layout.cast<long>();
-  if (i < 0 || i >= static_cast<long>(s.layouts.size())) {
-    throw BadInput("layout: index " + std::to_string(i) + " is out of range (the scenario has " +
+  if (py::isinstance<py::str>(layout)) return pick_layout(s, str_arg(layout, "layout"));
+  const bool integer = is_integer(layout);
+  if (!integer) throw BadInput("layout: expected a name or an index, got " + show(layout));
+  const py::object index = py::reinterpret_steal<py::object>(PyNumber_Index(layout.ptr()));
+  int overflow = 0;
+  const long long i = PyLong_AsLongLongAndOverflow(index.ptr(), &overflow);
+  if (overflow != 0 || i < 0 || i >= static_cast<long long>(s.layouts.size())) {
+    throw BadInput("layout: index " + show(index) + " is out of range (the scenario has " +
                    std::to_string(s.layouts.size()) + " layouts)");
   }
   return s.layouts[static_cast<std::size_t>(i)];
@@ -88,17 +160,52 @@ py::array_t<double> poles_array(const PoleMap& map) {
   return out;
 }
 
-PoleMap pole_map_of(const py::array_t<double, py::array::c_style | py::array::forcecast>& xy, const char* what) {
+// A float64 array of numbers (anything np.asarray takes), or a ValueError naming `what`.
+py::array_t<double, py::array::c_style> float_array(const py::handle& v, const std::string& what, const char* expected) {
+  py::object a;
+  try {
+    a = py::module_::import("numpy").attr("ascontiguousarray")(v, py::arg("dtype") = "float64");
+  } catch (const py::error_already_set&) {
+    throw BadInput(what + ": expected " + expected + ", got " + show(v));
+  }
+  return py::array_t<double, py::array::c_style>::ensure(a);
+}
+
+std::string shape_text(const py::array& a) {
+  std::string t = "(";
+  for (py::ssize_t d = 0; d < a.ndim(); ++d) t += (d ? ", " : "") + std::to_string(a.shape(d));
+  return t + (a.ndim() == 1 ? ",)" : ")");
+}
+
+std::string number_text(double v) {
+  std::ostringstream o;
+  o.precision(17);
+  o << v;
+  return o.str();
+}
+
+// An [n, 2] map of (x, y) coordinates, each finite and within kMaxPoleCoordinate, as
+// `amm localize` reads its CSV files (poles are stored as floats).
+PoleMap pole_map_of(const py::handle& v, const std::string& what) {
+  const auto xy = float_array(v, what, "an array of numbers of shape [n, 2] (x, y)");
   if (xy.ndim() != 2 || xy.shape(1) != 2) {
-    throw BadInput(std::string(what) + ": expected an array of shape [n, 2] (x, y), got " +
-                   std::to_string(xy.ndim()) + " dimension(s)");
+    throw BadInput(what + ": expected an array of shape [n, 2] (x, y), got shape " + shape_text(xy));
   }
   PoleMap map;
   map.poles.resize(static_cast<std::size_t>(xy.shape(0)));
   const double* p = xy.data();
-  for (Pole& pole : map.poles) {
-    pole.x = static_cast<float>(*p++);
-    pole.y = static_cast<float>(*p++);
+  for (std::size_t i = 0; i < map.poles.size(); ++i) {
+    for (int c = 0; c < 2; ++c) {
+      const double d = p[2 * i + static_cast<std::size_t>(c)];
+      const std::string at = what + "[" + std::to_string(i) + ", " + std::to_string(c) + "] (" + (c ? "y" : "x") + ")";
+      if (!std::isfinite(d)) throw BadInput(at + " is not a finite number (" + number_text(d) + ")");
+      if (std::fabs(d) > kMaxPoleCoordinate) {
+        throw BadInput(at + " = " + number_text(d) +
+                       " is out of range (|v| <= 100000 m: poles are stored as floats, which carry that to 4 mm)");
+      }
+    }
+    map.poles[i].x = static_cast<float>(p[2 * i]);
+    map.poles[i].y = static_cast<float>(p[2 * i + 1]);
   }
   return map;
 }
@@ -114,21 +221,35 @@ py::array_t<double> pose_array(const Pose2& pose) {
 
 // ---- functions -------------------------------------------------------------------
 
-py::array_t<double> py_poles(const py::object& scenario, const std::string& env, const py::object& layout,
-                             const std::vector<std::string>& overrides) {
-  const Scenario s = load_scenario(scenario_path(scenario), overrides);
+py::array_t<double> py_poles(const py::object& scenario, const py::object& env, const py::object& layout,
+                             const py::object& overrides) {
+  const Scenario s = load_scenario(scenario_path(scenario), overrides_arg(overrides));
   const LayoutDef& l = layout_of(s, layout);
-  const EnvRef ref = parse_env_ref(env, s.domain_shift);
+  const EnvRef ref = parse_env_ref(str_arg(env, "env"), s.domain_shift);
   return poles_array(resolve_env(make_environment_set(s, l), ref));
 }
 
-py::dict py_scan(const py::object& scenario, const std::string& env, const std::vector<double>& pose,
-                 const py::object& layout, const std::vector<std::string>& overrides) {
-  if (pose.size() != 3) throw BadInput("pose: expected (x, y, theta_deg), got " + std::to_string(pose.size()) + " numbers");
-  const Scenario s = load_scenario(scenario_path(scenario), overrides);
+// A pose (x, y, theta_deg): three finite numbers (`amm scan --pose` reads no other).
+Pose2 pose_arg(const py::handle& v) {
+  const auto a = float_array(v, "pose", "(x, y, theta_deg), three numbers");
+  if (a.ndim() != 1 || a.shape(0) != 3) {
+    throw BadInput("pose: expected (x, y, theta_deg), three numbers, got shape " + shape_text(a));
+  }
+  static const char* names[3] = {"x", "y", "theta_deg"};
+  for (int k = 0; k < 3; ++k) {
+    if (!std::isfinite(a.data()[k])) {
+      throw BadInput(std::string("pose: ") + names[k] + " is not a finite number (" + number_text(a.data()[k]) + ")");
+    }
+  }
+  return {{a.data()[0], a.data()[1]}, wrap_angle(deg2rad(a.data()[2]))};
+}
+
+py::dict py_scan(const py::object& scenario, const py::object& env, const py::object& pose, const py::object& layout,
+                 const py::object& overrides) {
+  const Pose2 p = pose_arg(pose);
+  const Scenario s = load_scenario(scenario_path(scenario), overrides_arg(overrides));
   const LayoutDef& l = layout_of(s, layout);
-  const EnvRef ref = parse_env_ref(env, s.domain_shift);
-  const Pose2 p{{pose[0], pose[1]}, wrap_angle(deg2rad(pose[2]))};
+  const EnvRef ref = parse_env_ref(str_arg(env, "env"), s.domain_shift);
   const Scan scan = scan_at(s, l, resolve_env(make_environment_set(s, l), ref), p);
   const auto n = static_cast<std::size_t>(scan.rays());
   auto ray = vector_array<std::int32_t>(n), pole = vector_array<std::int32_t>(n);
@@ -157,10 +278,18 @@ py::dict py_scan(const py::object& scenario, const std::string& env, const std::
   return d;
 }
 
-py::array_t<double> py_localize(const py::array_t<double, py::array::c_style | py::array::forcecast>& map_xy,
-                                const py::array_t<double, py::array::c_style | py::array::forcecast>& local_xy,
-                                int top, std::uint64_t seed) {
+py::array_t<double> py_localize(const py::object& map_xy, const py::object& local_xy, const py::object& top_arg,
+                                const py::object& seed_obj) {
   const PoleMap map = pole_map_of(map_xy, "map_xy"), local = pole_map_of(local_xy, "local_xy");
+  const bool integer = is_integer(top_arg);
+  if (!integer) throw BadInput("top: expected an integer in [1, 1000], got " + show(top_arg));
+  // (The range check is the CLI's own: localize_hypotheses() throws `--top must be ...`.)
+  const py::object index = py::reinterpret_steal<py::object>(PyNumber_Index(top_arg.ptr()));
+  int overflow = 0;
+  const long long top_ll = PyLong_AsLongLongAndOverflow(index.ptr(), &overflow);
+  const int top = overflow != 0 || top_ll < -1 || top_ll > 1001 ? -1 : static_cast<int>(top_ll);
+  if (top < 1 || top > 1000) throw BadInput("--top must be in [1, 1000] (got " + show(index) + ")");
+  const std::uint64_t seed = seed_arg(seed_obj, "seed");
   std::vector<PoseHypothesis> hyps;
   {
     py::gil_scoped_release release;
@@ -182,31 +311,69 @@ py::array_t<double> py_localize(const py::array_t<double, py::array::c_style | p
 
 // ---- the environment ---------------------------------------------------------------
 
+// The observation's layout (docs/PYTHON.md, "Observations").
+enum class LandmarksMode { None, Padded, Sequence };
+
+// NumPy scalar types of the info dict (fixed dtypes: vector envs stack them).
+struct NumpyScalars {
+  py::object int64, uint64;
+  static const NumpyScalars& get() {
+    static const NumpyScalars* n = [] {
+      auto* t = new NumpyScalars;
+      py::module_ np = py::module_::import("numpy");
+      t->int64 = np.attr("int64");
+      t->uint64 = np.attr("uint64");
+      return t;
+    }();
+    return *n;
+  }
+};
+
 class EnvCore {
  public:
-  EnvCore(const py::object& scenario, const py::object& layout, const std::string& split, const std::string& method,
-          bool record, const std::vector<std::string>& overrides)
-      : scenario_(load_scenario(scenario_path(scenario), overrides)),
+  EnvCore(const py::object& scenario, const py::object& layout, const py::object& split, const py::object& method,
+          bool record, const py::object& overrides, bool strict_actions, const std::string& landmarks,
+          int max_landmarks, bool flat)
+      : scenario_(load_scenario(scenario_path(scenario), overrides_arg(overrides))),
         layout_(layout_of(scenario_, layout)),
         envs_(make_environment_set(scenario_, layout_)),
-        method_(method),
-        record_(record) {
-    if (const MethodSpec* spec = find_method_spec(method)) {
+        method_(str_arg(method, "method")),
+        record_(record),
+        strict_actions_(strict_actions),
+        max_landmarks_(max_landmarks),
+        flat_(flat) {
+    if (const MethodSpec* spec = find_method_spec(method_)) {
       spec_ = *spec;
     } else {
       std::string names;
       for (const std::string& name : method_names()) names += (names.empty() ? "" : ", ") + name;
-      throw BadInput("method: unknown method '" + method + "' (known: " + names + ")");
+      throw BadInput("method: unknown method '" + method_ + "' (known: " + names + ")");
     }
-    if (split == "train") {
+    const std::string split_name = str_arg(split, "split");
+    if (split_name == "train") {
       train_ = true;
       count_ = scenario_.domain_shift.train_environments;
-    } else if (split == "test") {
+    } else if (split_name == "test") {
       count_ = scenario_.domain_shift.test_environments;
     } else {
-      throw BadInput("split: expected \"train\" or \"test\", got '" + split + "'");
+      throw BadInput("split: expected \"train\" or \"test\", got '" + split_name + "'");
     }
-    setup_ = method_setup(scenario_, layout_, method);
+    if (landmarks == "none") {
+      landmarks_ = LandmarksMode::None;
+    } else if (landmarks == "padded") {
+      landmarks_ = LandmarksMode::Padded;
+    } else if (landmarks == "sequence") {
+      landmarks_ = LandmarksMode::Sequence;
+    } else {
+      throw BadInput("landmarks: expected \"none\", \"padded\" or \"sequence\", got '" + landmarks + "'");
+    }
+    if (landmarks_ == LandmarksMode::Padded && (max_landmarks < 1 || max_landmarks > 100000)) {
+      throw BadInput("max_landmarks: expected an integer in [1, 100000], got " + std::to_string(max_landmarks));
+    }
+    if (flat_ && landmarks_ == LandmarksMode::Sequence) {
+      throw BadInput("landmarks=\"sequence\" has no fixed size: obs_mode=\"flat\" takes \"none\" or \"padded\"");
+    }
+    setup_ = method_setup(scenario_, layout_, method_);
     const ActionSet actions(setup_.actions);
     translations_ = matrix(static_cast<std::size_t>(actions.size()), 2);
     double* p = translations_.mutable_data();
@@ -217,7 +384,8 @@ class EnvCore {
     n_actions_ = actions.size();
   }
 
-  void attach_model(const std::string& path) {
+  void attach_model(const py::object& path_obj) {
+    const std::string path = path_arg(path_obj, "attach_model: path");
     if (!spec_.learned) throw BadInput("attach_model: method '" + method_ + "' has no model (it is not learned)");
     NnqlModel model = load_model(path, model_hash(scenario_, layout_, method_));
     if (!model.recognizer) {
@@ -225,6 +393,19 @@ class EnvCore {
                      "' uses the raw code as its state), so there is no RRF");
     }
     model_ = std::make_unique<NnqlModel>(std::move(model));
+  }
+
+  // A trained planner of this environment's scenario, layout and method from a model
+  // file (amm.policies.nnql): the model and its greedy test copy, as `amm run` tests it.
+  std::pair<std::unique_ptr<NnqlModel>, std::unique_ptr<Planner>> load_planner(const std::string& path) const {
+    if (!spec_.learned) {
+      throw BadInput("nnql: the environment's method '" + method_ +
+                     "' is not learned: make the environment with the model's method (e.g. method=\"lmd_rrt_axis_origin\")");
+    }
+    const ModelExpectation expect = model_expectation(scenario_, method_);
+    auto model = std::make_unique<NnqlModel>(load_model(path, model_hash(scenario_, layout_, method_), &expect));
+    std::unique_ptr<Planner> planner = model->planner->test_copy(scenario_.nnql.unseen);
+    return {std::move(model), std::move(planner)};
   }
 
   int num_classes() const { return model_ ? model_->recognizer->num_classes() : 0; }
@@ -250,10 +431,28 @@ class EnvCore {
     start_rng_ = Rng::stream(episode_seed, "python/start", 0);
     episode_ = std::make_unique<Episode>(environment_.map, setup_, rng_);
     episode_->reset(start_rng_);
+    ++episodes_;
+    executable_ = true;
     rays_.clear();
     detected_.clear();
     record_step();
     return py::make_tuple(observation(), info());
+  }
+
+  // The action of step() as an index in [0, n): an int or NumPy integer, never a bool, a
+  // float (7.7, NaN, 7.0) or a sized array (np.array([7])): ValueError naming it.
+  int action_index(const py::handle& action) const {
+    if (!is_integer(action)) {
+      throw BadInput("step: action must be an integer in [0, " + std::to_string(n_actions_) + "), got " + show(action));
+    }
+    const py::object index = py::reinterpret_steal<py::object>(PyNumber_Index(action.ptr()));
+    if (!index) throw py::error_already_set();
+    int overflow = 0;
+    const long long a = PyLong_AsLongLongAndOverflow(index.ptr(), &overflow);
+    if (overflow != 0 || a < 0 || a >= n_actions_) {
+      throw BadInput("step: action " + show(index) + " is out of range [0, " + std::to_string(n_actions_) + ")");
+    }
+    return static_cast<int>(a);
   }
 
   py::tuple step(const py::handle& action) {
@@ -262,29 +461,46 @@ class EnvCore {
       throw std::runtime_error("step: the episode is over (truncated after " + std::to_string(setup_.episode.steps) +
                                " steps); call reset()");
     }
-    if (!PyIndex_Check(action.ptr()) || py::isinstance<py::bool_>(action)) {
-      throw BadInput("step: action must be an integer in [0, " + std::to_string(n_actions_) + "), got " +
-                     py::repr(action).cast<std::string>());
-    }
-    const py::int_ index(py::reinterpret_borrow<py::object>(action));
-    int overflow = 0;
-    const long long a = PyLong_AsLongLongAndOverflow(index.ptr(), &overflow);
-    if (overflow != 0 || a < 0 || a >= n_actions_) {
-      throw BadInput("step: action " + py::repr(index).cast<std::string>() + " is out of range [0, " +
-                     std::to_string(n_actions_) + ")");
-    }
+    const int a = action_index(action);
     const PlanContext& ctx = e.context();
-    int chosen = static_cast<int>(a);
-    if (ctx.executable_count == 0) {
-      chosen = -1;  // nothing is executable: the robot stays, as in the C++ episode
-    } else if (!(*ctx.executable)[static_cast<std::size_t>(a)]) {
-      throw BadInput("step: action " + std::to_string(a) + " is not executable at step " + std::to_string(ctx.step) +
-                     " (see info[\"action_mask\"])");
+    int chosen = a;
+    executable_ = ctx.executable_count > 0 && (*ctx.executable)[static_cast<std::size_t>(a)] != 0;
+    if (!executable_) {
+      if (strict_actions_ && ctx.executable_count > 0) {
+        throw BadInput("step: action " + std::to_string(a) + " is not executable at step " + std::to_string(ctx.step) +
+                       " (see info[\"action_mask\"])");
+      }
+      chosen = -1;  // the robot stays and observes again; the step counts
     }
-    const EpisodeStep& s = e.step(chosen);
+    const EpisodeStep& s = chosen >= 0 ? e.step(chosen) : e.stay();
     record_step();
     const bool truncated = e.t() >= setup_.episode.steps;
     return py::make_tuple(observation(), static_cast<double>(s.reward), false, truncated, info());
+  }
+
+  // The executable actions of the next step as bool [n] (sb3-contrib's action_masks()).
+  py::array_t<bool> action_masks() {
+    Episode& e = running();
+    const PlanContext& ctx = e.context();
+    auto mask = vector_array<bool>(static_cast<std::size_t>(n_actions_));
+    bool* m = mask.mutable_data();
+    for (int a = 0; a < n_actions_; ++a) m[a] = (*ctx.executable)[static_cast<std::size_t>(a)] != 0;
+    return mask;
+  }
+
+  // A policy's choice at the current step (amm.policies): planner.choose() on this
+  // episode's context with the policy's own generator; 0 when nothing is executable
+  // (any action is then the no-op step). `seen` is the episode the planner last began.
+  int choose(Planner& planner, Rng& rng, long long& seen) {
+    Episode& e = running();
+    if (e.t() >= setup_.episode.steps) throw std::runtime_error("policy: the episode is over; call reset()");
+    if (seen != episodes_) {
+      planner.begin_episode();
+      seen = episodes_;
+    }
+    const PlanContext& ctx = e.context();
+    if (ctx.executable_count == 0) return 0;
+    return planner.choose(ctx, rng);
   }
 
   // Replays `actions` (as step() takes them) from reset(seed, env) on the C++ Episode
@@ -344,10 +560,23 @@ class EnvCore {
   int env_count() const { return count_; }
   int env_index() const { return env_index_; }
   int t() const { return episode_ ? episode_->t() : -1; }
+  long long episodes() const { return episodes_; }
   std::string method() const { return method_; }
   std::string layout() const { return layout_.name; }
   std::string ics() const { return ics_mode_name(spec_.ics); }
   std::string state() const { return spec_.state == StateKind::Rrf ? "rrf" : "code"; }
+  std::string landmarks_mode() const {
+    return landmarks_ == LandmarksMode::None ? "none" : landmarks_ == LandmarksMode::Padded ? "padded" : "sequence";
+  }
+  int max_landmarks() const { return max_landmarks_; }
+  bool flat() const { return flat_; }
+  bool strict_actions() const { return strict_actions_; }
+  // The length of the flat observation: ranges, lmd_bits, rrf, padded landmarks and count.
+  int flat_size() const {
+    int n = rays() + 64 + num_classes();
+    if (landmarks_ == LandmarksMode::Padded) n += 2 * max_landmarks_ + 1;
+    return n;
+  }
   py::array_t<double> translations() const { return translations_; }
   py::array_t<double> env_poles() const {
     running_const();
@@ -379,47 +608,89 @@ class EnvCore {
     rays_.push_back(std::move(ends));
   }
 
-  py::dict observation() const {
+  // RRF values of the current code under the attached model, K floats at `f`.
+  void write_rrf(float* f, std::uint64_t code) const {
+    const KMeansPlaceRecognizer& rec = *model_->recognizer;
+    std::fill(f, f + rec.num_classes(), 0.0f);
+    for (const RrfEntry& entry : make_rrf(rec, code, model_->planner->rrf_def()).entries) {
+      f[entry.cls] = static_cast<float>(entry.value());
+    }
+  }
+
+  py::object observation() const {
     const Episode& e = *episode_;
     const Scan& scan = e.scan();
     const Perception& perception = e.perception();
+    const std::uint64_t code = perception.code();
+    const std::vector<Landmark>& lms = perception.local_map().landmarks();
+    const std::size_t kept = std::min(lms.size(), static_cast<std::size_t>(max_landmarks_));
+    if (flat_) {
+      // One float32 vector: the dict's fixed-size parts in the order of docs/PYTHON.md.
+      auto out = vector_array<float>(static_cast<std::size_t>(flat_size()));
+      float* f = out.mutable_data();
+      std::memcpy(f, scan.range.data(), scan.range.size() * sizeof(float));
+      f += scan.range.size();
+      for (int k = 0; k < 64; ++k) *f++ = static_cast<float>((code >> k) & 1u);
+      if (model_) {
+        write_rrf(f, code);
+        f += model_->recognizer->num_classes();
+      }
+      if (landmarks_ == LandmarksMode::Padded) {
+        std::fill(f, f + 2 * max_landmarks_, 0.0f);
+        for (std::size_t i = 0; i < kept; ++i) {
+          f[2 * i] = static_cast<float>(lms[i].pos.x);
+          f[2 * i + 1] = static_cast<float>(lms[i].pos.y);
+        }
+        f += 2 * max_landmarks_;
+        *f++ = static_cast<float>(kept);
+      }
+      return out;
+    }
     py::dict obs;
     auto ranges = vector_array<float>(scan.range.size());
     std::memcpy(ranges.mutable_data(), scan.range.data(), scan.range.size() * sizeof(float));
     obs["ranges"] = std::move(ranges);
-    auto bits = vector_array<std::uint8_t>(64);
-    std::uint8_t* b = bits.mutable_data();
-    const std::uint64_t code = perception.code();
-    for (int k = 0; k < 64; ++k) b[k] = static_cast<std::uint8_t>((code >> k) & 1u);
+    auto bits = vector_array<std::int8_t>(64);
+    std::int8_t* b = bits.mutable_data();
+    for (int k = 0; k < 64; ++k) b[k] = static_cast<std::int8_t>((code >> k) & 1u);
     obs["lmd_bits"] = std::move(bits);
     if (model_) {
-      const KMeansPlaceRecognizer& rec = *model_->recognizer;
-      auto rrf = vector_array<float>(static_cast<std::size_t>(rec.num_classes()));
-      float* f = rrf.mutable_data();
-      std::fill(f, f + rec.num_classes(), 0.0f);
-      for (const RrfEntry& entry : make_rrf(rec, code, model_->planner->rrf_def()).entries) {
-        f[entry.cls] = static_cast<float>(entry.value());
-      }
+      auto rrf = vector_array<float>(static_cast<std::size_t>(model_->recognizer->num_classes()));
+      write_rrf(rrf.mutable_data(), code);
       obs["rrf"] = std::move(rrf);
     }
-    const std::vector<Landmark>& lms = perception.local_map().landmarks();
-    auto landmarks = matrix(lms.size(), 2);
-    double* p = landmarks.mutable_data();
-    for (const Landmark& lm : lms) {
-      *p++ = lm.pos.x;
-      *p++ = lm.pos.y;
+    if (landmarks_ == LandmarksMode::Sequence) {
+      auto landmarks = matrix(lms.size(), 2);
+      double* p = landmarks.mutable_data();
+      for (const Landmark& lm : lms) {
+        *p++ = lm.pos.x;
+        *p++ = lm.pos.y;
+      }
+      obs["landmarks"] = std::move(landmarks);
+    } else if (landmarks_ == LandmarksMode::Padded) {
+      auto landmarks = matrix(static_cast<std::size_t>(max_landmarks_), 2);
+      double* p = landmarks.mutable_data();
+      std::fill(p, p + 2 * max_landmarks_, 0.0);
+      for (std::size_t i = 0; i < kept; ++i) {
+        p[2 * i] = lms[i].pos.x;
+        p[2 * i + 1] = lms[i].pos.y;
+      }
+      obs["landmarks"] = std::move(landmarks);
+      auto count = vector_array<std::int64_t>(1);
+      count.mutable_data()[0] = static_cast<std::int64_t>(kept);
+      obs["landmark_count"] = std::move(count);
     }
-    obs["landmarks"] = std::move(landmarks);
     return obs;
   }
 
   py::dict info() {
     Episode& e = *episode_;
     const PlanContext& ctx = e.context();  // the next decision (no randomness)
+    const NumpyScalars& np = NumpyScalars::get();
     py::dict info;
-    auto mask = vector_array<bool>(static_cast<std::size_t>(n_actions_));
-    bool* m = mask.mutable_data();
-    for (int a = 0; a < n_actions_; ++a) m[a] = (*ctx.executable)[static_cast<std::size_t>(a)] != 0;
+    auto mask = vector_array<std::int8_t>(static_cast<std::size_t>(n_actions_));
+    std::int8_t* m = mask.mutable_data();
+    for (int a = 0; a < n_actions_; ++a) m[a] = (*ctx.executable)[static_cast<std::size_t>(a)] != 0 ? 1 : 0;
     auto dest = matrix(static_cast<std::size_t>(n_actions_), 2);
     double* d = dest.mutable_data();
     for (const Pose2& pose : e.destinations()) {
@@ -429,12 +700,14 @@ class EnvCore {
     info["action_mask"] = std::move(mask);
     info["pose"] = pose_array(e.pose());
     info["odometry"] = pose_array(e.odometry());
-    info["detected"] = e.detected_count();
-    info["poles"] = e.trace().pole_count;
+    info["detected"] = np.int64(e.detected_count());
+    info["poles"] = np.int64(e.trace().pole_count);
     info["actions"] = std::move(dest);
-    info["step"] = e.t();
-    info["env"] = env_index_;
-    info["code"] = py::int_(e.perception().code());
+    info["step"] = np.int64(e.t());
+    info["env"] = np.int64(env_index_);
+    info["code"] = np.uint64(py::int_(e.perception().code()));
+    info["landmarks"] = np.int64(e.perception().local_map().landmarks().size());
+    info["executable"] = py::bool_(executable_);
     return info;
   }
 
@@ -454,14 +727,56 @@ class EnvCore {
   Rng master_;
   Rng rng_, start_rng_;
   int env_index_ = -1;
+  long long episodes_ = 0;   // resets so far (policies begin an episode when it changes)
+  bool executable_ = true;   // the last step's action was executable (info["executable"])
   Environment environment_;
   std::unique_ptr<Episode> episode_;  // refers to environment_.map and rng_
 
   bool record_ = false;
+  bool strict_actions_ = false;
+  LandmarksMode landmarks_ = LandmarksMode::None;
+  int max_landmarks_ = 0;
+  bool flat_ = false;
   std::vector<std::vector<int>> detected_;
   std::vector<std::vector<Vec2>> rays_;
   std::unique_ptr<Canvas> canvas_;
 };
+
+// A built-in planner as a policy (amm.policies): its own generator, bound to no Env;
+// choose(env) plans on that Env's current step.
+class PolicyCore {
+ public:
+  PolicyCore(std::string name, std::unique_ptr<Planner> planner, std::uint64_t seed,
+             std::unique_ptr<NnqlModel> model = nullptr)
+      : name_(std::move(name)), model_(std::move(model)), planner_(std::move(planner)),
+        rng_(Rng::stream(seed, "python/policy", 0)) {}
+  int choose(EnvCore& env) {
+    if (bound_ && bound_ != &env) throw BadInput("policy " + name_ + ": bound to another environment");
+    bound_ = &env;
+    return env.choose(*planner_, rng_, seen_);
+  }
+  std::string name() const { return name_; }
+
+ private:
+  std::string name_;
+  std::unique_ptr<NnqlModel> model_;  // the planner's memory and place classes (nnql)
+  std::unique_ptr<Planner> planner_;
+  Rng rng_;
+  const EnvCore* bound_ = nullptr;
+  long long seen_ = -1;
+};
+
+std::unique_ptr<PolicyCore> make_policy(EnvCore& env, const std::string& kind, const py::object& seed_obj,
+                                        const py::object& model) {
+  const std::uint64_t seed = seed_arg(seed_obj, "seed");
+  if (kind == "nnql") {
+    auto [m, planner] = env.load_planner(path_arg(model, "nnql: model"));
+    return std::make_unique<PolicyCore>(kind, std::move(planner), seed, std::move(m));
+  }
+  const MethodSpec* spec = find_method_spec(kind);
+  if (!spec || spec->learned) throw BadInput("policy: unknown built-in policy '" + kind + "'");
+  return std::make_unique<PolicyCore>(kind, make_unlearned_planner(*spec), seed);
+}
 
 }  // namespace
 
@@ -480,7 +795,7 @@ PYBIND11_MODULE(_amm, m) {
 
   m.attr("LOCALIZE_CLI_SEED") = py::int_(kLocalizeCliSeed);
 
-  const std::vector<std::string> none;
+  const py::tuple none;
   m.def("poles", &py_poles, py::arg("scenario") = py::none(), py::arg("env") = "test:3", py::arg("layout") = 0,
         py::kw_only(), py::arg("overrides") = none);
   m.def("scan", &py_scan, py::arg("scenario"), py::arg("env"), py::arg("pose"), py::arg("layout") = 0, py::kw_only(),
@@ -488,20 +803,24 @@ PYBIND11_MODULE(_amm, m) {
   m.def("localize", &py_localize, py::arg("map_xy"), py::arg("local_xy"), py::arg("top") = 5,
         py::arg("seed") = kLocalizeCliSeed);
   m.def("methods", [] { return method_names(); });
-  m.def("layouts", [](const py::object& scenario, const std::vector<std::string>& overrides) {
+  m.def("layouts", [](const py::object& scenario, const py::object& overrides) {
     std::vector<std::string> names;
-    for (const LayoutDef& l : load_scenario(scenario_path(scenario), overrides).layouts) names.push_back(l.name);
+    for (const LayoutDef& l : load_scenario(scenario_path(scenario), overrides_arg(overrides)).layouts) names.push_back(l.name);
     return names;
   }, py::arg("scenario") = py::none(), py::kw_only(), py::arg("overrides") = none);
+  m.def("_seed", [](const py::object& seed, const std::string& what) { return seed_arg(seed, what); },
+        py::arg("seed"), py::arg("what"));
 
   py::class_<EnvCore>(m, "EnvCore")
-      .def(py::init<const py::object&, const py::object&, const std::string&, const std::string&, bool,
-                    const std::vector<std::string>&>(),
+      .def(py::init<const py::object&, const py::object&, const py::object&, const py::object&, bool,
+                    const py::object&, bool, const std::string&, int, bool>(),
            py::arg("scenario"), py::arg("layout"), py::arg("split"), py::arg("method"), py::arg("record"),
-           py::arg("overrides"))
+           py::arg("overrides"), py::arg("strict_actions"), py::arg("landmarks"), py::arg("max_landmarks"),
+           py::arg("flat"))
       .def("attach_model", &EnvCore::attach_model, py::arg("path"))
       .def("reset", &EnvCore::reset, py::arg("seed"), py::arg("env"))
       .def("step", &EnvCore::step, py::arg("action"))
+      .def("action_masks", &EnvCore::action_masks)
       .def("render", &EnvCore::render, py::arg("size"), py::arg("rays"))
       .def("observe", &EnvCore::observe)
       .def("native_seconds", &EnvCore::native_seconds, py::arg("seed"), py::arg("env"), py::arg("actions"))
@@ -513,11 +832,22 @@ PYBIND11_MODULE(_amm, m) {
       .def_property_readonly("env_count", &EnvCore::env_count)
       .def_property_readonly("env_index", &EnvCore::env_index)
       .def_property_readonly("t", &EnvCore::t)
+      .def_property_readonly("episodes", &EnvCore::episodes)
       .def_property_readonly("method", &EnvCore::method)
       .def_property_readonly("layout", &EnvCore::layout)
       .def_property_readonly("ics", &EnvCore::ics)
       .def_property_readonly("state", &EnvCore::state)
+      .def_property_readonly("landmarks", &EnvCore::landmarks_mode)
+      .def_property_readonly("max_landmarks", &EnvCore::max_landmarks)
+      .def_property_readonly("flat", &EnvCore::flat)
+      .def_property_readonly("flat_size", &EnvCore::flat_size)
+      .def_property_readonly("strict_actions", &EnvCore::strict_actions)
       .def_property_readonly("translations", &EnvCore::translations)
       .def("poles", &EnvCore::env_poles)
       .def("scenario_yaml", &EnvCore::scenario_yaml);
+
+  py::class_<PolicyCore>(m, "PolicyCore")
+      .def(py::init(&make_policy), py::arg("env"), py::arg("kind"), py::arg("seed"), py::arg("model") = py::none())
+      .def("choose", &PolicyCore::choose, py::arg("env"))
+      .def_property_readonly("name", &PolicyCore::name);
 }

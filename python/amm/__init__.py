@@ -1,6 +1,9 @@
 """amm: Active Map-Matching from Python (docs/PYTHON.md).
 
-- ``amm.Env``: a Gymnasium-style environment (a gymnasium.Env when gymnasium is installed).
+- ``amm.Env``: a Gymnasium environment (a gymnasium.Env when gymnasium is installed),
+  registered as ``amm/Circular-v0``, ``amm/Road-v0`` and ``amm/Rectangular-v0``.
+- ``amm.policies``: the library's planners (forward, greedy_oracle, random, a trained
+  NNQL model) as callables ``policy(obs, info) -> action``.
 - ``amm.poles``, ``amm.scan``, ``amm.localize``: the `amm poles`, `amm scan` and
   `amm localize` subcommands as functions returning NumPy arrays.
 - ``amm.methods()``, ``amm.layouts(scenario)``: the names the Env accepts.
@@ -9,7 +12,12 @@ Errors of bad input raise ValueError with the library's message.
 """
 
 from ._amm import LOCALIZE_CLI_SEED, layouts, localize, methods, poles, scan
+from . import policies
 from .env import Env
+from .registration import IDS, register_envs
 from .spaces import HAVE_GYMNASIUM
 
-__all__ = ["Env", "poles", "scan", "localize", "methods", "layouts", "LOCALIZE_CLI_SEED", "HAVE_GYMNASIUM"]
+register_envs()
+
+__all__ = ["Env", "policies", "poles", "scan", "localize", "methods", "layouts", "LOCALIZE_CLI_SEED",
+           "HAVE_GYMNASIUM", "IDS"]

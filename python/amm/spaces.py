@@ -155,24 +155,47 @@ class Dict(Space):
         return "Dict(" + ", ".join(f"{k!r}: {v!r}" for k, v in self.spaces.items()) + ")"
 
 
-def make_spaces(n_actions, rays, max_range, num_classes):
+def flat_bounds(rays, max_range, num_classes, landmarks, max_landmarks):
+    """low, high (float32) of the flat observation: ranges, lmd_bits, rrf, then with
+    landmarks="padded" the landmarks row by row (x, y) and their count."""
+    low = [np.zeros(rays), np.zeros(64), np.zeros(num_classes)]
+    high = [np.full(rays, max_range), np.ones(64), np.ones(num_classes)]
+    if landmarks == "padded":
+        low += [np.full(2 * max_landmarks, -np.inf), np.zeros(1)]
+        high += [np.full(2 * max_landmarks, np.inf), np.full(1, max_landmarks)]
+    return np.concatenate(low).astype(np.float32), np.concatenate(high).astype(np.float32)
+
+
+def make_spaces(n_actions, rays, max_range, num_classes, *, landmarks="none", max_landmarks=256, flat=False,
+                flat_size=None):
     """The (action_space, observation_space) of an Env: gymnasium's when available."""
-    if HAVE_GYMNASIUM:  # pragma: no cover - not installed on every machine
-        g = _gym.spaces
+    g = _gym.spaces if HAVE_GYMNASIUM else None
+    if flat:
+        low, high = flat_bounds(rays, max_range, num_classes, landmarks, max_landmarks)
+        assert flat_size is None or low.shape == (flat_size,), (low.shape, flat_size)
+        if g is not None:  # pragma: no cover - not installed on every machine
+            return g.Discrete(n_actions), g.Box(low, high, dtype=np.float32)
+        return Discrete(n_actions), Box(low, high, low.shape, np.float32)
+    if g is not None:  # pragma: no cover - not installed on every machine
         obs = {
             "ranges": g.Box(0.0, max_range, shape=(rays,), dtype=np.float32),
             "lmd_bits": g.MultiBinary(64),
         }
         if num_classes:
             obs["rrf"] = g.Box(0.0, 1.0, shape=(num_classes,), dtype=np.float32)
-        point = g.Box(-np.inf, np.inf, shape=(2,), dtype=np.float64)
-        try:
+        if landmarks == "padded":
+            obs["landmarks"] = g.Box(-np.inf, np.inf, shape=(max_landmarks, 2), dtype=np.float64)
+            obs["landmark_count"] = g.Box(0, max_landmarks, shape=(1,), dtype=np.int64)
+        elif landmarks == "sequence":
+            point = g.Box(-np.inf, np.inf, shape=(2,), dtype=np.float64)
             obs["landmarks"] = g.Sequence(point, stack=True)
-        except TypeError:  # gymnasium < 0.28 has no stacked sequences
-            obs["landmarks"] = g.Sequence(point)
         return g.Discrete(n_actions), g.Dict(obs)
     obs = {"ranges": Box(0.0, max_range, (rays,), np.float32), "lmd_bits": MultiBinary(64)}
     if num_classes:
         obs["rrf"] = Box(0.0, 1.0, (num_classes,), np.float32)
-    obs["landmarks"] = Points()
+    if landmarks == "padded":
+        obs["landmarks"] = Box(-np.inf, np.inf, (max_landmarks, 2), np.float64)
+        obs["landmark_count"] = Box(0, max_landmarks, (1,), np.int64)
+    elif landmarks == "sequence":
+        obs["landmarks"] = Points()
     return Discrete(n_actions), Dict(obs)
