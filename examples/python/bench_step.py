@@ -67,7 +67,7 @@ def main():
     steps = 0
     py_total = native_total = 0.0
     for e in range(args.episodes):
-        seed, k = 1000 + e, e % env.num_envs
+        seed, k = 1000 + e, e % env.split_size
         actions = record_actions(env, seed, k)
         py = min(python_seconds(env, seed, k, actions) for _ in range(args.repeat))
         native = min(env._core.native_seconds(seed, k, actions) for _ in range(args.repeat))

@@ -37,7 +37,7 @@ def main():
         total += reward
         pct = 100 * info["detected"] / info["poles"]
         print(f"step {info['step']:3d}: action {action:2d}, reward {reward:3.0f}, "
-              f"detected {info['detected']:4d} ({pct:5.1f} %), {len(obs['landmarks'])} landmarks in the local map")
+              f"detected {info['detected']:4d} ({pct:5.1f} %), {info['landmarks']} landmarks in the local map")
         if terminated or truncated:
             break
     print(f"total reward {total:.0f}")

@@ -34,23 +34,33 @@ def as_bytes(x):
 def test_observation_and_info_layout():
     env = amm.Env(layout="road")
     obs, info = env.reset(seed=3)
-    assert set(obs) == {"ranges", "lmd_bits", "landmarks"}, "no rrf without a model"
+    assert set(obs) == {"ranges", "lmd_bits"}, "no rrf without a model, no landmarks unless asked"
     assert obs["ranges"].dtype == np.float32 and obs["ranges"].shape == (360,)
-    assert obs["lmd_bits"].dtype == np.uint8 and obs["lmd_bits"].shape == (64,)
+    assert obs["lmd_bits"].dtype == np.int8 and obs["lmd_bits"].shape == (64,)
     assert set(np.unique(obs["lmd_bits"])) <= {0, 1}
-    assert obs["landmarks"].dtype == np.float64 and obs["landmarks"].ndim == 2 and obs["landmarks"].shape[1] == 2
-    assert len(obs["landmarks"]) >= 1, "the start pose sees a pole"
-    assert info["action_mask"].dtype == np.bool_ and info["action_mask"].shape == (24,)
+    assert info["action_mask"].dtype == np.int8 and info["action_mask"].shape == (24,)
+    assert set(np.unique(info["action_mask"])) <= {0, 1}
+    np.testing.assert_array_equal(env.action_masks(), info["action_mask"].astype(bool))
+    assert env.action_masks().dtype == np.bool_
     for key in ("pose", "odometry"):
         assert info[key].dtype == np.float64 and info[key].shape == (3,)
     assert info["actions"].dtype == np.float64 and info["actions"].shape == (24, 2)
-    assert isinstance(info["detected"], int) and isinstance(info["poles"], int)
+    for key in ("detected", "poles", "step", "env", "landmarks"):
+        assert type(info[key]) is np.int64, key
+    assert type(info["code"]) is np.uint64 and info["executable"] is True
     assert 0 < info["detected"] <= info["poles"] == len(env.poles())
-    assert info["step"] == 0
+    assert info["step"] == 0 and info["landmarks"] >= 1, "the start pose sees a pole"
     np.testing.assert_array_equal(info["odometry"], [0, 0, 0])  # the odometry frame starts at the robot
     code = sum(int(b) << k for k, b in enumerate(obs["lmd_bits"]))
-    assert code == info["code"]
+    assert code == int(info["code"])
     assert obs["ranges"].max() <= 10.0 and obs["ranges"].min() >= 0.0
+    # The local map, on request: variable length, or padded to a fixed size with a count.
+    seq = amm.Env(layout="road", landmarks="sequence").reset(seed=3)[0]["landmarks"]
+    assert seq.dtype == np.float64 and seq.shape == (info["landmarks"], 2)
+    padded = amm.Env(layout="road", landmarks="padded", max_landmarks=40).reset(seed=3)[0]
+    assert padded["landmarks"].shape == (40, 2) and padded["landmark_count"].tolist() == [len(seq)]
+    np.testing.assert_array_equal(padded["landmarks"][:len(seq)], seq)
+    assert not padded["landmarks"][len(seq):].any(), "padding rows are 0"
 
 
 def test_same_seed_same_episode_byte_for_byte():
@@ -84,7 +94,8 @@ def test_rewards_truncation_and_detection():
 
 def test_options_pick_the_environment():
     env = amm.Env(split="test")
-    assert env.num_envs == 10
+    assert env.split_size == 10
+    assert not hasattr(env, "num_envs"), "num_envs is a vector env's width: amm.Env has none"
     for k in (0, 4, 9):
         _, info = env.reset(seed=1, options={"env": k})
         assert info["env"] == env.env_index == k
@@ -112,19 +123,39 @@ def test_options_pick_the_environment():
 def test_bad_actions_raise_value_error_naming_them():
     env = amm.Env()
     obs, info = env.reset(seed=8)
-    mask = info["action_mask"]
-    assert mask.any()
+    mask = info["action_mask"].astype(bool)
+    assert mask.any() and not mask.all()
     for bad in (24, -1, 1000, 10**30, -10**30):
         with pytest.raises(ValueError, match=f"action {bad} is out of range"):
             env.step(bad)
-    for bad in (1.5, "3", None, True):
+    # Never truncated to an integer (issue #26: np.array([7.7]) ran action 7).
+    for bad in (1.5, 7.7, 7.0, float("nan"), "3", None, True, False, np.bool_(True), np.float64(7.0),
+                np.array([7.7]), np.array([7]), np.array(7.7), np.array([[7]])):
         with pytest.raises(ValueError, match="action must be an integer"):
             env.step(bad)
-    if not mask.all():
-        a = int(np.flatnonzero(~mask)[0])
-        with pytest.raises(ValueError, match=f"action {a} is not executable"):
-            env.step(a)
+    strict = amm.Env(invalid_action="raise")
+    strict.reset(seed=8)
+    a = int(np.flatnonzero(~mask)[0])
+    with pytest.raises(ValueError, match=f"action {a} is not executable"):
+        strict.step(a)
     assert env.step(np.int64(np.flatnonzero(mask)[0]))[4]["step"] == 1, "NumPy integers are actions too"
+    assert env.step(np.array(np.flatnonzero(env.action_masks())[0]))[4]["step"] == 2, "so are 0-d integer arrays"
+
+
+def test_a_non_executable_action_is_a_no_op_step():
+    env = amm.Env()
+    obs, info = env.reset(seed=8)
+    a = int(np.flatnonzero(info["action_mask"] == 0)[0])
+    obs2, reward, terminated, truncated, info2 = env.step(a)
+    assert info2["executable"] is False and info2["step"] == 1, "a step is spent"
+    np.testing.assert_array_equal(info2["pose"], info["pose"])  # the robot stays
+    assert reward >= 0 and not terminated and not truncated
+    b = int(np.flatnonzero(info2["action_mask"])[0])
+    assert env.step(b)[4]["executable"] is True
+    # The no-op is reproducible like any step.
+    again = amm.Env()
+    again.reset(seed=8)
+    assert as_bytes(again.step(a)) == as_bytes((obs2, reward, terminated, truncated, info2))
 
 
 def test_the_move_goes_where_info_said():
