@@ -33,3 +33,11 @@ if(AMM_BUILD_TESTS)
     ENVIRONMENT "PYTHONPATH=${PROJECT_BINARY_DIR}/python;AMM_BIN=$<TARGET_FILE:amm>;AMM_SOURCE_DIR=${PROJECT_SOURCE_DIR}"
     TIMEOUT 600)
 endif()
+
+# `pip install .` (pyproject.toml, scikit-build-core): the extension into the package
+# (its .py files come from python/amm/ by wheel.packages) and the `amm` program into the
+# environment's bin/.
+if(SKBUILD)
+  install(TARGETS amm_python LIBRARY DESTINATION amm COMPONENT python)
+  install(TARGETS amm RUNTIME DESTINATION ${SKBUILD_SCRIPTS_DIR} COMPONENT python)
+endif()

@@ -7,6 +7,9 @@ dir="${1:-build}"
 shift || true
 scripts/setup.sh
 scripts/build.sh "$dir" "$@"
+# setup.sh made .venv with gymnasium, stable-baselines3, sb3-contrib and torch: the RL
+# tests (tests/python/test_rl.py) fail rather than skip when one is missing.
+export AMM_REQUIRE_RL=1
 ctest --test-dir "$dir" --output-on-failure -j "${JOBS:-2}"
 # The Python suite (tests/python/) is the ctest entry python_pytest when the module is
 # built (AMM_PYTHON, on when pybind11 is found); pytest collecting nothing fails it.
