@@ -1,10 +1,11 @@
 // The Python extension amm._amm (docs/PYTHON.md): the library's tools as functions, and
 // the C++ half of amm.Env (EnvCore), which steps an episode/episode_runner.h Episode and
-// hands observations to NumPy.
+// hands observations to NumPy, and the built-in planners as policies (PolicyCore).
 //
 // Every call goes to the library; nothing here re-implements it. Errors of bad input
 // (scenario, layout, environment, pose, action, model, map files) are ValueError with
-// the library's message. Each observation array is allocated by NumPy and written once
+// the library's message; so are arguments of the wrong type (every argument arrives as a
+// Python object and is checked here, so pybind11 never raises its TypeError). Each observation array is allocated by NumPy and written once
 // from the simulator's buffers; no array aliases a buffer the next step overwrites, so
 // observations kept across steps stay valid.
 #include <pybind11/numpy.h>
