@@ -31,3 +31,11 @@ def test_q_learning_trains_and_compares_with_random():
 def test_benchmark_reports_the_overhead():
     out = run("bench_step.py", "--episodes", "2", "--repeat", "1")
     assert "overhead of env.step()" in out
+
+
+def test_maskable_ppo_example_trains_and_compares():
+    if os.environ.get("AMM_REQUIRE_RL") != "1":
+        import pytest
+        pytest.importorskip("sb3_contrib")
+    out = run("train_maskable_ppo.py", "--steps", "500", "--episodes", "1")
+    assert "maskable_ppo: detected" in out and "random: detected" in out
