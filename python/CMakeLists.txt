@@ -14,7 +14,7 @@ set_target_properties(amm_python PROPERTIES
   LIBRARY_OUTPUT_DIRECTORY ${AMM_PY_DIR})
 
 # The pure-Python files are copied next to the extension at build time.
-set(AMM_PY_SOURCES __init__.py env.py spaces.py)
+set(AMM_PY_SOURCES __init__.py env.py spaces.py policies.py registration.py)
 foreach(f ${AMM_PY_SOURCES})
   add_custom_command(OUTPUT ${AMM_PY_DIR}/${f}
     COMMAND ${CMAKE_COMMAND} -E copy ${CMAKE_CURRENT_SOURCE_DIR}/amm/${f} ${AMM_PY_DIR}/${f}
@@ -32,4 +32,12 @@ if(AMM_BUILD_TESTS)
   set_tests_properties(python_pytest PROPERTIES
     ENVIRONMENT "PYTHONPATH=${PROJECT_BINARY_DIR}/python;AMM_BIN=$<TARGET_FILE:amm>;AMM_SOURCE_DIR=${PROJECT_SOURCE_DIR}"
     TIMEOUT 600)
+endif()
+
+# `pip install .` (pyproject.toml, scikit-build-core): the extension into the package
+# (its .py files come from python/amm/ by wheel.packages) and the `amm` program into the
+# environment's bin/.
+if(SKBUILD)
+  install(TARGETS amm_python LIBRARY DESTINATION amm COMPONENT python)
+  install(TARGETS amm RUNTIME DESTINATION ${SKBUILD_SCRIPTS_DIR} COMPONENT python)
 endif()
