@@ -889,7 +889,9 @@ TEST_F(Hardening, StagesMatchTheScenario) {
     const auto f = amm::split(std::string_view(body).substr(at, end - at), ',');
     std::string zeros;
     for (std::size_t t = 0; t < amm::split(f[1], ' ').size(); ++t) zeros += t ? " 0" : "0";
-    return body.substr(0, at) + "0," + zeros + "," + std::string(f[2]) + body.substr(end);
+    std::string rest;  // the localized flags and the per-step errors, as they were
+    for (std::size_t i = 2; i < f.size(); ++i) rest += "," + std::string(f[i]);
+    return body.substr(0, at) + "0," + zeros + rest + body.substr(end);
   });
   ASSERT_EQ(run(args).code, 0) << last_stderr();
   EXPECT_NE(last_stderr().find("not reusing " + stage), std::string::npos) << last_stderr();
