@@ -25,9 +25,22 @@ int nearest_within(const std::vector<Vec2>& landmarks, Vec2 q, double r2) {
   return best;
 }
 
-int count_inliers(const std::vector<Vec2>& estimates, const std::vector<Vec2>& landmarks, const Pose2& pose, double r2) {
-  int n = 0;
-  for (const Vec2& p : estimates) n += nearest_within(landmarks, pose.apply(p), r2) >= 0;
+// Estimates with a landmark within sqrt(r2) of their image; stops (returning a value
+// below `need`) as soon as `need` can no longer be reached.
+int count_inliers(const std::vector<Vec2>& estimates, const std::vector<Vec2>& landmarks, const Pose2& pose, double r2,
+                  int need = 0) {
+  int n = 0, left = static_cast<int>(estimates.size());
+  for (const Vec2& p : estimates) {
+    if (n + left < need) return n;
+    --left;
+    const Vec2 q = pose.apply(p);
+    for (const Vec2& l : landmarks) {
+      if ((l - q).norm2() <= r2) {
+        ++n;
+        break;
+      }
+    }
+  }
   return n;
 }
 
@@ -95,7 +108,8 @@ ScanRegistration register_scan_to_map(const std::vector<Vec2>& estimates, const 
     const double m2 = mahalanobis2(h);
     if (!(m2 <= kGateSigmas * kGateSigmas)) return;
     ++out.tried;
-    const int n = count_inliers(estimates, landmarks, h, inlier_r2);
+    // Only a hypothesis with as many inliers as the best can replace it.
+    const int n = count_inliers(estimates, landmarks, h, inlier_r2, best_inliers);
     if (n > best_inliers || (n == best_inliers && m2 < best_m2)) {
       best = h;
       best_inliers = n;
@@ -116,7 +130,10 @@ ScanRegistration register_scan_to_map(const std::vector<Vec2>& estimates, const 
       }
     }
   }
-  if (free_t && free_r) {
+  // Pairs fix the heading too; they are tried unless a single correspondence already
+  // explains kEnoughFraction of the estimates.
+  const bool enough = best_inliers >= kEnoughFraction * static_cast<double>(estimates.size());
+  if (free_t && free_r && !enough) {
     const double tol = kGateSigmas * sigma_m;
     int pairs = 0;
     for (std::size_t a = 0; a < cands.size() && pairs < kMaxPairHypotheses; ++a) {
