@@ -22,6 +22,23 @@
 
 namespace amm {
 
+namespace {
+
+// One read(2) of up to n bytes, retried on EINTR; on an error the descriptor is closed
+// and an IoError names the file. Returns the bytes read (0 at the end of the file).
+std::size_t read_retrying(int fd, char* dst, std::size_t n, const std::string& path) {
+  for (;;) {
+    const ssize_t got = ::read(fd, dst, n);
+    if (got >= 0) return static_cast<std::size_t>(got);
+    if (errno == EINTR) continue;
+    const int e = errno;
+    ::close(fd);
+    throw IoError("cannot read " + path + ": " + std::strerror(e));
+  }
+}
+
+}  // namespace
+
 namespace fs = std::filesystem;
 
 namespace {
@@ -287,15 +304,9 @@ FileHead read_file_head(const std::string& path, std::size_t n, std::size_t max_
   head.bytes.resize(n);
   std::size_t done = 0;
   while (done < n) {
-    const ssize_t got = ::read(fd, head.bytes.data() + done, n - done);
-    if (got < 0) {
-      if (errno == EINTR) continue;
-      const int e = errno;
-      ::close(fd);
-      throw IoError("cannot read " + path + ": " + std::strerror(e));
-    }
+    const std::size_t got = read_retrying(fd, head.bytes.data() + done, n - done, path);
     if (got == 0) break;
-    done += static_cast<std::size_t>(got);
+    done += got;
   }
   ::close(fd);
   head.bytes.resize(done);
@@ -338,15 +349,9 @@ std::string read_file(const std::string& path, std::size_t max_bytes) {
       }
       out.resize(std::min(max_bytes + 1, out.size() + (std::size_t{1} << 16)));
     }
-    const ssize_t n = ::read(fd, out.data() + done, out.size() - done);
-    if (n < 0) {
-      if (errno == EINTR) continue;
-      const int e = errno;
-      ::close(fd);
-      throw IoError("cannot read " + path + ": " + std::strerror(e));
-    }
+    const std::size_t n = read_retrying(fd, out.data() + done, out.size() - done, path);
     if (n == 0) break;
-    done += static_cast<std::size_t>(n);
+    done += n;
   }
   ::close(fd);
   out.resize(done);

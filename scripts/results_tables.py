@@ -1,12 +1,14 @@
 #!/usr/bin/env python3
 """Markdown tables for docs/RESULTS.md from an `amm run` output folder.
 
-Usage: scripts/results_tables.py OUT_DIR [--baseline random]
+Usage: scripts/results_tables.py OUT_DIR [--baseline random] [--quality]
 
 Prints, per layout, every method's detected and localized % at t=T and their means over
 steps, each with its 95 % interval (summary.json), then the paired differences against
 the baseline from comparisons.csv, marking with * those whose interval excludes 0.
-Only reads what `amm run` wrote; computes nothing new.
+With --quality, also the localization quality of summary.json (docs/LOCALIZATION.md,
+"Metrics"): position error of localized steps, first localization, losses, held at t+10,
+own-pose error at t=T. Only reads what `amm run` wrote; computes nothing new.
 """
 import csv
 import json
@@ -54,6 +56,22 @@ def main(argv):
             d, lo, hi = float(c["diff"]), float(c["lo"]), float(c["hi"])
             cells.append(f"{d:+.1f} [{lo:+.1f}, {hi:+.1f}]" + (" *" if lo > 0 or hi < 0 else ""))
         print(f"| {layout} | {method} | " + " | ".join(cells) + " |")
+    if "--quality" in argv:
+        print()
+        print("Localization quality, pooled over replicates and test episodes (median / 95th percentile):\n")
+        print("| layout | method | position error of localized steps [m] | heading error [deg] | first localized step | never localized % | losses / episode | held at t+10 % | own-pose error at t=T [m] |")
+        print("|---|---|---:|---:|---:|---:|---:|---:|---:|")
+
+        def num(v, digits=2):
+            return "-" if v is None else f"{v:.{digits}f}"
+
+        for r in summary["results"]:
+            q = r.get("localization_quality", {})
+            print(f"| {r['layout']} | {r['method']} | {num(q.get('error_median_m'))} / {num(q.get('error_p95_m'))} | "
+                  f"{num(q.get('heading_median_deg'))} / {num(q.get('heading_p95_deg'))} | "
+                  f"{num(q.get('first_localized_step_mean'), 1)} | {num(q.get('never_localized_pct'), 1)} | "
+                  f"{num(q.get('losses_per_episode'))} | {num(q.get('held_10_pct'), 1)} | "
+                  f"{num(q.get('own_error_median_final_m'))} / {num(q.get('own_error_p95_final_m'))} |")
     return 0
 
 

@@ -21,14 +21,6 @@ using namespace amm::test;
 
 namespace {
 
-Scan scan_at(const PoleMap& map, const Pose2& pose) {
-  World world(map, WorldDef{});
-  const RangeFinder orf(RangeFinderDef{});
-  Scan s;
-  orf.cast(world, pose, s);
-  return s;
-}
-
 // Local map of one scan taken at `pose`, with odometry equal to the true pose (so the
 // local map is in the world frame).
 LocalMap local_map_at(const PoleMap& map, const Pose2& pose) {

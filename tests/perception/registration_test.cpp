@@ -14,16 +14,9 @@
 #include "tests/support/scenes.h"
 
 using namespace amm;
+using amm::test::scan_at;
 
 namespace {
-
-Scan scan_at(const PoleMap& map, const Pose2& pose) {
-  World world(map, WorldDef{});
-  const RangeFinder orf(RangeFinderDef{});
-  Scan s;
-  orf.cast(world, pose, s);
-  return s;
-}
 
 LocalMapDef registered(double translation_noise, double rotation_noise_deg) {
   LocalMapDef d;

@@ -6,6 +6,8 @@
 #include "core/rng.h"
 #include "sim/layout.h"
 #include "sim/pole_map.h"
+#include "sim/range_finder.h"
+#include "sim/world.h"
 
 namespace amm::test {
 
@@ -18,6 +20,15 @@ inline PoleMap prototype_map(LayoutType t, std::uint64_t seed) {
   d.type = t;
   Rng rng(seed);
   return make_prototype(d, rng);
+}
+
+// A noise-free scan of the default range finder at `pose` (world frame).
+inline Scan scan_at(const PoleMap& map, const Pose2& pose) {
+  World world(map, WorldDef{});
+  const RangeFinder orf(RangeFinderDef{});
+  Scan s;
+  orf.cast(world, pose, s);
+  return s;
 }
 
 }  // namespace amm::test
