@@ -27,6 +27,9 @@ foreach(module IN ITEMS core sim vpr perception episode learning matching config
   add_subdirectory(${module})
 endforeach()
 
+# Not a module: the docs (README.md, docs/*.md) held against the code.
+add_subdirectory(docs)
+
 # MPI: `mpirun -n N amm run` and `amm sweep` against one process, byte for byte, and a
 # failing rank (docs/SCALING.md). Not under the sanitizers: Open MPI is not built with
 # them and LeakSanitizer reports its internal allocations (docs/SCALING.md, "Tests").
