@@ -314,30 +314,13 @@ FileHead read_file_head(const std::string& path, std::size_t n, std::size_t max_
 }
 
 std::string read_file(const std::string& path, std::size_t max_bytes) {
-  check_no_nul(path, "cannot read");
-  // O_NONBLOCK: opening a FIFO without a writer must not hang (it is refused below).
-  const int fd = ::open(path.c_str(), O_RDONLY | O_NONBLOCK | O_NOCTTY | O_CLOEXEC);
-  if (fd < 0) throw IoError("cannot read " + path + ": " + std::strerror(errno));
+  // O_NONBLOCK while opening: a FIFO without a writer must not hang (it is refused).
   struct stat st {};
-  if (::fstat(fd, &st) != 0) {
-    const int e = errno;
-    ::close(fd);
-    throw IoError("cannot read " + path + ": " + std::strerror(e));
-  }
-  if (!S_ISREG(st.st_mode)) {
-    ::close(fd);
-    throw IoError("cannot read " + path + ": it is " + std::string(kind_name(st.st_mode)) +
-                  ", not a regular file");
-  }
+  const int fd = open_regular(path, max_bytes, st);
   const auto too_large = [&] {
     return IoError("cannot read " + path + ": larger than " + std::to_string(max_bytes) +
                    " bytes, the limit for this kind of file");
   };
-  if (static_cast<std::uintmax_t>(st.st_size) > max_bytes) {
-    ::close(fd);
-    throw too_large();
-  }
-  ::fcntl(fd, F_SETFL, ::fcntl(fd, F_GETFL) & ~O_NONBLOCK);
   std::string out;
   out.resize(static_cast<std::size_t>(st.st_size));
   std::size_t done = 0;
