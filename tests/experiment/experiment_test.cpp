@@ -363,3 +363,54 @@ TEST(Replicates, AChangedStageFileIsRecomputedNotTrusted) {
   EXPECT_EQ(curves_by_seed_csv(fourth), curves_by_seed_csv(first));
   std::filesystem::remove_all(dir);
 }
+
+// ---------------------------------------------------------------------------------
+// Under drift (docs/LOCALIZATION.md, "Under drift"): noisy odometry and sensing, the
+// registered local map and the drift localizer.
+
+namespace {
+Scenario drift_scenario() {
+  Scenario s = learned_scenario();
+  s.layouts = small_scenario().layouts;
+  s.robot.odometry.translation_noise = 0.02;
+  s.robot.odometry.rotation_noise_deg = 1.0;
+  s.robot.orf.range_noise = 0.02;
+  s.robot.orf.dropout = 0.05;
+  s.perception.local_map.registration = Registration::ScanToMap;
+  s.localization.mode = LocalizationMode::Track;
+  s.methods = {"random", "lmd_rrt_axis_origin", "forward"};
+  return s;
+}
+}  // namespace
+
+TEST(Drift, OutputsAreIdenticalForAnyThreadCountAndAfterAResume) {
+  const Scenario s = drift_scenario();
+  const auto dir = std::filesystem::temp_directory_path() / ("amm_exp_drift_" + std::to_string(::getpid()));
+  const std::string out = (dir / "out").string();
+  const ExperimentResult one = run_experiment(s, RunOptions{1, out, ""});
+  const ExperimentResult two = run_experiment(s, RunOptions{2, "", ""});
+  EXPECT_EQ(curves_csv(one), curves_csv(two));
+  EXPECT_EQ(summary_json(s, one, false), summary_json(s, two, false));
+  // The per-step errors travel with the stage: a run that reuses it says the same.
+  const ExperimentResult reused = run_experiment(s, RunOptions{2, out, ""});
+  EXPECT_TRUE(reused.curves[0].seconds.reused);
+  EXPECT_EQ(summary_json(s, reused, false), summary_json(s, one, false));
+  // Localization works under drift: most steps of every method are localized, and
+  // precisely.
+  for (std::size_t i = 0; i < one.curves.size(); ++i) {
+    const MethodCurve& c = one.curves[i];
+    double mean = 0;
+    for (double v : c.localization_pct) mean += v / static_cast<double>(c.localization_pct.size());
+    EXPECT_GT(mean, 50.0) << c.layout << " " << c.method;
+    const LocalizationQuality q = localization_quality(s, one, i / s.methods.size(), i % s.methods.size());
+    EXPECT_LT(q.error_median_m, 0.3) << c.layout << " " << c.method;
+  }
+  std::filesystem::remove_all(dir);
+}
+
+// Pinned: the drift scenario's curves. Update only for a deliberate change, and say so
+// in the commit.
+TEST(Drift, FixedSeedRegression) {
+  const std::string csv = curves_csv(run_experiment(drift_scenario(), RunOptions{2, "", ""}));
+  EXPECT_EQ(fnv1a64(csv), 1957166587450582914ULL) << "drift curves hash changed:\n" << csv.substr(0, 600);
+}
