@@ -10,7 +10,7 @@ PACKAGES=(
   libopencv-dev libosmesa6-dev
   libfaiss-dev libopenblas0-pthread libopenblas-dev
   libgtest-dev libgmock-dev libbenchmark-dev
-  clang libclang-rt-14-dev
+  clang libclang-rt-14-dev libomp-dev
   pybind11-dev python3-dev python3-numpy python3-pytest python3-venv python3-torch
   libopenmpi-dev openmpi-bin
 )
