@@ -1,4 +1,4 @@
-# perception/: what the agent makes of its scans: the local map, the ICS (instance-specific
+# perception/: what the agent makes of its scans: the local map, the ICS (domain-invariant
 # coordinate system) and the LMD (local map descriptor). Knows matching/ (scan registration), sim/ and core/.
 amm_module(perception
   local_map.cpp
