@@ -39,6 +39,8 @@ struct Pose2 {
   // A parent-frame point expressed in this pose's frame.
   Vec2 inverse_apply(Vec2 world) const { return rotate(world - p, -theta); }
   Pose2 compose(const Pose2& rel) const { return {apply(rel.p), wrap_angle(theta + rel.theta)}; }
+  // The parent frame in this pose's frame: compose(inverse()) is the identity.
+  Pose2 inverse() const { return {inverse_apply(Vec2{0, 0}), -theta}; }
   bool operator==(const Pose2&) const = default;
 };
 

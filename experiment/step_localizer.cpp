@@ -129,9 +129,7 @@ void StepLocalizer::on_step(int, const World&, const Scan& scan, const Perceptio
     in.scan = &perception.local_map().last_estimates();
     in.rays = &scan;
     in.robot = own;
-    const Vec2 moved = have_own_ ? last_own_.inverse_apply(own.p) : Vec2{};
-    in.sigma_t = motion_noise_.translation_noise * moved.norm();
-    in.sigma_r = deg2rad(motion_noise_.rotation_noise_deg);
+    in.noise = motion_noise_;
     const PoseTracker::Step r = tracker_->step(in, rng_);
     o.best_map = r.best_map;
     o.tied = r.tied;
@@ -164,8 +162,6 @@ void StepLocalizer::on_step(int, const World&, const Scan& scan, const Perceptio
     }
   }
   if (o.best_map >= 0) o.estimate = track_mode ? tracked_pose : o.best.pose.compose(own);
-  last_own_ = own;
-  have_own_ = true;
   if (o.best_map == 0 && !o.tied) o.localized = (o.estimate.p - step.pose.p).norm() < def_.success_radius;
   const bool ok = o.localized;
   outcomes_.push_back(o);

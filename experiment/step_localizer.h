@@ -119,8 +119,6 @@ class StepLocalizer final : public EpisodeObserver {
   std::vector<Track> tracks_;
   std::optional<PoseTracker> tracker_;  // mode track
   OdometryDef motion_noise_;
-  Pose2 last_own_;
-  bool have_own_ = false;
   bool have_frame_ = false, frame_moved_ = false;
   Pose2 frame_;  // step 0's odometry frame in the world
   std::vector<StepOutcome> outcomes_;

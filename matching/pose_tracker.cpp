@@ -19,6 +19,7 @@ int contradictions(const std::vector<Vec2>& map, const Pose2& pose, const Scan& 
   const int n = scan.rays();
   if (n == 0 || !(scan.resolution > 0)) return 0;
   const double reach = scan.max_range - kClearance;
+  const bool full = std::fabs(n * scan.resolution - 2 * M_PI) < 1e-9;
   int count = 0;
   for (const Vec2& q : map) {
     const Vec2 d = pose.inverse_apply(q);
@@ -27,10 +28,14 @@ int contradictions(const std::vector<Vec2>& map, const Pose2& pose, const Scan& 
     const long k = std::lround(std::atan2(d.y, d.x) / scan.resolution);
     bool through = true;
     for (long j = k - 1; j <= k + 1 && through; ++j) {
-      const long idx = ((j % n) + n) % n;
-      if (idx >= n && std::fabs(n * scan.resolution - 2 * M_PI) > 1e-9) through = false;
+      // A full circle wraps; a partial scan has no ray outside [0, n): that says nothing.
+      const long idx = full ? ((j % n) + n) % n : j;
+      if (idx < 0 || idx >= n) {
+        through = false;
+        break;
+      }
       const std::size_t u = static_cast<std::size_t>(idx);
-      through = through && scan.valid[u] && scan.range[u] > r + kClearance;
+      through = scan.valid[u] && scan.range[u] > r + kClearance;
     }
     count += through;
   }
@@ -72,16 +77,17 @@ bool PoseTracker::follow(std::size_t m, const TrackerInput& in) {
   }
   // A registration within the motion's gate, and when that is not confirmed one within a
   // gate kRetryScale times wider (a poor increment: a long move, a weak registration).
+  // The prediction's uncertainty: the motion's, and at least the track's own.
+  const double motion_t = std::max(in.noise.translation_noise * motion.p.norm(), kTrackSigmaFloor);
+  const double motion_r = deg2rad(std::max(in.noise.rotation_noise_deg, kTrackAngleFloorDeg));
+  const double sigma_m = matcher.def().inlier_radius / kInlierSigmas;
+  double farthest = 0;
+  for (const Vec2& p : scan) farthest = std::max(farthest, p.norm());
   for (const double scale : {1.0, kRetryScale}) {
-    // The prediction's uncertainty: the motion's, and at least the track's own.
-    const double sigma_t = std::max(in.sigma_t, kTrackSigmaFloor) * scale;
-    const double sigma_r = std::max(in.sigma_r, deg2rad(kTrackAngleFloorDeg)) * scale;
+    const double sigma_t = motion_t * scale, sigma_r = motion_r * scale;
     // The map landmarks an estimate's gate can reach.
-    double reach = 0;
-    for (const Vec2& p : scan) reach = std::max(reach, p.norm());
-    const double sigma_m = matcher.def().inlier_radius / kInlierSigmas;
-    const double lever = reach * sigma_r;
-    reach += kGateSigmas * std::sqrt(sigma_t * sigma_t + lever * lever + sigma_m * sigma_m);
+    const double lever = farthest * sigma_r;
+    const double reach = farthest + kGateSigmas * std::sqrt(sigma_t * sigma_t + lever * lever + sigma_m * sigma_m);
     thread_local std::vector<Vec2> near;
     near.clear();
     for (const Vec2& q : matcher.map()) {
@@ -92,7 +98,7 @@ bool PoseTracker::follow(std::size_t m, const TrackerInput& in) {
     if (!confirmed(h)) continue;
     s.pose = fit.pose;
     // The match as a hypothesis of the local-map frame in the map.
-    h.pose = fit.pose.compose(Pose2{in.robot.inverse_apply(Vec2{0, 0}), -in.robot.theta});
+    h.pose = fit.pose.compose(in.robot.inverse());
     s.hypothesis = h;
     s.misses = 0;
     record(s, h.inliers - (in.rays ? contradictions(near, fit.pose, *in.rays) : 0));

@@ -6,8 +6,9 @@
 // Promise: a PoseTracker is built once per episode over the candidate maps (index 0: the
 // a-priori map) and fed, at every step, a TrackerInput: the local landmarks the latest
 // scans supported (the window, local-map frame), the latest scan's own pole estimates
-// (robot frame), the robot's pose in the local-map frame and the uncertainty of the
-// motion since the previous step. A map is either searching or tracking:
+// (robot frame), the robot's pose in the local-map frame and the odometry noise model
+// that bounds the motion since the previous step (position std translation_noise x the
+// distance moved, heading std rotation_noise_deg). A map is either searching or tracking:
 //   - searching: the window is matched against the whole map (the 2-point RANSAC of
 //     matching/ransac_localizer.h); a best hypothesis with at least min_inliers inliers
 //     and score min_score (of the window) confirms it, and the map starts tracking the
@@ -39,6 +40,7 @@
 #include "core/def_check.h"
 #include "core/rng.h"
 #include "matching/ransac_localizer.h"
+#include "sim/odometry.h"
 #include "sim/range_finder.h"
 
 namespace amm {
@@ -73,7 +75,7 @@ struct TrackerInput {
   const std::vector<Vec2>* scan = nullptr;    // robot frame
   const Scan* rays = nullptr;                 // the scan itself (its free space), or null
   Pose2 robot;                                // the robot's pose in the local-map frame
-  double sigma_t = 0, sigma_r = 0;            // std devs of the motion since the previous step (m, rad)
+  OdometryDef noise;                          // the motion's noise model (default: exact)
 };
 
 class PoseTracker {

@@ -341,7 +341,6 @@ Pose2 LocalMap::register_scan(const Scan& scan, const Pose2& odometry) {
   registration_.registered = true;
   registration_.estimates = static_cast<int>(estimates.size());
   registration_.inliers = fit.inliers;
-  registration_.predicted = predicted;
   return fit.pose;
 }
 

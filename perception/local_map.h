@@ -60,7 +60,6 @@ struct RegistrationResult {
   bool registered = false;  // a fit was made (the map had landmarks, the odometry is noisy)
   int estimates = 0;        // pole estimates of the scan
   int inliers = 0;          // of them, matched to a landmark after the fit
-  Pose2 predicted;          // the pose the odometry increment predicted (local-map frame)
 };
 
 struct Landmark {

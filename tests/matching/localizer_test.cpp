@@ -120,7 +120,7 @@ TEST(Localizer, LocalFrameFarFromItsLandmarks) {
     // The local frame: the robot's frame moved 1.2 km back along a random direction.
     const Pose2 odo{{1200.0 * std::cos(t * 0.7), 1200.0 * std::sin(t * 0.7)}, rng.uniform(-M_PI, M_PI)};
     for (Vec2& p : c.local) p = odo.apply(p);
-    const Pose2 truth = robot.compose(Pose2{odo.inverse_apply({0, 0}), -odo.theta});
+    const Pose2 truth = robot.compose(odo.inverse());
     const auto h = loc.localize(c.local, rng);
     // The origin itself is only as good as the heading times 1.2 km; the robot (at the
     // odometry pose `odo`) lands where it really is.

@@ -43,7 +43,8 @@ struct Rig {
   std::unique_ptr<PoseTracker> tracker;
   Rng rng{5};
   // The local frame: the map frame displaced by `frame` (what odometry drift does).
-  PoseTracker::Step step(const std::vector<Vec2>& world, const Pose2& truth, const Pose2& frame, double sigma_t) {
+  PoseTracker::Step step(const std::vector<Vec2>& world, const Pose2& truth, const Pose2& frame,
+                         double translation_noise) {
     // The robot's pose in the local frame, and its scan.
     const Pose2 local{frame.inverse_apply(truth.p), wrap_angle(truth.theta - frame.theta)};
     scan = seen(world, truth);
@@ -53,8 +54,8 @@ struct Rig {
     in.window = &window;
     in.scan = &scan;
     in.robot = local;
-    in.sigma_t = sigma_t;
-    in.sigma_r = deg2rad(1);
+    in.noise.translation_noise = translation_noise;
+    in.noise.rotation_noise_deg = 1;
     return tracker->step(in, rng);
   }
   std::vector<Vec2> scan, window;
@@ -71,11 +72,13 @@ TEST(PoseTracker, FollowsADriftingFrameAndRelocalizesAfterAKidnap) {
   Pose2 truth{{5, 30}, 0};
   Pose2 frame;
   for (int t = 0; t < 20; ++t) {
-    const PoseTracker::Step s = run.step(world, truth, frame, 0.05);
+    const PoseTracker::Step s = run.step(world, truth, frame, 0.025);
     ASSERT_EQ(s.best_map, 0) << t;
     EXPECT_LT((s.pose.p - truth.p).norm(), 0.05) << t;
     EXPECT_EQ(s.losses, 0) << t;
-    if (t > 0) EXPECT_EQ(s.searched, 0) << t;  // tracked, not searched
+    if (t > 0) {
+      EXPECT_EQ(s.searched, 0) << t;  // tracked, not searched
+    }
     truth = truth.compose({{2, 0}, 0});
     frame = frame.compose({{0.03, 0.01}, deg2rad(0.1)});
   }
@@ -88,8 +91,8 @@ TEST(PoseTracker, FollowsADriftingFrameAndRelocalizesAfterAKidnap) {
     const Pose2 here = kidnapped.compose({{2.0 * t, 0}, 0});
     const Pose2 local_pose = local_truth.compose({{2.0 * t, 0}, 0});
     const Pose2 local{frame.inverse_apply(local_pose.p), wrap_angle(local_pose.theta - frame.theta)};
-    const Pose2 jump = here.compose(Pose2{local.inverse_apply(Vec2{0, 0}), -local.theta});
-    const PoseTracker::Step s = run.step(world, here, jump, 0.05);
+    const Pose2 jump = here.compose(local.inverse());
+    const PoseTracker::Step s = run.step(world, here, jump, 0.025);
     if (s.losses > 0 && lost_at < 0) lost_at = t;
     if (lost_at >= 0 && found_at < 0 && s.best_map == 0 && (s.pose.p - here.p).norm() < 0.1) found_at = t;
   }
@@ -112,7 +115,7 @@ TEST(PoseTracker, PrefersTheMapWithMoreEvidence) {
   Pose2 truth{{15, 20}, 0.3};
   int right = 0;
   for (int t = 0; t < 20; ++t) {
-    const PoseTracker::Step s = run.step(world, truth, Pose2{}, 0.05);
+    const PoseTracker::Step s = run.step(world, truth, Pose2{}, 0.025);
     right += s.best_map == 1;
     truth = truth.compose({{1.5, 0}, 0.02});
   }
