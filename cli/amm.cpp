@@ -3,6 +3,7 @@
 #include <unistd.h>
 
 #include <algorithm>
+#include <chrono>
 #include <cstdio>
 #include <cerrno>
 #include <cstdlib>
@@ -227,12 +228,17 @@ int cmd_run(const std::string& scenario, std::string out_dir, const std::string&
     return std::string();
   });
   RunOptions options{c.threads, out_dir, models_dir, &cluster};
-  const ExperimentResult r = run_experiment(s, options);
+  ExperimentResult r = run_experiment(s, options);
   if (!cluster.root()) return 0;  // rank 0 writes every output
   options.cluster = nullptr;
   write_outputs(out_dir, s, r);
   RunFigures fig;
-  if (figures) fig = write_run_figures(out_dir, s, r, options);
+  if (figures) {
+    const auto t0 = std::chrono::steady_clock::now();
+    fig = write_run_figures(out_dir, s, r, options);
+    r.timing.figures = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    write_file_atomic(out_dir + "/summary.json", summary_json(s, r));  // now with the figures' time
+  }
   if (!c.quiet) {
     std::fprintf(stderr,
                  "wrote %s/{scenario.yaml,curves.csv,curves_by_seed.csv,comparisons.csv,summary.json%s} in %.2f s "
@@ -241,6 +247,7 @@ int cmd_run(const std::string& scenario, std::string out_dir, const std::string&
                  r.seeds.size() == 1 ? "" : "s");
     for (const std::string& note : fig.notes) std::fprintf(stderr, "  note: %s\n", note.c_str());
     std::fputs(results_table(r).c_str(), stderr);
+    std::fputs(timing_table(s, r).c_str(), stderr);
   }
   return 0;
 }

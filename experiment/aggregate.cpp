@@ -172,6 +172,7 @@ void aggregate(const Scenario& s, ExperimentResult& r, int threads) {
         c.seconds.cluster += run.seconds.cluster;
         c.seconds.train += run.seconds.train;
         c.seconds.test += run.seconds.test;
+        c.seconds.test_layout += run.seconds.test_layout;
         c.seconds.reused = c.seconds.reused && run.seconds.reused;
       }
       interval_series(det, c.detected_pct, c.detected_lo, c.detected_hi);

@@ -135,6 +135,7 @@ struct LayoutUnit {
   const LayoutDef* layout = nullptr;
   std::optional<EnvironmentSet> envs;
   std::vector<std::unique_ptr<TrainedMethod>> trained;  // per method (null: no model)
+  std::vector<std::size_t> todo;  // the methods still to test (indices into scenario.methods), ascending
 };
 
 // A learned model of one unit.
@@ -146,7 +147,7 @@ std::vector<ModelJob> model_jobs(std::vector<LayoutUnit>& units) {
   std::vector<ModelJob> jobs;
   for (std::size_t u = 0; u < units.size(); ++u) {
     units[u].trained.resize(units[u].scenario.methods.size());
-    for (std::size_t m = 0; m < units[u].scenario.methods.size(); ++m) {
+    for (const std::size_t m : units[u].todo) {
       if (method_spec(units[u].scenario.methods[m]).learned) jobs.push_back({u, m});
     }
   }
@@ -272,34 +273,46 @@ void hold_after_stage_for_tests() {
   throw_if_cancelled();
 }
 
-// Empty runs of every method of one unit, for its n test episodes.
+// An empty run of method m of one unit.
+MethodRun empty_run(const LayoutUnit& u, std::size_t m) {
+  MethodRun run;
+  run.seed = u.scenario.seed;
+  run.layout = u.layout->name;
+  run.method = u.scenario.methods[m];
+  return run;
+}
+
+// Empty runs of the methods still to test of one unit (in todo order), for its n test
+// episodes.
 std::vector<MethodRun> unit_runs(const LayoutUnit& u) {
-  std::vector<MethodRun> runs(u.scenario.methods.size());
-  for (std::size_t m = 0; m < runs.size(); ++m) {
-    runs[m].seed = u.scenario.seed;
-    runs[m].layout = u.layout->name;
-    runs[m].method = u.scenario.methods[m];
-    runs[m].episodes.resize(static_cast<std::size_t>(u.scenario.domain_shift.test_environments));
+  std::vector<MethodRun> runs;
+  for (const std::size_t m : u.todo) {
+    runs.push_back(empty_run(u, m));
+    runs.back().episodes.resize(static_cast<std::size_t>(u.scenario.domain_shift.test_environments));
   }
   return runs;
 }
 
-// Test episodes `ks` of one unit, every method on each, into their slots of `runs`.
+// Test episodes `ks` of one unit, every method still to test on each, into their slots of
+// `runs` (in todo order); each episode's wall time goes into its outcome.
 void test_unit(const LayoutUnit& u, const std::vector<std::size_t>& ks, const RunOptions& options,
                std::vector<MethodRun>& runs) {
   const Scenario& s = u.scenario;
   const LayoutDef& layout = *u.layout;
   const std::uint64_t seed = layout_seed(s, layout);
-  const std::size_t methods = s.methods.size();
   ProgressBar bar(layout.name + " seed " + std::to_string(s.seed) + " test episodes", ks.size());
   parallel_for(ks.size(), options.threads, [&](std::size_t i) {
     const std::size_t k = ks[i];
     const Environment env = u.envs->test(static_cast<int>(k));
     const auto maps = candidate_localizers(s, *u.envs, seed, static_cast<int>(k));
-    for (std::size_t m = 0; m < methods; ++m) {
+    for (std::size_t j = 0; j < u.todo.size(); ++j) {
+      const std::size_t m = u.todo[j];
+      const auto t0 = std::chrono::steady_clock::now();
       const MethodSpec& spec = method_spec(s.methods[m]);
       const std::unique_ptr<Planner> planner = test_planner(s, spec, u.trained[m].get());
-      play_test_episode(s, layout, env, maps, *planner, spec.name, seed, k, runs[m].episodes[k], nullptr);
+      EpisodeOutcome& outcome = runs[j].episodes[k];
+      play_test_episode(s, layout, env, maps, *planner, spec.name, seed, k, outcome, nullptr);
+      outcome.seconds = seconds_since(t0);
     }
   }, &bar);
   bar.finish();
@@ -312,6 +325,7 @@ std::string encode_episodes(const std::vector<MethodRun>& runs, const std::vecto
     for (const MethodRun& r : runs) {
       const EpisodeOutcome& o = r.episodes[k];
       w.i32(o.poles);
+      w.f64(o.seconds);
       w.u32(static_cast<std::uint32_t>(o.detected.size()));
       for (std::size_t t = 0; t < o.detected.size(); ++t) {
         w.i32(o.detected[t]);
@@ -331,6 +345,7 @@ void decode_episodes(const std::string& bytes, const std::vector<std::size_t>& k
     for (MethodRun& r : runs) {
       EpisodeOutcome& o = r.episodes[k];
       o.poles = in.i32();
+      o.seconds = in.f64();
       const std::uint32_t n = in.u32();
       for (std::uint32_t t = 0; t < n; ++t) {
         o.detected.push_back(in.i32());
@@ -351,68 +366,129 @@ ExperimentResult run_experiment(const Scenario& s, const RunOptions& options) {
   LocalCluster local;
   Cluster& cluster = options.cluster ? *options.cluster : local;
   ExperimentResult result;
+  RunTiming& timing = result.timing;
+  for (const LayoutDef& layout : s.layouts) timing.layouts.push_back({layout.name});
   std::vector<LayoutUnit> units;
+  std::vector<std::size_t> unit_layout;  // layout index of each unit
+  auto t0 = std::chrono::steady_clock::now();
   for (int k = 0; k < s.seeds; ++k) {
     result.seeds.push_back(s.seed + static_cast<std::uint64_t>(k));
-    for (const LayoutDef& layout : s.layouts) {
+    for (std::size_t l = 0; l < s.layouts.size(); ++l) {
       LayoutUnit u;
       u.scenario = replicate_scenario(s, k);
-      u.layout = &layout;
-      u.envs.emplace(make_environment_set(u.scenario, layout));
+      u.layout = &s.layouts[l];
+      u.envs.emplace(make_environment_set(u.scenario, *u.layout));
       units.push_back(std::move(u));
+      unit_layout.push_back(l);
     }
   }
+  timing.environments = seconds_since(t0);
 
   // Test stages already finished are read first (on rank 0, which alone keeps files):
-  // their units need no models. Every rank learns which units are still to test.
+  // one per (unit, method); methods with a finished stage need no model. A stage of the
+  // earlier format (every method of one unit in one file) is read when a method has no
+  // stage of its own, and its methods are kept as stages of their own. Every rank learns
+  // which methods of which units are still to test.
+  t0 = std::chrono::steady_clock::now();
   const bool keep = !options.out_dir.empty();
-  std::vector<std::optional<std::vector<MethodRun>>> finished(units.size());
+  const std::size_t methods = s.methods.size();
+  std::vector<std::vector<std::optional<MethodRun>>> finished(units.size());
   const std::string pending_bytes = checked_broadcast(cluster, [&] {
     ByteWriter w;
     for (std::size_t i = 0; i < units.size(); ++i) {
       const LayoutUnit& u = units[i];
-      const std::string path = stage_path(options, *u.layout, u.scenario.seed);
-      if (keep && fs::exists(path)) {
-        std::vector<MethodRun> runs(u.scenario.methods.size());
-        for (std::size_t m = 0; m < runs.size(); ++m) {
-          runs[m].seed = u.scenario.seed;
-          runs[m].layout = u.layout->name;
-          runs[m].method = u.scenario.methods[m];
+      finished[i].resize(methods);
+      std::optional<StageExpectation> expect;
+      const auto expectation = [&]() -> const StageExpectation& {
+        if (!expect) expect = stage_expectation(u.scenario, &*u.envs);
+        return *expect;
+      };
+      std::optional<std::vector<MethodRun>> legacy;  // the unit's v3 stage, once read
+      std::vector<std::uint32_t> todo;
+      for (std::size_t m = 0; m < methods && keep; ++m) {
+        const std::string& method = u.scenario.methods[m];
+        const std::string path = stage_path(options, *u.layout, u.scenario.seed, method);
+        if (fs::exists(path)) {
+          MethodRun run = empty_run(u, m);
+          const std::string why =
+              decode_stage(read_file(path), stage_hash(u.scenario, *u.layout, method), expectation(), run);
+          if (why.empty()) {
+            run.seconds.reused = true;
+            finished[i][m] = std::move(run);
+            ++timing.layouts[unit_layout[i]].stages_reused;
+            continue;
+          }
+          std::fprintf(stderr, "amm: not reusing %s: %s\n", path.c_str(), why.c_str());
         }
-        const std::string why = decode_stage(read_file(path), stage_hash(u.scenario, *u.layout),
-                                             stage_expectation(u.scenario, &*u.envs), runs);
-        if (why.empty()) {
-          for (MethodRun& r : runs) r.seconds.reused = true;
-          finished[i] = std::move(runs);
-          continue;
+        if (!legacy) {
+          legacy.emplace();
+          const std::string old = legacy_stage_path(options, *u.layout, u.scenario.seed);
+          if (fs::exists(old)) {
+            const std::string why = read_legacy_stage(read_file(old), u.scenario, *u.layout, expectation(), *legacy);
+            if (!why.empty()) std::fprintf(stderr, "amm: not reusing %s: %s\n", old.c_str(), why.c_str());
+          }
         }
-        std::fprintf(stderr, "amm: not reusing %s: %s\n", path.c_str(), why.c_str());
+        for (MethodRun& run : *legacy) {
+          if (run.method != method || run.episodes.empty()) continue;
+          run.seconds.reused = true;
+          fs::create_directories(options.out_dir + "/stages");
+          write_file_atomic(path, encode_stage(stage_hash(u.scenario, *u.layout, method), run));
+          finished[i][m] = std::move(run);
+          ++timing.layouts[unit_layout[i]].stages_reused;
+          break;
+        }
       }
+      for (std::size_t m = 0; m < methods; ++m) {
+        if (!finished[i][m]) todo.push_back(static_cast<std::uint32_t>(m));
+      }
+      if (todo.empty()) continue;
       w.u32(static_cast<std::uint32_t>(i));
+      w.u32(static_cast<std::uint32_t>(todo.size()));
+      for (const std::uint32_t m : todo) w.u32(m);
     }
     return w.data();
   });
+  timing.stages_read = seconds_since(t0);
 
-  // Models of the units still to test (loaded when finished, trained otherwise).
+  // Models of the methods still to test (loaded when finished, trained otherwise).
   std::vector<LayoutUnit> pending;
   std::vector<std::size_t> pending_index;
   ByteReader pending_reader(pending_bytes);
   while (pending_reader.remaining() > 0) {
     pending_index.push_back(pending_reader.u32());
-    pending.push_back(std::move(units[pending_index.back()]));
+    LayoutUnit& u = units[pending_index.back()];
+    const std::uint32_t n = pending_reader.u32();
+    for (std::uint32_t j = 0; j < n; ++j) u.todo.push_back(pending_reader.u32());
+    pending.push_back(std::move(u));
   }
+  t0 = std::chrono::steady_clock::now();
   if (cluster.size() == 1) {
     obtain_models(pending, model_jobs(pending), options);
   } else {
     obtain_models_across(cluster, pending, options);
   }
+  timing.models = seconds_since(t0);
+  for (std::size_t p = 0; p < pending.size(); ++p) {
+    RunTiming::Layout& lt = timing.layouts[unit_layout[pending_index[p]]];
+    for (const auto& t : pending[p].trained) {
+      if (!t) continue;
+      if (t->seconds.reused) {
+        ++timing.models_loaded;
+        continue;
+      }
+      ++timing.models_trained;
+      lt.explore += t->seconds.explore;
+      lt.cluster += t->seconds.cluster;
+      lt.train += t->seconds.train;
+    }
+  }
 
   // Test episodes: episode k of the p-th pending unit is the (n_0 + ... + n_{p-1} + k)-th
-  // of the run, done by its owner(); rank 0 collects each unit's and writes its stage.
+  // of the run, done by its owner(); rank 0 collects each unit's and writes its stages.
   std::size_t first_episode = 0;
   for (std::size_t p = 0; p < pending.size(); ++p) {
     LayoutUnit& u = pending[p];
-    const auto t0 = std::chrono::steady_clock::now();
+    t0 = std::chrono::steady_clock::now();
     const std::size_t n = static_cast<std::size_t>(u.scenario.domain_shift.test_environments);
     const auto share = [&](int rank) {
       std::vector<std::size_t> ks;
@@ -432,37 +508,46 @@ ExperimentResult run_experiment(const Scenario& s, const RunOptions& options) {
       decode_episodes(shards[static_cast<std::size_t>(r)], share(r), runs);
     }
     const double test_seconds = seconds_since(t0);
-    for (std::size_t m = 0; m < runs.size(); ++m) {
-      runs[m].seconds.test = test_seconds;
+    RunTiming::Layout& lt = timing.layouts[unit_layout[pending_index[p]]];
+    lt.test += test_seconds;
+    lt.stages_run += static_cast<int>(runs.size());
+    for (std::size_t j = 0; j < runs.size(); ++j) {
+      const std::size_t m = u.todo[j];
+      runs[j].seconds.test_layout = test_seconds;
+      for (const EpisodeOutcome& o : runs[j].episodes) runs[j].seconds.test += o.seconds;
       if (const TrainedMethod* t = u.trained[m].get()) {
-        runs[m].seconds.explore = t->seconds.explore;
-        runs[m].seconds.cluster = t->seconds.cluster;
-        runs[m].seconds.train = t->seconds.train;
-        runs[m].seconds.reused = t->seconds.reused;
-        runs[m].model_items = t->items;
-        runs[m].model_bytes = t->bytes;
-        runs[m].train_steps = t->train_steps;
+        runs[j].seconds.explore = t->seconds.explore;
+        runs[j].seconds.cluster = t->seconds.cluster;
+        runs[j].seconds.train = t->seconds.train;
+        runs[j].seconds.reused = t->seconds.reused;
+        runs[j].model_items = t->items;
+        runs[j].model_bytes = t->bytes;
+        runs[j].train_steps = t->train_steps;
       }
     }
     checked_broadcast(cluster, [&] {
       if (keep) {
         fs::create_directories(options.out_dir + "/stages");
-        write_file_atomic(stage_path(options, *u.layout, u.scenario.seed),
-                          encode_stage(stage_hash(u.scenario, *u.layout), runs));
+        for (const MethodRun& run : runs) {
+          write_file_atomic(stage_path(options, *u.layout, u.scenario.seed, run.method),
+                            encode_stage(stage_hash(u.scenario, *u.layout, run.method), run));
+        }
         hold_after_stage_for_tests();
       }
       return std::string();
     });
-    finished[pending_index[p]] = std::move(runs);
+    for (std::size_t j = 0; j < runs.size(); ++j) finished[pending_index[p]][u.todo[j]] = std::move(runs[j]);
     u.trained.clear();  // free the memories
   }
 
   // Only rank 0 has every episode: the others return the replicate seeds alone.
   if (!cluster.root()) return result;
   for (std::size_t i = 0; i < finished.size(); ++i) {
-    for (MethodRun& r : *finished[i]) result.runs.push_back(std::move(r));
+    for (std::optional<MethodRun>& r : finished[i]) result.runs.push_back(std::move(*r));
   }
+  t0 = std::chrono::steady_clock::now();
   aggregate(s, result, options.threads);
+  timing.aggregate = seconds_since(t0);
   result.total_seconds = seconds_since(t_start);
   return result;
 }

@@ -41,8 +41,10 @@ struct RunOptions {
 };
 
 struct StageSeconds {
-  double explore = 0, cluster = 0, train = 0, test = 0;
-  bool reused = false;  // loaded from a finished stage of an earlier run
+  double explore = 0, cluster = 0, train = 0;
+  double test = 0;         // this method's test episodes (their wall times summed over threads)
+  double test_layout = 0;  // the wall time of the test stage of its layout and replicate (every method tested then)
+  bool reused = false;     // loaded from a finished stage of an earlier run
 };
 
 // What one test episode of one method gave, step by step (steps 0..T).
@@ -56,6 +58,7 @@ struct EpisodeOutcome {
   // Step t's own pose error (m): the robot's pose in its local-map frame, mapped to the
   // world by the start pose, against the true pose (the local map's drift).
   std::vector<float> own_error;
+  double seconds = 0;  // wall time of the episode (not kept in stage files)
   double detected_pct(std::size_t t) const { return poles ? 100.0 * detected[t] / poles : 0.0; }
 };
 
@@ -109,6 +112,26 @@ struct LocalizationQuality {
   double own_error_median_final_m = NAN, own_error_p95_final_m = NAN;  // own pose error at t = T
 };
 
+// Where a run's wall time went (amm run prints it at the end; summary.json "timing").
+// Models train side by side, one thread each, so the layouts' model seconds add up to
+// more than the models' wall time; test episodes run on every thread, so a method's test
+// seconds (MethodCurve::seconds.test) add up to about threads x the layout's wall time.
+struct RunTiming {
+  double environments = 0;  // building every (replicate, layout)'s environment set
+  double stages_read = 0;   // finding and checking finished test stages
+  double models = 0;        // loading and training the models still needed (wall)
+  int models_trained = 0, models_loaded = 0;
+  struct Layout {
+    std::string name;
+    double explore = 0, cluster = 0, train = 0;  // summed over the models trained
+    double test = 0;                             // wall time of its test stages
+    int stages_run = 0, stages_reused = 0;       // (replicate, method) stages
+  };
+  std::vector<Layout> layouts;  // in scenario order
+  double aggregate = 0;         // curves, intervals, comparisons
+  double figures = 0;           // set by the caller that draws them
+};
+
 struct ExperimentResult {
   std::vector<std::uint64_t> seeds;  // replicate k's seed
   // Replicate-major, then layouts in scenario order, then methods in scenario order.
@@ -116,6 +139,7 @@ struct ExperimentResult {
   std::vector<MethodCurve> curves;   // layouts in scenario order, methods in scenario order
   std::vector<Comparison> comparisons;
   double total_seconds = 0;
+  RunTiming timing;
 };
 
 LocalizationQuality localization_quality(const Scenario& s, const ExperimentResult& r, std::size_t l, std::size_t m);
@@ -171,6 +195,9 @@ std::string comparisons_csv(const ExperimentResult& r);
 std::string summary_json(const Scenario& s, const ExperimentResult& r, bool with_seconds = true);
 // The final table with CIs, as `amm run` prints it.
 std::string results_table(const ExperimentResult& r);
+// Where the time went, as `amm run` prints it: each part's wall seconds, per layout the
+// models' seconds by kind and the test stages' wall time with each method's share.
+std::string timing_table(const Scenario& s, const ExperimentResult& r);
 // Writes scenario.yaml, curves.csv, curves_by_seed.csv, comparisons.csv and summary.json
 // into `dir` (created), each atomically.
 void write_outputs(const std::string& dir, const Scenario& s, const ExperimentResult& r);

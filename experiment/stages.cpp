@@ -1,5 +1,6 @@
 #include "experiment/stages.h"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <string_view>
@@ -38,16 +39,27 @@ std::string yaml_without(const Scenario& s, std::initializer_list<const char*> s
   return out;
 }
 
-std::uint64_t stage_hash(const Scenario& s, const LayoutDef& layout) {
+std::uint64_t stage_hash(const Scenario& s, const LayoutDef& layout, const std::string& method) {
+  Scenario r = reduced(s, layout);
+  r.methods = {method};
+  return fnv1a64(yaml_without(r, {"output"}));
+}
+
+std::string stage_path(const RunOptions& o, const LayoutDef& layout, std::uint64_t seed, const std::string& method) {
+  return o.out_dir + "/stages/" + layout.name + "__seed" + std::to_string(seed) + "__" + method + ".test.csv";
+}
+
+std::uint64_t legacy_stage_hash(const Scenario& s, const LayoutDef& layout) {
   return fnv1a64(yaml_without(reduced(s, layout), {"output"}));
 }
 
-std::string stage_path(const RunOptions& o, const LayoutDef& layout, std::uint64_t seed) {
+std::string legacy_stage_path(const RunOptions& o, const LayoutDef& layout, std::uint64_t seed) {
   return o.out_dir + "/stages/" + layout.name + "__seed" + std::to_string(seed) + ".test.csv";
 }
 
 namespace {
-constexpr const char* kStageMagic = "# amm test stage v3";
+constexpr const char* kStageMagic = "# amm test stage v4";        // one method
+constexpr const char* kLegacyStageMagic = "# amm test stage v3";  // every method of a run
 
 // A per-step error: "-" for none (NaN), else the float's shortest exact text (9 digits).
 std::string error_text(float v) {
@@ -74,9 +86,11 @@ bool parse_errors(std::string_view text, std::size_t want, double limit, std::ve
 }
 }  // namespace
 
-std::string encode_stage(std::uint64_t hash, const std::vector<MethodRun>& runs) {
+namespace {
+std::string encode_with(const char* magic, std::uint64_t hash, const std::vector<const MethodRun*>& runs) {
   std::string body;
-  for (const MethodRun& r : runs) {
+  for (const MethodRun* run : runs) {
+    const MethodRun& r = *run;
     // The model's sizes travel with the stage, so a resumed run reports what the first
     // one did without loading the models.
     body += "model," + r.method + ',' + std::to_string(r.model_items) + ',' + std::to_string(r.model_bytes) + ',' +
@@ -100,7 +114,16 @@ std::string encode_stage(std::uint64_t hash, const std::vector<MethodRun>& runs)
       body += '\n';
     }
   }
-  return std::string(kStageMagic) + " hash=" + hex(hash) + " body=" + hex(fnv1a64(body)) + "\n" + body;
+  return std::string(magic) + " hash=" + hex(hash) + " body=" + hex(fnv1a64(body)) + "\n" + body;
+}
+}  // namespace
+
+std::string encode_stage(std::uint64_t hash, const MethodRun& run) { return encode_with(kStageMagic, hash, {&run}); }
+
+std::string encode_legacy_stage(std::uint64_t hash, const std::vector<MethodRun>& runs) {
+  std::vector<const MethodRun*> all;
+  for (const MethodRun& r : runs) all.push_back(&r);
+  return encode_with(kLegacyStageMagic, hash, all);
 }
 
 StageExpectation stage_expectation(const Scenario& s, const EnvironmentSet* envs) {
@@ -120,15 +143,16 @@ StageExpectation stage_expectation(const Scenario& s, const EnvironmentSet* envs
   return e;
 }
 
-std::string decode_stage(const std::string& text, std::uint64_t hash, const StageExpectation& expect,
-                         std::vector<MethodRun>& runs) {
+namespace {
+std::string decode_with(const char* magic, const char* format, const std::string& text, std::uint64_t hash,
+                        const StageExpectation& expect, std::vector<MethodRun*>& runs) {
   const int episodes = expect.episodes, steps = expect.steps;
   const std::size_t eol = text.find('\n');
   if (eol == std::string::npos) return "no header line";
   const std::string header = text.substr(0, eol);
   const std::string body = text.substr(eol + 1);
-  if (header.rfind(kStageMagic, 0) != 0) return "not an amm test stage (v3)";
-  if (header != std::string(kStageMagic) + " hash=" + hex(hash) + " body=" + hex(fnv1a64(body))) {
+  if (header.rfind(magic, 0) != 0) return std::string("not an amm test stage (") + format + ")";
+  if (header != std::string(magic) + " hash=" + hex(hash) + " body=" + hex(fnv1a64(body))) {
     return header.find("hash=" + hex(hash)) == std::string::npos ? "made by another scenario"
                                                                     : "checksum mismatch (the file was changed)";
   }
@@ -136,7 +160,8 @@ std::string decode_stage(const std::string& text, std::uint64_t hash, const Stag
   const std::size_t want = runs.size() * (1 + static_cast<std::size_t>(episodes));
   if (lines.size() != want + 1 || !lines.back().empty()) return "wrong number of lines";
   std::size_t line = 0;
-  for (MethodRun& r : runs) {
+  for (MethodRun* run : runs) {
+    MethodRun& r = *run;
     {
       const auto f = split(lines[line], ',');
       const auto items = f.size() == 5 ? parse_int(f[2]) : std::nullopt;
@@ -200,6 +225,44 @@ std::string decode_stage(const std::string& text, std::uint64_t hash, const Stag
     }
   }
   return "";
+}
+}  // namespace
+
+std::string decode_stage(const std::string& text, std::uint64_t hash, const StageExpectation& expect, MethodRun& run) {
+  std::vector<MethodRun*> runs{&run};
+  return decode_with(kStageMagic, "v4", text, hash, expect, runs);
+}
+
+std::string read_legacy_stage(const std::string& text, const Scenario& s, const LayoutDef& layout,
+                              const StageExpectation& expect, std::vector<MethodRun>& runs) {
+  // The methods the file names, in order: its "model,METHOD,..." lines. Each must be a
+  // method this program knows, once; the hash then says whether the rest is this run's.
+  Scenario named = s;
+  named.methods.clear();
+  const std::size_t eol = text.find('\n');
+  if (eol == std::string::npos) return "no header line";
+  for (const auto line : split(std::string_view(text).substr(eol + 1), '\n')) {
+    if (!line.starts_with("model,")) continue;
+    const auto f = split(line, ',');
+    if (f.size() < 2 || !find_method_spec(std::string(f[1]))) return "names an unknown method";
+    const std::string method(f[1]);
+    if (std::find(named.methods.begin(), named.methods.end(), method) != named.methods.end())
+      return "names " + method + " twice";
+    named.methods.push_back(method);
+    if (named.methods.size() > 1000) return "names too many methods";
+  }
+  if (named.methods.empty()) return "names no method";
+  runs.assign(named.methods.size(), MethodRun{});
+  std::vector<MethodRun*> slots;
+  for (std::size_t m = 0; m < runs.size(); ++m) {
+    runs[m].seed = s.seed;
+    runs[m].layout = layout.name;
+    runs[m].method = named.methods[m];
+    slots.push_back(&runs[m]);
+  }
+  const std::string why = decode_with(kLegacyStageMagic, "v3", text, legacy_stage_hash(named, layout), expect, slots);
+  if (!why.empty()) runs.clear();
+  return why;
 }
 
 }  // namespace amm::runner_detail

@@ -1,7 +1,16 @@
 // The stage cache of the runner (docs/DESIGN.md, "Runs, stages, figures"): the test
-// episodes of one layout in one replicate, every method's per-episode outcomes, behind a
-// header line with the stage hash and a checksum of the body. A file that fails any
-// check is reported and recomputed, never trusted.
+// episodes of one method on one layout in one replicate, its per-episode outcomes, behind
+// a header line with the stage hash and a checksum of the body. A file that fails any
+// check is reported and recomputed, never trusted. A method's outcomes depend on no other
+// method (each draws from streams named by its own name), so adding a method to a
+// finished run, or re-running a subset, reuses every other method's stage.
+//
+// Promise: a per-method stage (v4, `stages/<layout>__seed<S>__<method>.test.csv`) is read
+// only under the hash of the scenario reduced to that layout and that method; a stage of
+// the earlier format (v3, one file per layout and seed holding every method of the run
+// that wrote it) is read only under the hash of the scenario with the methods that file
+// names, in its order, so an old run's stages are reused as they are or re-run, never
+// misread.
 #pragma once
 
 #include <cstdint>
@@ -19,11 +28,18 @@ Scenario reduced(const Scenario& s, const LayoutDef& layout);
 // to_yaml(s) without the named top-level sections (each from its "name:" line to the next
 // line that starts a top-level key): what a stage or model hash reads.
 std::string yaml_without(const Scenario& s, std::initializer_list<const char*> sections);
-// Hash of what a test stage depends on: everything but the output section (figures,
-// baselines, the bootstrap and its windows only read finished stages).
-std::uint64_t stage_hash(const Scenario& s, const LayoutDef& layout);
-std::string stage_path(const RunOptions& o, const LayoutDef& layout, std::uint64_t seed);
-std::string encode_stage(std::uint64_t hash, const std::vector<MethodRun>& runs);
+// Hash of what one method's test stage depends on: everything but the output section
+// (figures, baselines, the bootstrap and its windows only read finished stages) and the
+// other methods.
+std::uint64_t stage_hash(const Scenario& s, const LayoutDef& layout, const std::string& method);
+std::string stage_path(const RunOptions& o, const LayoutDef& layout, std::uint64_t seed, const std::string& method);
+// One method's stage (v4).
+std::string encode_stage(std::uint64_t hash, const MethodRun& run);
+// The earlier format (v3): one stage per layout and seed over `s.methods`, hashed with
+// all of them. Written only by tests (old runs made them); read by read_legacy_stage().
+std::uint64_t legacy_stage_hash(const Scenario& s, const LayoutDef& layout);
+std::string legacy_stage_path(const RunOptions& o, const LayoutDef& layout, std::uint64_t seed);
+std::string encode_legacy_stage(std::uint64_t hash, const std::vector<MethodRun>& runs);
 // What a stage of the scenario can hold besides its shape (episodes, steps + 1 counts per
 // episode, the methods in order): each test environment's pole count, and the model
 // lines' bounds (a method without a model reports zeros).
@@ -35,9 +51,14 @@ struct StageExpectation {
   int actions = 0;
 };
 StageExpectation stage_expectation(const Scenario& s, const EnvironmentSet* envs);
-// Fills runs[m].episodes from the stage text; returns an empty string on success, else
-// what was wrong.
-std::string decode_stage(const std::string& text, std::uint64_t hash, const StageExpectation& e,
-                         std::vector<MethodRun>& runs);
+// Fills run.episodes from a v4 stage text (run.method names the method it must hold);
+// returns an empty string on success, else what was wrong.
+std::string decode_stage(const std::string& text, std::uint64_t hash, const StageExpectation& e, MethodRun& run);
+// A v3 stage of replicate scenario `s` (its seed, layouts and every other value; its
+// methods are ignored): the methods the file names are checked against the hash of `s`
+// with those methods, then read. On success `runs` holds one run per method of the file
+// (seed, layout and method set) and the result is empty; else it says what was wrong.
+std::string read_legacy_stage(const std::string& text, const Scenario& s, const LayoutDef& layout,
+                              const StageExpectation& e, std::vector<MethodRun>& runs);
 
 }  // namespace amm::runner_detail

@@ -141,7 +141,8 @@ std::string summary_json(const Scenario& s, const ExperimentResult& r, bool with
     if (with_seconds) {
       out << ", \"seconds\": {\"explore\": " << format_fixed(c.seconds.explore, 3)
           << ", \"cluster\": " << format_fixed(c.seconds.cluster, 3) << ", \"train\": " << format_fixed(c.seconds.train, 3)
-          << ", \"test_layout\": " << format_fixed(c.seconds.test, 3)
+          << ", \"test\": " << format_fixed(c.seconds.test, 3)
+          << ", \"test_layout\": " << format_fixed(c.seconds.test_layout, 3)
           << ", \"reused\": " << (c.seconds.reused ? "true" : "false") << "}";
     }
     out << "}";
@@ -155,7 +156,23 @@ std::string summary_json(const Scenario& s, const ExperimentResult& r, bool with
         << ", \"lo\": " << format_fixed(c.lo) << ", \"hi\": " << format_fixed(c.hi) << "}";
   }
   out << "\n  ]";
-  if (with_seconds) out << ",\n  \"seconds_total\": " << format_fixed(r.total_seconds, 3);
+  if (with_seconds) {
+    const RunTiming& tm = r.timing;
+    // One line with seconds_total (what tools that drop the wall times drop).
+    out << ",\n  \"seconds_total\": " << format_fixed(r.total_seconds, 3) << ", \"timing\": {\"environments\": "
+        << format_fixed(tm.environments, 3) << ", \"stages_read\": " << format_fixed(tm.stages_read, 3)
+        << ", \"models\": " << format_fixed(tm.models, 3) << ", \"models_trained\": " << tm.models_trained
+        << ", \"models_loaded\": " << tm.models_loaded << ", \"aggregate\": " << format_fixed(tm.aggregate, 3)
+        << ", \"figures\": " << format_fixed(tm.figures, 3) << ", \"layouts\": [";
+    for (std::size_t l = 0; l < tm.layouts.size(); ++l) {
+      const RunTiming::Layout& lt = tm.layouts[l];
+      out << (l ? ", " : "") << "{\"layout\": \"" << json_escape(lt.name) << "\", \"explore\": "
+          << format_fixed(lt.explore, 3) << ", \"cluster\": " << format_fixed(lt.cluster, 3)
+          << ", \"train\": " << format_fixed(lt.train, 3) << ", \"test\": " << format_fixed(lt.test, 3)
+          << ", \"stages_run\": " << lt.stages_run << ", \"stages_reused\": " << lt.stages_reused << "}";
+    }
+    out << "]}";
+  }
   out << "\n}\n";
   return out.str();
 }
@@ -184,6 +201,54 @@ std::string results_table(const ExperimentResult& r) {
                   c.method.c_str(), c.baseline.c_str(), c.metric.c_str(), c.diff, c.lo, c.hi, sig ? " *" : "");
     out += buf;
   }
+  return out;
+}
+
+std::string timing_table(const Scenario& s, const ExperimentResult& r) {
+  const RunTiming& tm = r.timing;
+  std::string out;
+  char buf[512];
+  const auto line = [&](const char* part, double seconds, const std::string& note) {
+    std::snprintf(buf, sizeof buf, "  %-22s %9.1f s%s%s\n", part, seconds, note.empty() ? "" : "  ", note.c_str());
+    out += buf;
+  };
+  int run = 0, reused = 0;
+  for (const RunTiming::Layout& lt : tm.layouts) {
+    run += lt.stages_run;
+    reused += lt.stages_reused;
+  }
+  std::snprintf(buf, sizeof buf, "where the time went (%.1f s wall):\n", r.total_seconds + tm.figures);
+  out += buf;
+  line("environments", tm.environments, "");
+  line("finished stages read", tm.stages_read, std::to_string(reused) + " reused");
+  line("models", tm.models,
+       std::to_string(tm.models_trained) + " trained, " + std::to_string(tm.models_loaded) + " loaded" +
+           (tm.models_trained > 1 ? " (side by side: the model seconds below add up to more)" : ""));
+  for (const RunTiming::Layout& lt : tm.layouts) {
+    if (lt.explore + lt.cluster + lt.train == 0) continue;
+    char note[160];
+    std::snprintf(note, sizeof note, "model seconds: explore %.1f, place classes %.1f, Q-learning %.1f", lt.explore,
+                  lt.cluster, lt.train);
+    line(("  " + lt.name).c_str(), lt.explore + lt.cluster + lt.train, note);
+  }
+  double test = 0;
+  for (const RunTiming::Layout& lt : tm.layouts) test += lt.test;
+  line("test stages", test, std::to_string(run) + " run (a method on a layout in a replicate)");
+  const std::size_t methods = s.methods.size();
+  for (std::size_t l = 0; l < tm.layouts.size(); ++l) {
+    const RunTiming::Layout& lt = tm.layouts[l];
+    if (lt.stages_run == 0) continue;
+    std::string note = "episode seconds:";
+    for (std::size_t m = 0; m < methods && l * methods + m < r.curves.size(); ++m) {
+      const MethodCurve& c = r.curves[l * methods + m];
+      if (c.seconds.test == 0) continue;
+      std::snprintf(buf, sizeof buf, " %s %.1f", c.method.c_str(), c.seconds.test);
+      note += buf;
+    }
+    line(("  " + lt.name).c_str(), lt.test, note);
+  }
+  line("aggregate", tm.aggregate, "");
+  if (tm.figures > 0) line("figures and videos", tm.figures, "");
   return out;
 }
 

@@ -3,6 +3,8 @@
 #include "matching/scan_registration.h"
 
 #include <algorithm>
+#include <atomic>
+#include <immintrin.h>
 #include <cmath>
 #include <limits>
 
@@ -27,6 +29,98 @@ void FreeGrid::mark_ray(Vec2 origin, Vec2 dir, double length) {
   const int samples = length > 0 ? static_cast<int>(std::ceil(length * inv_)) : 0;
   for (int i = 0; i < samples; ++i) set(cell_floor(ox + dir.x * i), cell_floor(oy + dir.y * i));
 }
+
+namespace {
+
+bool cpu_has_avx2() {
+  __builtin_cpu_init();
+  return __builtin_cpu_supports("avx2") != 0;
+}
+
+std::atomic<bool>& simd_switch() {
+  static std::atomic<bool> on{cpu_has_avx2()};
+  return on;
+}
+
+// mark_rays' dense window: rows of side_x 64-cell words from cell (cx0, cy0).
+struct Window {
+  std::uint64_t* rows;
+  std::int64_t cx0, cy0, side_x;
+  std::uint64_t width, height;  // in cells
+};
+
+}  // namespace
+
+bool FreeGrid::simd_enabled() { return simd_switch().load(std::memory_order_relaxed); }
+bool FreeGrid::set_simd(bool on) { return simd_switch().exchange(on && cpu_has_avx2()); }
+
+// The samples of mark_rays' window with AVX2: four consecutive samples of a ray per
+// vector, four rays a quarter turn apart in turn (their words differ, so the ORs into the
+// bitmap do not wait on each other). Each lane does the portable path's arithmetic, in
+// the same order and precision: v = o + d * i (a multiplication, then an addition: the
+// target has no FMA, so nothing is contracted), the cell trunc(v + 2^40) - 2^40 (the
+// offset floor; ROUNDPD toward zero is the truncation of a positive double), then the
+// window offset, exact in doubles. A lane outside the window (which cannot happen for
+// finite input) goes to `outside`, the portable path's own sample.
+namespace {
+template <class Outside>
+__attribute__((target("avx2"))) void mark_window_avx2(const Window& w, double ox, double oy, const Vec2* dirs,
+                                                      const double* lengths, int n, double inv, Outside&& outside) {
+  const __m256d offset = _mm256_set1_pd(1099511627776.0);  // 2^40, as offset_floor
+  const __m256d ox4 = _mm256_set1_pd(ox), oy4 = _mm256_set1_pd(oy);
+  const __m256d cx0 = _mm256_set1_pd(static_cast<double>(w.cx0)), cy0 = _mm256_set1_pd(static_cast<double>(w.cy0));
+  const __m128i width = _mm_set1_epi32(static_cast<int>(w.width)), height = _mm_set1_epi32(static_cast<int>(w.height));
+  const __m128i side = _mm_set1_epi32(static_cast<int>(w.side_x));
+  const int quarter = (n + 3) / 4;
+  for (int k0 = 0; k0 < quarter; ++k0) {
+    int lane[4], count[4], most = 0;
+    __m256d dx[4], dy[4];
+    for (int l = 0; l < 4; ++l) {
+      lane[l] = k0 + l * quarter;
+      const double length = lane[l] < n ? lengths[lane[l]] : 0.0;
+      count[l] = length > 0 ? static_cast<int>(std::ceil(length * inv)) : 0;
+      most = std::max(most, count[l]);
+      const Vec2 d = lane[l] < n ? dirs[lane[l]] : Vec2{};
+      dx[l] = _mm256_set1_pd(d.x);
+      dy[l] = _mm256_set1_pd(d.y);
+    }
+    alignas(16) std::int32_t word[4][4], bit[4][4];
+    for (int i0 = 0; i0 < most; i0 += 4) {
+      const __m256d iv = _mm256_set_pd(i0 + 3, i0 + 2, i0 + 1, i0);
+      int bad = 0;
+      for (int l = 0; l < 4; ++l) {
+        const __m256d vx = _mm256_add_pd(ox4, _mm256_mul_pd(dx[l], iv));
+        const __m256d vy = _mm256_add_pd(oy4, _mm256_mul_pd(dy[l], iv));
+        const __m256d fx = _mm256_sub_pd(_mm256_round_pd(_mm256_add_pd(vx, offset), _MM_FROUND_TO_ZERO | _MM_FROUND_NO_EXC), offset);
+        const __m256d fy = _mm256_sub_pd(_mm256_round_pd(_mm256_add_pd(vy, offset), _MM_FROUND_TO_ZERO | _MM_FROUND_NO_EXC), offset);
+        // Window offsets: exact integers; a lane far outside converts to INT32_MIN.
+        const __m128i lx = _mm256_cvttpd_epi32(_mm256_sub_pd(fx, cx0));
+        const __m128i ly = _mm256_cvttpd_epi32(_mm256_sub_pd(fy, cy0));
+        // 0 <= lx < width and 0 <= ly < height (as unsigned): max(lx, 0) == lx and lx < width.
+        const __m128i in = _mm_and_si128(
+            _mm_and_si128(_mm_cmpeq_epi32(_mm_max_epi32(lx, _mm_setzero_si128()), lx), _mm_cmplt_epi32(lx, width)),
+            _mm_and_si128(_mm_cmpeq_epi32(_mm_max_epi32(ly, _mm_setzero_si128()), ly), _mm_cmplt_epi32(ly, height)));
+        bad |= (_mm_movemask_ps(_mm_castsi128_ps(in)) ^ 0xf) << (4 * l);
+        _mm_store_si128(reinterpret_cast<__m128i*>(word[l]),
+                        _mm_add_epi32(_mm_mullo_epi32(ly, side), _mm_srli_epi32(lx, 6)));
+        _mm_store_si128(reinterpret_cast<__m128i*>(bit[l]), _mm_and_si128(lx, _mm_set1_epi32(63)));
+      }
+      for (int j = 0; j < 4; ++j) {
+        const int i = i0 + j;
+        for (int l = 0; l < 4; ++l) {
+          if (i >= count[l]) continue;
+          if (bad >> (4 * l + j) & 1) {
+            outside(dirs[lane[l]], i);
+          } else {
+            w.rows[word[l][j]] |= 1ULL << bit[l][j];
+          }
+        }
+      }
+    }
+  }
+}
+
+}  // namespace
 
 void FreeGrid::mark_rays(Vec2 origin, const Vec2* dirs, const double* lengths, int n) {
   double longest = 0;
@@ -74,17 +168,22 @@ void FreeGrid::mark_rays(Vec2 origin, const Vec2* dirs, const double* lengths, i
     const double length = lengths[k];
     return length > 0 ? static_cast<int>(std::ceil(length * inv_)) : 0;
   };
-  const int quarter = (n + 3) / 4;
-  for (int k0 = 0; k0 < quarter; ++k0) {
-    int lane[4], count[4], most = 0;
-    for (int l = 0; l < 4; ++l) {
-      lane[l] = k0 + l * quarter;
-      count[l] = lane[l] < n ? samples_of(lane[l]) : 0;
-      most = std::max(most, count[l]);
-    }
-    for (int i = 0; i < most; ++i) {
+  if (finite && simd_enabled()) {
+    Window w{rows, cx0, cy0, side_x, width, height};
+    mark_window_avx2(w, ox, oy, dirs, lengths, n, inv_, [&](Vec2 dir, int i) { mark_sample(dir, i); });
+  } else {
+    const int quarter = (n + 3) / 4;
+    for (int k0 = 0; k0 < quarter; ++k0) {
+      int lane[4], count[4], most = 0;
       for (int l = 0; l < 4; ++l) {
-        if (i < count[l]) mark_sample(dirs[lane[l]], i);
+        lane[l] = k0 + l * quarter;
+        count[l] = lane[l] < n ? samples_of(lane[l]) : 0;
+        most = std::max(most, count[l]);
+      }
+      for (int i = 0; i < most; ++i) {
+        for (int l = 0; l < 4; ++l) {
+          if (i < count[l]) mark_sample(dirs[lane[l]], i);
+        }
       }
     }
   }

@@ -81,6 +81,11 @@ class FreeGrid {
   // the same cells, with the tiles around the origin looked up once per call.
   void mark_rays(Vec2 origin, const Vec2* dirs, const double* lengths, int n);
   bool is_free(Vec2 p) const;
+  // Whether mark_rays uses its AVX2 path (on when the CPU has AVX2; the same cells
+  // either way, tests/perception compares them). set_simd(false) forces the portable
+  // path (tests and benchmarks); it returns the previous setting. Process-wide.
+  static bool simd_enabled();
+  static bool set_simd(bool on);
   double resolution() const { return res_; }
   std::size_t tiles() const { return tiles_.size(); }
   std::size_t count() const;  // free cells
@@ -90,6 +95,7 @@ class FreeGrid {
     std::uint64_t rows[64] = {};
   };
   static constexpr std::int64_t kNoTile = INT64_MIN;
+
   static std::int64_t key(std::int64_t tx, std::int64_t ty) { return (tx << 32) ^ (ty & 0xffffffff); }
   // floor(v) for |v| < 2^39 (no clamp): the offset makes the truncation a floor.
   static std::int64_t offset_floor(double v) {

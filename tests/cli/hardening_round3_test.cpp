@@ -185,8 +185,11 @@ TEST_F(Hardening, StagesMatchTheScenario) {
   const std::string out = (dir_ / "s").string();
   const std::string args = "run " + scenario_ + " --set layouts=[circular] --set methods=[random,lmd_code] --no-figures -q --out " + out;
   ASSERT_EQ(run(args).code, 0) << last_stderr();
-  const std::string stage = out + "/stages/circular__seed5.test.csv";
-  const std::string good = amm::read_file(stage), summary = without_seconds(amm::read_file(out + "/summary.json"));
+  // A stage per method (experiment/stages.h).
+  const std::string stage = out + "/stages/circular__seed5__random.test.csv";
+  const std::string learned = out + "/stages/circular__seed5__lmd_code.test.csv";
+  const std::string good = amm::read_file(stage), good_learned = amm::read_file(learned);
+  const std::string summary = without_seconds(amm::read_file(out + "/summary.json"));
   // An episode of 0 poles (and nothing detected): it was reused.
   forge_stage(stage, [](std::string body) {
     const std::size_t at = body.find("\nrandom,0,") + 10;
@@ -205,15 +208,17 @@ TEST_F(Hardening, StagesMatchTheScenario) {
   EXPECT_EQ(without_seconds(amm::read_file(out + "/summary.json")), summary);
   // model_items 2^63-1 (it reached summary.json), and a model for an unlearned method.
   for (const std::string& line : {std::string("model,lmd_code,9223372036854775807,"), std::string("model,random,5,")}) {
-    forge_stage(stage, [&](std::string body) {
+    const bool of_learned = line.starts_with("model,lmd_code");
+    const std::string& file = of_learned ? learned : stage;
+    forge_stage(file, [&](std::string body) {
       const std::string name = line.substr(0, line.find(',', 6) + 1);
       const std::size_t at = body.find(name);
       const std::size_t end = body.find(',', at + line.size());
       return body.substr(0, at) + line + body.substr(end + 1);
     });
     ASSERT_EQ(run(args).code, 0) << last_stderr();
-    EXPECT_NE(last_stderr().find("not reusing " + stage), std::string::npos) << line << ": " << last_stderr();
-    EXPECT_EQ(amm::read_file(stage), good) << line;
+    EXPECT_NE(last_stderr().find("not reusing " + file), std::string::npos) << line << ": " << last_stderr();
+    EXPECT_EQ(amm::read_file(file), of_learned ? good_learned : good) << line;
     EXPECT_EQ(without_seconds(amm::read_file(out + "/summary.json")), summary) << line;
   }
   // The unchanged stage is reused without a word.
@@ -421,7 +426,7 @@ TEST_F(Hardening, RunOutputsAreCheckedBeforeWork) {
   // process's are not.
   const fs::path out = dir_ / "r";
   fs::create_directories(out / "stages");
-  const fs::path dead = out / "stages" / "circular__seed5.test.csv.tmp-999999999";
+  const fs::path dead = out / "stages" / "circular__seed5__random.test.csv.tmp-999999999";
   const fs::path dead_video = out / "ep.tmp-999999999.mp4";
   const fs::path live = out / ("curves.csv.tmp-" + std::to_string(::getpid()));
   for (const fs::path& p : {dead, dead_video, live}) std::ofstream(p) << "half";

@@ -119,14 +119,18 @@ TEST(Experiment, ModelHashIgnoresTestOnlySettings) {
   t.nnql.gamma = 0.5;  // training does depend on this
   EXPECT_NE(model_hash(t, t.layouts[0], "lmd_rrt_axis"), h);
   EXPECT_NE(model_hash(s, s.layouts[0], "lmd_rrt_none"), h);
-  // A test stage depends on localization, not on the output settings.
-  const std::uint64_t st = runner_detail::stage_hash(s, s.layouts[0]);
+  // A test stage depends on localization, not on the output settings, nor on the other
+  // methods of the run.
+  const std::uint64_t st = runner_detail::stage_hash(s, s.layouts[0], "random");
   Scenario o = s;
   o.output.early_steps = 30;
   o.output.baselines = {"random"};
-  EXPECT_EQ(runner_detail::stage_hash(o, o.layouts[0]), st);
+  EXPECT_EQ(runner_detail::stage_hash(o, o.layouts[0], "random"), st);
+  o.methods = {"forward", "random"};
+  EXPECT_EQ(runner_detail::stage_hash(o, o.layouts[0], "random"), st);
+  EXPECT_NE(runner_detail::stage_hash(o, o.layouts[0], "forward"), st);
   o.localization.rival_bound = !o.localization.rival_bound;
-  EXPECT_NE(runner_detail::stage_hash(o, o.layouts[0]), st);
+  EXPECT_NE(runner_detail::stage_hash(o, o.layouts[0], "random"), st);
 }
 
 TEST(Experiment, InterruptedRunResumesToTheSameBytes) {
@@ -139,7 +143,7 @@ TEST(Experiment, InterruptedRunResumesToTheSameBytes) {
   // Simulate a run stopped after the first layout: its stage and models exist, the
   // second layout's do not.
   run_experiment(s, RunOptions{1, part, ""});
-  std::filesystem::remove(part + "/stages/road__seed3.test.csv");
+  for (const std::string& method : s.methods) std::filesystem::remove(part + "/stages/road__seed3__" + method + ".test.csv");
   std::filesystem::remove(part + "/models/road__lmd_code__seed3.ammmodel");
   const ExperimentResult resumed = run_experiment(s, RunOptions{2, part, ""});
   EXPECT_EQ(curves_csv(resumed), reference);
@@ -333,7 +337,7 @@ TEST(Replicates, AChangedStageFileIsRecomputedNotTrusted) {
   const auto dir = std::filesystem::temp_directory_path() / ("amm_exp_stage_" + std::to_string(::getpid()));
   const std::string out = (dir / "out").string();
   const ExperimentResult first = run_experiment(s, RunOptions{2, out, ""});
-  const std::string stage = out + "/stages/circular__seed4.test.csv";
+  const std::string stage = out + "/stages/circular__seed4__random.test.csv";
   ASSERT_TRUE(std::filesystem::exists(stage));
   ASSERT_TRUE(std::filesystem::exists(out + "/models/circular__lmd_rrt_axis_origin__seed4.ammmodel"));
   // A re-run reuses every stage and gives the same bytes.
@@ -352,6 +356,7 @@ TEST(Replicates, AChangedStageFileIsRecomputedNotTrusted) {
   const std::string err = testing::internal::GetCapturedStderr();
   EXPECT_NE(err.find("not reusing " + stage + ": checksum mismatch"), std::string::npos) << err;
   EXPECT_FALSE(third.runs[3].seconds.reused);  // replicate 1 (seed 4), random: its stage was recomputed
+  EXPECT_TRUE(third.runs[4].seconds.reused);   // the same unit's other methods have stages of their own
   EXPECT_TRUE(third.runs[0].seconds.reused);
   EXPECT_EQ(curves_by_seed_csv(third), curves_by_seed_csv(first));
   EXPECT_NE(read_file(stage), text);
@@ -360,6 +365,101 @@ TEST(Replicates, AChangedStageFileIsRecomputedNotTrusted) {
   testing::internal::CaptureStderr();
   const ExperimentResult fourth = run_experiment(s, RunOptions{1, out, ""});
   EXPECT_NE(testing::internal::GetCapturedStderr().find("not an amm test stage"), std::string::npos);
+  EXPECT_EQ(curves_by_seed_csv(fourth), curves_by_seed_csv(first));
+  std::filesystem::remove_all(dir);
+}
+
+// A stage per method (experiment/stages.h): adding a method to a finished run tests and
+// trains only that method, a subset reuses its stages, and the outputs are the bytes a
+// fresh run of the same methods gives.
+TEST(Replicates, AddedMethodsAndSubsetsReuseTheOtherMethodsStages) {
+  Scenario s = replicated_scenario();
+  s.seeds = 2;
+  const auto dir = std::filesystem::temp_directory_path() / ("amm_exp_permethod_" + std::to_string(::getpid()));
+  const std::string out = (dir / "out").string(), fresh = (dir / "fresh").string();
+  Scenario two = s;
+  two.methods = {"random", "forward"};
+  const ExperimentResult first = run_experiment(two, RunOptions{2, out, ""});
+  EXPECT_EQ(first.timing.models_trained, 0);
+  ASSERT_EQ(first.timing.layouts.size(), 1u);
+  EXPECT_EQ(first.timing.layouts[0].stages_run, 4);  // 2 replicates x 2 methods
+  // Add a learned method in the middle: only its two models and stages are made.
+  const ExperimentResult added = run_experiment(s, RunOptions{1, out, ""});
+  EXPECT_EQ(added.timing.models_trained, 2);
+  EXPECT_EQ(added.timing.layouts[0].stages_run, 2);
+  EXPECT_EQ(added.timing.layouts[0].stages_reused, 4);
+  const ExperimentResult whole = run_experiment(s, RunOptions{2, fresh, ""});
+  EXPECT_EQ(curves_by_seed_csv(added), curves_by_seed_csv(whole));
+  EXPECT_EQ(comparisons_csv(added), comparisons_csv(whole));
+  EXPECT_EQ(summary_json(s, added, false), summary_json(s, whole, false));
+  for (std::uint64_t seed : {3u, 4u}) {
+    for (const std::string& m : s.methods) {
+      const std::string name = "/stages/circular__seed" + std::to_string(seed) + "__" + m + ".test.csv";
+      EXPECT_EQ(read_file(out + name), read_file(fresh + name)) << name;
+    }
+  }
+  // A subset, in another order: everything reused, nothing trained.
+  Scenario subset = s;
+  subset.methods = {"forward", "lmd_rrt_axis_origin"};
+  const ExperimentResult sub = run_experiment(subset, RunOptions{2, out, ""});
+  EXPECT_EQ(sub.timing.models_trained + sub.timing.models_loaded, 0);
+  EXPECT_EQ(sub.timing.layouts[0].stages_run, 0);
+  EXPECT_EQ(sub.timing.layouts[0].stages_reused, 4);
+  EXPECT_EQ(sub.curves[0].detected_pct, whole.curves[2].detected_pct);
+  EXPECT_EQ(sub.curves[1].detected_pct, whole.curves[1].detected_pct);
+  EXPECT_EQ(sub.curves[1].model_items, whole.curves[1].model_items);  // sizes travel with the stage
+  std::filesystem::remove_all(dir);
+}
+
+// The earlier stage format (v3: every method of one unit in one file) is reused when its
+// hash matches the scenario with the methods it names, and re-run otherwise.
+TEST(Replicates, StagesOfTheEarlierFormatAreReadOrRerunNeverMisread) {
+  Scenario s = replicated_scenario();
+  s.seeds = 1;
+  const auto dir = std::filesystem::temp_directory_path() / ("amm_exp_legacy_" + std::to_string(::getpid()));
+  const std::string out = (dir / "out").string();
+  const RunOptions options{2, out, ""};
+  const ExperimentResult first = run_experiment(s, options);
+  const LayoutDef& layout = s.layouts[0];
+  const Scenario rep = replicate_scenario(s, 0);
+  std::vector<std::string> stages;
+  for (const std::string& m : s.methods) {
+    stages.push_back(runner_detail::stage_path(options, layout, rep.seed, m));
+    ASSERT_TRUE(std::filesystem::exists(stages.back()));
+  }
+  // What an earlier run wrote: one file for random and forward only.
+  Scenario old = rep;
+  old.methods = {"random", "forward"};
+  const std::vector<MethodRun> old_runs{first.runs[0], first.runs[2]};
+  const std::string legacy = runner_detail::legacy_stage_path(options, layout, rep.seed);
+  write_file_atomic(legacy, runner_detail::encode_legacy_stage(runner_detail::legacy_stage_hash(old, layout), old_runs));
+  const std::string random_stage = read_file(stages[0]), forward_stage = read_file(stages[2]);
+  std::filesystem::remove(stages[0]);
+  std::filesystem::remove(stages[2]);
+  testing::internal::CaptureStderr();
+  const ExperimentResult again = run_experiment(s, options);
+  EXPECT_EQ(testing::internal::GetCapturedStderr().find("not reusing"), std::string::npos);
+  EXPECT_EQ(again.timing.layouts[0].stages_reused, 3);
+  EXPECT_EQ(again.timing.layouts[0].stages_run, 0);
+  EXPECT_EQ(curves_by_seed_csv(again), curves_by_seed_csv(first));
+  EXPECT_EQ(read_file(stages[0]), random_stage);  // kept as stages of their own
+  EXPECT_EQ(read_file(stages[2]), forward_stage);
+  // A v3 file whose methods were renamed: the hash no longer matches, so it is re-run.
+  std::string text = read_file(legacy);
+  for (std::size_t at = 0; (at = text.find("forward", at)) != std::string::npos; at += 13) text.replace(at, 7, "greedy_oracle");
+  write_file_atomic(legacy, text);
+  std::filesystem::remove(stages[2]);
+  testing::internal::CaptureStderr();
+  const ExperimentResult third = run_experiment(s, options);
+  EXPECT_NE(testing::internal::GetCapturedStderr().find("not reusing " + legacy + ": made by another scenario"),
+            std::string::npos);
+  EXPECT_EQ(third.timing.layouts[0].stages_run, 1);
+  EXPECT_EQ(curves_by_seed_csv(third), curves_by_seed_csv(first));
+  // A per-method file under another method's name is refused by its hash.
+  std::filesystem::copy_file(stages[0], stages[2], std::filesystem::copy_options::overwrite_existing);
+  testing::internal::CaptureStderr();
+  const ExperimentResult fourth = run_experiment(s, options);
+  EXPECT_NE(testing::internal::GetCapturedStderr().find("not reusing " + stages[2]), std::string::npos);
   EXPECT_EQ(curves_by_seed_csv(fourth), curves_by_seed_csv(first));
   std::filesystem::remove_all(dir);
 }

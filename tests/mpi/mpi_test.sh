@@ -35,7 +35,9 @@ case "$mode" in
       fail "mpirun -n $n"
     same_outputs "$work/one" "$work/many"
     # Resuming under MPI from a half-finished folder gives the same bytes again.
-    rm -f "$work/many/stages/small_circle__seed6.test.csv" "$work/many/models/small_circle__lmd_code__seed6.ammmodel"
+    # (two of the unit's four method stages gone, and one of their models)
+    rm -f "$work/many/stages/small_circle__seed6__lmd_code.test.csv" "$work/many/stages/small_circle__seed6__random.test.csv" \
+      "$work/many/models/small_circle__lmd_code__seed6.ammmodel"
     "${mpi[@]}" -n "$n" "$amm" run "$here/tiny.yaml" --seeds 2 --out "$work/many" --threads 1 --quiet --no-figures ||
       fail "resumed mpirun -n $n"
     same_outputs "$work/one" "$work/many"

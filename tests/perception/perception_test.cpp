@@ -56,32 +56,45 @@ TEST(FreeGrid, MarksAndQueriesAcrossTiles) {
   EXPECT_EQ(g.count(), 0u);
 }
 
-// The batched marking of a scan's rays is the one-ray path, cell for cell: random origins
-// (either side of zero and of tile edges), random directions, and lengths that are zero,
-// negative, NaN, sensor-sized, and long enough to take the one-ray fallback.
+// The batched marking of a scan's rays is the one-ray path, cell for cell, on its AVX2
+// path and on the portable one: random origins (either side of zero and of tile edges,
+// on cell edges, far from zero), random directions (and the axes), and lengths that are
+// zero, negative, NaN, whole cells, sensor-sized, and long enough to take the one-ray
+// fallback.
 TEST(FreeGrid, MultiRayEqualsSingleRay) {
-  Rng rng(7);
-  for (int trial = 0; trial < 40; ++trial) {
-    const Vec2 origin{rng.uniform(-40, 40), rng.uniform(-40, 40)};
-    const int n = 1 + static_cast<int>(rng.below(360));
-    const double longest = trial % 10 == 9 ? 60.0 : 10.0;
-    std::vector<Vec2> dirs;
-    std::vector<double> lengths;
-    for (int k = 0; k < n; ++k) {
-      const double a = rng.uniform(0, 2 * M_PI);
-      dirs.push_back({std::cos(a), std::sin(a)});
-      const std::uint64_t kind = rng.below(10);
-      lengths.push_back(kind == 0 ? 0.0 : kind == 1 ? -0.2 : kind == 2 ? std::nan("") : rng.uniform(0, longest));
-    }
-    FreeGrid batched(0.25), single(0.25);
-    batched.mark_rays(origin, dirs.data(), lengths.data(), n);
-    for (int k = 0; k < n; ++k) single.mark_ray(origin, dirs[static_cast<std::size_t>(k)], lengths[static_cast<std::size_t>(k)]);
-    ASSERT_EQ(batched.count(), single.count()) << "trial " << trial;
-    for (double y = origin.y - longest - 1; y <= origin.y + longest + 1; y += 0.25) {
-      for (double x = origin.x - longest - 1; x <= origin.x + longest + 1; x += 0.25) {
-        ASSERT_EQ(batched.is_free({x, y}), single.is_free({x, y})) << "trial " << trial << " at " << x << "," << y;
+  for (const bool simd : {true, false}) {
+    const bool was = FreeGrid::set_simd(simd);
+    Rng rng(7);
+    for (int trial = 0; trial < 60; ++trial) {
+      const double far = trial % 6 == 5 ? 1e5 : 0.0;
+      Vec2 origin{far + rng.uniform(-40, 40), -far + rng.uniform(-40, 40)};
+      if (trial % 6 == 4) origin = {std::round(origin.x * 4) / 4, std::round(origin.y) + 16.0};  // cell and tile edges
+      const int n = 1 + static_cast<int>(rng.below(360));
+      const double longest = trial % 10 == 9 ? 60.0 : 10.0;
+      std::vector<Vec2> dirs;
+      std::vector<double> lengths;
+      for (int k = 0; k < n; ++k) {
+        const double a = k % 17 == 0 ? (k / 17 % 4) * M_PI / 2 : rng.uniform(0, 2 * M_PI);
+        dirs.push_back({std::cos(a), std::sin(a)});
+        const std::uint64_t kind = rng.below(11);
+        lengths.push_back(kind == 0   ? 0.0
+                          : kind == 1 ? -0.2
+                          : kind == 2 ? std::nan("")
+                          : kind == 3 ? 0.25 * static_cast<double>(rng.below(41))
+                                      : rng.uniform(0, longest));
+      }
+      FreeGrid batched(0.25), single(0.25);
+      batched.mark_rays(origin, dirs.data(), lengths.data(), n);
+      for (int k = 0; k < n; ++k) single.mark_ray(origin, dirs[static_cast<std::size_t>(k)], lengths[static_cast<std::size_t>(k)]);
+      ASSERT_EQ(batched.count(), single.count()) << "trial " << trial << " simd " << simd;
+      for (double y = origin.y - longest - 1; y <= origin.y + longest + 1; y += 0.25) {
+        for (double x = origin.x - longest - 1; x <= origin.x + longest + 1; x += 0.25) {
+          ASSERT_EQ(batched.is_free({x, y}), single.is_free({x, y}))
+              << "trial " << trial << " simd " << simd << " at " << x << "," << y;
+        }
       }
     }
+    FreeGrid::set_simd(was);
   }
 }
 
