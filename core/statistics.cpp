@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <stdexcept>
+#include <string>
 
 namespace amm {
 
@@ -98,14 +99,95 @@ Interval t_interval(const std::vector<double>& v, double level) {
   return out;
 }
 
+double interpolated_quantile(std::vector<double>& v, double q) {
+  if (v.empty()) return NAN;
+  const double pos = std::clamp(q, 0.0, 1.0) * static_cast<double>(v.size() - 1);
+  const std::size_t i = static_cast<std::size_t>(std::floor(pos));
+  std::nth_element(v.begin(), v.begin() + static_cast<std::ptrdiff_t>(i), v.end());
+  const double a = v[i];
+  if (i + 1 >= v.size()) return a;
+  // Everything after position i is >= a; the smallest of it is order statistic i + 1.
+  const double b = *std::min_element(v.begin() + static_cast<std::ptrdiff_t>(i) + 1, v.end());
+  return std::clamp(a + (pos - static_cast<double>(i)) * (b - a), a, b);
+}
+
+namespace {
+
+void check_level(double level, const char* who) {
+  if (!(level > 0 && level < 1)) throw std::invalid_argument(std::string(who) + ": need 0 < level < 1");
+}
+
+// The interval between the tail- and (1 - tail)-quantiles of the resampled statistics,
+// kept within [lo_bound, hi_bound] (the data's range: the last bit of rounding in a
+// resample's sum cannot leave it).
+void percentile_interval(std::vector<double>& stats, double tail, double lo_bound, double hi_bound, Interval& out) {
+  out.lo = std::clamp(interpolated_quantile(stats, tail), lo_bound, hi_bound);
+  out.hi = std::clamp(interpolated_quantile(stats, 1 - tail), lo_bound, hi_bound);
+}
+
+}  // namespace
+
+double expanded_tail(int n, double level) {
+  if (n < 2) throw std::invalid_argument("expanded_tail: need n >= 2");
+  check_level(level, "expanded_tail");
+  const double z = std::sqrt(static_cast<double>(n) / (n - 1)) * student_t_quantile(0.5 + level / 2, n - 1);
+  return 0.5 * std::erfc(z / std::sqrt(2.0));  // Phi(-z)
+}
+
+std::vector<Interval> replicate_bootstrap(const std::vector<std::vector<double>>& values, int resamples, Rng& rng,
+                                          double level) {
+  if (values.empty()) throw std::invalid_argument("replicate_bootstrap: no replicates");
+  const std::size_t n = values.size(), m = values.front().size();
+  for (const auto& r : values)
+    if (r.size() != m) throw std::invalid_argument("replicate_bootstrap: replicates of different lengths");
+  if (resamples < 1) throw std::invalid_argument("replicate_bootstrap: resamples must be >= 1");
+  check_level(level, "replicate_bootstrap");
+  std::vector<Interval> out(m);
+  std::vector<double> column(n);
+  for (std::size_t j = 0; j < m; ++j) {
+    for (std::size_t k = 0; k < n; ++k) column[k] = values[k][j];
+    out[j].mean = mean_of(column);
+    out[j].lo = out[j].hi = out[j].mean;
+  }
+  if (n == 1) return out;
+  const double tail = expanded_tail(static_cast<int>(n), level);
+  // One draw of replicate indices per resample and slot, shared by every statistic.
+  const std::size_t draws = static_cast<std::size_t>(resamples) * n;
+  std::vector<std::uint32_t> drawn(draws);
+  for (std::uint32_t& i : drawn) i = static_cast<std::uint32_t>(rng.below(n));
+  std::vector<double> stats(static_cast<std::size_t>(resamples));
+  for (std::size_t j = 0; j < m; ++j) {
+    double lo = values[0][j], hi = lo;
+    for (std::size_t k = 1; k < n; ++k) {
+      lo = std::min(lo, values[k][j]);
+      hi = std::max(hi, values[k][j]);
+    }
+    for (std::size_t b = 0; b < stats.size(); ++b) {
+      double sum = 0;
+      for (std::size_t k = 0; k < n; ++k) sum += values[drawn[b * n + k]][j];
+      stats[b] = sum / static_cast<double>(n);
+    }
+    percentile_interval(stats, tail, lo, hi, out[j]);
+  }
+  return out;
+}
+
 Interval paired_bootstrap(const std::vector<std::vector<double>>& d, int resamples, Rng& rng, double level) {
   if (d.empty()) throw std::invalid_argument("paired_bootstrap: no replicates");
   for (const auto& r : d)
     if (r.empty()) throw std::invalid_argument("paired_bootstrap: a replicate without episodes");
   if (resamples < 1) throw std::invalid_argument("paired_bootstrap: resamples must be >= 1");
+  check_level(level, "paired_bootstrap");
   Interval out;
   std::vector<double> per(d.size());
-  for (std::size_t s = 0; s < d.size(); ++s) per[s] = mean_of(d[s]);
+  double lo = d.front().front(), hi = lo;
+  for (std::size_t s = 0; s < d.size(); ++s) {
+    per[s] = mean_of(d[s]);
+    for (double x : d[s]) {
+      lo = std::min(lo, x);
+      hi = std::max(hi, x);
+    }
+  }
   out.mean = mean_of(per);
   std::vector<double> stats(static_cast<std::size_t>(resamples));
   const std::uint64_t n = d.size();
@@ -120,16 +202,7 @@ Interval paired_bootstrap(const std::vector<std::vector<double>>& d, int resampl
     }
     stats[static_cast<std::size_t>(b)] = total / static_cast<double>(n);
   }
-  std::sort(stats.begin(), stats.end());
-  // Percentiles by linear interpolation between order statistics.
-  const auto quantile = [&](double q) {
-    const double pos = q * static_cast<double>(stats.size() - 1);
-    const std::size_t i = static_cast<std::size_t>(std::floor(pos));
-    const std::size_t j = std::min(i + 1, stats.size() - 1);
-    return stats[i] + (pos - static_cast<double>(i)) * (stats[j] - stats[i]);
-  };
-  out.lo = quantile((1 - level) / 2);
-  out.hi = quantile((1 + level) / 2);
+  percentile_interval(stats, (1 - level) / 2, lo, hi, out);
   return out;
 }
 

@@ -119,22 +119,41 @@ std::vector<std::string> comparison_baselines(const Scenario& s) {
 
 namespace {
 
-// Per-step means over replicates with their t intervals.
-void interval_series(const std::vector<std::vector<double>>& per_seed, std::vector<double>& mean,
-                     std::vector<double>& lo, std::vector<double>& hi) {
-  mean.clear();
-  lo.clear();
-  hi.clear();
-  if (per_seed.empty()) return;
-  const std::size_t steps = per_seed.front().size();
-  std::vector<double> v(per_seed.size());
-  for (std::size_t t = 0; t < steps; ++t) {
-    for (std::size_t k = 0; k < per_seed.size(); ++k) v[k] = per_seed[k][t];
-    const Interval i = t_interval(v);
-    mean.push_back(i.mean);
-    lo.push_back(i.lo);
-    hi.push_back(i.hi);
+// One curve's statistics, replicate by replicate: its three series (detected,
+// localization, localized ever; steps 0..T each) and the means over steps of the first
+// two, bootstrapped together (core/statistics.h, replicate_bootstrap) from the curve's own
+// stream, and split back into the curve.
+void curve_intervals(const Scenario& s, const std::vector<std::vector<double>>& det,
+                     const std::vector<std::vector<double>>& loc, const std::vector<std::vector<double>>& ever,
+                     MethodCurve& c) {
+  if (det.empty()) return;
+  const std::size_t steps = det.front().size();
+  std::vector<std::vector<double>> values(det.size());
+  for (std::size_t k = 0; k < det.size(); ++k) {
+    std::vector<double>& v = values[k];
+    v.reserve(3 * steps + 2);
+    for (const auto* series : {&det, &loc, &ever}) v.insert(v.end(), (*series)[k].begin(), (*series)[k].end());
+    v.push_back(mean_of(det[k]));
+    v.push_back(mean_of(loc[k]));
   }
+  Rng rng = Rng::stream(s.seed, "bootstrap-curves/" + c.layout + "/" + c.method, 0);
+  const std::vector<Interval> iv = replicate_bootstrap(values, s.output.bootstrap_resamples, rng);
+  std::size_t j = 0;
+  const auto take = [&](std::vector<double>& mean, std::vector<double>& lo, std::vector<double>& hi) {
+    mean.clear();
+    lo.clear();
+    hi.clear();
+    for (std::size_t t = 0; t < steps; ++t, ++j) {
+      mean.push_back(iv[j].mean);
+      lo.push_back(iv[j].lo);
+      hi.push_back(iv[j].hi);
+    }
+  };
+  take(c.detected_pct, c.detected_lo, c.detected_hi);
+  take(c.localization_pct, c.localization_lo, c.localization_hi);
+  take(c.localized_ever_pct, c.localized_ever_lo, c.localized_ever_hi);
+  c.detected_mean = iv[j];
+  c.localization_mean = iv[j + 1];
 }
 
 // An episode's value of a metric over a window (docs/DESIGN.md, "Statistics"): `final`
@@ -155,35 +174,33 @@ double episode_value(const EpisodeOutcome& o, const std::string& metric, const s
 void aggregate(const Scenario& s, ExperimentResult& r, int threads) {
   const std::size_t seeds = r.seeds.size(), layouts = s.layouts.size(), methods = s.methods.size();
   if (r.runs.size() != seeds * layouts * methods) throw std::logic_error("aggregate: runs do not match the scenario");
-  r.curves.clear();
-  for (std::size_t l = 0; l < layouts; ++l) {
-    for (std::size_t m = 0; m < methods; ++m) {
-      MethodCurve c;
-      c.layout = s.layouts[l].name;
-      c.method = s.methods[m];
-      std::vector<std::vector<double>> det, loc, ever;
-      c.seconds.reused = true;
-      for (std::size_t k = 0; k < seeds; ++k) {
-        const MethodRun& run = run_at(s, r, k, l, m);
-        det.push_back(run.detected_pct());
-        loc.push_back(run.localization_pct());
-        ever.push_back(run.localized_ever_pct());
-        c.seconds.explore += run.seconds.explore;
-        c.seconds.cluster += run.seconds.cluster;
-        c.seconds.train += run.seconds.train;
-        c.seconds.test += run.seconds.test;
-        c.seconds.reused = c.seconds.reused && run.seconds.reused;
-      }
-      interval_series(det, c.detected_pct, c.detected_lo, c.detected_hi);
-      interval_series(loc, c.localization_pct, c.localization_lo, c.localization_hi);
-      interval_series(ever, c.localized_ever_pct, c.localized_ever_lo, c.localized_ever_hi);
-      const MethodRun& first = run_at(s, r, 0, l, m);
-      c.model_items = first.model_items;
-      c.model_bytes = first.model_bytes;
-      c.train_steps = first.train_steps;
-      r.curves.push_back(std::move(c));
+  r.curves.assign(layouts * methods, MethodCurve{});
+  // Each curve bootstraps from its own stream (any thread count, same bytes).
+  parallel_for(layouts * methods, threads, [&](std::size_t i) {
+    const std::size_t l = i / methods, m = i % methods;
+    MethodCurve& c = r.curves[i];
+    c.layout = s.layouts[l].name;
+    c.method = s.methods[m];
+    c.replicates = seeds;
+    std::vector<std::vector<double>> det, loc, ever;
+    c.seconds.reused = true;
+    for (std::size_t k = 0; k < seeds; ++k) {
+      const MethodRun& run = run_at(s, r, k, l, m);
+      det.push_back(run.detected_pct());
+      loc.push_back(run.localization_pct());
+      ever.push_back(run.localized_ever_pct());
+      c.seconds.explore += run.seconds.explore;
+      c.seconds.cluster += run.seconds.cluster;
+      c.seconds.train += run.seconds.train;
+      c.seconds.test += run.seconds.test;
+      c.seconds.reused = c.seconds.reused && run.seconds.reused;
     }
-  }
+    curve_intervals(s, det, loc, ever, c);
+    const MethodRun& first = run_at(s, r, 0, l, m);
+    c.model_items = first.model_items;
+    c.model_bytes = first.model_bytes;
+    c.train_steps = first.train_steps;
+  });
 
   // Paired comparisons, each from its own bootstrap stream (any thread count, same bytes).
   r.comparisons.clear();

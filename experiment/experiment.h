@@ -23,6 +23,7 @@
 #include "episode/planner.h"
 #include "episode/episode_record.h"
 #include "config/scenario.h"
+#include "core/statistics.h"
 #include "sim/environment.h"
 
 namespace amm {
@@ -75,13 +76,18 @@ struct MethodRun {
 };
 
 // A method's curves over the replicates: the mean of the per-replicate means and its
-// 95 % Student t interval (n - 1 degrees of freedom; lo = hi = mean for one replicate).
+// 95 % percentile bootstrap interval over replicates (core/statistics.h,
+// replicate_bootstrap: within [0, 100]; lo = hi = mean for one replicate, "no interval").
 struct MethodCurve {
   std::string layout;
   std::string method;
+  std::size_t replicates = 0;  // n, the replicates behind each mean
   std::vector<double> detected_pct, detected_lo, detected_hi;              // per step 0..T
   std::vector<double> localization_pct, localization_lo, localization_hi;  // per step 0..T
   std::vector<double> localized_ever_pct, localized_ever_lo, localized_ever_hi;
+  // The mean over steps 0..T of each replicate's curve, as an interval over replicates
+  // (the same resamples as the curves).
+  Interval detected_mean, localization_mean;
   StageSeconds seconds;           // summed over replicates; reused only if every one was
   std::size_t model_items = 0;    // replicate 0's model
   std::size_t model_bytes = 0;

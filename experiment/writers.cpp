@@ -80,14 +80,6 @@ std::string comparisons_csv(const ExperimentResult& r) {
 
 namespace {
 
-// The mean over steps of each replicate's curve, as an interval over replicates.
-Interval mean_over_steps(const Scenario& s, const ExperimentResult& r, std::size_t l, std::size_t m,
-                         std::vector<double> (MethodRun::*series)() const) {
-  std::vector<double> v;
-  for (std::size_t k = 0; k < r.seeds.size(); ++k) v.push_back(mean_of((run_at(s, r, k, l, m).*series)()));
-  return t_interval(v);
-}
-
 std::string json_interval(const char* key, double mean, double lo, double hi) {
   return std::string("\"") + key + "\": " + format_fixed(mean) + ", \"" + key + "_lo\": " + format_fixed(lo) + ", \"" +
          key + "_hi\": " + format_fixed(hi);
@@ -124,8 +116,8 @@ std::string summary_json(const Scenario& s, const ExperimentResult& r, bool with
   for (std::size_t i = 0; i < r.curves.size(); ++i) {
     const MethodCurve& c = r.curves[i];
     const std::size_t l = i / methods, m = i % methods;
-    const Interval dm = mean_over_steps(s, r, l, m, &MethodRun::detected_pct);
-    const Interval lm = mean_over_steps(s, r, l, m, &MethodRun::localization_pct);
+    const Interval& dm = c.detected_mean;
+    const Interval& lm = c.localization_mean;
     out << (i ? "," : "") << "\n    {\"layout\": \"" << json_escape(c.layout) << "\", \"method\": \""
         << json_escape(c.method) << "\", \"reference\": " << (method_spec(c.method).reference ? "true" : "false")
         << ", " << json_interval("detected_pct_final", c.detected_pct.back(), c.detected_lo.back(), c.detected_hi.back())
@@ -160,23 +152,43 @@ std::string summary_json(const Scenario& s, const ExperimentResult& r, bool with
   return out.str();
 }
 
+namespace {
+
+// "mean [lo, hi]", or with one replicate "mean (n = 1, no interval)": a single seed has
+// no spread to estimate.
+std::string table_cell(double mean, double lo, double hi, std::size_t replicates) {
+  char buf[64];
+  if (replicates < 2) {
+    std::snprintf(buf, sizeof buf, "%6.2f (n = 1, no interval)", mean);
+  } else {
+    std::snprintf(buf, sizeof buf, "%6.2f [%6.2f, %6.2f]", mean, lo, hi);
+  }
+  return buf;
+}
+
+}  // namespace
+
 std::string results_table(const ExperimentResult& r) {
   std::string out;
   char buf[256];
-  std::snprintf(buf, sizeof buf, "  %-12s %-20s %-26s %-26s\n", "layout", "method", "detected % (t=T) [95% CI]",
-                "localized % (t=T) [95% CI]");
+  const bool one = r.seeds.size() < 2;
+  std::snprintf(buf, sizeof buf, "  %-12s %-20s %-28s %s\n", "layout", "method",
+                one ? "detected % (t=T)" : "detected % (t=T) [95% CI]", one ? "localized % (t=T)" : "localized % (t=T) [95% CI]");
   out += buf;
   for (const MethodCurve& c : r.curves) {
-    std::snprintf(buf, sizeof buf, "  %-12s %-20s %6.2f [%6.2f, %6.2f]     %6.2f [%6.2f, %6.2f]\n", c.layout.c_str(),
-                  c.method.c_str(), c.detected_pct.back(), c.detected_lo.back(), c.detected_hi.back(),
-                  c.localization_pct.back(), c.localization_lo.back(), c.localization_hi.back());
+    std::snprintf(buf, sizeof buf, "  %-12s %-20s %-28s %s\n", c.layout.c_str(), c.method.c_str(),
+                  table_cell(c.detected_pct.back(), c.detected_lo.back(), c.detected_hi.back(), c.replicates).c_str(),
+                  table_cell(c.localization_pct.back(), c.localization_lo.back(), c.localization_hi.back(),
+                             c.replicates).c_str());
     out += buf;
   }
   bool header = false;
   for (const Comparison& c : r.comparisons) {
     if (c.window != "final") continue;
     if (!header) {
-      out += "  paired differences at t=T, method - baseline [95% bootstrap CI] (* excludes 0):\n";
+      out += one ? "  paired differences at t=T, method - baseline [95% bootstrap CI over episodes only: one seed, no "
+                   "training noise] (* excludes 0):\n"
+                 : "  paired differences at t=T, method - baseline [95% bootstrap CI] (* excludes 0):\n";
       header = true;
     }
     const bool sig = c.lo > 0 || c.hi < 0;

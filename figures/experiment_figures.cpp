@@ -22,11 +22,17 @@ std::string upper(std::string s) {
 }
 }  // namespace
 
+std::string interval_caption(const ExperimentResult& result) {
+  if (result.seeds.size() < 2) return "n = 1, no interval";
+  return "mean of " + std::to_string(result.seeds.size()) + " seeds, 95 % bootstrap interval";
+}
+
 ResultFigureInput result_figure_input(const Scenario& s, const ExperimentResult& result) {
   ResultFigureInput in;
+  const bool one = result.seeds.size() < 2;
   for (const LayoutDef& layout : s.layouts) {
     ResultColumn col;
-    col.title = upper(layout.name);
+    col.title = upper(layout.name) + (one ? " (" + interval_caption(result) + ")" : "");
     const EnvironmentSet envs = make_environment_set(s, layout);
     const Box b = envs.prototype().bounds();
     const Vec2 c{(b.lo.x + b.hi.x) / 2, (b.lo.y + b.hi.y) / 2};
@@ -40,10 +46,12 @@ ResultFigureInput result_figure_input(const Scenario& s, const ExperimentResult&
     for (const MethodCurve& curve : result.curves) {
       if (curve.layout != layout.name) continue;
       const MethodSpec& spec = method_spec(curve.method);
-      col.detected.push_back({spec.display, curve.detected_pct, std::nullopt, curve.detected_lo, curve.detected_hi,
-                              spec.reference});
-      col.localized.push_back({spec.display, curve.localization_pct, std::nullopt, curve.localization_lo,
-                               curve.localization_hi, spec.reference});
+      // One replicate: no band (lo = hi = mean says nothing), and the title says why.
+      const auto band = [one](const std::vector<double>& v) { return one ? std::vector<double>{} : v; };
+      col.detected.push_back({spec.display, curve.detected_pct, std::nullopt, band(curve.detected_lo),
+                              band(curve.detected_hi), spec.reference});
+      col.localized.push_back({spec.display, curve.localization_pct, std::nullopt, band(curve.localization_lo),
+                               band(curve.localization_hi), spec.reference});
     }
     in.columns.push_back(std::move(col));
   }

@@ -18,6 +18,12 @@
 
 namespace amm {
 
+// What the result figure's bands are, for its title or caption: "n = 1, no interval"
+// for one replicate (no band is drawn), otherwise "mean of N seeds, 95 % bootstrap
+// interval" (docs/DESIGN.md, "Statistics").
+std::string interval_caption(const ExperimentResult& result);
+
+// With one replicate each column's title carries interval_caption() and no band is drawn.
 ResultFigureInput result_figure_input(const Scenario& s, const ExperimentResult& result);
 
 // What write_run_figures() wrote.

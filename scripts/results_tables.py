@@ -4,7 +4,7 @@
 Usage: scripts/results_tables.py OUT_DIR [--baseline random] [--quality]
 
 Prints, per layout, every method's detected and localized % at t=T and their means over
-steps, each with its 95 % interval (summary.json), then the paired differences against
+steps, each with its 95 % interval (summary.json; "n = 1, no interval" for one seed), then the paired differences against
 the baseline from comparisons.csv, marking with * those whose interval excludes 0.
 With --quality, also the localization quality of summary.json (docs/LOCALIZATION.md,
 "Metrics"): position error of localized steps, first localization, losses, held at t+10,
@@ -15,8 +15,12 @@ import json
 import sys
 
 
-def fmt(mean, lo, hi):
-    if lo == hi:
+def fmt(mean, lo, hi, replicates):
+    # As amm's own table: one replicate has no spread to estimate, so no interval (its
+    # lo = hi = mean in the files; the heading says "n = 1, no interval"); otherwise the
+    # 95 % bootstrap interval over replicates that amm wrote (docs/DESIGN.md,
+    # "Statistics"), within [0, 100].
+    if replicates < 2:
         return f"{mean:.1f}"
     return f"{mean:.1f} [{lo:.1f}, {hi:.1f}]"
 
@@ -29,19 +33,21 @@ def main(argv):
     baseline = argv[argv.index("--baseline") + 1] if "--baseline" in argv else "random"
     summary = json.load(open(f"{out}/summary.json"))
     seeds = summary["seeds"]
-    print(f"Seeds {seeds[0]}..{seeds[-1]} ({len(seeds)} replicates), "
+    replicates = f"{len(seeds)} replicates" if len(seeds) > 1 else "1 replicate: n = 1, no interval"
+    print(f"Seeds {seeds[0]}..{seeds[-1]} ({replicates}), "
           f"{summary['train_environments']} training / {summary['test_environments']} test environments, "
           f"{summary['steps']} steps.\n")
     print("| layout | method | detected % (t=T) | detected % (mean) | localized % (t=T) | localized % (mean) | localized ever % (t=T) |")
     print("|---|---|---:|---:|---:|---:|---:|")
     for r in summary["results"]:
         name = r["method"] + (" (reference)" if r.get("reference") else "")
-        cells = [fmt(r[k], r[k + "_lo"], r[k + "_hi"]) for k in
+        cells = [fmt(r[k], r[k + "_lo"], r[k + "_hi"], len(seeds)) for k in
                  ("detected_pct_final", "detected_pct_mean", "localization_pct_final",
                   "localization_pct_mean", "localized_ever_pct_final")]
         print(f"| {r['layout']} | {name} | " + " | ".join(cells) + " |")
     print()
-    print(f"Paired differences against `{baseline}` (points; 95 % bootstrap interval; * the interval excludes 0):\n")
+    over = "over replicates and episodes" if len(seeds) > 1 else "over episodes only: one seed, no training noise"
+    print(f"Paired differences against `{baseline}` (points; 95 % bootstrap interval {over}; * the interval excludes 0):\n")
     print("| layout | method | detected (t=T) | detected (mean) | localized (t=T) | localized (mean) |")
     print("|---|---|---:|---:|---:|---:|")
     rows = {}

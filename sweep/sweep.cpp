@@ -250,7 +250,6 @@ std::string sweep_csv(const Sweep& sweep, const std::vector<ExperimentResult>& r
       "localization_mean_hi\n";
   for (std::size_t i = 0; i < results.size(); ++i) {
     const ExperimentResult& r = results[i];
-    const Scenario& s = sweep.points[i].scenario;
     std::string over;
     for (const std::string& o : sweep.points[i].overrides) over += (over.empty() ? "" : " ") + o;
     std::string field = "\"";
@@ -258,14 +257,7 @@ std::string sweep_csv(const Sweep& sweep, const std::vector<ExperimentResult>& r
     field += '"';
     for (std::size_t c = 0; c < r.curves.size(); ++c) {
       const MethodCurve& m = r.curves[c];
-      const std::size_t l = c / s.methods.size(), mi = c % s.methods.size();
-      std::vector<double> det, loc;  // each replicate's mean over steps
-      for (std::size_t k = 0; k < r.seeds.size(); ++k) {
-        const MethodRun& run = r.runs[(k * s.layouts.size() + l) * s.methods.size() + mi];
-        det.push_back(mean_of(run.detected_pct()));
-        loc.push_back(mean_of(run.localization_pct()));
-      }
-      const Interval dm = t_interval(det), lm = t_interval(loc);
+      const Interval &dm = m.detected_mean, &lm = m.localization_mean;
       out += std::to_string(i) + ',' + field + ',' + m.layout + ',' + m.method + ',' + std::to_string(r.seeds.size()) +
              ',' + format_fixed(m.detected_pct.back()) + ',' + format_fixed(m.detected_lo.back()) + ',' +
              format_fixed(m.detected_hi.back()) + ',' + format_fixed(m.localization_pct.back()) + ',' +

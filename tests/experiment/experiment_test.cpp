@@ -1,5 +1,6 @@
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <filesystem>
 
 #include "learning/model.h"
@@ -250,36 +251,59 @@ TEST(Replicates, OutputsAreIdenticalForAnyThreadCount) {
   }
 }
 
-TEST(Replicates, CurvesAreMeansOverReplicatesWithTIntervals) {
+TEST(Replicates, CurvesAreMeansOverReplicatesWithBootstrapIntervals) {
   const Scenario s = replicated_scenario();
   const ExperimentResult r = run_experiment(s, RunOptions{2, "", ""});
   ASSERT_EQ(r.runs.size(), 3u * 1u * 3u);
   ASSERT_EQ(r.curves.size(), 3u);
   for (std::size_t m = 0; m < 3; ++m) {
     const MethodCurve& c = r.curves[m];
+    EXPECT_EQ(c.replicates, 3u);
+    std::vector<double> det_means, loc_means;
+    for (std::size_t k = 0; k < 3; ++k) {
+      det_means.push_back(mean_of(r.runs[k * 3 + m].detected_pct()));
+      loc_means.push_back(mean_of(r.runs[k * 3 + m].localization_pct()));
+    }
     for (std::size_t t = 0; t < c.detected_pct.size(); ++t) {
       std::vector<double> det, loc;
       for (std::size_t k = 0; k < 3; ++k) {
         det.push_back(r.runs[k * 3 + m].detected_pct()[t]);
         loc.push_back(r.runs[k * 3 + m].localization_pct()[t]);
       }
-      // Hand computation: mean, s, t(0.975, 2) = 4.302652729911275.
-      const double mean = (det[0] + det[1] + det[2]) / 3;
-      double ss = 0;
-      for (double v : det) ss += (v - mean) * (v - mean);
-      const double half = 4.302652729911275 * std::sqrt(ss / 2) / std::sqrt(3.0);
-      EXPECT_NEAR(c.detected_pct[t], mean, 1e-9);
-      EXPECT_NEAR(c.detected_lo[t], mean - half, 1e-6);
-      EXPECT_NEAR(c.detected_hi[t], mean + half, 1e-6);
+      // The means are the old ones (mean of the replicate means).
+      EXPECT_NEAR(c.detected_pct[t], (det[0] + det[1] + det[2]) / 3, 1e-9);
       EXPECT_NEAR(c.localization_pct[t], (loc[0] + loc[1] + loc[2]) / 3, 1e-9);
-      EXPECT_LE(c.localization_lo[t], c.localization_pct[t]);
+      // With three replicates the expanded tail is ~7e-8 and every replicate is drawn
+      // thrice in ~1/27 of the resamples: the interval is the replicates' range (up to the
+      // rounding of (x + x + x) / 3), by hand.
+      EXPECT_NEAR(c.detected_lo[t], *std::min_element(det.begin(), det.end()), 1e-9) << t;
+      EXPECT_NEAR(c.detected_hi[t], *std::max_element(det.begin(), det.end()), 1e-9) << t;
+      EXPECT_NEAR(c.localization_lo[t], *std::min_element(loc.begin(), loc.end()), 1e-9) << t;
+      EXPECT_NEAR(c.localization_hi[t], *std::max_element(loc.begin(), loc.end()), 1e-9) << t;
+      EXPECT_GE(c.localization_lo[t], 0.0);
+      EXPECT_LE(c.localized_ever_hi[t], 100.0);
       EXPECT_LE(c.localized_ever_pct[t], 100.0);
       EXPECT_GE(c.localized_ever_pct[t], c.localization_pct[t] - 1e-9);
       if (t) {
         EXPECT_GE(c.localized_ever_pct[t], c.localized_ever_pct[t - 1]);
       }
     }
+    EXPECT_NEAR(c.detected_mean.mean, mean_of(det_means), 1e-9);
+    EXPECT_NEAR(c.detected_mean.lo, *std::min_element(det_means.begin(), det_means.end()), 1e-9);
+    EXPECT_NEAR(c.localization_mean.hi, *std::max_element(loc_means.begin(), loc_means.end()), 1e-9);
   }
+}
+
+TEST(Replicates, TheTableSaysNoIntervalForOneSeed) {
+  Scenario s = replicated_scenario();
+  const std::string three = results_table(run_experiment(s, RunOptions{2, "", ""}));
+  EXPECT_NE(three.find("detected % (t=T) [95% CI]"), std::string::npos) << three;
+  EXPECT_EQ(three.find("no interval"), std::string::npos) << three;
+  s.seeds = 1;
+  const std::string one = results_table(run_experiment(s, RunOptions{2, "", ""}));
+  EXPECT_EQ(one.find("[95% CI]"), std::string::npos) << one;
+  EXPECT_NE(one.find("(n = 1, no interval)"), std::string::npos) << one;
+  EXPECT_NE(one.find("over episodes only"), std::string::npos) << one;
 }
 
 TEST(Replicates, ComparisonsArePairedDifferences) {
