@@ -315,7 +315,11 @@ int cmd_render(const std::string& scenario, const std::string& layout, const Ren
     width = static_cast<int>(*w);
     height = static_cast<int>(*h);
   }
-  const EpisodeRecord record = record_test_episode(s, l, a.method, ref.index, RunOptions{c.threads, "", a.models});
+  // --models DIR: a model trained because DIR had none that matches is kept there, so the
+  // next render reuses it (checked before training: experiment/models.h).
+  RunOptions options{c.threads, "", a.models};
+  options.keep_in_models_dir = !a.models.empty();
+  const EpisodeRecord record = record_test_episode(s, l, a.method, ref.index, options);
   const EpisodeHistory& input = record.history;
   if (!a.trace.empty()) {
     write_file_atomic(a.trace, episode_trace_csv(record));
@@ -427,7 +431,8 @@ int main(int argc, char** argv) {
   render->add_option("--episode", render_args.episode, "test:K")->capture_default_str();
   render->add_option("--method", render_args.method, "Method")->capture_default_str();
   render->add_option("--layout", layout, "Layout name (default: the scenario's first)");
-  render->add_option("--models", render_args.models, "Use trained models from this folder (trained when missing)");
+  render->add_option("--models", render_args.models,
+                     "Use trained models from this folder (trained when missing, and kept there)");
   render->add_option("--steps", render_args.steps, "Steps of the figure's frames, e.g. 1,4,6,9,19,26,28,29,31");
   render->add_option("--png", render_args.png, "Episode figure to write");
   render->add_option("--video", render_args.video, "Episode video to write (MP4, or the fallback codec's file)");

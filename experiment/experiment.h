@@ -39,6 +39,10 @@ struct RunOptions {
   // files and returns the whole result (the others: the seeds only). Same bytes for
   // any rank count (docs/SCALING.md).
   Cluster* cluster = nullptr;
+  // A model trained because none was found is also kept in models_dir, as
+  // <layout>__<method>__seed<S>.ammmodel (`amm render --models DIR`): that path must be a
+  // regular file or new and the folder writable, checked before training (IoError).
+  bool keep_in_models_dir = false;
 };
 
 struct StageSeconds {

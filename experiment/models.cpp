@@ -1,6 +1,10 @@
 #include "experiment/models.h"
 
+#include <unistd.h>
+
 #include <algorithm>
+#include <cerrno>
+#include <cstring>
 #include <array>
 #include <chrono>
 #include <cstdio>
@@ -34,6 +38,15 @@ std::string model_path(const std::string& dir, const LayoutDef& layout, const st
 
 long planned_train_steps(const Scenario& s) {
   return static_cast<long>(s.domain_shift.train_environments) * s.nnql.epochs * s.episode.steps;
+}
+
+void check_model_output(const std::string& dir, const std::string& path) {
+  std::error_code ec;
+  if (!fs::is_directory(dir, ec)) throw IoError("cannot keep a trained model in " + dir + ": not a folder");
+  if (::access(dir.c_str(), W_OK | X_OK) != 0)
+    throw IoError("cannot keep a trained model in " + dir + ": " + std::strerror(errno));
+  remove_stale_temp_files(dir);
+  if (fs::exists(fs::symlink_status(path, ec))) check_output_path(path, false);
 }
 
 namespace {
@@ -78,6 +91,10 @@ TrainedMethod obtain_model(const Scenario& s, const LayoutDef& layout, const Met
                            const EnvironmentSet& envs, const RunOptions& options, bool show_progress) {
   if (std::optional<TrainedMethod> found = find_model(s, layout, spec, options)) return std::move(*found);
   const std::uint64_t hash = model_hash(s, layout, spec.name);
+  const std::string keep = options.keep_in_models_dir && !options.models_dir.empty()
+                               ? model_path(options.models_dir, layout, spec.name, s.seed)
+                               : std::string();
+  if (!keep.empty()) check_model_output(options.models_dir, keep);  // before training, not after
   TrainedMethod out;
 
   const std::uint64_t seed = layout_seed(s, layout) ^ hash_name(spec.name);
@@ -124,6 +141,7 @@ TrainedMethod obtain_model(const Scenario& s, const LayoutDef& layout, const Met
     fs::create_directories(options.out_dir + "/models");
     save_model(model_path(options.out_dir + "/models", layout, spec.name, s.seed), out.model, hash);
   }
+  if (!keep.empty()) save_model(keep, out.model, hash);
   return out;
 }
 

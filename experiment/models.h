@@ -32,6 +32,10 @@ struct TrainedMethod {
 std::string model_path(const std::string& dir, const LayoutDef& layout, const std::string& method,
                        std::uint64_t seed);
 long planned_train_steps(const Scenario& s);
+// The checks of a model file `path` to be written in `dir` (RunOptions::keep_in_models_dir),
+// as `amm run` checks its models/ folder: dir a writable folder (its stale temporary
+// files removed), path a regular file or new. Throws IoError (an input error) otherwise.
+void check_model_output(const std::string& dir, const std::string& path);
 // A finished model from options' folders (models_dir first, then out_dir/models), if one
 // matches the scenario.
 std::optional<TrainedMethod> find_model(const Scenario& s, const LayoutDef& layout, const MethodSpec& spec,
