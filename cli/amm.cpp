@@ -26,6 +26,7 @@
 #include "sweep/sweep.h"
 #include "config/limits.h"
 #include "cluster/work_split.h"
+#include "figures/episode_viewer.h"
 #include "figures/experiment_figures.h"
 #include "render/image.h"
 #include "render/video.h"
@@ -273,7 +274,7 @@ std::vector<int> parse_steps(const std::string& text) {
 }
 
 struct RenderArgs {
-  std::string episode = "test:0", method = "lmd_rrt_axis_origin", models, steps, png, video, size, trace;
+  std::string episode = "test:0", method = "lmd_rrt_axis_origin", models, steps, png, video, size, trace, html;
   bool rays = false;
 };
 
@@ -283,8 +284,8 @@ int cmd_render(const std::string& scenario, const std::string& layout, const Ren
   const EnvRef ref = parse_env_ref(a.episode, s.domain_shift, "--episode");
   if (ref.kind != EnvRef::Test) throw UsageError("--episode: expected test:K, got '" + a.episode + "'");
   if (!find_method_spec(a.method)) throw UsageError("--method: unknown method '" + a.method + "'");
-  if (a.png.empty() && a.video.empty() && a.trace.empty())
-    throw UsageError("nothing to write: give --png FILE, --video FILE and/or --trace FILE");
+  if (a.png.empty() && a.video.empty() && a.trace.empty() && a.html.empty())
+    throw UsageError("nothing to write: give --png FILE, --video FILE, --trace FILE and/or --html FILE");
   check_models_dir(a.models);
   // Outputs are checked before the episode is replayed (which may train a model).
   if (!a.png.empty()) check_output_path(a.png, true);
@@ -294,6 +295,7 @@ int cmd_render(const std::string& scenario, const std::string& layout, const Ren
     check_output_path(a.video, false);
   }
   if (!a.trace.empty()) check_output_path(a.trace, true);
+  if (!a.html.empty()) check_output_path(a.html, true);
   EpisodeFigureDef fig;
   if (!a.steps.empty()) {
     fig.steps = parse_steps(a.steps);
@@ -324,6 +326,15 @@ int cmd_render(const std::string& scenario, const std::string& layout, const Ren
   if (!a.trace.empty()) {
     write_file_atomic(a.trace, episode_trace_csv(record));
     if (!c.quiet) std::fprintf(stderr, "wrote %s\n", a.trace.c_str());
+  }
+  if (!a.html.empty()) {
+    // The browser viewer, from the very record the trace is written from.
+    EpisodeViewerDef view;
+    view.method_label = method_spec(a.method).display;
+    view.orf_range = s.robot.orf.max_range;
+    view.success_radius = s.localization.success_radius;
+    write_file_atomic(a.html, episode_viewer_html(record, view));
+    if (!c.quiet) std::fprintf(stderr, "wrote %s (open it in a browser; it loads nothing from the network)\n", a.html.c_str());
   }
   if (!a.png.empty()) {
     if (width > 0) {
@@ -426,7 +437,7 @@ int main(int argc, char** argv) {
   run->add_flag("--no-figures", no_figures, "Skip fig5.png and the episode figures and videos");
 
   RenderArgs render_args;
-  auto* render = app.add_subcommand("render", "Draw a test episode: a figure like Fig. 3 (PNG), a video (MP4) and/or a trace (CSV)");
+  auto* render = app.add_subcommand("render", "Draw a test episode: a figure like Fig. 3 (PNG), a video (MP4), a trace (CSV) and/or a browser viewer (HTML)");
   render->add_option("scenario", scenario, "Scenario file")->required();
   render->add_option("--episode", render_args.episode, "test:K")->capture_default_str();
   render->add_option("--method", render_args.method, "Method")->capture_default_str();
@@ -440,6 +451,8 @@ int main(int argc, char** argv) {
   render->add_flag("--rays", render_args.rays, "Draw the rays of each frame's step");
   render->add_option("--trace", render_args.trace,
                      "Episode trace to write (CSV per step: pose, move, new poles, detected, localized)");
+  render->add_option("--html", render_args.html,
+                     "Episode viewer to write: one self-contained HTML page that plays the episode step by step");
   add_common(render, common);
 
   std::string method, model_out;

@@ -100,7 +100,7 @@ struct Scenario {
   std::string name = "quick";
   std::uint64_t seed = 1;
   // Replicates: replicate k (0-based) runs everything with seed + k (docs/DESIGN.md,
-  // "Statistics"); curves are means over replicates with 95 % t intervals.
+  // "Statistics"); curves are means over replicates with 95 % bootstrap intervals.
   int seeds = 1;
   std::vector<LayoutDef> layouts;  // at least one; names unique
   DomainShiftDef domain_shift;

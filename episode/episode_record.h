@@ -2,9 +2,10 @@
 //
 // Promise: a record holds, for steps 0..T, the true pose, the poles hit, the ray end
 // points, the localization hypotheses on the a-priori map (as robot poses in the world
-// frame, with scores), whether the step was localized, and the episode's own step
-// records (action, reward, detections so far: what the curves count). It is the same episode
-// `amm run` tests (same streams), so a figure shows what the curves measured.
+// frame, with scores), whether the step was localized, the local map's landmarks, and
+// the episode's own step records (action, reward, detections so far: what the curves
+// count). It is the same episode `amm run` tests (same streams), so a figure shows what
+// the curves measured.
 #pragma once
 
 #include <cstdint>
@@ -26,6 +27,10 @@ struct EpisodeRecord {
   // candidate map it lies on (0: the a-priori map, k: the k-th dummy map, -1: none).
   std::vector<Pose2> estimates;
   std::vector<int> estimate_maps;
+  // Per step, the local map's landmarks after that step's scan (the robot's own map,
+  // EpisodeStep::local's frame), placed in the world by the episode's start pose as the
+  // trace's frame_x.. columns are: where the robot believes its landmarks are.
+  std::vector<std::vector<Vec2>> local_map;
 };
 
 // The record as CSV, one row per step 0..T (`amm render --trace`):

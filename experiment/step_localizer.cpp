@@ -182,6 +182,12 @@ void StepLocalizer::on_step(int, const World&, const Scan& scan, const Perceptio
     record_->localized.push_back(ok);
     record_->estimates.push_back(o.best_map >= 0 && !o.tied ? o.estimate : Pose2{});
     record_->estimate_maps.push_back(o.best_map >= 0 && !o.tied ? o.best_map : -1);
+    // The local-map frame is the odometry frame, whose origin is the start pose.
+    const Pose2& start = record_->history.poses.front();
+    std::vector<Vec2> local_world;
+    local_world.reserve(landmarks.size());
+    for (const Landmark& l : landmarks) local_world.push_back(start.apply(l.pos));
+    record_->local_map.push_back(std::move(local_world));
   }
 }
 

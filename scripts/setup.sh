@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
-# Installs the Debian packages amm needs (idempotent: installs only what is missing), then
-# the Python environment .venv/ (docs/PYTHON.md, "The interpreter"). Runs apt-get as root,
-# or through sudo otherwise. AMM_NO_VENV=1 skips the venv.
+# Installs the Debian packages amm needs (idempotent: installs only what is missing), the
+# browser test's npm package (tests/browser/), then the Python environment .venv/
+# (docs/PYTHON.md, "The interpreter"). Runs apt-get as root, or through sudo otherwise.
+# AMM_NO_VENV=1 skips the venv.
 set -euo pipefail
 
 PACKAGES=(
@@ -13,7 +14,13 @@ PACKAGES=(
   clang libclang-rt-14-dev libomp-dev
   pybind11-dev python3-dev python3-numpy python3-pytest python3-venv python3-torch
   libopenmpi-dev openmpi-bin
+  chromium
 )
+# node and npm (the browser test, tests/browser/): Debian's, unless a node is installed
+# already (a NodeSource nodejs carries its own npm and conflicts with Debian's npm).
+if ! command -v node >/dev/null 2>&1 || ! command -v npm >/dev/null 2>&1; then
+  PACKAGES+=(nodejs npm)
+fi
 
 missing=()
 for p in "${PACKAGES[@]}"; do
@@ -32,6 +39,17 @@ else
   DEBIAN_FRONTEND=noninteractive $SUDO apt-get install -y -q --no-install-recommends "${missing[@]}"
 fi
 
-if [ "${AMM_NO_VENV:-0}" = 1 ]; then exit 0; fi
 cd "$(dirname "$0")/.."
+# Playwright for the browser test, pinned by tests/browser/package-lock.json; it drives
+# Debian's chromium, so no browser is downloaded. Without the npm registry this fails
+# loudly here, and the ctest browser.viewer fails saying what is missing.
+want="$(node -p "require('./tests/browser/package.json').devDependencies.playwright")"
+have="$(node -p "try { require('./tests/browser/node_modules/playwright/package.json').version } catch (e) { '' }")"
+if [ "$have" = "$want" ]; then
+  echo "setup: Playwright $want present (tests/browser/node_modules)"
+elif ! (cd tests/browser && PLAYWRIGHT_SKIP_BROWSER_DOWNLOAD=1 npm ci --no-audit --no-fund); then
+  echo "setup: ERROR: npm ci in tests/browser failed (is the npm registry reachable?): the browser test will fail" >&2
+fi
+
+if [ "${AMM_NO_VENV:-0}" = 1 ]; then exit 0; fi
 scripts/setup_venv.sh

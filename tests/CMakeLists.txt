@@ -23,12 +23,19 @@ endfunction()
 
 # tests/<module>/ mirrors the sources: one test program per module, one file per concept.
 foreach(module IN ITEMS core sim vpr perception episode learning matching config experiment
-                        sweep render app cli)
+                        sweep render figures app cli)
   add_subdirectory(${module})
 endforeach()
 
 # Not a module: the docs (README.md, docs/*.md) held against the code.
 add_subdirectory(docs)
+
+# The browser episode viewer (`amm render --html`) in headless Chromium through Playwright
+# (tests/browser/; scripts/setup.sh installs node, Debian's chromium and the pinned npm
+# package). Registered whatever is installed: a missing piece fails it with what to do.
+add_test(NAME browser.viewer
+         COMMAND ${PROJECT_SOURCE_DIR}/tests/browser/run.sh $<TARGET_FILE:amm> ${CMAKE_CURRENT_BINARY_DIR}/browser)
+set_tests_properties(browser.viewer PROPERTIES TIMEOUT 600 LABELS browser)
 
 # MPI: `mpirun -n N amm run` and `amm sweep` against one process, byte for byte, and a
 # failing rank (docs/SCALING.md). Not under the sanitizers: Open MPI is not built with

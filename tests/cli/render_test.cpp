@@ -57,3 +57,31 @@ TEST_F(Cli, RenderRefusesAModelPathItCannotWrite) {
 }
 
 }  // namespace amm_cli_test
+
+namespace amm_cli_test {
+
+// --html writes one page from the same replay as --trace: its data hold the trace's rows.
+TEST_F(Cli, RenderWritesABrowserViewer) {
+  const std::string html = (dir_ / "ep.html").string(), trace = (dir_ / "ep.csv").string();
+  ASSERT_EQ(run("render " + scenario_ + " --episode test:2 --method forward -q --html " + html + " --trace " + trace).code, 0)
+      << last_stderr();
+  const std::string page = amm::read_file(html);
+  EXPECT_EQ(page.rfind("<!DOCTYPE html>", 0), 0u);
+  EXPECT_NE(page.find("\"method\":\"forward\""), std::string::npos);
+  EXPECT_NE(page.find("\"method_label\":\"FORWARD (reference)\""), std::string::npos);
+  // The last row's detected count is the last step's in the page.
+  const std::vector<std::string> rows = lines(amm::read_file(trace));
+  ASSERT_EQ(rows.size(), 22u);  // header and steps 0..20
+  const std::vector<std::string_view> last = amm::split(rows.back(), ',');
+  const std::size_t at = page.rfind("\"detected\":");
+  ASSERT_NE(at, std::string::npos);
+  EXPECT_EQ(page.substr(at + 11, last[7].size() + 1), std::string(last[7]) + ",");
+  // Bad outputs are refused before the replay; --html alone is something to write.
+  EXPECT_EQ(run("render " + scenario_ + " --method forward --html " + (dir_ / "no/x.html").string()).code, 2);
+  EXPECT_EQ(run("render " + scenario_ + " --method forward --html " + dir_.string()).code, 2);
+  const Result none = run("render " + scenario_ + " --method forward");
+  EXPECT_EQ(none.code, 2);
+  EXPECT_NE(last_stderr().find("--html FILE"), std::string::npos) << last_stderr();
+}
+
+}  // namespace amm_cli_test

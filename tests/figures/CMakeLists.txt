@@ -1,0 +1,2 @@
+amm_test(figures_test SOURCES episode_viewer_test.cpp
+  LIBS amm::figures)
