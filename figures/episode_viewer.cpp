@@ -25,6 +25,15 @@ void put_points(std::string& out, const std::vector<Vec2>& points, int decimals)
   out += ']';
 }
 
+// A pose as three array elements: x, y (mm) and heading (rad, wrapped).
+void put_pose(std::string& out, const Pose2& p) {
+  put(out, p.p.x, 3);
+  out += ',';
+  put(out, p.p.y, 3);
+  out += ',';
+  put(out, wrap_angle(p.theta), 5);
+}
+
 void put_string(std::string& out, std::string_view key, std::string_view value) {
   out += '"';
   out += key;
@@ -360,11 +369,7 @@ std::string episode_viewer_json(const EpisodeRecord& r, const EpisodeViewerDef& 
       for (std::size_t i = 0; i < h.hypotheses[t].size(); ++i) {
         const ScoredPose& q = h.hypotheses[t][i];
         if (i) out += ',';
-        put(out, q.pose.p.x, 3);
-        out += ',';
-        put(out, q.pose.p.y, 3);
-        out += ',';
-        put(out, wrap_angle(q.pose.theta), 5);
+        put_pose(out, q.pose);
         out += ',';
         put(out, q.score, 5);
       }
@@ -373,13 +378,8 @@ std::string episode_viewer_json(const EpisodeRecord& r, const EpisodeViewerDef& 
     const int map = t < r.estimate_maps.size() ? r.estimate_maps[t] : -1;
     out += ",\"map\":" + std::to_string(map) + ",\"est\":";
     if (map >= 0 && t < r.estimates.size()) {
-      const Pose2& e = r.estimates[t];
       out += '[';
-      put(out, e.p.x, 3);
-      out += ',';
-      put(out, e.p.y, 3);
-      out += ',';
-      put(out, wrap_angle(e.theta), 5);
+      put_pose(out, r.estimates[t]);
       out += ']';
     } else {
       out += "null";

@@ -27,12 +27,18 @@ std::string interval_caption(const ExperimentResult& result) {
   return "mean of " + std::to_string(result.seeds.size()) + " seeds, 95 % bootstrap interval";
 }
 
+ResultFigureDef result_figure_def(const ExperimentResult& result) {
+  ResultFigureDef def;
+  if (result.seeds.size() < 2) def.x_label += " (" + interval_caption(result) + ")";
+  return def;
+}
+
 ResultFigureInput result_figure_input(const Scenario& s, const ExperimentResult& result) {
   ResultFigureInput in;
   const bool one = result.seeds.size() < 2;
   for (const LayoutDef& layout : s.layouts) {
     ResultColumn col;
-    col.title = upper(layout.name) + (one ? " (" + interval_caption(result) + ")" : "");
+    col.title = upper(layout.name);
     const EnvironmentSet envs = make_environment_set(s, layout);
     const Box b = envs.prototype().bounds();
     const Vec2 c{(b.lo.x + b.hi.x) / 2, (b.lo.y + b.hi.y) / 2};
@@ -62,7 +68,8 @@ RunFigures write_run_figures(const std::string& dir, const Scenario& s, const Ex
                              const RunOptions& options) {
   RunFigures out;
   auto canvas = make_canvas();
-  write_png(render_result_figure(result_figure_input(s, result), ResultFigureDef{}, canvas.get()), dir + "/fig5.png");
+  write_png(render_result_figure(result_figure_input(s, result), result_figure_def(result), canvas.get()),
+            dir + "/fig5.png");
   out.files.push_back(dir + "/fig5.png");
   const int episodes = std::min(s.output.episodes, s.domain_shift.test_environments);
   if (episodes <= 0) return out;

@@ -23,8 +23,11 @@ namespace amm {
 // interval" (docs/DESIGN.md, "Statistics").
 std::string interval_caption(const ExperimentResult& result);
 
-// With one replicate each column's title carries interval_caption() and no band is drawn.
+// With one replicate no band is drawn (lo = hi = mean says nothing).
 ResultFigureInput result_figure_input(const Scenario& s, const ExperimentResult& result);
+// The result figure's settings for `result`: with one replicate the curve panels' x label
+// says "n = 1, no interval".
+ResultFigureDef result_figure_def(const ExperimentResult& result);
 
 // What write_run_figures() wrote.
 struct RunFigures {
