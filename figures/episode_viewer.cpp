@@ -358,7 +358,10 @@ std::string episode_viewer_json(const EpisodeRecord& r, const EpisodeViewerDef& 
     out += ",\"localized\":" + (t < r.localized.size() ? std::to_string(r.localized[t]) : std::string("null"));
     out += ",\"hit\":[";
     if (t < h.detected.size()) {
-      for (std::size_t i = 0; i < h.detected[t].size(); ++i) out += (i ? "," : "") + std::to_string(h.detected[t][i]);
+      for (std::size_t i = 0; i < h.detected[t].size(); ++i) {
+        if (i) out += ',';
+        out += std::to_string(h.detected[t][i]);
+      }
     }
     out += "],\"rays\":";
     put_points(out, t < h.rays.size() ? h.rays[t] : std::vector<Vec2>{}, 2);
