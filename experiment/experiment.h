@@ -23,6 +23,7 @@
 #include "episode/planner.h"
 #include "episode/episode_record.h"
 #include "config/scenario.h"
+#include "core/statistics.h"
 #include "sim/environment.h"
 
 namespace amm {
@@ -38,6 +39,10 @@ struct RunOptions {
   // files and returns the whole result (the others: the seeds only). Same bytes for
   // any rank count (docs/SCALING.md).
   Cluster* cluster = nullptr;
+  // A model trained because none was found is also kept in models_dir, as
+  // <layout>__<method>__seed<S>.ammmodel (`amm render --models DIR`): that path must be a
+  // regular file or new and the folder writable, checked before training (IoError).
+  bool keep_in_models_dir = false;
 };
 
 struct StageSeconds {
@@ -78,13 +83,18 @@ struct MethodRun {
 };
 
 // A method's curves over the replicates: the mean of the per-replicate means and its
-// 95 % Student t interval (n - 1 degrees of freedom; lo = hi = mean for one replicate).
+// 95 % percentile bootstrap interval over replicates (core/statistics.h,
+// replicate_bootstrap: within [0, 100]; lo = hi = mean for one replicate, "no interval").
 struct MethodCurve {
   std::string layout;
   std::string method;
+  std::size_t replicates = 0;  // n, the replicates behind each mean
   std::vector<double> detected_pct, detected_lo, detected_hi;              // per step 0..T
   std::vector<double> localization_pct, localization_lo, localization_hi;  // per step 0..T
   std::vector<double> localized_ever_pct, localized_ever_lo, localized_ever_hi;
+  // The mean over steps 0..T of each replicate's curve, as an interval over replicates
+  // (the same resamples as the curves).
+  Interval detected_mean, localization_mean;
   StageSeconds seconds;           // summed over replicates; reused only if every one was
   std::size_t model_items = 0;    // replicate 0's model
   std::size_t model_bytes = 0;

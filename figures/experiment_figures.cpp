@@ -22,8 +22,20 @@ std::string upper(std::string s) {
 }
 }  // namespace
 
+std::string interval_caption(const ExperimentResult& result) {
+  if (result.seeds.size() < 2) return "n = 1, no interval";
+  return "mean of " + std::to_string(result.seeds.size()) + " seeds, 95 % bootstrap interval";
+}
+
+ResultFigureDef result_figure_def(const ExperimentResult& result) {
+  ResultFigureDef def;
+  if (result.seeds.size() < 2) def.x_label += " (" + interval_caption(result) + ")";
+  return def;
+}
+
 ResultFigureInput result_figure_input(const Scenario& s, const ExperimentResult& result) {
   ResultFigureInput in;
+  const bool one = result.seeds.size() < 2;
   for (const LayoutDef& layout : s.layouts) {
     ResultColumn col;
     col.title = upper(layout.name);
@@ -40,10 +52,12 @@ ResultFigureInput result_figure_input(const Scenario& s, const ExperimentResult&
     for (const MethodCurve& curve : result.curves) {
       if (curve.layout != layout.name) continue;
       const MethodSpec& spec = method_spec(curve.method);
-      col.detected.push_back({spec.display, curve.detected_pct, std::nullopt, curve.detected_lo, curve.detected_hi,
-                              spec.reference});
-      col.localized.push_back({spec.display, curve.localization_pct, std::nullopt, curve.localization_lo,
-                               curve.localization_hi, spec.reference});
+      // One replicate: no band (lo = hi = mean says nothing), and the title says why.
+      const auto band = [one](const std::vector<double>& v) { return one ? std::vector<double>{} : v; };
+      col.detected.push_back({spec.display, curve.detected_pct, std::nullopt, band(curve.detected_lo),
+                              band(curve.detected_hi), spec.reference});
+      col.localized.push_back({spec.display, curve.localization_pct, std::nullopt, band(curve.localization_lo),
+                               band(curve.localization_hi), spec.reference});
     }
     in.columns.push_back(std::move(col));
   }
@@ -54,7 +68,8 @@ RunFigures write_run_figures(const std::string& dir, const Scenario& s, const Ex
                              const RunOptions& options) {
   RunFigures out;
   auto canvas = make_canvas();
-  write_png(render_result_figure(result_figure_input(s, result), ResultFigureDef{}, canvas.get()), dir + "/fig5.png");
+  write_png(render_result_figure(result_figure_input(s, result), result_figure_def(result), canvas.get()),
+            dir + "/fig5.png");
   out.files.push_back(dir + "/fig5.png");
   const int episodes = std::min(s.output.episodes, s.domain_shift.test_environments);
   if (episodes <= 0) return out;

@@ -18,7 +18,16 @@
 
 namespace amm {
 
+// What the result figure's bands are, for its title or caption: "n = 1, no interval"
+// for one replicate (no band is drawn), otherwise "mean of N seeds, 95 % bootstrap
+// interval" (docs/DESIGN.md, "Statistics").
+std::string interval_caption(const ExperimentResult& result);
+
+// With one replicate no band is drawn (lo = hi = mean says nothing).
 ResultFigureInput result_figure_input(const Scenario& s, const ExperimentResult& result);
+// The result figure's settings for `result`: with one replicate the curve panels' x label
+// says "n = 1, no interval".
+ResultFigureDef result_figure_def(const ExperimentResult& result);
 
 // What write_run_figures() wrote.
 struct RunFigures {
