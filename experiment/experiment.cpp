@@ -392,12 +392,12 @@ ExperimentResult run_experiment(const Scenario& s, const RunOptions& options) {
   t0 = std::chrono::steady_clock::now();
   const bool keep = !options.out_dir.empty();
   const std::size_t methods = s.methods.size();
-  std::vector<std::vector<std::optional<MethodRun>>> finished(units.size());
+  // Every rank keeps the runs it tested (only rank 0's are all of them).
+  std::vector<std::vector<std::optional<MethodRun>>> finished(units.size(), std::vector<std::optional<MethodRun>>(methods));
   const std::string pending_bytes = checked_broadcast(cluster, [&] {
     ByteWriter w;
     for (std::size_t i = 0; i < units.size(); ++i) {
       const LayoutUnit& u = units[i];
-      finished[i].resize(methods);
       std::optional<StageExpectation> expect;
       const auto expectation = [&]() -> const StageExpectation& {
         if (!expect) expect = stage_expectation(u.scenario, &*u.envs);
