@@ -5,6 +5,8 @@
 #include <opencv2/core.hpp>
 #include <opencv2/imgproc.hpp>
 
+#include "render/image.h"
+
 namespace amm {
 
 namespace {
@@ -112,45 +114,6 @@ void Canvas::add_polyline(std::vector<Vertex>& out, std::span<const PixelPoint> 
   }
 }
 
-void Canvas::add_marker(std::vector<Vertex>& out, PixelPoint c, Marker m, double size, double width,
-                        Color color) const {
-  const double h = size / 2;
-  switch (m) {
-    case Marker::dot:
-      add_disc(out, c, h, color);
-      break;
-    case Marker::circle:
-      add_ring(out, c, std::max(h - width / 2, width / 2), width, color);
-      break;
-    case Marker::square: {
-      const double s = h * 0.85;
-      const PixelPoint p[] = {pp(c.x - s, c.y - s), pp(c.x + s, c.y - s), pp(c.x + s, c.y + s), pp(c.x - s, c.y + s)};
-      add_polyline(out, p, width, color, true);
-      break;
-    }
-    case Marker::diamond: {
-      const PixelPoint p[] = {pp(c.x, c.y - h), pp(c.x + h, c.y), pp(c.x, c.y + h), pp(c.x - h, c.y)};
-      add_polyline(out, p, width, color, true);
-      break;
-    }
-    case Marker::triangle: {
-      const PixelPoint p[] = {pp(c.x, c.y - h), pp(c.x + h * 0.866, c.y + h * 0.5), pp(c.x - h * 0.866, c.y + h * 0.5)};
-      add_polyline(out, p, width, color, true);
-      break;
-    }
-    case Marker::plus:
-      add_segment(out, pp(c.x - h, c.y), pp(c.x + h, c.y), width, color);
-      add_segment(out, pp(c.x, c.y - h), pp(c.x, c.y + h), width, color);
-      break;
-    case Marker::cross: {
-      const double d = h * 0.8;
-      add_segment(out, pp(c.x - d, c.y - d), pp(c.x + d, c.y + d), width, color);
-      add_segment(out, pp(c.x - d, c.y + d), pp(c.x + d, c.y - d), width, color);
-      break;
-    }
-  }
-}
-
 void Canvas::flush(std::vector<Vertex>& v) {
   if (!v.empty()) draw_triangles(v);
   v.clear();
@@ -167,13 +130,31 @@ void Canvas::begin(Color background) {
 }
 
 Image Canvas::render() {
+  Image img = compose(texts_);
+  texts_.clear();
+  return img;
+}
+
+std::string Canvas::encode(FigureFormat format) {
+  if (!writes(format))
+    throw RenderError("the " + backend_name() + " canvas does not write " +
+                      (format == FigureFormat::svg ? "SVG" : format == FigureFormat::pdf ? "PDF" : "PNG") +
+                      " (a vector format needs the cairo back-end)");
+  std::string bytes = encode_picture(format, texts_);
+  texts_.clear();
+  return bytes;
+}
+
+std::string Canvas::encode_picture(FigureFormat format, std::span<const QueuedText> texts) {
+  if (format != FigureFormat::png) throw RenderError("the " + backend_name() + " canvas writes PNG only");
+  return encode_png(compose(texts));
+}
+
+Image Canvas::compose(std::span<const QueuedText> texts) {
   Image img = read_pixels();
-  if (img.empty() || texts_.empty()) {
-    texts_.clear();
-    return img;
-  }
+  if (img.empty() || texts.empty()) return img;
   cv::Mat dst(img.height, img.width, CV_8UC3, img.bgr.data());
-  for (const QueuedText& t : texts_) {
+  for (const QueuedText& t : texts) {
     if (t.s.empty()) continue;
     const TextStyle& st = t.style;
     const int thick = std::max(st.thickness, 1);
@@ -220,7 +201,6 @@ Image Canvas::render() {
       }
     }
   }
-  texts_.clear();
   return img;
 }
 
@@ -241,18 +221,18 @@ void Canvas::circle_px(Vec2 c, double radius_px, Color color, double width_px) {
 }
 
 void Canvas::fill_circles_px(std::span<const Vec2> centres, double radius_px, Color color) {
-  for (const Vec2& c : centres) add_disc(scratch_, view_.to_px(c), radius_px, color);
-  flush(scratch_);
+  to_px_scratch(centres);
+  draw_discs(scratch_px_, radius_px, color);
 }
 
 void Canvas::circles_px(std::span<const Vec2> centres, double radius_px, Color color, double width_px) {
-  for (const Vec2& c : centres) add_ring(scratch_, view_.to_px(c), radius_px, width_px, color);
-  flush(scratch_);
+  to_px_scratch(centres);
+  draw_rings(scratch_px_, radius_px, width_px, color);
 }
 
 void Canvas::markers(std::span<const Vec2> at, Marker marker, double size_px, Color color, double width_px) {
-  for (const Vec2& c : at) add_marker(scratch_, view_.to_px(c), marker, size_px, width_px, color);
-  flush(scratch_);
+  to_px_scratch(at);
+  draw_markers(scratch_px_, marker, size_px, color, width_px);
 }
 
 void Canvas::line(Vec2 a, Vec2 b, Color color, double width_px) {
@@ -260,16 +240,15 @@ void Canvas::line(Vec2 a, Vec2 b, Color color, double width_px) {
 }
 
 void Canvas::segments(std::span<const Vec2> pairs, Color color, double width_px) {
-  for (std::size_t i = 0; i + 1 < pairs.size(); i += 2)
-    add_segment(scratch_, view_.to_px(pairs[i]), view_.to_px(pairs[i + 1]), width_px, color);
-  flush(scratch_);
+  to_px_scratch(pairs.first(pairs.size() - pairs.size() % 2));
+  std::vector<std::size_t> starts;
+  for (std::size_t i = 0; i < scratch_px_.size(); i += 2) starts.push_back(i);
+  if (!starts.empty()) draw_strokes(scratch_px_, starts, false, width_px, color);
 }
 
 void Canvas::polyline(std::span<const Vec2> points, Color color, double width_px, bool closed) {
-  scratch_px_.clear();
-  for (const Vec2& p : points) scratch_px_.push_back(view_.to_px(p));
-  add_polyline(scratch_, scratch_px_, width_px, color, closed);
-  flush(scratch_);
+  to_px_scratch(points);
+  polyline_px(scratch_px_, color, width_px, closed);
 }
 
 void Canvas::fill_polygon(std::span<const Vec2> points, Color color) {
@@ -283,6 +262,12 @@ void Canvas::fill_triangles(std::span<const Vec2> points, Color color) {
   for (std::size_t i = 0; i + 2 < points.size(); i += 3)
     for (std::size_t k = 0; k < 3; ++k) scratch_.push_back({view_.to_px(points[i + k]), color});
   flush(scratch_);
+}
+
+void Canvas::to_px_scratch(std::span<const Vec2> points) {
+  scratch_px_.clear();
+  scratch_px_.reserve(points.size());
+  for (const Vec2& p : points) scratch_px_.push_back(view_.to_px(p));
 }
 
 // ---- pixel-space shapes ------------------------------------------------------------------
@@ -304,21 +289,106 @@ void Canvas::rect_px(const PixelRect& r, Color color, double width_px) {
 }
 
 void Canvas::line_px(PixelPoint a, PixelPoint b, Color color, double width_px) {
-  add_segment(scratch_, a, b, width_px, color);
-  flush(scratch_);
+  const PixelPoint p[] = {a, b};
+  const std::size_t start[] = {0};
+  draw_strokes(p, start, false, width_px, color);
 }
 
 void Canvas::polyline_px(std::span<const PixelPoint> points, Color color, double width_px, bool closed) {
-  add_polyline(scratch_, points, width_px, color, closed);
-  flush(scratch_);
+  if (points.size() < 2) return;
+  const std::size_t start[] = {0};
+  draw_strokes(points, start, closed && points.size() > 2, width_px, color);
 }
 
 void Canvas::fill_polygon_px(std::span<const PixelPoint> points, Color color) {
-  // Ear clipping: O(n^2) per ear, fine for the small polygons of figures.
   std::vector<PixelPoint> p;
   for (const PixelPoint& q : points)
     if (finite(q) && (p.empty() || q.x != p.back().x || q.y != p.back().y)) p.push_back(q);
   if (p.size() > 1 && p.front().x == p.back().x && p.front().y == p.back().y) p.pop_back();
+  if (p.size() < 3) return;
+  draw_polygon(p, color);
+}
+
+void Canvas::fill_circle_px(PixelPoint c, double radius_px, Color color) {
+  const PixelPoint one[] = {c};
+  draw_discs(one, radius_px, color);
+}
+
+void Canvas::circle_px(PixelPoint c, double radius_px, Color color, double width_px) {
+  const PixelPoint one[] = {c};
+  draw_rings(one, radius_px, width_px, color);
+}
+
+void Canvas::marker_px(PixelPoint c, Marker marker, double size_px, Color color, double width_px) {
+  const PixelPoint one[] = {c};
+  draw_markers(one, marker, size_px, color, width_px);
+}
+
+void Canvas::draw_markers(std::span<const PixelPoint> centres, Marker m, double size, Color color, double width) {
+  const double h = size / 2;
+  if (m == Marker::dot) return draw_discs(centres, h, color);
+  if (m == Marker::circle) return draw_rings(centres, std::max(h - width / 2, width / 2), width, color);
+  std::vector<PixelPoint> pts;
+  std::vector<std::size_t> starts;
+  for (const PixelPoint& c : centres) {
+    if (!finite(c)) continue;
+    starts.push_back(pts.size());
+    switch (m) {
+      case Marker::square: {
+        const double s = h * 0.85;
+        pts.insert(pts.end(), {pp(c.x - s, c.y - s), pp(c.x + s, c.y - s), pp(c.x + s, c.y + s), pp(c.x - s, c.y + s)});
+        break;
+      }
+      case Marker::diamond:
+        pts.insert(pts.end(), {pp(c.x, c.y - h), pp(c.x + h, c.y), pp(c.x, c.y + h), pp(c.x - h, c.y)});
+        break;
+      case Marker::triangle:
+        pts.insert(pts.end(), {pp(c.x, c.y - h), pp(c.x + h * 0.866, c.y + h * 0.5), pp(c.x - h * 0.866, c.y + h * 0.5)});
+        break;
+      case Marker::plus:
+        pts.insert(pts.end(), {pp(c.x - h, c.y), pp(c.x + h, c.y)});
+        starts.push_back(pts.size());
+        pts.insert(pts.end(), {pp(c.x, c.y - h), pp(c.x, c.y + h)});
+        break;
+      case Marker::cross:
+      default: {
+        const double d = h * 0.8;
+        pts.insert(pts.end(), {pp(c.x - d, c.y - d), pp(c.x + d, c.y + d)});
+        starts.push_back(pts.size());
+        pts.insert(pts.end(), {pp(c.x - d, c.y + d), pp(c.x + d, c.y - d)});
+        break;
+      }
+    }
+  }
+  if (starts.empty()) return;
+  const bool closed = m == Marker::square || m == Marker::diamond || m == Marker::triangle;
+  draw_strokes(pts, starts, closed, width, color);
+}
+
+// ---- default shape hooks: triangles ------------------------------------------------------
+
+void Canvas::draw_discs(std::span<const PixelPoint> centres, double radius, Color color) {
+  for (const PixelPoint& c : centres) add_disc(scratch_, c, radius, color);
+  flush(scratch_);
+}
+
+void Canvas::draw_rings(std::span<const PixelPoint> centres, double radius, double width, Color color) {
+  for (const PixelPoint& c : centres) add_ring(scratch_, c, radius, width, color);
+  flush(scratch_);
+}
+
+void Canvas::draw_strokes(std::span<const PixelPoint> points, std::span<const std::size_t> starts, bool closed,
+                          double width, Color color) {
+  for (std::size_t i = 0; i < starts.size(); ++i) {
+    const std::size_t b = starts[i], e = i + 1 < starts.size() ? starts[i + 1] : points.size();
+    if (b < e && e <= points.size()) add_polyline(scratch_, points.subspan(b, e - b), width, color, closed);
+  }
+  flush(scratch_);
+}
+
+void Canvas::draw_polygon(std::span<const PixelPoint> points, Color color) {
+  // Ear clipping: O(n^2) per ear, fine for the small polygons of figures.
+  std::vector<PixelPoint> p(points.begin(), points.end());
   if (p.size() < 3) return;
   double area = 0;
   for (std::size_t i = 0; i < p.size(); ++i) area += cross({0, 0}, p[i], p[(i + 1) % p.size()]);
@@ -352,20 +422,6 @@ void Canvas::fill_polygon_px(std::span<const PixelPoint> points, Color color) {
   flush(scratch_);
 }
 
-void Canvas::fill_circle_px(PixelPoint c, double radius_px, Color color) {
-  add_disc(scratch_, c, radius_px, color);
-  flush(scratch_);
-}
-
-void Canvas::circle_px(PixelPoint c, double radius_px, Color color, double width_px) {
-  add_ring(scratch_, c, radius_px, width_px, color);
-  flush(scratch_);
-}
-
-void Canvas::marker_px(PixelPoint c, Marker marker, double size_px, Color color, double width_px) {
-  add_marker(scratch_, c, marker, size_px, width_px, color);
-  flush(scratch_);
-}
 
 // ---- text ---------------------------------------------------------------------------------
 
@@ -375,6 +431,10 @@ void Canvas::text(PixelPoint anchor, std::string s, const TextStyle& style) {
 
 PixelPoint Canvas::text_size(const std::string& s, const TextStyle& style) const {
   if (s.empty()) return {0, 0};
+  return measure_text(s, style);
+}
+
+PixelPoint Canvas::measure_text(const std::string& s, const TextStyle& style) const {
   const int thick = std::max(style.thickness, 1);
   int base = 0;
   const cv::Size sz = cv::getTextSize(s, kFont, font_scale(style.height_px, thick), thick, &base);

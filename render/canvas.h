@@ -1,15 +1,18 @@
 // An off-screen 2D drawing surface: world-space shapes through a small back-end
-// interface, text on top, read back as an Image.
+// interface, text on top, read back as an Image or written as a PNG, SVG or PDF file.
 //
 // Promise: pixel coordinates have their origin at the top-left corner of the image, x
 // right, y down; pixel (i, j) covers [i, i+1) x [j, j+1). World coordinates (metres, or
 // any data units) are mapped through the current ViewTransform, y up. Shapes are
 // alpha-blended ("source over") in the order they are drawn and clipped to the clip
-// rectangle; text is queued and drawn by OpenCV over the finished pixels when render()
-// is called, so text is always on top. A back-end implements only the pure virtual
-// functions below (clear, clip, triangles, read-back); everything else (circles, markers,
-// thick lines, polygons, text) is built on them here, so a new back-end (for example EGL
-// surfaceless, the successor of OSMesa) is a few dozen lines.
+// rectangle; text is queued and drawn over the finished shapes when render() or encode()
+// is called, so text is always on top. A back-end implements the pure virtual functions
+// below (clear, clip, triangles, read-back); everything else (circles, markers, thick
+// lines, polygons, text) is built on them here, so a new raster back-end (for example EGL
+// surfaceless, the successor of OSMesa) is a few dozen lines. A vector back-end (cairo:
+// SVG and PDF) also overrides the protected shape hooks (discs, rings, strokes, polygons)
+// and the text hooks, so that circles stay circles and lines stay strokes in the file;
+// the figures call the same drawing functions whatever the back-end.
 //
 // Thread safety: a Canvas is used by one thread at a time. Different canvases may be used
 // from different threads at once (each back-end context is current per thread), and
@@ -106,8 +109,13 @@ struct CanvasDef {
   // Samples per pixel. Supersampling: rounded down to a square, k x k (4 = 2x2, 9 = 3x3);
   // multisampling: reduced to what the driver supports (llvmpipe: 4). 1 or less = none.
   int samples = 4;
-  std::string backend = "osmesa";  // the only one so far (see make_canvas)
+  // "osmesa" (raster: PNG) or "cairo" (vector: SVG and PDF, and PNG); see make_canvas.
+  std::string backend = "osmesa";
 };
+
+// The file formats of a picture: PNG from every back-end, SVG and PDF from a vector one.
+enum class FigureFormat { png, svg, pdf };
+
 
 class Canvas {
  public:
@@ -132,11 +140,17 @@ class Canvas {
   // The shapes drawn so far (no text), top row first.
   virtual Image read_pixels() = 0;
 
+  // Whether encode() can write `format` (PNG: always).
+  virtual bool writes(FigureFormat format) const { return format == FigureFormat::png; }
+
   // ---- Picture ------------------------------------------------------------------------
   // Starts a picture: clears to `background`, drops queued text, resets clip and view.
   void begin(Color background = colors::white);
   // read_pixels() with the queued text drawn on top; the queue is emptied.
   Image render();
+  // The picture (shapes and queued text) as the bytes of a `format` file; the queue is
+  // emptied. RenderError when the back-end does not write that format (see writes()).
+  std::string encode(FigureFormat format);
 
   // ---- View ---------------------------------------------------------------------------
   void set_view(const ViewTransform& view) { view_ = view; }
@@ -176,26 +190,50 @@ class Canvas {
   void circle_px(PixelPoint c, double radius_px, Color color, double width_px = 1);
   void marker_px(PixelPoint c, Marker marker, double size_px, Color color, double width_px = 1.5);
 
-  // ---- Text (OpenCV Hershey simplex font, anti-aliased) ---------------------------------
+  // ---- Text (raster: OpenCV's Hershey simplex font; cairo: DejaVu Sans) ----------------
   void text(PixelPoint anchor, std::string s, const TextStyle& style = {});
-  // Width and height (cap height + descent) of the text's box, as drawn.
+  // Width and height (cap height + descent) of the text's box, as drawn by this back-end.
   PixelPoint text_size(const std::string& s, const TextStyle& style = {}) const;
 
  protected:
   Canvas() = default;
 
- private:
   struct QueuedText {
     PixelPoint anchor;
     std::string s;
     TextStyle style;
   };
+
+  // ---- Optional back-end hooks ---------------------------------------------------------
+  // Pixel coordinates. The defaults tessellate into triangles for draw_triangles() (the
+  // raster path); a vector back-end draws the same shapes natively.
+  // Filled discs of one radius.
+  virtual void draw_discs(std::span<const PixelPoint> centres, double radius, Color color);
+  // Rings: circles of `radius` stroked `width` wide (a ring whose inner radius would be
+  // <= 0 is a disc of radius + width / 2).
+  virtual void draw_rings(std::span<const PixelPoint> centres, double radius, double width, Color color);
+  // Stroked paths of `width` px, butt ends, round joins: subpath i is points[starts[i]]
+  // up to (not including) points[starts[i + 1]], the last one to the end; `closed` joins
+  // each subpath's last point to its first.
+  virtual void draw_strokes(std::span<const PixelPoint> points, std::span<const std::size_t> starts, bool closed,
+                            double width, Color color);
+  // A filled simple polygon (finite points, no repeated neighbours, at least 3).
+  virtual void draw_polygon(std::span<const PixelPoint> points, Color color);
+  // The box of a text as this back-end draws it (see text_size()).
+  virtual PixelPoint measure_text(const std::string& s, const TextStyle& style) const;
+  // read_pixels() with `texts` drawn on top.
+  virtual Image compose(std::span<const QueuedText> texts);
+  // The picture with `texts` on top as a file's bytes (the default: PNG of compose()).
+  virtual std::string encode_picture(FigureFormat format, std::span<const QueuedText> texts);
+
+ private:
   void add_disc(std::vector<Vertex>& out, PixelPoint c, double r, Color color) const;
   void add_ring(std::vector<Vertex>& out, PixelPoint c, double r, double width, Color color) const;
   void add_segment(std::vector<Vertex>& out, PixelPoint a, PixelPoint b, double width, Color color) const;
   void add_polyline(std::vector<Vertex>& out, std::span<const PixelPoint> pts, double width, Color color,
                     bool closed) const;
-  void add_marker(std::vector<Vertex>& out, PixelPoint c, Marker m, double size, double width, Color color) const;
+  void draw_markers(std::span<const PixelPoint> centres, Marker m, double size, Color color, double width);
+  void to_px_scratch(std::span<const Vec2> points);
   void flush(std::vector<Vertex>& v);
 
   ViewTransform view_;
@@ -204,9 +242,13 @@ class Canvas {
   std::vector<PixelPoint> scratch_px_;
 };
 
-// A canvas of the back-end named in def.backend ("osmesa"); RenderError for an unknown
-// name or when the back-end cannot create a context. Needs no display (no DISPLAY
-// variable, no GPU).
+// A canvas of the back-end named in def.backend ("osmesa", "cairo"); RenderError for an
+// unknown name or when the back-end cannot create a context. Needs no display (no
+// DISPLAY variable, no GPU).
 std::unique_ptr<Canvas> make_canvas(const CanvasDef& def = {});
+
+// The back-end that draws `format`: "osmesa" (the raster path) for PNG, "cairo" for SVG
+// and PDF.
+std::string canvas_backend_for(FigureFormat format);
 
 }  // namespace amm
