@@ -8,7 +8,9 @@
 #include "core/cancel.h"
 #include "core/progress.h"
 #include "config/method.h"
+#include "core/text.h"
 #include "render/canvas.h"
+#include "render/figure_file.h"
 #include "render/image.h"
 #include "render/video.h"
 
@@ -20,7 +22,44 @@ std::string upper(std::string s) {
   for (char& c : s) c = static_cast<char>(std::toupper(static_cast<unsigned char>(c)));
   return s;
 }
+
+// The layout's line, for the road and the rectangle (their poles stand 0..spacing m
+// apart along it, too close to draw one by one in a 200 m window).
+void set_geometry(ResultColumn& col, const LayoutDef& layout) {
+  const std::string apart = "poles 0-" + format_fixed(layout.spacing, layout.spacing < 1 ? 2 : 0) + " m apart";
+  if (layout.type == LayoutType::Road) {
+    col.geometry = {layout.road_start, {layout.road_end_x, layout.road_start.y}};
+    col.geometry_closed = false;
+  } else if (layout.type == LayoutType::Rectangular) {
+    const Vec2 a = layout.rect_min, b = layout.rect_max;
+    col.geometry = {a, {b.x, a.y}, b, {a.x, b.y}};
+    col.geometry_closed = true;
+  } else {
+    return;
+  }
+  col.geometry_hide_m = 0.05;
+  col.geometry_label = "Road / rectangle line: " + apart + " on every map";
+}
+
 }  // namespace
+
+const char* kFigureNames =
+    "LMD: local map descriptor; ICS: invariant coordinate system (adjust axis, axis+origin); RRF: reciprocal-rank "
+    "features; NNQL: nearest-neighbour Q-learning; RRT: reciprocal rank transfer, the paper's VPR-to-NBV knowledge "
+    "transfer (not a rapidly-exploring random tree).";
+
+ResultFigureDef result_figure_def(const Scenario& s, const ExperimentResult& result) {
+  ResultFigureDef def;
+  const std::size_t n = result.seeds.size();
+  const std::string episodes = std::to_string(s.domain_shift.test_environments) + " test episodes";
+  def.title = s.name + ": mean of " + std::to_string(n) + (n == 1 ? " seed" : " seeds") + " x " + episodes +
+              (n == 1 ? " (n = 1 seed: no interval)" : ", shaded: 95 % interval over the seeds");
+  def.caption = "Top: the a-priori environment map, the target environment (test episode 0) and two dummy "
+                "environments (candidate maps that are not the robot's) inside the window. Middle: the environment's "
+                "poles detected by step t. Bottom: test episodes localized at step t. " +
+                std::string(kFigureNames);
+  return def;
+}
 
 ResultFigureInput result_figure_input(const Scenario& s, const ExperimentResult& result) {
   ResultFigureInput in;
@@ -30,20 +69,27 @@ ResultFigureInput result_figure_input(const Scenario& s, const ExperimentResult&
     const EnvironmentSet envs = make_environment_set(s, layout);
     const Box b = envs.prototype().bounds();
     const Vec2 c{(b.lo.x + b.hi.x) / 2, (b.lo.y + b.hi.y) / 2};
-    const double half = std::min(100.0, std::max(b.hi.x - b.lo.x, b.hi.y - b.lo.y) / 2 + 20.0);
+    // The layout and 20 m around it (the rectangle's sides inside the frame), at most 240 m
+    // across (the road: a portion).
+    const double half = std::min(120.0, std::max(b.hi.x - b.lo.x, b.hi.y - b.lo.y) / 2 + 20.0);
     col.view = {{c.x - half, c.y - half}, {c.x + half, c.y + half}};
+    set_geometry(col, layout);
     const std::vector<int> maps = candidate_maps(s, envs, layout_seed(s, layout), 0);
     col.map = envs.train(maps[0]).map.positions();
     col.target = envs.test(0).map.positions();
     if (maps.size() > 1) col.dummy1 = envs.train(maps[1]).map.positions();
     if (maps.size() > 2) col.dummy2 = envs.train(maps[2]).map.positions();
+    // One seed has no interval: no band (the title says so).
+    const bool bands = result.seeds.size() > 1;
+    const std::vector<double> none;
     for (const MethodCurve& curve : result.curves) {
       if (curve.layout != layout.name) continue;
       const MethodSpec& spec = method_spec(curve.method);
-      col.detected.push_back({spec.display, curve.detected_pct, std::nullopt, curve.detected_lo, curve.detected_hi,
-                              spec.reference});
-      col.localized.push_back({spec.display, curve.localization_pct, std::nullopt, curve.localization_lo,
-                               curve.localization_hi, spec.reference});
+      col.detected.push_back({spec.display, curve.detected_pct, std::nullopt, bands ? curve.detected_lo : none,
+                              bands ? curve.detected_hi : none, spec.reference});
+      col.localized.push_back({spec.display, curve.localization_pct, std::nullopt,
+                               bands ? curve.localization_lo : none, bands ? curve.localization_hi : none,
+                               spec.reference});
     }
     in.columns.push_back(std::move(col));
   }
@@ -54,8 +100,17 @@ RunFigures write_run_figures(const std::string& dir, const Scenario& s, const Ex
                              const RunOptions& options) {
   RunFigures out;
   auto canvas = make_canvas();
-  write_png(render_result_figure(result_figure_input(s, result), ResultFigureDef{}, canvas.get()), dir + "/fig5.png");
-  out.files.push_back(dir + "/fig5.png");
+  std::unique_ptr<Canvas> vector_canvas;
+  const ResultFigureInput fig = result_figure_input(s, result);
+  const ResultFigureDef def = result_figure_def(s, result);
+  for (FigureFormat f : {FigureFormat::png, FigureFormat::svg, FigureFormat::pdf}) {
+    if (f != FigureFormat::png && !vector_canvas) vector_canvas = make_figure_canvas(f);
+    Canvas& c = f == FigureFormat::png ? *canvas : *vector_canvas;
+    draw_result_figure(c, fig, def);
+    const std::string path = dir + "/fig5." + figure_format_name(f);
+    write_figure(c, f, path);
+    out.files.push_back(path);
+  }
   const int episodes = std::min(s.output.episodes, s.domain_shift.test_environments);
   if (episodes <= 0) return out;
   std::filesystem::create_directories(dir + "/episodes");

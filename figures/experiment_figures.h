@@ -4,7 +4,7 @@
 // Promise: an episode figure draws the recorded episode's history as is (hypotheses
 // are robot poses on the a-priori map); the result figure's column for a layout shows the
 // a-priori map of test environment 0, that environment (the target) and its first two
-// dummy candidate maps, in a window of at most 200 m around the prototype's centre
+// dummy candidate maps, in a window of the layout and 20 m around it, at most 240 m across
 // (the road: a portion), and one line per method with the paper's method names.
 #pragma once
 
@@ -19,6 +19,11 @@
 namespace amm {
 
 ResultFigureInput result_figure_input(const Scenario& s, const ExperimentResult& result);
+// Its title (the scenario, the seed and test-episode counts, what the bands are) and
+// caption (what each row shows; LMD, ICS, RRF, NNQL and RRT spelled out).
+ResultFigureDef result_figure_def(const Scenario& s, const ExperimentResult& result);
+// The abbreviations of the figures spelled out, one sentence (for captions).
+extern const char* kFigureNames;
 
 // What write_run_figures() wrote.
 struct RunFigures {
@@ -26,7 +31,8 @@ struct RunFigures {
   std::vector<std::string> notes;  // e.g. a video codec fallback
 };
 
-// `amm run`'s figures in `dir`: fig5.png, and for each layout and method the episode
+// `amm run`'s figures in `dir`: fig5.png, fig5.svg and fig5.pdf (the same drawing; the
+// vector files through the cairo canvas), and for each layout and method the episode
 // figure (episodes/<layout>__<method>__test<K>.png) and video (.mp4, or the fallback
 // codec's container) of the first s.output.episodes test episodes, replayed with the
 // models under dir/models.

@@ -174,7 +174,94 @@ LegendMetrics legend_metrics(const AxesStyle& st) {
   const double s = st.scale, f = st.legend_font_px * s;
   return {5 * s, 22 * s, 5 * s, f * 1.85, 6 * s};
 }
+
+// The sample of an entry, `sample` px wide, starting at x0 on the row's centre line cy.
+void draw_sample(Canvas& canvas, const LegendEntry& e, float x0, float cy, double sample, double s) {
+  if (e.line) {
+    if (e.band) {
+      const int bh = static_cast<int>(std::lround(9 * s));
+      canvas.fill_rect_px({static_cast<int>(x0), static_cast<int>(std::lround(cy - bh / 2.0)),
+                           static_cast<int>(std::lround(sample)), bh},
+                          *e.band);
+    }
+    const double w = e.line_width_px * s;
+    if (!e.dashed) {
+      canvas.line_px({x0, cy}, {static_cast<float>(x0 + sample), cy}, e.color, w);
+    } else {
+      const double dash = sample / 4.6;  // on, off, on, off, on: three dashes
+      for (int k = 0; k < 3; ++k) {
+        const double a = x0 + k * 1.8 * dash;
+        canvas.line_px({static_cast<float>(a), cy}, {static_cast<float>(a + dash), cy}, e.color, w);
+      }
+    }
+    return;
+  }
+  const PixelPoint c{static_cast<float>(x0 + sample / 2), cy};
+  canvas.marker_px(c, e.marker, e.marker_size_px * s, e.color, 1.5 * s);
+  if (e.overlay) canvas.marker_px(c, *e.overlay, e.overlay_size_px * s, e.overlay_color, 1.4 * s);
+}
+
+double block_row(const AxesStyle& st) { return st.legend_font_px * st.scale * 2.0; }
+double block_heading(const AxesStyle& st) { return st.legend_font_px * st.scale * 2.3; }
+int block_columns(const LegendBlock& b, int width, const AxesStyle& st) {
+  return std::max(1, static_cast<int>(width / std::max(1.0, b.column_width_px * st.scale)));
+}
 }  // namespace
+
+int legend_block_height(const LegendBlock& b, int width, const AxesStyle& st) {
+  if (b.entries.empty()) return 0;
+  const int cols = block_columns(b, width, st);
+  const int rows = (static_cast<int>(b.entries.size()) + cols - 1) / cols;
+  return static_cast<int>(std::ceil((b.heading.empty() ? 0 : block_heading(st)) + rows * block_row(st) + 4 * st.scale));
+}
+
+void draw_legend_block(Canvas& canvas, const PixelRect& rect, const LegendBlock& b, const AxesStyle& st) {
+  if (b.entries.empty()) return;
+  const double s = st.scale;
+  const LegendMetrics lm = legend_metrics(st);
+  double y = rect.y;
+  if (!b.heading.empty()) {
+    TextStyle hs;
+    hs.height_px = st.legend_font_px * s * 1.05;
+    hs.thickness = std::max(1, static_cast<int>(std::lround(2 * s)));
+    hs.v = VAlign::middle;
+    canvas.text({static_cast<float>(rect.x + lm.pad), static_cast<float>(y + block_heading(st) / 2)}, b.heading, hs);
+    y += block_heading(st);
+  }
+  const int cols = block_columns(b, rect.w, st);
+  const double cw = b.column_width_px * s;
+  TextStyle ts;
+  ts.height_px = st.legend_font_px * s;
+  ts.v = VAlign::middle;
+  for (std::size_t i = 0; i < b.entries.size(); ++i) {
+    const int c = static_cast<int>(i) % cols, r = static_cast<int>(i) / cols;
+    const float x0 = static_cast<float>(rect.x + lm.pad + c * cw);
+    const float cy = static_cast<float>(y + block_row(st) * (r + 0.5));
+    draw_sample(canvas, b.entries[i], x0, cy, lm.sample, s);
+    canvas.text({static_cast<float>(x0 + lm.sample + lm.gap), cy}, b.entries[i].label, ts);
+  }
+}
+
+std::vector<std::string> wrap_text(const std::string& text, int width, double cap_px) {
+  // Both fonts stay under 0.9 cap heights per character on average for prose.
+  const std::size_t per_line = static_cast<std::size_t>(std::max(10.0, width / (0.9 * std::max(cap_px, 1.0))));
+  std::vector<std::string> lines;
+  std::string line;
+  std::size_t i = 0;
+  while (i < text.size()) {
+    std::size_t j = text.find(' ', i);
+    if (j == std::string::npos) j = text.size();
+    const std::string word = text.substr(i, j - i);
+    if (!line.empty() && line.size() + 1 + word.size() > per_line) {
+      lines.push_back(line);
+      line.clear();
+    }
+    line += (line.empty() ? "" : " ") + word;
+    i = j + 1;
+  }
+  if (!line.empty()) lines.push_back(line);
+  return lines;
+}
 
 PixelPoint Axes::legend_size(std::span<const LegendEntry> entries) const {
   const LegendMetrics lm = legend_metrics(style_);
@@ -225,11 +312,7 @@ void Axes::legend(std::span<const LegendEntry> entries, std::optional<Corner> co
     const LegendEntry& e = entries[i];
     const float cy = static_cast<float>(box.y + lm.pad + lm.row * (static_cast<double>(i) + 0.5) - lm.row * 0.125);
     const float x0 = static_cast<float>(box.x + lm.pad);
-    if (e.line)
-      canvas_.line_px({x0, cy}, {static_cast<float>(x0 + lm.sample), cy}, e.color, 2 * s);
-    else
-      canvas_.marker_px({static_cast<float>(x0 + lm.sample / 2), cy}, e.marker, e.marker_size_px * s, e.color,
-                        1.5 * s);
+    draw_sample(canvas_, e, x0, cy, lm.sample, s);
     canvas_.text({static_cast<float>(x0 + lm.sample + lm.gap), cy}, e.label, ts);
   }
 }

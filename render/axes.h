@@ -56,7 +56,33 @@ struct LegendEntry {
   bool line = true;           // a line sample; false: a marker sample
   Marker marker = Marker::dot;
   double marker_size_px = 6;  // at scale 1
+  bool dashed = false;        // line sample: dashed
+  double line_width_px = 2;   // line sample, at scale 1
+  // Line sample: a shaded band of this colour behind it (alpha as given).
+  std::optional<Color> band;
+  // Marker sample: a second marker drawn over the first (e.g. a ring around a dot).
+  std::optional<Marker> overlay;
+  Color overlay_color = colors::black;
+  double overlay_size_px = 9;  // at scale 1
 };
+
+// A legend outside the plots (one for a whole figure): an optional heading line, then
+// the entries in equal columns of `column_width_px` (at scale 1), as many per row as fit
+// in the block's width (at least one), row by row in order.
+struct LegendBlock {
+  std::string heading;
+  std::vector<LegendEntry> entries;
+  double column_width_px = 290;
+};
+// Its height (px) in a block `width` px wide; measured without a canvas, so a figure has
+// the same size on every back-end.
+int legend_block_height(const LegendBlock& block, int width, const AxesStyle& style);
+// Draws the block with its top-left corner at rect.x, rect.y.
+void draw_legend_block(Canvas& canvas, const PixelRect& rect, const LegendBlock& block, const AxesStyle& style);
+
+// Lines of at most about `width` px of text of cap height `cap_px` (words kept whole;
+// measured without a canvas, conservatively for both fonts).
+std::vector<std::string> wrap_text(const std::string& text, int width, double cap_px);
 
 enum class Corner { top_left, top_right, bottom_right, bottom_left };
 

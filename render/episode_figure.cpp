@@ -209,7 +209,15 @@ Image render_episode_frame(Canvas& canvas, const EpisodeHistory& input, int step
   return canvas.render();
 }
 
-Image render_episode_figure(const EpisodeHistory& input, const EpisodeFigureDef& def, Canvas* canvas) {
+PixelPoint episode_figure_size(const EpisodeHistory& input, const EpisodeFigureDef& def) {
+  const int frames = static_cast<int>(episode_figure_steps(input, def).size());
+  const int s = std::max(def.frame_size, 50);
+  const int cols = std::max(1, std::min(def.columns, frames));
+  const int rows = std::max(1, (frames + cols - 1) / cols);
+  return {static_cast<float>(cols * s), static_cast<float>(rows * s)};
+}
+
+void draw_episode_figure(Canvas& canvas, const EpisodeHistory& input, const EpisodeFigureDef& def) {
   validate(input);
   const std::vector<int> steps = episode_figure_steps(input, def);
   if (steps.empty())
@@ -218,20 +226,26 @@ Image render_episode_figure(const EpisodeHistory& input, const EpisodeFigureDef&
   const int s = std::max(def.frame_size, 50);
   const int cols = std::max(1, std::min(def.columns, static_cast<int>(steps.size())));
   const int rows = (static_cast<int>(steps.size()) + cols - 1) / cols;
+  canvas.resize(cols * s, rows * s);
+  canvas.begin(def.background);
+  for (std::size_t i = 0; i < steps.size(); ++i) {
+    const int c = static_cast<int>(i) % cols, r = static_cast<int>(i) / cols;
+    draw_episode_frame(canvas, {c * s, r * s, s, s}, input, steps[i], def);
+  }
+}
+
+Image render_episode_figure(const EpisodeHistory& input, const EpisodeFigureDef& def, Canvas* canvas) {
+  validate(input);
   std::unique_ptr<Canvas> own;
   if (!canvas) {
+    const PixelPoint size = episode_figure_size(input, def);
     CanvasDef cd;
-    cd.width = cols * s;
-    cd.height = rows * s;
+    cd.width = static_cast<int>(size.x);
+    cd.height = static_cast<int>(size.y);
     own = make_canvas(cd);
     canvas = own.get();
   }
-  canvas->resize(cols * s, rows * s);
-  canvas->begin(def.background);
-  for (std::size_t i = 0; i < steps.size(); ++i) {
-    const int c = static_cast<int>(i) % cols, r = static_cast<int>(i) / cols;
-    draw_episode_frame(*canvas, {c * s, r * s, s, s}, input, steps[i], def);
-  }
+  draw_episode_figure(*canvas, input, def);
   return canvas->render();
 }
 

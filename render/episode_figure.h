@@ -73,7 +73,12 @@ ViewTransform episode_frame_view(const PixelRect& rect, const EpisodeHistory& in
 // One frame as an image of def.frame_size squared (the canvas is resized to it).
 Image render_episode_frame(Canvas& canvas, const EpisodeHistory& input, int step, const EpisodeFigureDef& def);
 
-// The whole grid. Without a canvas, a default one is created for the call (about 40 ms
+// The whole grid's size (px) and the grid drawn on `canvas` (resized to it; text queued):
+// then render() it, or encode() it as PNG, SVG or PDF (render/figure_file.h).
+PixelPoint episode_figure_size(const EpisodeHistory& input, const EpisodeFigureDef& def);
+void draw_episode_figure(Canvas& canvas, const EpisodeHistory& input, const EpisodeFigureDef& def = {});
+
+// The whole grid as an image. Without a canvas, a default one is created for the call (about 40 ms
 // of OSMesa set-up; pass one to draw many figures).
 Image render_episode_figure(const EpisodeHistory& input, const EpisodeFigureDef& def = {},
                             Canvas* canvas = nullptr);
