@@ -28,6 +28,7 @@
 #include "cluster/work_split.h"
 #include "figures/experiment_figures.h"
 #include "render/image.h"
+#include "render/figure_file.h"
 #include "render/video.h"
 #include "sim/layout.h"
 #include "sim/range_finder.h"
@@ -273,9 +274,24 @@ std::vector<int> parse_steps(const std::string& text) {
 }
 
 struct RenderArgs {
-  std::string episode = "test:0", method = "lmd_rrt_axis_origin", models, steps, png, video, size, trace;
+  std::string episode = "test:0", method = "lmd_rrt_axis_origin", models, steps, png, figure, format, video, size, trace;
   bool rays = false;
 };
+
+// --figure FILE [--format F] or --png FILE (the same as --figure FILE --format png): the
+// figure's file and format (render/figure_file.h: a given format decides, and must not
+// contradict a .png/.svg/.pdf extension; else the extension decides).
+std::optional<std::pair<std::string, FigureFormat>> figure_output(const RenderArgs& a) {
+  if (!a.png.empty() && !a.figure.empty()) throw UsageError("--png and --figure: give one of the two");
+  if (!a.format.empty() && a.png.empty() && a.figure.empty()) throw UsageError("--format: give --figure FILE too");
+  if (!a.png.empty()) {
+    if (!a.format.empty() && a.format != "png")
+      throw UsageError("--format " + a.format + " contradicts --png (use --figure FILE --format " + a.format + ")");
+    return std::make_pair(a.png, figure_format(a.png, "png"));
+  }
+  if (a.figure.empty()) return std::nullopt;
+  return std::make_pair(a.figure, figure_format(a.figure, a.format));
+}
 
 int cmd_render(const std::string& scenario, const std::string& layout, const RenderArgs& a, const Common& c) {
   const Scenario s = load(scenario, c);
@@ -283,11 +299,12 @@ int cmd_render(const std::string& scenario, const std::string& layout, const Ren
   const EnvRef ref = parse_env_ref(a.episode, s.domain_shift, "--episode");
   if (ref.kind != EnvRef::Test) throw UsageError("--episode: expected test:K, got '" + a.episode + "'");
   if (!find_method_spec(a.method)) throw UsageError("--method: unknown method '" + a.method + "'");
-  if (a.png.empty() && a.video.empty() && a.trace.empty())
-    throw UsageError("nothing to write: give --png FILE, --video FILE and/or --trace FILE");
+  const auto figure = figure_output(a);
+  if (!figure && a.video.empty() && a.trace.empty())
+    throw UsageError("nothing to write: give --figure FILE (or --png FILE), --video FILE and/or --trace FILE");
   check_models_dir(a.models);
   // Outputs are checked before the episode is replayed (which may train a model).
-  if (!a.png.empty()) check_output_path(a.png, true);
+  if (figure) check_output_path(figure->first, true);
   std::vector<VideoCodec> codecs;
   if (!a.video.empty()) {
     codecs = video_codecs_for(a.video);
@@ -316,21 +333,29 @@ int cmd_render(const std::string& scenario, const std::string& layout, const Ren
     height = static_cast<int>(*h);
   }
   const EpisodeRecord record = record_test_episode(s, l, a.method, ref.index, RunOptions{c.threads, "", a.models});
-  const EpisodeHistory& input = record.history;
+  const EpisodeHistory input = episode_figure_history(s, l, record);
+  {
+    // The caption names this episode; steps and rays as asked.
+    const EpisodeFigureDef named = episode_figure_def(s, l, record);
+    fig.caption = named.caption;
+  }
   if (!a.trace.empty()) {
     write_file_atomic(a.trace, episode_trace_csv(record));
     if (!c.quiet) std::fprintf(stderr, "wrote %s\n", a.trace.c_str());
   }
-  if (!a.png.empty()) {
+  if (figure) {
     if (width > 0) {
-      // The figure fits in WxH: square frames, `columns` per row.
+      // The figure (frames, legend, caption) fits in WxH: square frames, `columns` per row.
       const int frames = static_cast<int>(episode_figure_steps(input, fig).size());
       const int cols = std::max(1, std::min(fig.columns, frames));
       const int rows = std::max(1, (frames + cols - 1) / cols);
       fig.frame_size = std::max(64, std::min(width / cols, height / rows));
+      while (fig.frame_size > 64 && episode_figure_size(input, fig).y > height) fig.frame_size -= 4;
     }
-    write_png(render_episode_figure(input, fig), a.png);
-    if (!c.quiet) std::fprintf(stderr, "wrote %s\n", a.png.c_str());
+    const auto canvas = make_figure_canvas(figure->second);
+    draw_episode_figure(*canvas, input, fig);
+    write_figure(*canvas, figure->second, figure->first);
+    if (!c.quiet) std::fprintf(stderr, "wrote %s\n", figure->first.c_str());
   }
   if (!a.video.empty()) {
     VideoDef vd;
@@ -422,14 +447,17 @@ int main(int argc, char** argv) {
   run->add_flag("--no-figures", no_figures, "Skip fig5.png and the episode figures and videos");
 
   RenderArgs render_args;
-  auto* render = app.add_subcommand("render", "Draw a test episode: a figure like Fig. 3 (PNG), a video (MP4) and/or a trace (CSV)");
+  auto* render = app.add_subcommand("render", "Draw a test episode: a figure like Fig. 3 (PNG, SVG or PDF), a video (MP4) and/or a trace (CSV)");
   render->add_option("scenario", scenario, "Scenario file")->required();
   render->add_option("--episode", render_args.episode, "test:K")->capture_default_str();
   render->add_option("--method", render_args.method, "Method")->capture_default_str();
   render->add_option("--layout", layout, "Layout name (default: the scenario's first)");
   render->add_option("--models", render_args.models, "Use trained models from this folder (trained when missing)");
   render->add_option("--steps", render_args.steps, "Steps of the figure's frames, e.g. 1,4,6,9,19,26,28,29,31");
-  render->add_option("--png", render_args.png, "Episode figure to write");
+  render->add_option("--figure", render_args.figure,
+                     "Episode figure to write: PNG, SVG or PDF (--format, else the extension, chooses)");
+  render->add_option("--format", render_args.format, "png, svg or pdf: the --figure file's format");
+  render->add_option("--png", render_args.png, "Episode figure to write as PNG (--figure FILE --format png)");
   render->add_option("--video", render_args.video, "Episode video to write (MP4, or the fallback codec's file)");
   render->add_option("--size", render_args.size, "WxH: the figure fits in it; video frames are min(W,H) square");
   render->add_flag("--rays", render_args.rays, "Draw the rays of each frame's step");

@@ -30,6 +30,11 @@ struct EpisodeHistory {
   std::vector<std::vector<Vec2>> rays;
   // Per step: robot pose hypotheses on the a-priori map (any order).
   std::vector<std::vector<ScoredPose>> hypotheses;
+  // Per step: the robot's own pose estimate (its local-map frame mapped to the world by
+  // the start pose); under odometry drift it departs from `poses`.
+  std::vector<Pose2> estimated;
+  // The poles of the dummy maps (the candidate maps other than the a-priori one).
+  std::vector<Vec2> dummy_poles;
 };
 
 }  // namespace amm

@@ -96,6 +96,35 @@ ResultFigureInput result_figure_input(const Scenario& s, const ExperimentResult&
   return in;
 }
 
+EpisodeHistory episode_figure_history(const Scenario& s, const LayoutDef& layout, const EpisodeRecord& record) {
+  EpisodeHistory h = record.history;
+  // The robot's own estimate: its local-map frame is the odometry frame, whose origin is
+  // the start pose (as the trace's frame_* columns).
+  h.estimated.clear();
+  if (!record.steps.empty()) {
+    const Pose2 start = record.steps.front().pose;
+    for (const EpisodeStep& step : record.steps) h.estimated.push_back(start.compose(step.local));
+  }
+  const EnvironmentSet envs = make_environment_set(s, layout);
+  const std::vector<int> maps = candidate_maps(s, envs, layout_seed(s, layout), record.test_index);
+  h.dummy_poles.clear();
+  for (std::size_t m = 1; m < maps.size(); ++m) {
+    const std::vector<Vec2> poles = envs.train(maps[m]).map.positions();
+    h.dummy_poles.insert(h.dummy_poles.end(), poles.begin(), poles.end());
+  }
+  return h;
+}
+
+EpisodeFigureDef episode_figure_def(const Scenario& s, const LayoutDef& layout, const EpisodeRecord& record) {
+  EpisodeFigureDef def;
+  const MethodSpec& spec = method_spec(record.method);
+  def.caption = s.name + ", layout " + layout.name + ", test episode " + std::to_string(record.test_index) + ", " +
+                spec.display + ". Frames follow the robot (80 m windows); hypotheses are robot poses on the a-priori "
+                "map, the dummy-map poles those of the " + std::to_string(s.localization.dummy_maps) +
+                " other candidate maps that stand where this environment has no pole. " + kFigureNames;
+  return def;
+}
+
 RunFigures write_run_figures(const std::string& dir, const Scenario& s, const ExperimentResult& result,
                              const RunOptions& options) {
   RunFigures out;
@@ -120,9 +149,9 @@ RunFigures write_run_figures(const std::string& dir, const Scenario& s, const Ex
       for (int k = 0; k < episodes; ++k) {
         throw_if_cancelled();
         const EpisodeRecord record = record_test_episode(s, layout, method, k, options);
-        const EpisodeHistory& input = record.history;
+        const EpisodeHistory input = episode_figure_history(s, layout, record);
         const std::string stem = dir + "/episodes/" + layout.name + "__" + method + "__test" + std::to_string(k);
-        write_png(render_episode_figure(input, EpisodeFigureDef{}, canvas.get()), stem + ".png");
+        write_png(render_episode_figure(input, episode_figure_def(s, layout, record), canvas.get()), stem + ".png");
         out.files.push_back(stem + ".png");
         const VideoResult video = write_episode_video(stem + ".mp4", input, VideoDef{}, canvas.get());
         out.files.push_back(video.path);

@@ -25,6 +25,14 @@ ResultFigureDef result_figure_def(const Scenario& s, const ExperimentResult& res
 // The abbreviations of the figures spelled out, one sentence (for captions).
 extern const char* kFigureNames;
 
+// What an episode figure or video draws of a recorded test episode: its history, the
+// robot's own pose estimate per step (EpisodeStep::local mapped to the world by the start
+// pose, the trace's frame_* columns) and the poles of its dummy candidate maps.
+EpisodeHistory episode_figure_history(const Scenario& s, const LayoutDef& layout, const EpisodeRecord& record);
+// The episode figure's definition: the paper's steps, and a caption naming the scenario,
+// layout, test episode and method, with the abbreviations spelled out.
+EpisodeFigureDef episode_figure_def(const Scenario& s, const LayoutDef& layout, const EpisodeRecord& record);
+
 // What write_run_figures() wrote.
 struct RunFigures {
   std::vector<std::string> files;

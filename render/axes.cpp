@@ -194,6 +194,12 @@ void draw_sample(Canvas& canvas, const LegendEntry& e, float x0, float cy, doubl
         canvas.line_px({static_cast<float>(a), cy}, {static_cast<float>(a + dash), cy}, e.color, w);
       }
     }
+    if (e.marker_on_line) {
+      const float inset = static_cast<float>(e.marker_repeat ? 3 * s : 5 * s);
+      canvas.marker_px({x0 + inset, cy}, e.marker, e.marker_size_px * s, e.color, 1.5 * s);
+      if (e.marker_repeat)
+        canvas.marker_px({static_cast<float>(x0 + sample - inset), cy}, e.marker, e.marker_size_px * s, e.color, 1.5 * s);
+    }
     return;
   }
   const PixelPoint c{static_cast<float>(x0 + sample / 2), cy};

@@ -4,6 +4,7 @@
 #include <cmath>
 #include <string>
 
+#include "core/text.h"
 #include "render/axes.h"
 
 namespace amm {
@@ -60,13 +61,143 @@ FrameLayout frame_layout(const PixelRect& rect, const EpisodeHistory& in, int st
   FrameLayout l;
   l.k = std::max(std::min(rect.w, rect.h), 50) / 400.0;
   l.style.scale = l.k;
-  l.style.title = "t=" + std::to_string(step);
+  l.style.title = "t = " + std::to_string(step);
+  l.style.x_label = "x [m]";
+  l.style.y_label = "y [m]";
   const AxesMargins m = axes_margins(l.style);
   const int avail_w = rect.w - m.left - m.right, avail_h = rect.h - m.top - m.bottom;
   const int side = std::max(10, std::min(avail_w, avail_h));
   l.plot = {rect.x + m.left + std::max(0, (avail_w - side) / 2), rect.y + m.top, side, side};
   l.box = frame_view(in, step, def);
   return l;
+}
+
+// What a frame draws beyond the steps: the dummy-map poles in no place of the
+// environment, and whether the estimated trajectory departs from the true one.
+struct Extras {
+  std::vector<Vec2> dummies;
+  bool estimate = false;
+};
+
+Extras extras(const EpisodeHistory& in, const EpisodeFigureDef& def) {
+  Extras e;
+  std::vector<Vec2> poles = in.poles;
+  std::sort(poles.begin(), poles.end(), [](Vec2 a, Vec2 b) { return a.x < b.x; });
+  const double gap = std::max(def.dummy_pole_gap_m, 0.0);
+  for (const Vec2& d : in.dummy_poles) {
+    if (!finite(d)) continue;
+    auto it = std::lower_bound(poles.begin(), poles.end(), d.x - gap, [](Vec2 p, double x) { return p.x < x; });
+    bool near = false;
+    for (; it != poles.end() && it->x <= d.x + gap && !near; ++it) near = (*it - d).norm() <= gap;
+    if (!near) e.dummies.push_back(d);
+  }
+  const std::size_t n = std::min(in.estimated.size(), in.poses.size());
+  for (std::size_t t = 0; t < n && !e.estimate; ++t)
+    e.estimate = finite(in.estimated[t].p) && (in.estimated[t].p - in.poses[t].p).norm() > def.estimate_min_gap_m;
+  return e;
+}
+
+// The score bin (0, 1, 2) of a hypothesis: three equal bins from the threshold to 1.
+int score_bin(double score, double min_score) {
+  const double lo = std::clamp(min_score, 0.0, 1.0), w = (1.0 - lo) / 3;
+  if (!(w > 0)) return 2;
+  return std::clamp(static_cast<int>((score - lo) / w), 0, 2);
+}
+
+// A dashed line through pixel points: `dash` px on, `gap` px off, continuing across
+// vertices.
+void dashed_px(Canvas& canvas, const std::vector<PixelPoint>& pts, double dash, double gap, Color c, double width) {
+  double phase = 0;  // distance into the current on+off period
+  const double period = dash + gap;
+  std::vector<Vec2> pairs;
+  for (std::size_t i = 1; i < pts.size(); ++i) {
+    const double ax = pts[i - 1].x, ay = pts[i - 1].y, dx = pts[i].x - ax, dy = pts[i].y - ay;
+    const double len = std::hypot(dx, dy);
+    if (!(len > 0) || !std::isfinite(len)) continue;
+    double u = 0;
+    while (u < len) {
+      const bool on = phase < dash;
+      const double step = std::min(len - u, on ? dash - phase : period - phase);
+      if (on) {
+        const PixelPoint a{static_cast<float>(ax + dx * u / len), static_cast<float>(ay + dy * u / len)};
+        const PixelPoint b{static_cast<float>(ax + dx * (u + step) / len), static_cast<float>(ay + dy * (u + step) / len)};
+        canvas.line_px(a, b, c, width);
+      }
+      u += step;
+      phase = std::fmod(phase + step, period);
+    }
+  }
+}
+
+std::string score_label(int bin, double min_score) {
+  const double lo = std::clamp(min_score, 0.0, 1.0), w = (1.0 - lo) / 3;
+  return "pose hypothesis, score " + format_fixed(lo + bin * w, 2) + "-" + format_fixed(lo + (bin + 1) * w, 2);
+}
+
+AxesStyle footer_style(const EpisodeFigureDef& def) {
+  AxesStyle st;
+  st.scale = std::max(def.frame_size, 50) / 400.0;
+  st.legend_font_px = 10.5;
+  return st;
+}
+
+LegendBlock glyph_legend(const EpisodeHistory& in, const EpisodeFigureDef& def, const Extras& x) {
+  LegendBlock b;
+  b.column_width_px = 300;
+  auto marker = [](const std::string& label, Color c, Marker m, double size) {
+    LegendEntry e{label, c, false, m, size};
+    return e;
+  };
+  b.entries.push_back(marker("pole, not detected yet", def.pole_color, Marker::dot, 3.6));
+  LegendEntry det = marker("pole detected by step t", def.pole_color, Marker::dot, 3.6);
+  det.overlay = Marker::circle;
+  det.overlay_color = def.detected_color;
+  det.overlay_size_px = 10.6;
+  b.entries.push_back(det);
+  if (!x.dummies.empty()) b.entries.push_back(marker("dummy-map pole (no pole there)", def.dummy_color, Marker::plus, 6));
+  if (def.show_trajectory) {
+    LegendEntry t{"true trajectory, steps 0..t", def.trajectory_color, true, Marker::dot, 4.4};
+    t.line_width_px = 1.4;
+    t.marker_on_line = t.marker_repeat = true;
+    b.entries.push_back(t);
+    if (x.estimate) {
+      LegendEntry e{"robot's own pose estimate (drifts)", def.estimate_color, true, Marker::dot, 3.8};
+      e.dashed = true;
+      e.line_width_px = 1.6;
+      e.marker_on_line = e.marker_repeat = true;
+      b.entries.push_back(e);
+    }
+  }
+  LegendEntry robot{"robot at step t and its heading", def.robot_color, true, Marker::dot, 11};
+  robot.line_width_px = 2.4;
+  robot.marker_on_line = true;
+  b.entries.push_back(robot);
+  if (def.show_rays) {
+    LegendEntry r = marker("area the rays of step t swept", def.ray_color.with_alpha(0.6), Marker::dot, 10);
+    b.entries.push_back(r);
+  }
+  bool any_hypothesis = false;
+  for (const auto& h : in.hypotheses) any_hypothesis = any_hypothesis || !h.empty();
+  if (any_hypothesis)
+    for (int k = 0; k < 3; ++k)
+      b.entries.push_back(marker(score_label(k, def.hypothesis_min_score), def.hypothesis_colors[k], Marker::circle, 13));
+  return b;
+}
+
+double caption_cap(const EpisodeFigureDef& def) { return 9.5 * std::max(def.frame_size, 50) / 400.0; }
+
+int footer_height(const EpisodeHistory& in, const EpisodeFigureDef& def, int width, const Extras& x,
+                  std::vector<std::string>* caption = nullptr) {
+  if (!def.legend) return 0;
+  const AxesStyle st = footer_style(def);
+  const double s = st.scale;
+  const int margin = static_cast<int>(std::lround(8 * s));
+  int h = static_cast<int>(std::lround(6 * s)) + legend_block_height(glyph_legend(in, def, x), width - 2 * margin, st);
+  std::vector<std::string> lines;
+  if (!def.caption.empty()) lines = wrap_text(def.caption, width - 2 * margin - static_cast<int>(10 * s), caption_cap(def));
+  if (!lines.empty()) h += static_cast<int>(std::ceil(4 * s + lines.size() * caption_cap(def) * 1.9));
+  if (caption) *caption = lines;
+  return h + margin;
 }
 
 }  // namespace
@@ -87,9 +218,20 @@ std::vector<int> episode_figure_steps(const EpisodeHistory& input, const Episode
   return out;
 }
 
+namespace {
+void draw_frame(Canvas& canvas, const PixelRect& rect, const EpisodeHistory& in, int step, const EpisodeFigureDef& def,
+                const Extras& extra);
+}  // namespace
+
 void draw_episode_frame(Canvas& canvas, const PixelRect& rect, const EpisodeHistory& in, int step,
                         const EpisodeFigureDef& def) {
   validate(in);
+  draw_frame(canvas, rect, in, step, def, extras(in, def));
+}
+
+namespace {
+void draw_frame(Canvas& canvas, const PixelRect& rect, const EpisodeHistory& in, int step, const EpisodeFigureDef& def,
+                const Extras& extra) {
   if (step < 0 || step >= static_cast<int>(in.poses.size()))
     throw RenderError("episode figure: step " + std::to_string(step) + " is outside the episode (0.." +
                       std::to_string(in.poses.size() - 1) + ")");
@@ -132,14 +274,25 @@ void draw_episode_frame(Canvas& canvas, const PixelRect& rect, const EpisodeHist
   for (const Vec2& p : in.poles)
     if (inside(cull, p)) pts.push_back(p);
   canvas.fill_circles_px(pts, 1.7 * k, def.pole_color);
+  pts.clear();
+  for (const Vec2& p : extra.dummies)
+    if (inside(cull, p)) pts.push_back(p);
+  canvas.markers(pts, Marker::plus, 6 * k, def.dummy_color, 1.1 * k);
 
-  // Trajectory up to this step.
+  // Trajectories up to this step: the true one, then the robot's own estimate (dashed).
   if (def.show_trajectory && step > 0) {
     std::vector<Vec2> path;
     path.reserve(t + 1);
     for (std::size_t i = 0; i <= t; ++i) path.push_back(in.poses[i].p);
     canvas.polyline(path, def.trajectory_color, 1.4 * k);
     canvas.fill_circles_px(path, 2.2 * k, def.trajectory_color);
+    if (extra.estimate) {
+      std::vector<PixelPoint> est;
+      for (std::size_t i = 0; i <= t && i < in.estimated.size(); ++i)
+        if (finite(in.estimated[i].p)) est.push_back(canvas.to_px(in.estimated[i].p));
+      dashed_px(canvas, est, 5 * k, 3.5 * k, def.estimate_color, 1.6 * k);
+      for (const PixelPoint& p : est) canvas.fill_circle_px(p, 1.9 * k, def.estimate_color);
+    }
   }
 
   // Detected so far.
@@ -156,7 +309,34 @@ void draw_episode_frame(Canvas& canvas, const PixelRect& rect, const EpisodeHist
     if (seen[i] && inside(cull, in.poles[i])) pts.push_back(in.poles[i]);
   canvas.circles_px(pts, 4.6 * k, def.detected_color, 1.4 * k);
 
-  // The robot: a disc with a heading line.
+  // Hypotheses above the threshold, lowest score first (the best on top of the others):
+  // a ring at the position, larger than the robot's disc, and a tick along the heading
+  // from the ring outwards; under the robot, whose heading line stays visible.
+  if (t < in.hypotheses.size() && !in.hypotheses[t].empty()) {
+    std::vector<ScoredPose> hs;
+    for (const ScoredPose& h : in.hypotheses[t])
+      if (h.score > def.hypothesis_min_score && finite(h.pose.p) && std::isfinite(h.pose.theta)) hs.push_back(h);
+    std::stable_sort(hs.begin(), hs.end(), [](const ScoredPose& a, const ScoredPose& b) { return a.score > b.score; });
+    if (static_cast<int>(hs.size()) > def.max_hypotheses) hs.resize(static_cast<std::size_t>(std::max(0, def.max_hypotheses)));
+    const double ring = 7.5 * k, len = def.hypothesis_length_px * k;
+    for (int bin = 0; bin < 3; ++bin) {
+      std::vector<Vec2> at, seg;
+      for (auto it = hs.rbegin(); it != hs.rend(); ++it) {
+        if (score_bin(it->score, def.hypothesis_min_score) != bin) continue;
+        const PixelPoint a = canvas.to_px(it->pose.p);
+        const double c = std::cos(it->pose.theta), sn = std::sin(it->pose.theta);
+        at.push_back(it->pose.p);
+        seg.push_back(canvas.view().to_world({static_cast<float>(a.x + ring * c), static_cast<float>(a.y - ring * sn)}));
+        seg.push_back(canvas.view().to_world(
+            {static_cast<float>(a.x + (ring + len) * c), static_cast<float>(a.y - (ring + len) * sn)}));
+      }
+      const Color col = def.hypothesis_colors[bin];
+      canvas.circles_px(at, ring, col, 1.8 * k);
+      canvas.segments(seg, col, 2.0 * k);
+    }
+  }
+
+  // The robot on top: a disc with a heading line.
   const PixelPoint rp = canvas.to_px(robot.p);
   const double hl = 17 * k;
   const PixelPoint hp{static_cast<float>(rp.x + hl * std::cos(robot.theta)),
@@ -164,27 +344,6 @@ void draw_episode_frame(Canvas& canvas, const PixelRect& rect, const EpisodeHist
   canvas.line_px(rp, hp, def.robot_color, 2.4 * k);
   canvas.fill_circle_px(rp, 5.5 * k, def.robot_color);
   canvas.circle_px(rp, 5.5 * k, colors::white, 1.0 * k);
-
-  // Hypotheses above the threshold, best first, on top of everything.
-  if (t < in.hypotheses.size() && !in.hypotheses[t].empty()) {
-    std::vector<ScoredPose> hs;
-    for (const ScoredPose& h : in.hypotheses[t])
-      if (h.score > def.hypothesis_min_score && finite(h.pose.p) && std::isfinite(h.pose.theta)) hs.push_back(h);
-    std::stable_sort(hs.begin(), hs.end(), [](const ScoredPose& a, const ScoredPose& b) { return a.score > b.score; });
-    if (static_cast<int>(hs.size()) > def.max_hypotheses) hs.resize(static_cast<std::size_t>(std::max(0, def.max_hypotheses)));
-    const double len = def.hypothesis_length_px * k;
-    std::vector<Vec2> seg, heads;
-    for (const ScoredPose& h : hs) {
-      const PixelPoint a = canvas.to_px(h.pose.p);
-      const PixelPoint b{static_cast<float>(a.x + len * std::cos(h.pose.theta)),
-                         static_cast<float>(a.y - len * std::sin(h.pose.theta))};
-      seg.push_back(h.pose.p);
-      seg.push_back(canvas.view().to_world(b));
-      heads.push_back(h.pose.p);
-    }
-    canvas.segments(seg, def.hypothesis_color, 2.0 * k);
-    canvas.fill_circles_px(heads, 2.2 * k, def.hypothesis_color);
-  }
 
   axes.finish();
 
@@ -201,6 +360,8 @@ void draw_episode_frame(Canvas& canvas, const PixelRect& rect, const EpisodeHist
   }
 }
 
+}  // namespace
+
 Image render_episode_frame(Canvas& canvas, const EpisodeHistory& input, int step, const EpisodeFigureDef& def) {
   const int s = std::max(def.frame_size, 50);
   canvas.resize(s, s);
@@ -214,7 +375,8 @@ PixelPoint episode_figure_size(const EpisodeHistory& input, const EpisodeFigureD
   const int s = std::max(def.frame_size, 50);
   const int cols = std::max(1, std::min(def.columns, frames));
   const int rows = std::max(1, (frames + cols - 1) / cols);
-  return {static_cast<float>(cols * s), static_cast<float>(rows * s)};
+  const int footer = input.poses.empty() ? 0 : footer_height(input, def, cols * s, extras(input, def));
+  return {static_cast<float>(cols * s), static_cast<float>(rows * s + footer)};
 }
 
 void draw_episode_figure(Canvas& canvas, const EpisodeHistory& input, const EpisodeFigureDef& def) {
@@ -226,11 +388,33 @@ void draw_episode_figure(Canvas& canvas, const EpisodeHistory& input, const Epis
   const int s = std::max(def.frame_size, 50);
   const int cols = std::max(1, std::min(def.columns, static_cast<int>(steps.size())));
   const int rows = (static_cast<int>(steps.size()) + cols - 1) / cols;
-  canvas.resize(cols * s, rows * s);
+  const Extras extra = extras(input, def);
+  std::vector<std::string> caption;
+  const int footer = footer_height(input, def, cols * s, extra, &caption);
+  canvas.resize(cols * s, rows * s + footer);
   canvas.begin(def.background);
   for (std::size_t i = 0; i < steps.size(); ++i) {
     const int c = static_cast<int>(i) % cols, r = static_cast<int>(i) / cols;
-    draw_episode_frame(canvas, {c * s, r * s, s, s}, input, steps[i], def);
+    draw_frame(canvas, {c * s, r * s, s, s}, input, steps[i], def, extra);
+  }
+  if (!def.legend) return;
+  // One legend for all frames, and the caption, below the grid.
+  const AxesStyle st = footer_style(def);
+  const double k = st.scale;
+  const int w = cols * s, margin = static_cast<int>(std::lround(8 * k));
+  int y = rows * s + static_cast<int>(std::lround(6 * k));
+  canvas.line_px({static_cast<float>(margin), static_cast<float>(y - 3 * k)},
+                 {static_cast<float>(w - margin), static_cast<float>(y - 3 * k)}, colors::light_grey, std::max(1.0, k));
+  const LegendBlock legend = glyph_legend(input, def, extra);
+  draw_legend_block(canvas, {margin, y, w - 2 * margin, 0}, legend, st);
+  y += legend_block_height(legend, w - 2 * margin, st) + static_cast<int>(std::lround(4 * k));
+  TextStyle cs;
+  cs.height_px = caption_cap(def);
+  cs.color = colors::dark_grey;
+  cs.v = VAlign::middle;
+  for (const std::string& line : caption) {
+    canvas.text({static_cast<float>(margin + 5 * k), static_cast<float>(y + caption_cap(def) * 0.95)}, line, cs);
+    y += static_cast<int>(std::lround(caption_cap(def) * 1.9));
   }
 }
 

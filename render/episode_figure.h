@@ -1,18 +1,27 @@
-// Episode figures like the paper's Fig. 3: a grid of frames at chosen steps.
+// Episode figures like the paper's Fig. 3: a grid of frames at chosen steps, one legend
+// of the glyphs and a caption below it.
 //
-// Promise: frame t shows, in world coordinates with axes in metres: every pole as a small
-// dot, every pole detected at any step 0..t as a ring ('o'), the true trajectory of steps
-// 0..t, the robot at step t (a disc with a heading line), optionally the rays of step t,
-// and the pose hypotheses of step t whose score exceeds hypothesis_min_score as short
-// segments from the hypothesized position along its heading ('-'); the title is "t=N".
-// Requested steps outside 0..T (T = poses.size() - 1) are skipped; the figure holds the
-// remaining frames in the order asked, `columns` per row, so it is
-// min(columns, frames) * frame_size wide and ceil(frames / columns) * frame_size high.
-// No step inside the episode is an error (RenderError), as are pole ids out of range.
-// Every optional per-step vector may be shorter than the episode (missing steps: none).
+// Promise: frame t shows, in world coordinates with axes "x [m]" and "y [m]": every pole
+// as a small dot, every pole detected at any step 0..t with a ring around it, the poles
+// of the dummy maps that stand in none of the environment's places (farther than
+// dummy_pole_gap_m from every pole) as small '+', the true trajectory of steps 0..t, the
+// robot's own estimated trajectory of steps 0..t (dashed) when the input has one that
+// departs from the true one (by more than estimate_min_gap_m at some step of the
+// episode), optionally the rays of step t, the pose hypotheses of step t whose score
+// exceeds hypothesis_min_score as rings with a heading tick, coloured by score in three
+// equal bins from the threshold to 1 (better: darker, drawn later), and on top the robot
+// at step t (a disc with a heading line, so the heading stays visible over a hypothesis
+// at the same pose); the title is "t = N". Requested steps outside 0..T (T =
+// poses.size() - 1) are skipped; the grid holds the remaining frames in the order asked,
+// `columns` per row (min(columns, frames) * frame_size wide, ceil(frames / columns) *
+// frame_size high), and the figure adds below it (def.legend) one legend of the glyphs
+// drawn in any frame and the caption (def.caption, wrapped). No step inside the episode
+// is an error (RenderError), as are pole ids out of range. Every optional per-step
+// vector may be shorter than the episode (missing steps: none).
 #pragma once
 
 #include <cstdint>
+#include <string>
 #include <vector>
 
 #include "core/episode_history.h"
@@ -44,16 +53,23 @@ struct EpisodeFigureDef {
   bool show_rays = false;
   bool show_trajectory = true;
   bool show_counts = true;  // "detected k/N" in the frame's top-left corner
+  bool legend = true;       // the glyph legend and the caption below the grid
+  std::string caption;      // below the legend, wrapped (e.g. the episode and the method)
   double hypothesis_min_score = 0.5;  // strictly greater is drawn
   int max_hypotheses = 50;            // the best ones by score, per frame
-  double hypothesis_length_px = 12;   // at frame_size 400 (sizes scale with the frame)
+  double hypothesis_length_px = 10;   // heading tick beyond the ring, at frame_size 400
+  double dummy_pole_gap_m = 0.5;      // a dummy-map pole this close to a pole is not drawn
+  double estimate_min_gap_m = 0.05;   // the estimated trajectory is drawn past this gap
 
   Color background = colors::white;
   Color pole_color = {90, 90, 90};
   Color detected_color = colors::blue;
   Color trajectory_color = {120, 120, 120};
   Color robot_color = {20, 20, 20};
-  Color hypothesis_color = colors::red;
+  // Hypotheses by score: the three bins, lowest first.
+  Color hypothesis_colors[3] = {{253, 174, 97}, {230, 85, 13}, {165, 0, 38}};
+  Color dummy_color = colors::green;
+  Color estimate_color = colors::purple;
   Color ray_color = colors::orange.with_alpha(0.22);  // swept area (its contour: 3x as opaque)
 };
 
