@@ -74,7 +74,7 @@ void check_run_outputs(const std::string& dir, bool figures) {
   if (!fs::exists(dir, ec)) return;  // a new folder: check_out_dir() checked its parent
   std::vector<std::string> files = {"scenario.yaml", "curves.csv", "curves_by_seed.csv", "comparisons.csv",
                                     "summary.json"};
-  if (figures) files.push_back("fig5.png");
+  if (figures) files.insert(files.end(), {"fig5.png", "fig5.svg", "fig5.pdf"});
   for (const std::string& f : files) {
     const std::string p = dir + "/" + f;
     if (fs::exists(fs::symlink_status(p, ec))) check_output_path(p, false);
@@ -89,7 +89,7 @@ void check_run_outputs(const std::string& dir, bool figures) {
     remove_stale_temp_files(p);
     for (const auto& e : fs::directory_iterator(p, ec)) {
       const std::string name = e.path().filename().string();
-      for (const char* ext : {".ammmodel", ".test.csv", ".png", ".mp4", ".avi"}) {
+      for (const char* ext : {".ammmodel", ".test.csv", ".png", ".mp4", ".webm", ".avi"}) {
         if (name.size() > std::strlen(ext) && name.ends_with(ext)) {
           check_output_path(e.path().string(), false);
           break;
@@ -101,10 +101,12 @@ void check_run_outputs(const std::string& dir, bool figures) {
 
 // --video: the extension chooses the container (and so the codecs tried).
 std::vector<VideoCodec> video_codecs_for(const std::string& path) {
-  const std::string ext = fs::path(path).extension().string();
-  if (ext == ".mp4") return default_video_codecs();  // mp4v, avc1; MJPG/.avi the documented fallback
-  if (ext == ".avi") return {{"MJPG", "avi"}};
-  throw UsageError("--video " + path + ": expected a .mp4 or .avi file name (the extension chooses the container)");
+  // .mp4: H.264, then VP9/.webm, then MJPG/.avi; .webm: VP9, VP8, then MJPG/.avi; .avi: MJPG.
+  std::vector<VideoCodec> codecs = video_codecs_for_extension(fs::path(path).extension().string());
+  if (codecs.empty())
+    throw UsageError("--video " + path +
+                     ": expected a .mp4, .webm or .avi file name (the extension chooses the container)");
+  return codecs;
 }
 
 // --models: an existing folder (a file or a missing folder is an error, not ignored).
@@ -238,7 +240,7 @@ int cmd_run(const std::string& scenario, std::string out_dir, const std::string&
     std::fprintf(stderr,
                  "wrote %s/{scenario.yaml,curves.csv,curves_by_seed.csv,comparisons.csv,summary.json%s} in %.2f s "
                  "(%zu replicate%s)\n",
-                 out_dir.c_str(), figures ? ",fig5.png,episodes/" : "", r.total_seconds, r.seeds.size(),
+                 out_dir.c_str(), figures ? ",fig5.{png,svg,pdf},episodes/" : "", r.total_seconds, r.seeds.size(),
                  r.seeds.size() == 1 ? "" : "s");
     for (const std::string& note : fig.notes) std::fprintf(stderr, "  note: %s\n", note.c_str());
     std::fputs(results_table(r).c_str(), stderr);
@@ -364,8 +366,8 @@ int cmd_render(const std::string& scenario, const std::string& layout, const Ren
     if (width > 0) vd.frame_size = std::min(width, height);
     const VideoResult v = write_episode_video(a.video, input, vd);
     if (!c.quiet) {
-      std::fprintf(stderr, "wrote %s (%d frames, %dx%d, codec %s%s)\n", v.path.c_str(), v.frames, v.width, v.height,
-                   v.fourcc.c_str(), v.fallback ? ", a fallback" : "");
+      std::fprintf(stderr, "wrote %s (%d frames, %dx%d, codec %s '%s'%s)\n", v.path.c_str(), v.frames, v.width,
+                   v.height, v.codec.c_str(), v.fourcc.c_str(), v.fallback ? ", a fallback" : "");
     }
   }
   return 0;

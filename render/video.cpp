@@ -14,11 +14,22 @@ namespace amm {
 
 namespace fs = std::filesystem;
 
-std::vector<VideoCodec> default_video_codecs() { return {{"mp4v", "mp4"}, {"avc1", "mp4"}, {"MJPG", "avi"}}; }
+std::vector<VideoCodec> default_video_codecs() {
+  return {{"avc1", "mp4", "H.264"}, {"VP90", "webm", "VP9"}, {"MJPG", "avi", "Motion-JPEG"}};
+}
+
+std::vector<VideoCodec> video_codecs_for_extension(const std::string& extension) {
+  std::string e = extension;
+  if (!e.empty() && e[0] == '.') e.erase(0, 1);
+  if (e == "mp4") return default_video_codecs();
+  if (e == "webm") return {{"VP90", "webm", "VP9"}, {"VP80", "webm", "VP8"}, {"MJPG", "avi", "Motion-JPEG"}};
+  if (e == "avi") return {{"MJPG", "avi", "Motion-JPEG"}};
+  return {};
+}
 
 struct VideoWriter::Impl {
   cv::VideoWriter writer;
-  std::string tmp, final_path, fourcc;
+  std::string tmp, final_path, fourcc, codec;
   std::unique_ptr<TempFileGuard> guard;  // a second Ctrl-C removes the temporary file
   bool fallback = false;
   std::vector<std::string> failed;
@@ -78,6 +89,7 @@ VideoWriter::VideoWriter(const std::string& path, int width, int height, double 
       m.tmp = tmp.string();
       m.final_path = final_path.string();
       m.fourcc = c.fourcc;
+      m.codec = c.name.empty() ? c.fourcc : c.name;
       m.fallback = i > 0;
       return;
     }
@@ -96,6 +108,7 @@ VideoWriter::~VideoWriter() {
 
 const std::string& VideoWriter::path() const { return impl_->final_path; }
 const std::string& VideoWriter::fourcc() const { return impl_->fourcc; }
+const std::string& VideoWriter::codec() const { return impl_->codec; }
 
 void VideoWriter::write(const Image& frame) {
   Impl& m = *impl_;
@@ -135,6 +148,7 @@ VideoResult VideoWriter::finish() {
   VideoResult r;
   r.path = m.final_path;
   r.fourcc = m.fourcc;
+  r.codec = m.codec;
   r.fallback = m.fallback;
   r.failed = m.failed;
   r.frames = m.frames;

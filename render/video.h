@@ -1,10 +1,11 @@
 // Episode videos: one frame per step, drawn like the frames of the episode figure.
 //
-// Promise: a VideoWriter tries the codecs in order (default: MPEG-4 part 2 'mp4v' in
-// .mp4, then H.264 'avc1' in .mp4, then Motion-JPEG 'MJPG' in .avi, which OpenCV can
-// always write with its built-in encoder) and keeps the first one whose writer opens; the
-// file gets that codec's extension (so "ep.mp4" may become "ep.avi") and the result says
-// which codec was used and whether it was a fallback. Frames go to a temporary file
+// Promise: a VideoWriter tries the codecs in order (default: H.264 'avc1' in .mp4 and
+// VP9 'VP90' in .webm, which browsers play, then Motion-JPEG 'MJPG' in .avi, which OpenCV
+// can always write with its built-in encoder) and keeps the first one whose writer opens
+// and accepts a first frame; the file gets that codec's extension (so "ep.mp4" may become
+// "ep.webm" or "ep.avi") and the result says which codec was used and whether it was a
+// fallback. Frames go to a temporary file
 // "<stem>.tmp-<pid>.<ext>" beside the final one, renamed into place by finish(); a writer
 // destroyed without finish() (an exception, a cancelled run) removes its temporary file,
 // so no half-written video ever carries the final name. No codec opening is a
@@ -22,15 +23,20 @@
 namespace amm {
 
 struct VideoCodec {
-  std::string fourcc;     // four characters, e.g. "mp4v"
+  std::string fourcc;     // four characters, e.g. "avc1"
   std::string extension;  // container, e.g. "mp4"
+  std::string name;       // for people, e.g. "H.264" (empty: the fourcc)
 };
 
-std::vector<VideoCodec> default_video_codecs();  // mp4v/.mp4, avc1/.mp4, MJPG/.avi
+std::vector<VideoCodec> default_video_codecs();  // avc1/.mp4 (H.264), VP90/.webm (VP9), MJPG/.avi
+// The codecs of a container: .mp4 the defaults; .webm VP9, then VP8 ('VP80'), then
+// Motion-JPEG; .avi Motion-JPEG alone; empty for any other extension.
+std::vector<VideoCodec> video_codecs_for_extension(const std::string& extension);
 
 struct VideoResult {
   std::string path;    // the file written (its extension is the codec's)
   std::string fourcc;  // the codec used
+  std::string codec;   // its name, e.g. "H.264"
   bool fallback = false;            // not the first codec asked for
   std::vector<std::string> failed;  // codecs tried before, "fourcc/.ext"
   int frames = 0, width = 0, height = 0;
@@ -47,6 +53,7 @@ class VideoWriter {
 
   const std::string& path() const;    // where finish() will put the video
   const std::string& fourcc() const;  // the codec in use
+  const std::string& codec() const;   // its name
   void write(const Image& frame);
   // Closes the file and renames it into place; throws if nothing was written.
   VideoResult finish();

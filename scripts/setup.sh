@@ -7,7 +7,8 @@ set -euo pipefail
 PACKAGES=(
   build-essential cmake ninja-build ccache pkg-config git
   libbox2d-dev libeigen3-dev libyaml-cpp-dev libcli11-dev libnanoflann-dev
-  libopencv-dev libosmesa6-dev libcairo2-dev fonts-dejavu-core poppler-utils librsvg2-bin
+  libopencv-dev libosmesa6-dev libcairo2-dev fonts-dejavu-core
+  libxml2-dev poppler-utils librsvg2-bin
   libfaiss-dev libopenblas0-pthread libopenblas-dev
   libgtest-dev libgmock-dev libbenchmark-dev
   clang libclang-rt-14-dev libomp-dev

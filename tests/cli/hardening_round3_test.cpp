@@ -461,7 +461,7 @@ TEST_F(Hardening, CommandLineSaysWhatIsWrong) {
   EXPECT_FALSE(fs::exists(dir_ / "v.mp4"));
   EXPECT_NE(last_stderr().find("MJPG"), std::string::npos) << last_stderr();
   EXPECT_EQ(run("render " + scenario_ + " --method random --video " + (dir_ / "v").string()).code, 2);
-  EXPECT_NE(one_err().find(".mp4 or .avi"), std::string::npos) << one_err();
+  EXPECT_NE(one_err().find(".mp4, .webm or .avi"), std::string::npos) << one_err();
 }
 
 TEST_F(Hardening, OtherCommandsRunOnRankZeroAlone) {
