@@ -1,4 +1,5 @@
 // End-to-end tests of the `amm` program (the binary is passed in AMM_BIN by CTest).
+#include "render/image.h"
 #include "tests/support/cli_support.h"
 
 TEST_F(Cli, HelpAndVersion) {
@@ -162,8 +163,34 @@ TEST_F(Cli, RenderWritesAFigureAndAVideo) {
   ASSERT_EQ(r.code, 0) << last_stderr();
   EXPECT_TRUE(fs::exists(png));
   EXPECT_TRUE(fs::exists(video) || fs::exists((dir_ / "ep.avi").string())) << last_stderr();
+  EXPECT_NE(last_stderr().find("codec H.264 'avc1'"), std::string::npos) << last_stderr();
+  // The figure, its legend and caption fit in --size.
+  const amm::Image img = amm::read_image(png);
+  EXPECT_LE(img.width, 600);
+  EXPECT_LE(img.height, 600);
+  EXPECT_GT(img.height, 400);  // two rows of 200 px frames, then the legend
   EXPECT_EQ(run("render " + scenario_ + " --episode train:1 --png " + png).code, 2);
   EXPECT_EQ(run("render " + scenario_ + " --episode test:1").code, 2);  // nothing to write
+}
+
+// --figure takes its format from --format or the extension; contradictions are exit 2
+// before any work.
+TEST_F(Cli, RenderWritesTheFigureInTheFormatAsked) {
+  const std::string base = "render " + scenario_ + " --episode test:1 --method random --steps 1,4 ";
+  const std::string svg = (dir_ / "ep.svg").string(), pdf = (dir_ / "ep").string();
+  ASSERT_EQ(run(base + "--figure " + svg).code, 0) << last_stderr();
+  EXPECT_NE(amm::read_file(svg).find("<svg"), std::string::npos);
+  ASSERT_EQ(run(base + "--figure " + pdf + " --format pdf").code, 0) << last_stderr();
+  EXPECT_EQ(amm::read_file(pdf).rfind("%PDF-", 0), 0u);
+  const std::string png = (dir_ / "x.png").string();
+  EXPECT_EQ(run(base + "--figure " + png + " --format svg").code, 2);
+  EXPECT_NE(one_err().find("contradicts"), std::string::npos) << one_err();
+  EXPECT_EQ(run(base + "--png " + (dir_ / "x.svg").string()).code, 2);
+  EXPECT_EQ(run(base + "--figure " + (dir_ / "x").string()).code, 2);  // no format at all
+  EXPECT_EQ(run(base + "--figure " + png + " --format tiff").code, 2);
+  EXPECT_EQ(run(base + "--format svg").code, 2);
+  EXPECT_EQ(run(base + "--png " + png + " --figure " + svg).code, 2);
+  EXPECT_FALSE(fs::exists(png));
 }
 
 // --trace writes one row per step 0..T whose poses chain by their moves and whose new

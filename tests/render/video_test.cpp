@@ -36,6 +36,33 @@ TEST(RenderVideo, EpisodeVideoHasOneFramePerStep) {
   EXPECT_EQ(dir.files(), std::vector<std::string>{fs::path(r.path).filename().string()});
 }
 
+// Browsers play H.264 in MP4 and VP9 in WebM: those come first, Motion-JPEG last. On
+// Debian 12 (libavcodec59 with libx264 and libvpx) the first opens.
+TEST(RenderVideo, BrowserCodecsComeFirstAndOpenHere) {
+  const std::vector<VideoCodec> codecs = default_video_codecs();
+  ASSERT_EQ(codecs.size(), 3u);
+  EXPECT_EQ(codecs[0].fourcc + "/" + codecs[0].extension, "avc1/mp4");
+  EXPECT_EQ(codecs[1].fourcc + "/" + codecs[1].extension, "VP90/webm");
+  EXPECT_EQ(codecs.back().fourcc + "/" + codecs.back().extension, "MJPG/avi");
+  TempDir dir;
+  auto canvas = make_canvas({64, 64});
+  const EpisodeHistory in = line_episode(5);
+  VideoDef def;
+  def.frame_size = 128;
+  const VideoResult h264 = write_episode_video((dir.path / "ep.mp4").string(), in, def, canvas.get());
+  EXPECT_EQ(h264.fourcc, "avc1");
+  EXPECT_EQ(h264.codec, "H.264");
+  EXPECT_FALSE(h264.fallback);
+  EXPECT_NE(read_file(h264.path).find("avcC"), std::string::npos) << "an H.264 (avcC) track";
+  EXPECT_EQ(read_video_info(h264.path).frames, 5);
+  def.codecs = video_codecs_for_extension(".webm");
+  const VideoResult vp9 = write_episode_video((dir.path / "ep.webm").string(), in, def, canvas.get());
+  EXPECT_EQ(vp9.codec, "VP9");
+  EXPECT_EQ(fs::path(vp9.path).extension(), ".webm");
+  EXPECT_EQ(read_video_info(vp9.path).frames, 5);
+  EXPECT_TRUE(video_codecs_for_extension(".mov").empty());
+}
+
 TEST(RenderVideo, FallsBackToTheNextCodecAndSaysSo) {
   TempDir dir;
   VideoWriter w((dir.path / "v.mp4").string(), 32, 32, 5, {{"ZZZZ", "mp4"}, {"MJPG", "avi"}});
