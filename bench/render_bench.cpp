@@ -13,6 +13,7 @@
 #include "core/rng.h"
 #include "render/canvas.h"
 #include "render/episode_figure.h"
+#include "render/figure_file.h"
 #include "render/image.h"
 #include "render/result_figure.h"
 #include "render/video.h"
@@ -150,8 +151,8 @@ void BM_Video100(benchmark::State& state) {
 }
 BENCHMARK(BM_Video100)->Arg(720)->Arg(1024)->Unit(benchmark::kSecond)->Iterations(2);
 
-// The Fig. 5 figure, 3 columns of synthetic curves.
-void BM_ResultFigure(benchmark::State& state) {
+// The Fig. 5 figure's input: 3 columns of synthetic poles and curves (with bands).
+ResultFigureInput synthetic_result() {
   ResultFigureInput in;
   Rng rng(3);
   for (int c = 0; c < 3; ++c) {
@@ -162,15 +163,41 @@ void BM_ResultFigure(benchmark::State& state) {
     for (int m = 0; m < 4; ++m) {
       MethodSeries s;
       s.name = "method " + std::to_string(m);
-      for (int t = 0; t <= 100; ++t) s.values.push_back((20 + 15 * m) * (1 - std::exp(-t / 25.0)));
+      for (int t = 0; t <= 100; ++t) {
+        s.values.push_back((20 + 15 * m) * (1 - std::exp(-t / 25.0)));
+        s.lo.push_back(s.values.back() - 4);
+        s.hi.push_back(s.values.back() + 4);
+      }
       col.detected.push_back(s);
       col.localized.push_back(s);
     }
     in.columns.push_back(col);
   }
+  return in;
+}
+
+// The Fig. 5 figure as an image (OSMesa).
+void BM_ResultFigure(benchmark::State& state) {
+  const ResultFigureInput in = synthetic_result();
   time_figure(state, {64, 64}, [&](Canvas* canvas) { return render_result_figure(in, {}, canvas); });
 }
 BENCHMARK(BM_ResultFigure)->Unit(benchmark::kMillisecond);
+
+// The Fig. 5 figure drawn on the cairo canvas and encoded; range(0): 0 SVG, 1 PDF.
+void BM_ResultFigureVector(benchmark::State& state) {
+  const ResultFigureInput in = synthetic_result();
+  const FigureFormat f = state.range(0) == 0 ? FigureFormat::svg : FigureFormat::pdf;
+  auto canvas = make_figure_canvas(f);
+  std::size_t bytes = 0;
+  for (auto _ : state) {
+    draw_result_figure(*canvas, in, {});
+    const std::string file = canvas->encode(f);
+    bytes = file.size();
+    benchmark::DoNotOptimize(file.data());
+  }
+  state.SetLabel(std::string(figure_format_name(f)) + ", " + std::to_string(bytes / 1024) + " KiB");
+}
+BENCHMARK(BM_ResultFigureVector)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond);
 
 // Context set-up: what a figure costs when no canvas is passed in.
 void BM_CanvasCreate(benchmark::State& state) {

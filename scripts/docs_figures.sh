@@ -9,5 +9,6 @@ scripts/build.sh build
 build/amm run scenarios/fig5.yaml --seeds 5 --out "$out"
 mkdir -p docs/images
 cp "$out/fig5.png" docs/images/fig5.png
+cp "$out/fig5.pdf" docs/images/fig5.pdf   # the same drawing as a vector file (cairo)
 cp "$out/episodes/circular__lmd_rrt_axis_origin__test0.png" docs/images/episode_circular.png
-echo "updated docs/images/fig5.png and docs/images/episode_circular.png"
+echo "updated docs/images/fig5.png, docs/images/fig5.pdf and docs/images/episode_circular.png"
