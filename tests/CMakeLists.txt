@@ -23,7 +23,7 @@ endfunction()
 
 # tests/<module>/ mirrors the sources: one test program per module, one file per concept.
 foreach(module IN ITEMS core sim vpr perception episode learning matching config experiment
-                        sweep render app cli)
+                        sweep render figures app cli)
   add_subdirectory(${module})
 endforeach()
 
