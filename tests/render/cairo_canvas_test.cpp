@@ -55,15 +55,6 @@ void draw_scene(Canvas& c) {
   c.set_clip(std::nullopt);
 }
 
-// The share of pixels whose channels all lie within `tol` of the other picture's.
-double agreement(const Image& a, const Image& b, int tol) {
-  if (a.width != b.width || a.height != b.height) return 0;
-  int same = 0;
-  for (int y = 0; y < a.height; ++y)
-    for (int x = 0; x < a.width; ++x) same += near(a.at(x, y), b.at(x, y), tol) ? 1 : 0;
-  return static_cast<double>(same) / (static_cast<double>(a.width) * a.height);
-}
-
 TEST(RenderCairoCanvas, DrawsTheSameShapesAsTheOsmesaCanvas) {
   auto gl = canvas_of("osmesa", 300, 200);
   auto vec = canvas_of("cairo", 300, 200);

@@ -63,15 +63,6 @@ std::string output_of(const std::string& cmd, int* code) {
   return out;
 }
 
-// The share of pixels whose channels all lie within `tol` of the other picture's.
-double agreement(const Image& a, const Image& b, int tol) {
-  if (a.width != b.width || a.height != b.height) return 0;
-  long same = 0;
-  for (int y = 0; y < a.height; ++y)
-    for (int x = 0; x < a.width; ++x) same += near(a.at(x, y), b.at(x, y), tol) ? 1 : 0;
-  return static_cast<double>(same) / (static_cast<double>(a.width) * a.height);
-}
-
 // Writes what `draw` draws in every format and checks each file opens as its format says
 // and, read back by an independent reader (librsvg, poppler), shows the cairo raster.
 template <class Draw>

@@ -61,6 +61,16 @@ inline int count_near(const Image& img, const PixelRect& r, Color c, int tol = 6
   return n;
 }
 
+// The share of pixels whose channels all lie within `tol` of the other picture's (0 when
+// the sizes differ).
+inline double agreement(const Image& a, const Image& b, int tol) {
+  if (a.width != b.width || a.height != b.height) return 0;
+  long same = 0;
+  for (int y = 0; y < a.height; ++y)
+    for (int x = 0; x < a.width; ++x) same += near(a.at(x, y), b.at(x, y), tol) ? 1 : 0;
+  return static_cast<double>(same) / (static_cast<double>(a.width) * a.height);
+}
+
 inline PixelRect around(PixelPoint p, int half) {
   return {static_cast<int>(std::floor(p.x)) - half, static_cast<int>(std::floor(p.y)) - half, 2 * half + 1,
           2 * half + 1};
