@@ -279,6 +279,20 @@ void draw_frame(Canvas& canvas, const PixelRect& rect, const EpisodeHistory& in,
     if (inside(cull, p)) pts.push_back(p);
   canvas.markers(pts, Marker::plus, 6 * k, def.dummy_color, 1.1 * k);
 
+  // Detected so far (under the trajectories, which stay visible over dense poles).
+  std::vector<std::uint8_t> seen(in.poles.size(), 0);
+  int detected = 0;
+  for (std::size_t i = 0; i <= t && i < in.detected.size(); ++i)
+    for (int id : in.detected[i]) {
+      std::uint8_t& s = seen[static_cast<std::size_t>(id)];
+      if (!s) ++detected;
+      s = 1;
+    }
+  pts.clear();
+  for (std::size_t i = 0; i < seen.size(); ++i)
+    if (seen[i] && inside(cull, in.poles[i])) pts.push_back(in.poles[i]);
+  canvas.circles_px(pts, 4.6 * k, def.detected_color, 1.4 * k);
+
   // Trajectories up to this step: the true one, then the robot's own estimate (dashed).
   if (def.show_trajectory && step > 0) {
     std::vector<Vec2> path;
@@ -294,20 +308,6 @@ void draw_frame(Canvas& canvas, const PixelRect& rect, const EpisodeHistory& in,
       for (const PixelPoint& p : est) canvas.fill_circle_px(p, 1.9 * k, def.estimate_color);
     }
   }
-
-  // Detected so far.
-  std::vector<std::uint8_t> seen(in.poles.size(), 0);
-  int detected = 0;
-  for (std::size_t i = 0; i <= t && i < in.detected.size(); ++i)
-    for (int id : in.detected[i]) {
-      std::uint8_t& s = seen[static_cast<std::size_t>(id)];
-      if (!s) ++detected;
-      s = 1;
-    }
-  pts.clear();
-  for (std::size_t i = 0; i < seen.size(); ++i)
-    if (seen[i] && inside(cull, in.poles[i])) pts.push_back(in.poles[i]);
-  canvas.circles_px(pts, 4.6 * k, def.detected_color, 1.4 * k);
 
   // Hypotheses above the threshold, lowest score first (the best on top of the others):
   // a ring at the position, larger than the robot's disc, and a tick along the heading

@@ -1,15 +1,15 @@
 // Episode figures like the paper's Fig. 3: a grid of frames at chosen steps, one legend
 // of the glyphs and a caption below it.
 //
-// Promise: frame t shows, in world coordinates with axes "x [m]" and "y [m]": every pole
-// as a small dot, every pole detected at any step 0..t with a ring around it, the poles
-// of the dummy maps that stand in none of the environment's places (farther than
-// dummy_pole_gap_m from every pole) as small '+', the true trajectory of steps 0..t, the
-// robot's own estimated trajectory of steps 0..t (dashed) when the input has one that
-// departs from the true one (by more than estimate_min_gap_m at some step of the
-// episode), optionally the rays of step t, the pose hypotheses of step t whose score
-// exceeds hypothesis_min_score as rings with a heading tick, coloured by score in three
-// equal bins from the threshold to 1 (better: darker, drawn later), and on top the robot
+// Promise: frame t shows, in world coordinates with axes "x [m]" and "y [m]", in this
+// order: optionally the rays of step t, every pole as a small dot, the poles of the dummy
+// maps that stand in none of the environment's places (farther than dummy_pole_gap_m
+// from every pole) as small '+', every pole detected at any step 0..t with a ring around
+// it, the true trajectory of steps 0..t, the robot's own estimated trajectory of steps
+// 0..t (dashed) when the input has one that departs from the true one (by more than
+// estimate_min_gap_m at some step of the episode), the pose hypotheses of step t whose
+// score exceeds hypothesis_min_score as rings with a heading tick, coloured by score in
+// three equal bins from the threshold to 1 (better: darker, drawn later), and on top the robot
 // at step t (a disc with a heading line, so the heading stays visible over a hypothesis
 // at the same pose); the title is "t = N". Requested steps outside 0..T (T =
 // poses.size() - 1) are skipped; the grid holds the remaining frames in the order asked,

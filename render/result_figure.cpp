@@ -165,6 +165,7 @@ void draw_curves(Canvas& canvas, const PixelRect& plot, const std::vector<Method
   std::size_t longest = 0;
   double vmax = 0;
   bool has_data = false;
+  double band_max = 0;  // bands count for the range up to where the values allow
   for (const MethodSeries& ms : series) {
     longest = std::max(longest, ms.values.size());
     for (double v : ms.values)
@@ -172,6 +173,9 @@ void draw_curves(Canvas& canvas, const PixelRect& plot, const std::vector<Method
         vmax = has_data ? std::max(vmax, v) : v;
         has_data = true;
       }
+    if (ms.hi.size() == ms.values.size())
+      for (double v : ms.hi)
+        if (std::isfinite(v)) band_max = std::max(band_max, v);
   }
   const double s = def.scale;
   std::vector<std::string> empty;
@@ -186,7 +190,7 @@ void draw_curves(Canvas& canvas, const PixelRect& plot, const std::vector<Method
   if (def.y_max && *def.y_max > 0) {
     ytop = *def.y_max;
   } else if (has_data && vmax > 0) {
-    const double t = nice_ceil(vmax * 1.05);
+    const double t = nice_ceil(std::max(vmax, band_max) * 1.05);
     ytop = std::max(vmax <= 100 ? std::min(t, 100.0) : t, 1.0);
   }
   Axes axes(canvas, plot, {{0, 0}, {xmax, ytop}}, false, st);

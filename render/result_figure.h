@@ -9,7 +9,8 @@
 // detected landmarks % against the time step; bottom, localization accuracy % against
 // the time step, one line per method (point t of a series is step t). The x axis runs
 // from 0 to the longest series' last step; the y axis from 0 to a round value above the
-// panel's largest value (at most 100 unless a value exceeds it), or def.y_max when set. A
+// panel's largest value or band edge (at most 100 unless a value exceeds it), or
+// def.y_max when set. A
 // panel whose series are all empty is drawn with its axes and the message "no data"; an
 // empty series in a panel with data is named in the panel ("no data: NAME"). Non-finite
 // values leave gaps in a line. A series with a band (lo, hi) has it shaded in its colour
