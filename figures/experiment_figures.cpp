@@ -43,7 +43,7 @@ void set_geometry(ResultColumn& col, const LayoutDef& layout) {
 
 }  // namespace
 
-const char* kFigureNames =
+const char* const kFigureNames =
     "LMD: local map descriptor; ICS: invariant coordinate system (adjust axis, axis+origin); RRF: reciprocal-rank "
     "features; NNQL: nearest-neighbour Q-learning; RRT: reciprocal rank transfer, the paper's VPR-to-NBV knowledge "
     "transfer (not a rapidly-exploring random tree).";

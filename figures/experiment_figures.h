@@ -23,7 +23,7 @@ ResultFigureInput result_figure_input(const Scenario& s, const ExperimentResult&
 // caption (what each row shows; LMD, ICS, RRF, NNQL and RRT spelled out).
 ResultFigureDef result_figure_def(const Scenario& s, const ExperimentResult& result);
 // The abbreviations of the figures spelled out, one sentence (for captions).
-extern const char* kFigureNames;
+extern const char* const kFigureNames;
 
 // What an episode figure or video draws of a recorded test episode: its history, the
 // robot's own pose estimate per step (EpisodeStep::local mapped to the world by the start

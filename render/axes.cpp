@@ -212,12 +212,26 @@ double block_heading(const AxesStyle& st) { return st.legend_font_px * st.scale 
 int block_columns(const LegendBlock& b, int width, const AxesStyle& st) {
   return std::max(1, static_cast<int>(width / std::max(1.0, b.column_width_px * st.scale)));
 }
+
+// The (row, column) of each entry.
+std::vector<std::pair<int, int>> block_cells(const LegendBlock& b, int cols) {
+  std::vector<std::pair<int, int>> cells;
+  int r = 0, c = 0;
+  for (std::size_t i = 0; i < b.entries.size(); ++i) {
+    if (i > 0 && (c == cols || (b.entries[i].new_row && c > 0))) {
+      ++r;
+      c = 0;
+    }
+    cells.push_back({r, c++});
+  }
+  return cells;
+}
 }  // namespace
 
 int legend_block_height(const LegendBlock& b, int width, const AxesStyle& st) {
   if (b.entries.empty()) return 0;
   const int cols = block_columns(b, width, st);
-  const int rows = (static_cast<int>(b.entries.size()) + cols - 1) / cols;
+  const int rows = block_cells(b, cols).back().first + 1;
   return static_cast<int>(std::ceil((b.heading.empty() ? 0 : block_heading(st)) + rows * block_row(st) + 4 * st.scale));
 }
 
@@ -239,8 +253,9 @@ void draw_legend_block(Canvas& canvas, const PixelRect& rect, const LegendBlock&
   TextStyle ts;
   ts.height_px = st.legend_font_px * s;
   ts.v = VAlign::middle;
+  const std::vector<std::pair<int, int>> cells = block_cells(b, cols);
   for (std::size_t i = 0; i < b.entries.size(); ++i) {
-    const int c = static_cast<int>(i) % cols, r = static_cast<int>(i) / cols;
+    const auto [r, c] = cells[i];
     const float x0 = static_cast<float>(rect.x + lm.pad + c * cw);
     const float cy = static_cast<float>(y + block_row(st) * (r + 0.5));
     draw_sample(canvas, b.entries[i], x0, cy, lm.sample, s);

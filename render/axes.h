@@ -68,11 +68,14 @@ struct LegendEntry {
   std::optional<Marker> overlay;
   Color overlay_color = colors::black;
   double overlay_size_px = 9;  // at scale 1
+  // In a LegendBlock: this entry starts a new row (a group of its own).
+  bool new_row = false;
 };
 
 // A legend outside the plots (one for a whole figure): an optional heading line, then
 // the entries in equal columns of `column_width_px` (at scale 1), as many per row as fit
-// in the block's width (at least one), row by row in order.
+// in the block's width (at least one), row by row in order; an entry with new_row starts
+// a row.
 struct LegendBlock {
   std::string heading;
   std::vector<LegendEntry> entries;

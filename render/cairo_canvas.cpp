@@ -262,6 +262,8 @@ class CairoCanvas final : public Canvas {
     } else {
       target = cairo_pdf_surface_create_for_stream(append, &bytes, w_, h_);
       cairo_pdf_surface_set_metadata(target, CAIRO_PDF_METADATA_CREATOR, "amm");
+      // No creation date (an empty one drops it), so a run's PDF has the same bytes every time.
+      cairo_pdf_surface_set_metadata(target, CAIRO_PDF_METADATA_CREATE_DATE, "");
     }
     cairo_t* cr = cairo_create(target);
     cairo_set_source_surface(cr, recording_, 0, 0);

@@ -10,7 +10,9 @@
 // encode() replays the recording onto an SVG or a PDF surface (one page; 1 px of the
 // canvas is 1 pt of the page) or onto an image for PNG; read_pixels() and render() give
 // the same picture as a raster (cairo's own anti-aliasing), so it can be compared with
-// the OSMesa one. Cairo errors are amm::RenderError naming the call. Cairo headers stay
+// the OSMesa one. The files carry no date: the same drawing calls in the same order give
+// the same bytes (SVG element ids count the cairo surfaces of the process, so they
+// follow the calls). Cairo errors are amm::RenderError naming the call. Cairo headers stay
 // out of this header.
 #pragma once
 

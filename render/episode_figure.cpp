@@ -159,6 +159,7 @@ LegendBlock glyph_legend(const EpisodeHistory& in, const EpisodeFigureDef& def, 
     LegendEntry t{"true trajectory, steps 0..t", def.trajectory_color, true, Marker::dot, 4.4};
     t.line_width_px = 1.4;
     t.marker_on_line = t.marker_repeat = true;
+    t.new_row = true;
     b.entries.push_back(t);
     if (x.estimate) {
       LegendEntry e{"robot's own pose estimate (drifts)", def.estimate_color, true, Marker::dot, 3.8};
@@ -169,6 +170,7 @@ LegendBlock glyph_legend(const EpisodeHistory& in, const EpisodeFigureDef& def, 
     }
   }
   LegendEntry robot{"robot at step t and its heading", def.robot_color, true, Marker::dot, 11};
+  robot.new_row = !def.show_trajectory;  // the paths and the robot: one row
   robot.line_width_px = 2.4;
   robot.marker_on_line = true;
   b.entries.push_back(robot);
@@ -179,8 +181,10 @@ LegendBlock glyph_legend(const EpisodeHistory& in, const EpisodeFigureDef& def, 
   bool any_hypothesis = false;
   for (const auto& h : in.hypotheses) any_hypothesis = any_hypothesis || !h.empty();
   if (any_hypothesis)
-    for (int k = 0; k < 3; ++k)
+    for (int k = 0; k < 3; ++k) {
       b.entries.push_back(marker(score_label(k, def.hypothesis_min_score), def.hypothesis_colors[k], Marker::circle, 13));
+      b.entries.back().new_row = k == 0;  // the score bins in a row of their own
+    }
   return b;
 }
 

@@ -146,7 +146,9 @@ TEST(RenderCairoCanvas, OnlyTheVectorBackEndWritesSvgAndPdf) {
   EXPECT_FALSE(gl->writes(FigureFormat::svg));
   EXPECT_THROW(gl->encode(FigureFormat::pdf), RenderError);
   for (FigureFormat f : {FigureFormat::png, FigureFormat::svg, FigureFormat::pdf}) EXPECT_TRUE(vec->writes(f));
-  EXPECT_EQ(vec->encode(FigureFormat::pdf).rfind("%PDF-", 0), 0u);
+  const std::string pdf = vec->encode(FigureFormat::pdf);
+  EXPECT_EQ(pdf.rfind("%PDF-", 0), 0u);
+  EXPECT_EQ(pdf.find("/CreationDate"), std::string::npos) << "a date would make every run's bytes differ";
   EXPECT_EQ(vec->encode(FigureFormat::png).substr(1, 3), "PNG");
   EXPECT_EQ(canvas_backend_for(FigureFormat::png), "osmesa");
   EXPECT_EQ(canvas_backend_for(FigureFormat::svg), "cairo");
