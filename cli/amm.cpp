@@ -449,7 +449,7 @@ int main(int argc, char** argv) {
   run->add_flag("--no-figures", no_figures, "Skip fig5.png and the episode figures and videos");
 
   RenderArgs render_args;
-  auto* render = app.add_subcommand("render", "Draw a test episode: a figure like Fig. 3 (PNG, SVG or PDF), a video (MP4) and/or a trace (CSV)");
+  auto* render = app.add_subcommand("render", "Draw a test episode: a figure like Fig. 3 (PNG, SVG or PDF), a video (H.264 MP4) and/or a trace (CSV)");
   render->add_option("scenario", scenario, "Scenario file")->required();
   render->add_option("--episode", render_args.episode, "test:K")->capture_default_str();
   render->add_option("--method", render_args.method, "Method")->capture_default_str();
@@ -460,7 +460,7 @@ int main(int argc, char** argv) {
                      "Episode figure to write: PNG, SVG or PDF (--format, else the extension, chooses)");
   render->add_option("--format", render_args.format, "png, svg or pdf: the --figure file's format");
   render->add_option("--png", render_args.png, "Episode figure to write as PNG (--figure FILE --format png)");
-  render->add_option("--video", render_args.video, "Episode video to write (MP4, or the fallback codec's file)");
+  render->add_option("--video", render_args.video, "Episode video to write: .mp4 (H.264; else VP9 .webm, else Motion-JPEG .avi), .webm or .avi");
   render->add_option("--size", render_args.size, "WxH: the figure fits in it; video frames are min(W,H) square");
   render->add_flag("--rays", render_args.rays, "Draw the rays of each frame's step");
   render->add_option("--trace", render_args.trace,
