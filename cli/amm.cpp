@@ -30,6 +30,7 @@
 #include "figures/episode_viewer.h"
 #include "figures/experiment_figures.h"
 #include "render/image.h"
+#include "render/figure_file.h"
 #include "render/video.h"
 #include "sim/layout.h"
 #include "sim/range_finder.h"
@@ -75,7 +76,7 @@ void check_run_outputs(const std::string& dir, bool figures) {
   if (!fs::exists(dir, ec)) return;  // a new folder: check_out_dir() checked its parent
   std::vector<std::string> files = {"scenario.yaml", "curves.csv", "curves_by_seed.csv", "comparisons.csv",
                                     "summary.json"};
-  if (figures) files.push_back("fig5.png");
+  if (figures) files.insert(files.end(), {"fig5.png", "fig5.svg", "fig5.pdf"});
   for (const std::string& f : files) {
     const std::string p = dir + "/" + f;
     if (fs::exists(fs::symlink_status(p, ec))) check_output_path(p, false);
@@ -90,7 +91,7 @@ void check_run_outputs(const std::string& dir, bool figures) {
     remove_stale_temp_files(p);
     for (const auto& e : fs::directory_iterator(p, ec)) {
       const std::string name = e.path().filename().string();
-      for (const char* ext : {".ammmodel", ".test.csv", ".png", ".mp4", ".avi"}) {
+      for (const char* ext : {".ammmodel", ".test.csv", ".png", ".mp4", ".webm", ".avi"}) {
         if (name.size() > std::strlen(ext) && name.ends_with(ext)) {
           check_output_path(e.path().string(), false);
           break;
@@ -102,10 +103,12 @@ void check_run_outputs(const std::string& dir, bool figures) {
 
 // --video: the extension chooses the container (and so the codecs tried).
 std::vector<VideoCodec> video_codecs_for(const std::string& path) {
-  const std::string ext = fs::path(path).extension().string();
-  if (ext == ".mp4") return default_video_codecs();  // mp4v, avc1; MJPG/.avi the documented fallback
-  if (ext == ".avi") return {{"MJPG", "avi"}};
-  throw UsageError("--video " + path + ": expected a .mp4 or .avi file name (the extension chooses the container)");
+  // .mp4: H.264, then VP9/.webm, then MJPG/.avi; .webm: VP9, VP8, then MJPG/.avi; .avi: MJPG.
+  std::vector<VideoCodec> codecs = video_codecs_for_extension(fs::path(path).extension().string());
+  if (codecs.empty())
+    throw UsageError("--video " + path +
+                     ": expected a .mp4, .webm or .avi file name (the extension chooses the container)");
+  return codecs;
 }
 
 // --models: an existing folder (a file or a missing folder is an error, not ignored).
@@ -244,7 +247,7 @@ int cmd_run(const std::string& scenario, std::string out_dir, const std::string&
     std::fprintf(stderr,
                  "wrote %s/{scenario.yaml,curves.csv,curves_by_seed.csv,comparisons.csv,summary.json%s} in %.2f s "
                  "(%zu replicate%s)\n",
-                 out_dir.c_str(), figures ? ",fig5.png,episodes/" : "", r.total_seconds, r.seeds.size(),
+                 out_dir.c_str(), figures ? ",fig5.{png,svg,pdf},episodes/" : "", r.total_seconds, r.seeds.size(),
                  r.seeds.size() == 1 ? "" : "s");
     for (const std::string& note : fig.notes) std::fprintf(stderr, "  note: %s\n", note.c_str());
     std::fputs(results_table(r).c_str(), stderr);
@@ -281,9 +284,24 @@ std::vector<int> parse_steps(const std::string& text) {
 }
 
 struct RenderArgs {
-  std::string episode = "test:0", method = "lmd_rrt_axis_origin", models, steps, png, video, size, trace, html;
+  std::string episode = "test:0", method = "lmd_rrt_axis_origin", models, steps, png, figure, format, video, size, trace, html;
   bool rays = false;
 };
+
+// --figure FILE [--format F] or --png FILE (the same as --figure FILE --format png): the
+// figure's file and format (render/figure_file.h: a given format decides, and must not
+// contradict a .png/.svg/.pdf extension; else the extension decides).
+std::optional<std::pair<std::string, FigureFormat>> figure_output(const RenderArgs& a) {
+  if (!a.png.empty() && !a.figure.empty()) throw UsageError("--png and --figure: give one of the two");
+  if (!a.format.empty() && a.png.empty() && a.figure.empty()) throw UsageError("--format: give --figure FILE too");
+  if (!a.png.empty()) {
+    if (!a.format.empty() && a.format != "png")
+      throw UsageError("--format " + a.format + " contradicts --png (use --figure FILE --format " + a.format + ")");
+    return std::make_pair(a.png, figure_format(a.png, "png"));
+  }
+  if (a.figure.empty()) return std::nullopt;
+  return std::make_pair(a.figure, figure_format(a.figure, a.format));
+}
 
 int cmd_render(const std::string& scenario, const std::string& layout, const RenderArgs& a, const Common& c) {
   const Scenario s = load(scenario, c);
@@ -291,11 +309,12 @@ int cmd_render(const std::string& scenario, const std::string& layout, const Ren
   const EnvRef ref = parse_env_ref(a.episode, s.domain_shift, "--episode");
   if (ref.kind != EnvRef::Test) throw UsageError("--episode: expected test:K, got '" + a.episode + "'");
   if (!find_method_spec(a.method)) throw UsageError("--method: unknown method '" + a.method + "'");
-  if (a.png.empty() && a.video.empty() && a.trace.empty() && a.html.empty())
-    throw UsageError("nothing to write: give --png FILE, --video FILE, --trace FILE and/or --html FILE");
+  const auto figure = figure_output(a);
+  if (!figure && a.video.empty() && a.trace.empty() && a.html.empty())
+    throw UsageError("nothing to write: give --figure FILE (or --png FILE), --video FILE, --trace FILE and/or --html FILE");
   check_models_dir(a.models);
   // Outputs are checked before the episode is replayed (which may train a model).
-  if (!a.png.empty()) check_output_path(a.png, true);
+  if (figure) check_output_path(figure->first, true);
   std::vector<VideoCodec> codecs;
   if (!a.video.empty()) {
     codecs = video_codecs_for(a.video);
@@ -329,7 +348,12 @@ int cmd_render(const std::string& scenario, const std::string& layout, const Ren
   RunOptions options{c.threads, "", a.models};
   options.keep_in_models_dir = !a.models.empty();
   const EpisodeRecord record = record_test_episode(s, l, a.method, ref.index, options);
-  const EpisodeHistory& input = record.history;
+  const EpisodeHistory input = episode_figure_history(s, l, record);
+  {
+    // The caption names this episode; steps and rays as asked.
+    const EpisodeFigureDef named = episode_figure_def(s, l, record);
+    fig.caption = named.caption;
+  }
   if (!a.trace.empty()) {
     write_file_atomic(a.trace, episode_trace_csv(record));
     if (!c.quiet) std::fprintf(stderr, "wrote %s\n", a.trace.c_str());
@@ -343,16 +367,19 @@ int cmd_render(const std::string& scenario, const std::string& layout, const Ren
     write_file_atomic(a.html, episode_viewer_html(record, view));
     if (!c.quiet) std::fprintf(stderr, "wrote %s (open it in a browser; it loads nothing from the network)\n", a.html.c_str());
   }
-  if (!a.png.empty()) {
+  if (figure) {
     if (width > 0) {
-      // The figure fits in WxH: square frames, `columns` per row.
+      // The figure (frames, legend, caption) fits in WxH: square frames, `columns` per row.
       const int frames = static_cast<int>(episode_figure_steps(input, fig).size());
       const int cols = std::max(1, std::min(fig.columns, frames));
       const int rows = std::max(1, (frames + cols - 1) / cols);
       fig.frame_size = std::max(64, std::min(width / cols, height / rows));
+      while (fig.frame_size > 64 && episode_figure_size(input, fig).y > height) fig.frame_size -= 4;
     }
-    write_png(render_episode_figure(input, fig), a.png);
-    if (!c.quiet) std::fprintf(stderr, "wrote %s\n", a.png.c_str());
+    const auto canvas = make_figure_canvas(figure->second);
+    draw_episode_figure(*canvas, input, fig);
+    write_figure(*canvas, figure->second, figure->first);
+    if (!c.quiet) std::fprintf(stderr, "wrote %s\n", figure->first.c_str());
   }
   if (!a.video.empty()) {
     VideoDef vd;
@@ -361,8 +388,8 @@ int cmd_render(const std::string& scenario, const std::string& layout, const Ren
     if (width > 0) vd.frame_size = std::min(width, height);
     const VideoResult v = write_episode_video(a.video, input, vd);
     if (!c.quiet) {
-      std::fprintf(stderr, "wrote %s (%d frames, %dx%d, codec %s%s)\n", v.path.c_str(), v.frames, v.width, v.height,
-                   v.fourcc.c_str(), v.fallback ? ", a fallback" : "");
+      std::fprintf(stderr, "wrote %s (%d frames, %dx%d, codec %s '%s'%s)\n", v.path.c_str(), v.frames, v.width,
+                   v.height, v.codec.c_str(), v.fourcc.c_str(), v.fallback ? ", a fallback" : "");
     }
   }
   return 0;
@@ -444,7 +471,7 @@ int main(int argc, char** argv) {
   run->add_flag("--no-figures", no_figures, "Skip fig5.png and the episode figures and videos");
 
   RenderArgs render_args;
-  auto* render = app.add_subcommand("render", "Draw a test episode: a figure like Fig. 3 (PNG), a video (MP4), a trace (CSV) and/or a browser viewer (HTML)");
+  auto* render = app.add_subcommand("render", "Draw a test episode: a figure like Fig. 3 (PNG, SVG or PDF), a video (H.264 MP4), a trace (CSV) and/or a browser viewer (HTML)");
   render->add_option("scenario", scenario, "Scenario file")->required();
   render->add_option("--episode", render_args.episode, "test:K")->capture_default_str();
   render->add_option("--method", render_args.method, "Method")->capture_default_str();
@@ -452,8 +479,11 @@ int main(int argc, char** argv) {
   render->add_option("--models", render_args.models,
                      "Use trained models from this folder (trained when missing, and kept there)");
   render->add_option("--steps", render_args.steps, "Steps of the figure's frames, e.g. 1,4,6,9,19,26,28,29,31");
-  render->add_option("--png", render_args.png, "Episode figure to write");
-  render->add_option("--video", render_args.video, "Episode video to write (MP4, or the fallback codec's file)");
+  render->add_option("--figure", render_args.figure,
+                     "Episode figure to write: PNG, SVG or PDF (--format, else the extension, chooses)");
+  render->add_option("--format", render_args.format, "png, svg or pdf: the --figure file's format");
+  render->add_option("--png", render_args.png, "Episode figure to write as PNG (--figure FILE --format png)");
+  render->add_option("--video", render_args.video, "Episode video to write: .mp4 (H.264; else VP9 .webm, else Motion-JPEG .avi), .webm or .avi");
   render->add_option("--size", render_args.size, "WxH: the figure fits in it; video frames are min(W,H) square");
   render->add_flag("--rays", render_args.rays, "Draw the rays of each frame's step");
   render->add_option("--trace", render_args.trace,
