@@ -22,6 +22,9 @@ const std::vector<MethodSpec>& method_specs() {
       {"forward", "FORWARD (reference)", false, StateKind::Rrf, IcsMode::AxisOrigin, PlannerKind::Forward, true},
       {"greedy_oracle", "GREEDY ORACLE (reference)", false, StateKind::Rrf, IcsMode::AxisOrigin,
        PlannerKind::GreedyOracle, true},
+      {"frontier", "FRONTIER (reference)", false, StateKind::Rrf, IcsMode::AxisOrigin, PlannerKind::Frontier, true},
+      {"lookahead_oracle", "LOOK-AHEAD ORACLE (reference)", false, StateKind::Rrf, IcsMode::AxisOrigin,
+       PlannerKind::LookaheadOracle, true},
   };
   return specs;
 }
@@ -58,11 +61,13 @@ const MethodSpec& method_spec(const std::string& name) {
   throw Error("unknown method '" + name + "'");
 }
 
-std::unique_ptr<Planner> make_unlearned_planner(const MethodSpec& spec) {
+std::unique_ptr<Planner> make_unlearned_planner(const MethodSpec& spec, const ReferenceDef& reference) {
   switch (spec.planner) {
     case PlannerKind::Random: return std::make_unique<RandomPlanner>();
     case PlannerKind::Forward: return std::make_unique<ForwardPlanner>();
     case PlannerKind::GreedyOracle: return std::make_unique<GreedyOraclePlanner>();
+    case PlannerKind::Frontier: return std::make_unique<FrontierPlanner>();
+    case PlannerKind::LookaheadOracle: return std::make_unique<LookaheadOraclePlanner>(reference.horizon);
     case PlannerKind::Nnql: break;
   }
   throw std::logic_error("method '" + spec.name + "' needs a trained model");

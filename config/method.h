@@ -13,10 +13,11 @@
 #include "learning/model.h"
 #include "learning/nnql.h"
 #include "episode/planner.h"
+#include "episode/reference_planners.h"
 
 namespace amm {
 
-enum class PlannerKind { Random, Nnql, Forward, GreedyOracle };
+enum class PlannerKind { Random, Nnql, Forward, GreedyOracle, Frontier, LookaheadOracle };
 
 struct MethodSpec {
   std::string name;     // as in scenario files and curves.csv
@@ -25,7 +26,7 @@ struct MethodSpec {
   StateKind state = StateKind::Rrf;
   IcsMode ics = IcsMode::None;
   PlannerKind planner = PlannerKind::Random;
-  // A reference policy (forward, greedy_oracle): drawn dashed, listed apart, never one
+  // A reference policy (forward, greedy_oracle, frontier, lookahead_oracle): drawn dashed, listed apart, never one
   // of the paper's methods (docs/DESIGN.md, "Reference policies").
   bool reference = false;
 };
@@ -42,8 +43,9 @@ const MethodSpec* find_method_spec(const std::string& name);
 const MethodSpec& method_spec(const std::string& name);
 
 // A fresh planner of a method that needs no model (random and the reference policies);
-// std::logic_error for a learned method.
-std::unique_ptr<Planner> make_unlearned_planner(const MethodSpec& spec);
+// std::logic_error for a learned method. `reference` sets the reference policies
+// (lookahead_oracle's horizon).
+std::unique_ptr<Planner> make_unlearned_planner(const MethodSpec& spec, const ReferenceDef& reference = {});
 
 struct Scenario;
 // What a model file of learned method `method` must hold for scenario `s` (its state

@@ -201,6 +201,10 @@ Scenario parse_scenario(const Node& root, const Reader& r, const std::string& de
     rs.fail(rs.loc(), std::string("invalid 'localization.ransac': ") + ex.what());
   }
 
+  // reference
+  const MapReader ref = top.section("reference", keys_of(reference_fields()));
+  read_fields(ref, s.reference, reference_fields());
+
   // output
   const MapReader out = top.section("output", keys_of(output_fields(), {"baselines"}));
   read_fields(out, s.output, output_fields());

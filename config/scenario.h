@@ -14,6 +14,7 @@
 
 #include "episode/action_set.h"
 #include "episode/episode.h"
+#include "episode/reference_planners.h"
 #include "learning/nnql.h"
 #include "perception/perception.h"
 #include "core/error.h"
@@ -114,6 +115,7 @@ struct Scenario {
   RrfDef rrf;
   NnqlDef nnql;
   LocalizationDef localization;
+  ReferenceDef reference;  // the reference policies' settings (episode/reference_planners.h)
   std::vector<std::string> methods{"random"};
   OutputDef output;
 

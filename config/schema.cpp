@@ -189,6 +189,13 @@ const Fields<RansacDef>& ransac_fields() {
   return f;
 }
 
+const Fields<ReferenceDef>& reference_fields() {
+  static const Fields<ReferenceDef> f = {
+      {"horizon", &ReferenceDef::horizon, Range::closed(1, ReferenceDef::kMaxHorizon)},
+  };
+  return f;
+}
+
 const Fields<OutputDef>& output_fields() {
   static const Fields<OutputDef> f = {
       {"dir", &OutputDef::dir},
@@ -201,7 +208,7 @@ const Fields<OutputDef>& output_fields() {
 
 const std::vector<std::string> kTopKeys = {"name",    "seed",    "seeds",         "layouts", "domain_shift", "robot", "episode",
                                            "actions", "local_map",    "ics",     "descriptor",   "vpr",   "rrf",
-                                           "nnql",    "localization", "methods", "output"};
+                                           "nnql",    "localization", "reference", "methods", "output"};
 
 const LayoutTypeInfo& type_info(LayoutType t) {
   for (const auto& i : layout_types())

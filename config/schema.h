@@ -32,6 +32,7 @@ const Fields<RrfDef>& rrf_fields();
 const Fields<NnqlDef>& nnql_fields();
 const Fields<LocalizationDef>& localization_fields();  // and the section ransac
 const Fields<RansacDef>& ransac_fields();
+const Fields<ReferenceDef>& reference_fields();
 const Fields<OutputDef>& output_fields();
 
 // The top-level keys.

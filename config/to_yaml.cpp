@@ -48,6 +48,7 @@ std::string to_yaml(const Scenario& s) {
   section("nnql", s.nnql, nnql_fields());
   section("localization", s.localization, localization_fields());
   subsection("ransac", s.localization.ransac, ransac_fields());
+  section("reference", s.reference, reference_fields());
   y += "methods: " + yaml_list(s.methods, str) + "\n";
   section("output", s.output, output_fields());
   y += "  baselines: " + yaml_list(s.output.baselines, str) + "\n";

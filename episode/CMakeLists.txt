@@ -4,5 +4,7 @@ amm_module(episode
   action_set.cpp
   random_planner.cpp
   reference_planners.cpp
-  episode.cpp)
+  episode.cpp
+  executability.cpp
+  frontier_planner.cpp)
 target_link_libraries(amm_episode PUBLIC amm::perception amm::sim amm::core)

@@ -5,6 +5,7 @@
 #include <string>
 
 #include "episode/episode_runner.h"
+#include "episode/executability.h"
 #include "perception/perception.h"
 #include "core/def_check.h"
 #include "sim/odometry.h"
@@ -131,60 +132,30 @@ int Episode::observe() {
   return fresh;
 }
 
-// The executable actions from the current pose, in the current action frame. (The body
-// reads like the lambda run_episode() had: the names below are the episode's members.)
+// The executable actions from the current pose, in the current action frame.
 PlanContext Episode::plan_context(int t) {
-  const EpisodeSetup& setup = setup_;
-  const World& world = world_;
-  const ActionSet& actions = actions_;
-  const Perception& perception = perception_;
-  const Pose2& pose = pose_;
-  const double range = range_;
-  const std::vector<std::uint8_t>& detected = detected_;
-  std::vector<std::uint8_t>& executable = executable_;
-  std::vector<int>& near = near_;
-  std::vector<Vec2>& near_detected = near_detected_;
-  std::vector<Pose2>& destinations = destinations_;
-
   // The action frame: the ICS (or the robot's frame), known to the robot relative to
   // itself, so it is placed in the world through the true pose.
-  Pose2 frame = pose;
-  if (setup.perceive) {
-    const Pose2& own = perception.robot();  // the robot's own pose in its local-map frame
-    frame.theta = wrap_angle(pose.theta + perception.frame().theta - own.theta);
+  Pose2 frame = pose_;
+  if (setup_.perceive) {
+    const Pose2& own = perception_.robot();  // the robot's own pose in its local-map frame
+    frame.theta = wrap_angle(pose_.theta + perception_.frame().theta - own.theta);
   }
-  // Detected poles that could be within range of some destination.
-  world.poles_near(pose.p, actions.reach() + range, near, /*sorted=*/false);
-  near_detected.clear();
-  for (const int id : near) {
-    if (detected[static_cast<std::size_t>(id)]) near_detected.push_back(world.pole(id));
-  }
-  int count = 0;
-  for (int a = 0; a < actions.size(); ++a) {
-    const Pose2 dest = actions.destination(pose, frame, a);
-    destinations[static_cast<std::size_t>(a)] = dest;
-    bool sees = false;
-    for (const Vec2& q : near_detected) {
-      if ((q - dest.p).norm2() <= range * range) {
-        sees = true;
-        break;
-      }
-    }
-    const bool ok = sees && world.is_free(dest.p);
-    executable[static_cast<std::size_t>(a)] = ok;
-    count += ok;
-  }
+  const int count =
+      mark_executable(world_, actions_, range_, pose_, frame, detected_, executable_, destinations_, scratch_);
   PlanContext ctx;
   ctx.step = t;
-  ctx.executable = &executable;
+  ctx.executable = &executable_;
   ctx.executable_count = count;
-  ctx.code = perception.code();
-  ctx.perception = setup.perceive ? &perception : nullptr;
-  ctx.actions = &actions;
-  ctx.world = &world;
+  ctx.code = perception_.code();
+  ctx.perception = setup_.perceive ? &perception_ : nullptr;
+  ctx.actions = &actions_;
+  ctx.world = &world_;
   ctx.orf = &orf_;
   ctx.destinations = &destinations_;
-  ctx.detected = &detected;
+  ctx.detected = &detected_;
+  ctx.pose = pose_;
+  ctx.frame = frame;
   return ctx;
 }
 

@@ -20,6 +20,7 @@
 
 #include "episode/action_set.h"
 #include "episode/episode.h"
+#include "episode/executability.h"
 #include "perception/perception.h"
 #include "episode/planner.h"
 #include "core/rng.h"
@@ -90,8 +91,7 @@ class Episode {
   int detected_count_ = 0;
   Scan scan_;
   std::vector<std::uint8_t> executable_;
-  std::vector<int> near_;
-  std::vector<Vec2> near_detected_;
+  ExecutabilityScratch scratch_;
   std::vector<Pose2> destinations_;
   PlanContext ctx_;
   int ctx_step_ = -1;  // the step ctx_ was computed for

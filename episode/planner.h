@@ -3,13 +3,15 @@
 // Promise to planners: choose() is called once per step that has an executable action,
 // with them marked; it must return the index of an executable action (the episode
 // checks), and may draw randomness only from the Rng it is given, so episodes are
-// reproducible.
+// reproducible. explain() draws no randomness and changes nothing choose() returns: a
+// caller may ask it before any choose() (amm render --trace does) and get the same episode.
 #pragma once
 
 #include <cstdint>
 #include <string>
 #include <vector>
 
+#include "core/geometry.h"
 #include "core/rng.h"
 
 namespace amm {
@@ -18,7 +20,6 @@ class Perception;
 class ActionSet;
 class World;
 class RangeFinder;
-struct Pose2;
 
 // What a planner sees before it chooses the action of step `step`.
 struct PlanContext {
@@ -30,11 +31,23 @@ struct PlanContext {
   const ActionSet* actions = nullptr;     // the action set (translations in the action frame)
   // Ground truth, for reference policies only (a learned planner must not read it): the
   // simulator's world, its range finder, the true destination pose of every action,
-  // and which poles (by world id) were detected so far.
+  // which poles (by world id) were detected so far, the true pose and the action frame
+  // placed in the world (its heading is what ActionSet::destination reads).
   const World* world = nullptr;
   const RangeFinder* orf = nullptr;
   const std::vector<Pose2>* destinations = nullptr;
   const std::vector<std::uint8_t>* detected = nullptr;
+  Pose2 pose;
+  Pose2 frame;
+};
+
+// What a planner weighed for one executable action (Planner::explain): NNQL's Q(s, a)
+// and the neighbours of s in engine a it averages; a reference policy's own score and
+// count (docs/DESIGN.md, "Reference policies"; support -1 when it has no count).
+struct ActionScore {
+  int action = -1;
+  double value = 0;
+  int support = -1;
 };
 
 class Planner {
@@ -49,6 +62,12 @@ class Planner {
   // the robot stays and no action is observed), or end_episode() after the last step.
   virtual void observe(int /*action*/, double /*reward*/) {}
   virtual void end_episode() {}
+  // What choose() would weigh in `ctx`, one entry per executable action in action order;
+  // false (and `out` empty) when the planner has nothing to show (random, forward).
+  virtual bool explain(const PlanContext& /*ctx*/, std::vector<ActionScore>& out) {
+    out.clear();
+    return false;
+  }
 };
 
 // Uniform over the executable actions.

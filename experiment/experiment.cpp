@@ -108,9 +108,9 @@ std::uint64_t model_hash(const Scenario& s, const LayoutDef& layout, const std::
   r.methods = {method};
   r.domain_shift.test_environments = DomainShiftDef{}.test_environments;  // test-only
   r.nnql.unseen = NnqlDef{}.unseen;                                       // test-only
-  // The localization and output sections are test-only: left out of the text, so a new
-  // key (or value) there never makes a trained model stale.
-  return fnv1a64(yaml_without(r, {"localization", "output"}));
+  // The localization, reference and output sections are test-only: left out of the
+  // text, so a new key (or value) there never makes a trained model stale.
+  return fnv1a64(yaml_without(r, {"localization", "reference", "output"}));
 }
 
 Scenario replicate_scenario(const Scenario& s, int k) {
@@ -126,7 +126,7 @@ namespace {
 // planner for the methods without one.
 std::unique_ptr<Planner> test_planner(const Scenario& s, const MethodSpec& spec, const TrainedMethod* trained) {
   if (spec.learned) return trained->model.planner->test_copy(s.nnql.unseen);
-  return make_unlearned_planner(spec);
+  return make_unlearned_planner(spec, s.reference);
 }
 
 // One (replicate, layout): its scenario, environments and trained models.
@@ -483,9 +483,13 @@ EpisodeRecord record_test_episode(const Scenario& s, const LayoutDef& layout, co
   record.history.poles = env.map.positions();
   const auto maps = candidate_localizers(s, envs, seed, k);
   EpisodeOutcome outcome;
+  ExplainingPlanner explained(*planner);  // what it weighed, for the trace's columns
   record.steps =
-      play_test_episode(s, layout, env, maps, *planner, method, seed, static_cast<std::size_t>(k), outcome, &record)
+      play_test_episode(s, layout, env, maps, explained, method, seed, static_cast<std::size_t>(k), outcome, &record)
           .steps;
+  record.scores = std::move(explained.scores);
+  record.scores.resize(record.steps.size());
+  record.actions = ActionSet(s.actions).size();
   return record;
 }
 

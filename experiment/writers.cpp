@@ -19,7 +19,11 @@ namespace fs = std::filesystem;
 std::string episode_trace_csv(const EpisodeRecord& record) {
   std::string out =
       "step,x,y,heading_deg,move_x,move_y,new_poles,detected,localized,"
-      "est_x,est_y,est_heading_deg,est_map,frame_x,frame_y,frame_heading_deg\n";
+      "est_x,est_y,est_heading_deg,est_map,frame_x,frame_y,frame_heading_deg,action";
+  for (int a = 0; a < record.actions; ++a) out += ",q_" + std::to_string(a);
+  for (int a = 0; a < record.actions; ++a) out += ",n_" + std::to_string(a);
+  out += '\n';
+  std::vector<std::string> q, n;  // one step's cells
   const Pose2 start = record.steps.empty() ? Pose2{} : record.steps.front().pose;
   for (std::size_t t = 0; t < record.steps.size(); ++t) {
     const EpisodeStep& step = record.steps[t];
@@ -39,7 +43,20 @@ std::string episode_trace_csv(const EpisodeRecord& record) {
     out += (t < record.estimate_maps.size() ? std::to_string(map) : std::string()) + ',';
     // The local-map frame is the odometry frame, whose origin is the start pose.
     const Pose2 own = start.compose(step.local);
-    out += format_fixed(own.p.x) + ',' + format_fixed(own.p.y) + ',' + format_fixed(rad2deg(wrap_angle(own.theta))) + '\n';
+    out += format_fixed(own.p.x) + ',' + format_fixed(own.p.y) + ',' + format_fixed(rad2deg(wrap_angle(own.theta))) + ',' +
+           std::to_string(step.action);
+    q.assign(static_cast<std::size_t>(record.actions), std::string());
+    n.assign(static_cast<std::size_t>(record.actions), std::string());
+    if (t < record.scores.size()) {
+      for (const ActionScore& sc : record.scores[t]) {
+        if (sc.action < 0 || sc.action >= record.actions) continue;
+        q[static_cast<std::size_t>(sc.action)] = format_fixed(sc.value);
+        if (sc.support >= 0) n[static_cast<std::size_t>(sc.action)] = std::to_string(sc.support);
+      }
+    }
+    for (const std::string& cell : q) out += ',' + cell;
+    for (const std::string& cell : n) out += ',' + cell;
+    out += '\n';
   }
   return out;
 }

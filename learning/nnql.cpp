@@ -114,6 +114,22 @@ void NnqlPlanner::update(const NnqlState& s, int action, double target) {
   ++updates_;
 }
 
+int NnqlPlanner::neighbour_count(const NnqlState& s, int action) const {
+  return static_cast<int>(neighbours_.neighbours(memory_->action(action), action, s).size());
+}
+
+bool NnqlPlanner::explain(const PlanContext& ctx, std::vector<ActionScore>& out) {
+  const NnqlState s = state_of(ctx.code);
+  out.clear();
+  const auto& exec = *ctx.executable;
+  for (std::size_t a = 0; a < exec.size(); ++a) {
+    if (!exec[a]) continue;
+    const int action = static_cast<int>(a);
+    out.push_back({action, q_value(s, action), neighbour_count(s, action)});
+  }
+  return true;
+}
+
 int NnqlPlanner::choose(const PlanContext& ctx, Rng& rng) {
   const NnqlState s = state_of(ctx.code);
   const auto& exec = *ctx.executable;

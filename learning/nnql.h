@@ -77,9 +77,14 @@ class NnqlPlanner final : public Planner {
   int choose(const PlanContext& ctx, Rng& rng) override;
   void observe(int action, double reward) override;
   void end_episode() override;
+  // Per executable action: value = q_value(s, a) and support = neighbour_count(s, a),
+  // s the context's state (read only: what choose() weighs, without choosing).
+  bool explain(const PlanContext& ctx, std::vector<ActionScore>& out) override;
 
   // Q(s, a) for a state; *seen (when given) says whether engine a has a neighbour of s.
   double q_value(const NnqlState& s, int action, bool* seen = nullptr) const;
+  // The items of engine a within rho of s: the ones Q(s, a) averages.
+  int neighbour_count(const NnqlState& s, int action) const;
   NnqlState state_of(std::uint64_t code) const;
 
   QMemory& memory() { return *memory_; }
