@@ -122,6 +122,10 @@ const BadCase kBadCases[] = {
      "unknown value 'montecarlo' for 'nnql.target'; did you mean 'monte_carlo'?"},
     {"layouts: [road]\nnnql: {unseen: known}\n", 2, "known",
      "unknown value 'known' for 'nnql.unseen'"},
+    // the reference policies (docs/SCENARIOS.md, `reference`)
+    {"layouts: [road]\nreference: {horizon: 0}\n", 2, "0}", "'reference.horizon' must be in [1, 5], got 0"},
+    {"layouts: [road]\nreference: {horizon: 6}\n", 2, "6}", "'reference.horizon' must be in [1, 5], got 6"},
+    {"layouts: [road]\nreference: {depth: 2}\n", 2, "depth", "unknown key 'reference.depth'; valid keys: horizon"},
     // names
     {"name: a b\nlayouts: [circular]\n", 1, "a b", "'name' must be 1 to 64 characters from [A-Za-z0-9_.-]"},
     {"name: ..\nlayouts: [circular]\n", 1, "..", "(not '.' or '..'), got '..'"},

@@ -110,9 +110,19 @@ TEST(Scenario, Fig5HasThePaperValues) {
 // A tripwire: a config struct that changes size has gained or lost a field, so the
 // loader's field tables, to_yaml() and docs/SCENARIOS.md must follow; then update the
 // size here. (Not proof: a field can hide in padding. The sizes are those of x86-64 Linux.)
+// The reference policies' section: horizon 3 by default, read and written back.
+TEST(Scenario, ReferenceHorizon) {
+  EXPECT_EQ(builtin_scenario().reference.horizon, 3);
+  const Scenario s = builtin_scenario({"reference.horizon=2"});
+  EXPECT_EQ(s.reference.horizon, 2);
+  EXPECT_EQ(load_scenario_text(to_yaml(s), "<yaml>").reference.horizon, 2);
+  EXPECT_NE(to_yaml(s).find("reference:\n  horizon: 2\n"), std::string::npos);
+}
+
 TEST(Scenario, ConfigStructsAreAllCovered) {
   const char* hint = " changed: update config/schema.cpp (its field table), docs/SCENARIOS.md and this size";
-  EXPECT_EQ(sizeof(Scenario), 760u) << "Scenario" << hint;
+  EXPECT_EQ(sizeof(Scenario), 768u) << "Scenario" << hint;
+  EXPECT_EQ(sizeof(ReferenceDef), 4u) << "ReferenceDef" << hint;
   EXPECT_EQ(sizeof(LayoutDef), 176u) << "LayoutDef" << hint;
   EXPECT_EQ(sizeof(DomainShiftDef), 32u) << "DomainShiftDef" << hint;
   EXPECT_EQ(sizeof(RobotDef), 64u) << "RobotDef" << hint;
