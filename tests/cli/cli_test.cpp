@@ -175,17 +175,22 @@ TEST_F(Cli, RenderWritesATrace) {
   const std::string text = amm::read_file(trace);
   const std::vector<std::string_view> lines = amm::split(text, '\n');
   ASSERT_GE(lines.size(), 3u);
-  EXPECT_EQ(lines[0],
-            "step,x,y,heading_deg,move_x,move_y,new_poles,detected,localized,"
-            "est_x,est_y,est_heading_deg,est_map,frame_x,frame_y,frame_heading_deg");
+  std::string header =
+      "step,x,y,heading_deg,move_x,move_y,new_poles,detected,localized,"
+      "est_x,est_y,est_heading_deg,est_map,frame_x,frame_y,frame_heading_deg,action";
+  for (const char* c : {"q_", "n_"})
+    for (int a = 0; a < 24; ++a) header += "," + std::string(c) + std::to_string(a);
+  EXPECT_EQ(lines[0], header);
   int rows = 0, total = 0, localized = 0;
   double x = 0, y = 0;
   for (std::size_t i = 1; i < lines.size(); ++i) {
     if (lines[i].empty()) continue;
     const std::vector<std::string_view> sv = amm::split(lines[i], ',');
     const std::vector<std::string> f(sv.begin(), sv.end());
-    ASSERT_EQ(f.size(), 16u) << lines[i];
+    ASSERT_EQ(f.size(), 17u + 48u) << lines[i];
     EXPECT_EQ(std::stoi(f[0]), rows);
+    EXPECT_EQ(std::stoi(f[16]), rows == 0 ? -1 : std::stoi(f[16]));
+    for (std::size_t c = 17; c < f.size(); ++c) EXPECT_EQ(f[c], "") << "forward shows no scores";
     const double px = std::stod(f[1]), py = std::stod(f[2]);
     if (rows > 0) {
       EXPECT_NEAR(px, x + std::stod(f[4]), 1e-5);
@@ -210,4 +215,31 @@ TEST_F(Cli, RenderWritesATrace) {
   }
   EXPECT_GT(localized, 0);
   EXPECT_EQ(rows, 21);  // tiny.yaml: episode.steps 20
+}
+
+// --trace of a planner that explains its choices: at every decision the action taken has
+// a score, as has every action with one, and the taken one is a best score
+// (lookahead_oracle's total; the first-move count beside it).
+TEST_F(Cli, RenderTraceShowsWhatThePlannerWeighed) {
+  const std::string trace = (dir_ / "la.csv").string();
+  ASSERT_EQ(run("render " + scenario_ + " --episode test:0 --method lookahead_oracle --trace " + trace).code, 0)
+      << last_stderr();
+  const std::vector<std::string_view> lines = amm::split(amm::read_file(trace), '\n');
+  int decisions = 0;
+  for (std::size_t i = 2; i < lines.size(); ++i) {
+    if (lines[i].empty()) continue;
+    const std::vector<std::string_view> sv = amm::split(lines[i], ',');
+    const std::vector<std::string> f(sv.begin(), sv.end());
+    ASSERT_EQ(f.size(), 17u + 48u) << lines[i];
+    const int action = std::stoi(f[16]);
+    if (action < 0) continue;
+    ++decisions;
+    const auto q = static_cast<std::size_t>(17 + action), n = q + 24;
+    ASSERT_FALSE(f[q].empty()) << lines[i];
+    ASSERT_FALSE(f[n].empty()) << lines[i];
+    for (std::size_t a = 0; a < 24; ++a) {
+      if (!f[17 + a].empty()) EXPECT_LE(std::stod(f[17 + a]), std::stod(f[q])) << lines[i];
+    }
+  }
+  EXPECT_GT(decisions, 10);
 }

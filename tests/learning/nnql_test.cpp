@@ -320,3 +320,31 @@ TEST(Nnql, TrainingWithTheNeighbourCacheEqualsWithout) {
   }
   EXPECT_GT(a.memory().items(), 20u);
 }
+
+// explain(): per executable action, Q(s, a) and the neighbours of s in engine a, the
+// values choose() weighs; asking it first changes nothing choose() returns.
+TEST(Nnql, ExplainShowsQValuesAndNeighbourCounts) {
+  NnqlPlanner trained = three_action_planner();
+  const std::uint64_t query = 0x0123456789abcdefULL;
+  trained.memory().action(0).insert(trained.state_of(query ^ 1), 2.0);  // two neighbours
+  trained.memory().action(0).insert(trained.state_of(query ^ 2), 4.0);
+  trained.memory().action(1).insert(trained.state_of(~query), 9.0);  // far: none
+  const std::vector<std::uint8_t> exec{1, 1, 0};
+  const PlanContext ctx = decision_at(query, exec);
+  const auto planner = trained.test_copy();
+  std::vector<ActionScore> scores;
+  ASSERT_TRUE(planner->explain(ctx, scores));
+  ASSERT_EQ(scores.size(), 2u);  // action 2 is not executable
+  EXPECT_EQ(scores[0].action, 0);
+  EXPECT_EQ(scores[0].value, 3.0);
+  EXPECT_EQ(scores[0].support, 2);
+  EXPECT_EQ(scores[1].action, 1);
+  EXPECT_EQ(scores[1].value, 0.5);  // q0
+  EXPECT_EQ(scores[1].support, 0);
+  const NnqlState s = trained.state_of(query);
+  EXPECT_EQ(planner->neighbour_count(s, 0), 2);
+  Rng a(5), b(5);
+  const auto plain = trained.test_copy();
+  EXPECT_EQ(planner->choose(ctx, a), plain->choose(ctx, b));
+  EXPECT_EQ(a.next_u64(), b.next_u64());
+}
