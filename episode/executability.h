@@ -24,10 +24,9 @@ struct ExecutabilityScratch {
   std::vector<Vec2> near_detected;
 };
 
-int mark_executable(const World& world, const ActionSet& actions, double range, const Pose2& pose,
-                    const Pose2& frame, const std::vector<std::uint8_t>& detected,
-                    std::vector<std::uint8_t>& executable, std::vector<Pose2>& destinations,
-                    ExecutabilityScratch& scratch);
+int mark_executable(const World& world, const ActionSet& actions, double range, const Pose2& pose, const Pose2& frame,
+                    const std::vector<std::uint8_t>& detected, std::vector<std::uint8_t>& executable,
+                    std::vector<Pose2>& destinations, ExecutabilityScratch& scratch);
 
 // The same rule with World::is_free(p) answered by `is_free(p)` (a planner's memo of
 // it, which must give the world's answers): mark_executable() is this with the world's.

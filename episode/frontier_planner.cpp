@@ -27,7 +27,8 @@ int FrontierPlanner::state(std::int64_t x, std::int64_t y) {
   FreeGrid::Reader free_space(*free_);
   for (int a = 0; a < 3; ++a) {
     for (int b = 0; b < 3; ++b) {
-      const Vec2 p{(static_cast<double>(x) + (1 + 2 * a) / 6.0) * cell_, (static_cast<double>(y) + (1 + 2 * b) / 6.0) * cell_};
+      const Vec2 p{(static_cast<double>(x) + (1 + 2 * a) / 6.0) * cell_,
+                   (static_cast<double>(y) + (1 + 2 * b) / 6.0) * cell_};
       if (free_space.is_free(p)) return s = 2;
     }
   }
@@ -35,7 +36,8 @@ int FrontierPlanner::state(std::int64_t x, std::int64_t y) {
 }
 
 bool FrontierPlanner::frontier(std::int64_t x, std::int64_t y) {
-  return state(x, y) == 2 && (state(x + 1, y) == 1 || state(x - 1, y) == 1 || state(x, y + 1) == 1 || state(x, y - 1) == 1);
+  return state(x, y) == 2 &&
+         (state(x + 1, y) == 1 || state(x - 1, y) == 1 || state(x, y + 1) == 1 || state(x, y - 1) == 1);
 }
 
 std::int64_t FrontierPlanner::cell_of(double v) const { return static_cast<std::int64_t>(std::floor(v / cell_)); }
@@ -65,8 +67,10 @@ void FrontierPlanner::score(const PlanContext& ctx) {
       for (std::int64_t x = cell_of(d.x - range); x <= cell_of(d.x + range); ++x) {
         const Vec2 centre{(static_cast<double>(x) + 0.5) * cell_, (static_cast<double>(y) + 0.5) * cell_};
         if ((centre - d).norm2() > range * range) continue;
-        if (state(x, y) == 1) ++unknown;
-        else if (!reaches && frontier(x, y)) reaches = true;
+        if (state(x, y) == 1)
+          ++unknown;
+        else if (!reaches && frontier(x, y))
+          reaches = true;
       }
     }
     gain_[a] = unknown;

@@ -120,7 +120,8 @@ LookaheadOraclePlanner::PoseKey LookaheadOraclePlanner::key_of(double x, double 
 
 void LookaheadOraclePlanner::prepare(const PlanContext& ctx) {
   if (!ctx.world || !ctx.orf || !ctx.destinations || !ctx.detected || !ctx.actions) {
-    throw std::logic_error("LookaheadOraclePlanner needs the world, range finder, actions, destinations and detections");
+    throw std::logic_error(
+        "LookaheadOraclePlanner needs the world, range finder, actions, destinations and detections");
   }
   // A new episode (or a context from another world): the memo is stale. (explain()
   // and choose() of one decision share a step.)

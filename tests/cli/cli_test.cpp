@@ -220,26 +220,31 @@ TEST_F(Cli, RenderWritesATrace) {
 // --trace of a planner that explains its choices: at every decision the action taken has
 // a score, as has every action with one, and the taken one is a best score
 // (lookahead_oracle's total; the first-move count beside it).
+// NNQL (lmd_code, a model trained on the fly): Q-values and neighbour counts, and the
+// greedy choice has the largest Q.
 TEST_F(Cli, RenderTraceShowsWhatThePlannerWeighed) {
-  const std::string trace = (dir_ / "la.csv").string();
-  ASSERT_EQ(run("render " + scenario_ + " --episode test:0 --method lookahead_oracle --trace " + trace).code, 0)
-      << last_stderr();
-  const std::vector<std::string_view> lines = amm::split(amm::read_file(trace), '\n');
-  int decisions = 0;
-  for (std::size_t i = 2; i < lines.size(); ++i) {
-    if (lines[i].empty()) continue;
-    const std::vector<std::string_view> sv = amm::split(lines[i], ',');
-    const std::vector<std::string> f(sv.begin(), sv.end());
-    ASSERT_EQ(f.size(), 17u + 48u) << lines[i];
-    const int action = std::stoi(f[16]);
-    if (action < 0) continue;
-    ++decisions;
-    const auto q = static_cast<std::size_t>(17 + action), n = q + 24;
-    ASSERT_FALSE(f[q].empty()) << lines[i];
-    ASSERT_FALSE(f[n].empty()) << lines[i];
-    for (std::size_t a = 0; a < 24; ++a) {
-      if (!f[17 + a].empty()) EXPECT_LE(std::stod(f[17 + a]), std::stod(f[q])) << lines[i];
+  for (const char* method : {"lookahead_oracle", "lmd_code"}) {
+    const std::string trace = (dir_ / (std::string(method) + ".csv")).string();
+    ASSERT_EQ(run("render " + scenario_ + " --episode test:0 --method " + method + " -q --trace " + trace).code, 0)
+        << last_stderr();
+    const std::vector<std::string_view> lines = amm::split(amm::read_file(trace), '\n');
+    int decisions = 0;
+    for (std::size_t i = 2; i < lines.size(); ++i) {
+      if (lines[i].empty()) continue;
+      const std::vector<std::string_view> sv = amm::split(lines[i], ',');
+      const std::vector<std::string> f(sv.begin(), sv.end());
+      ASSERT_EQ(f.size(), 17u + 48u) << lines[i];
+      const int action = std::stoi(f[16]);
+      if (action < 0) continue;
+      ++decisions;
+      const auto q = static_cast<std::size_t>(17 + action), n = q + 24;
+      ASSERT_FALSE(f[q].empty()) << lines[i];
+      ASSERT_FALSE(f[n].empty()) << lines[i];
+      for (std::size_t a = 0; a < 24; ++a) {
+        if (!f[17 + a].empty()) EXPECT_LE(std::stod(f[17 + a]), std::stod(f[q])) << lines[i];
+        if (!f[41 + a].empty()) EXPECT_GE(std::stoi(f[41 + a]), 0) << lines[i];
+      }
     }
+    EXPECT_GT(decisions, 10) << method;
   }
-  EXPECT_GT(decisions, 10);
 }

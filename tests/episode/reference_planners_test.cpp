@@ -161,7 +161,8 @@ int brute_lookahead(const World& world, const ActionSet& actions, const RangeFin
   return best;
 }
 
-int fresh_poles(const RangeFinder& orf, const World& world, const Pose2& at, const std::vector<std::uint8_t>& detected) {
+int fresh_poles(const RangeFinder& orf, const World& world, const Pose2& at,
+                const std::vector<std::uint8_t>& detected) {
   Scan scan;
   orf.cast_per_ray(world, at, scan);
   std::vector<int> ids;
@@ -204,13 +205,15 @@ TEST(LookaheadOraclePlanner, TotalsAndChoiceEqualBruteForceOnSmallScenes) {
           reference.cast_per_ray(*ctx.world, d, scan);
           for (const std::int32_t id : scan.pole)
             if (id >= 0) after[static_cast<std::size_t>(id)] = 1;
-          const int total = first + brute_lookahead(*ctx.world, *ctx.actions, reference, d, ctx.frame, after, horizon - 1);
+          const int total =
+              first + brute_lookahead(*ctx.world, *ctx.actions, reference, d, ctx.frame, after, horizon - 1);
           EXPECT_EQ(s.value, total) << layout_type_name(t) << " horizon " << horizon << " step " << ctx.step;
           best = std::max(best, total);
         }
         ASSERT_GE(chosen, 0);
         // The choice: the best total, then the most new poles at once, then forward's rule.
-        const auto it = std::find_if(scores.begin(), scores.end(), [&](const ActionScore& s) { return s.action == chosen; });
+        const auto it =
+            std::find_if(scores.begin(), scores.end(), [&](const ActionScore& s) { return s.action == chosen; });
         ASSERT_NE(it, scores.end());
         EXPECT_EQ(it->value, best);
         std::vector<std::uint8_t> tied(ctx.executable->size(), 0);
@@ -246,8 +249,11 @@ TEST(LookaheadOraclePlanner, HorizonOneIsAGreedyChoiceAndNeverDrawsFromTheRng) {
     Checked checked(oracle, [&](const PlanContext& ctx, int chosen) {
       int best = -1;
       for (std::size_t a = 0; a < ctx.executable->size(); ++a)
-        if ((*ctx.executable)[a]) best = std::max(best, fresh_poles(reference, *ctx.world, (*ctx.destinations)[a], *ctx.detected));
-      EXPECT_EQ(fresh_poles(reference, *ctx.world, (*ctx.destinations)[static_cast<std::size_t>(chosen)], *ctx.detected), best);
+        if ((*ctx.executable)[a])
+          best = std::max(best, fresh_poles(reference, *ctx.world, (*ctx.destinations)[a], *ctx.detected));
+      EXPECT_EQ(
+          fresh_poles(reference, *ctx.world, (*ctx.destinations)[static_cast<std::size_t>(chosen)], *ctx.detected),
+          best);
     });
     Rng start(5), rng(6);
     run_episode(map, setup, checked, start, rng);
@@ -406,7 +412,8 @@ TEST(ReferencePolicies, ExplainChangesNoChoice) {
     const EpisodeTrace a = run_episode(map, setup, *plain[i], s1, r1);
     const EpisodeTrace b = run_episode(map, setup, e, s2, r2);
     ASSERT_EQ(a.steps.size(), b.steps.size());
-    for (std::size_t t = 0; t < a.steps.size(); ++t) EXPECT_EQ(a.steps[t].action, b.steps[t].action) << plain[i]->name();
+    for (std::size_t t = 0; t < a.steps.size(); ++t)
+      EXPECT_EQ(a.steps[t].action, b.steps[t].action) << plain[i]->name();
     const bool shows = plain[i]->name() != "forward";
     ASSERT_GT(e.scores.size(), 1u);
     EXPECT_EQ(e.scores[1].empty(), !shows) << plain[i]->name();
