@@ -109,20 +109,35 @@ TEST(GreedyOraclePlanner, ChoosesAnActionWithTheMostNewPolesByBruteForce) {
   }
 }
 
-// Fixed seeds: a change to the policies, the action frame or the episode rules shows
-// here. Update the numbers only for a deliberate change, and say so in the commit.
-TEST(ReferencePolicies, PinnedDetectionsOnFixedSeeds) {
+namespace {
+// One fresh planner of each type.
+template <class... P>
+std::vector<std::unique_ptr<Planner>> fresh_planners() {
+  std::vector<std::unique_ptr<Planner>> v;
+  (v.push_back(std::make_unique<P>()), ...);
+  return v;
+}
+
+// Poles detected after 50 steps on each generated layout (prototype seed 21, start
+// stream 7, episode stream 8) by each of the planners `make` returns (fresh per layout).
+std::vector<int> detections_on_fixed_seeds(const std::function<std::vector<std::unique_ptr<Planner>>()>& make) {
   std::vector<int> got;
   for (LayoutType t : kGeneratedLayouts) {
     const PoleMap map = prototype_map(t, 21);
-    EpisodeSetup setup = episode_setup(50, IcsMode::AxisOrigin);
-    ForwardPlanner forward;
-    GreedyOraclePlanner oracle;
-    for (Planner* p : std::initializer_list<Planner*>{&forward, &oracle}) {
+    const EpisodeSetup setup = episode_setup(50, IcsMode::AxisOrigin);
+    for (const auto& p : make()) {
       Rng start(7), rng(8);
       got.push_back(run_episode(map, setup, *p, start, rng).steps.back().detected);
     }
   }
+  return got;
+}
+}  // namespace
+
+// Fixed seeds: a change to the policies, the action frame or the episode rules shows
+// here. Update the numbers only for a deliberate change, and say so in the commit.
+TEST(ReferencePolicies, PinnedDetectionsOnFixedSeeds) {
+  const std::vector<int> got = detections_on_fixed_seeds(fresh_planners<ForwardPlanner, GreedyOraclePlanner>);
   const std::vector<int> pinned{99, 100, 1032, 616, 987, 1080};
   EXPECT_EQ(got, pinned);
 }
@@ -397,14 +412,7 @@ TEST(FrontierPlanner, EqualsBruteForceAndReadsNoGroundTruth) {
 TEST(ReferencePolicies, ExplainChangesNoChoice) {
   const PoleMap map = prototype_map(LayoutType::Rectangular, 21);
   const EpisodeSetup setup = episode_setup(30, IcsMode::AxisOrigin);
-  const auto planners = [] {
-    std::vector<std::unique_ptr<Planner>> v;
-    v.push_back(std::make_unique<ForwardPlanner>());
-    v.push_back(std::make_unique<GreedyOraclePlanner>());
-    v.push_back(std::make_unique<FrontierPlanner>());
-    v.push_back(std::make_unique<LookaheadOraclePlanner>());
-    return v;
-  };
+  const auto planners = fresh_planners<ForwardPlanner, GreedyOraclePlanner, FrontierPlanner, LookaheadOraclePlanner>;
   auto plain = planners(), explained = planners();
   for (std::size_t i = 0; i < plain.size(); ++i) {
     ExplainingPlanner e(*explained[i]);
@@ -423,17 +431,7 @@ TEST(ReferencePolicies, ExplainChangesNoChoice) {
 // Fixed seeds of the two new policies (the pins of forward and greedy_oracle above are
 // unchanged by them).
 TEST(ReferencePolicies, PinnedDetectionsOfFrontierAndLookahead) {
-  std::vector<int> got;
-  for (LayoutType t : kGeneratedLayouts) {
-    const PoleMap map = prototype_map(t, 21);
-    EpisodeSetup setup = episode_setup(50, IcsMode::AxisOrigin);
-    FrontierPlanner frontier;
-    LookaheadOraclePlanner lookahead;
-    for (Planner* p : std::initializer_list<Planner*>{&frontier, &lookahead}) {
-      Rng start(7), rng(8);
-      got.push_back(run_episode(map, setup, *p, start, rng).steps.back().detected);
-    }
-  }
+  const std::vector<int> got = detections_on_fixed_seeds(fresh_planners<FrontierPlanner, LookaheadOraclePlanner>);
   // Road: lookahead_oracle (679) is far below forward's 1032 in this one episode: the
   // start lies 300 m from the road's east end and 700 m from its west end, three steps
   // of look-ahead see more poles east, and after the end every move back is over

@@ -170,7 +170,7 @@ def test_the_move_goes_where_info_said():
 
 def test_methods_and_their_frames():
     assert amm.methods() == ["random", "lmd_rrt_none", "lmd_rrt_axis", "lmd_rrt_axis_origin", "lmd_code",
-                             "forward", "greedy_oracle"]
+                             "forward", "greedy_oracle", "frontier", "lookahead_oracle"]
     assert amm.Env(method="forward").ics == "axis+origin"
     assert amm.Env(method="random").ics == "none"
     assert amm.Env(method="lmd_rrt_axis").ics == "axis"
