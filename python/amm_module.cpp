@@ -26,6 +26,8 @@
 #include "episode/reference_planners.h"
 #include "learning/model.h"
 #include "core/atomic_file.h"
+#include "core/rng.h"
+#include "core/statistics.h"
 #include "experiment/experiment.h"
 #include "matching/localizer.h"
 #include "app/localizer_cli.h"
@@ -412,24 +414,54 @@ class EnvCore {
   int num_classes() const { return model_ ? model_->recognizer->num_classes() : 0; }
 
   // A new episode: `seed` (re)starts the stream of episode seeds and environment draws,
-  // none continues it; `env` overrides the drawn environment.
-  py::tuple reset(std::optional<std::uint64_t> seed, std::optional<long> env) {
+  // none continues it; `env` overrides the drawn environment. `episode` K instead plays
+  // `amm run`'s episode K of the split, from its streams (the master stream is not
+  // touched): in the test split test episode K as run_experiment() tests this method
+  // (environment K, start stream (layout seed, "test-start", K), noise (layout seed,
+  // "test/<method>", K)); in the train split the K-th Q-learning episode of this
+  // method's training (environment K mod N, streams (layout seed ^ hash of the method,
+  // "train-start" / "train", K), learning/training.h).
+  py::tuple reset(std::optional<std::uint64_t> seed, std::optional<long> env, std::optional<long long> episode = {}) {
     if (seed) {
       master_ = Rng::stream(*seed, "python/reset", 0);
       seeded_ = true;
     }
-    if (!seeded_) throw BadInput("reset: the first reset needs a seed");
+    if (env && episode) throw BadInput("reset: options[\"env\"] and options[\"episode\"] exclude each other");
     if (env && (*env < 0 || *env >= count_)) {
       throw BadInput("reset: options[\"env\"] = " + std::to_string(*env) + " is out of range: the " +
                      (train_ ? "train" : "test") + " split has environments 0.." + std::to_string(count_ - 1));
     }
-    const std::uint64_t episode_seed = master_.next_u64();
-    const int drawn = static_cast<int>(master_.below(static_cast<std::uint64_t>(count_)));
-    env_index_ = env ? static_cast<int>(*env) : drawn;
+    std::uint64_t episode_seed = 0;
+    if (episode) {
+      if (*episode < 0 || (!train_ && *episode >= count_)) {
+        throw BadInput("reset: options[\"episode\"] = " + std::to_string(*episode) + " is out of range: " +
+                       (train_ ? "a training episode is an integer >= 0"
+                               : "the test split has episodes 0.." + std::to_string(count_ - 1)));
+      }
+      env_index_ = static_cast<int>(*episode % count_);
+    } else {
+      if (!seeded_) throw BadInput("reset: the first reset needs a seed");
+      episode_seed = master_.next_u64();
+      const int drawn = static_cast<int>(master_.below(static_cast<std::uint64_t>(count_)));
+      env_index_ = env ? static_cast<int>(*env) : drawn;
+    }
     episode_.reset();
     environment_ = train_ ? envs_.train(env_index_) : envs_.test(env_index_);
-    rng_ = Rng::stream(episode_seed, "python/episode", 0);
-    start_rng_ = Rng::stream(episode_seed, "python/start", 0);
+    if (episode) {
+      const auto k = static_cast<std::uint64_t>(*episode);
+      const std::uint64_t layout = layout_seed(scenario_, layout_);
+      if (train_) {
+        const std::uint64_t s = layout ^ hash_name(method_);  // experiment/models.cpp, obtain_model()
+        start_rng_ = Rng::stream(s, "train-start", k);
+        rng_ = Rng::stream(s, "train", k);
+      } else {
+        start_rng_ = Rng::stream(layout, "test-start", k);  // experiment.cpp, play_test_episode()
+        rng_ = Rng::stream(layout, "test/" + method_, k);
+      }
+    } else {
+      rng_ = Rng::stream(episode_seed, "python/episode", 0);
+      start_rng_ = Rng::stream(episode_seed, "python/start", 0);
+    }
     episode_ = std::make_unique<Episode>(environment_.map, setup_, rng_);
     episode_->reset(start_rng_);
     ++episodes_;
@@ -779,6 +811,49 @@ std::unique_ptr<PolicyCore> make_policy(EnvCore& env, const std::string& kind, c
   return std::make_unique<PolicyCore>(kind, make_unlearned_planner(*spec), seed);
 }
 
+// A finite float64 vector from a sequence of numbers (the statistics' inputs).
+std::vector<double> finite_vector(const py::handle& v, const std::string& what) {
+  py::array_t<double> a;
+  try {
+    a = py::array_t<double, py::array::c_style | py::array::forcecast>::ensure(v);
+  } catch (const py::error_already_set&) {
+  }
+  if (!a || a.ndim() != 1) throw BadInput(what + ": expected a sequence of numbers, got " + show(v));
+  std::vector<double> out(a.data(), a.data() + a.size());
+  for (std::size_t i = 0; i < out.size(); ++i) {
+    if (!std::isfinite(out[i])) throw BadInput(what + "[" + std::to_string(i) + "] is not finite");
+  }
+  return out;
+}
+
+// amm run's t interval of a mean (core/statistics.h), as (mean, lo, hi).
+py::tuple py_t_interval(const py::object& values) {
+  const Interval i = t_interval(finite_vector(values, "t_interval: values"));
+  return py::make_tuple(i.mean, i.lo, i.hi);
+}
+
+// amm run's paired bootstrap (core/statistics.h) of d[replicate][episode], drawing from
+// Rng::stream(seed, stream, 0): with the stream experiment/aggregate.cpp names, the same
+// interval `amm run` writes into comparisons.csv for the same differences.
+py::tuple py_paired_bootstrap(const py::object& d, const py::object& resamples, const py::object& seed,
+                              const py::object& stream) {
+  if (!py::isinstance<py::list>(d) && !py::isinstance<py::tuple>(d)) {
+    throw BadInput("paired_bootstrap: d: expected a list of replicates (each a sequence of differences), got " + show(d));
+  }
+  std::vector<std::vector<double>> rows;
+  for (const py::handle row : d) {
+    rows.push_back(finite_vector(row, "paired_bootstrap: d[" + std::to_string(rows.size()) + "]"));
+    if (rows.back().empty()) throw BadInput("paired_bootstrap: d[" + std::to_string(rows.size() - 1) + "] is empty");
+  }
+  if (rows.empty()) throw BadInput("paired_bootstrap: d has no replicates");
+  if (!is_integer(resamples) || resamples.cast<long long>() < 1 || resamples.cast<long long>() > 10000000) {
+    throw BadInput("paired_bootstrap: resamples: expected an integer in [1, 10000000], got " + show(resamples));
+  }
+  Rng rng = Rng::stream(seed_arg(seed, "paired_bootstrap: seed"), str_arg(stream, "paired_bootstrap: stream"), 0);
+  const Interval i = paired_bootstrap(rows, static_cast<int>(resamples.cast<long long>()), rng);
+  return py::make_tuple(i.mean, i.lo, i.hi);
+}
+
 }  // namespace
 
 PYBIND11_MODULE(_amm, m) {
@@ -811,6 +886,9 @@ PYBIND11_MODULE(_amm, m) {
   }, py::arg("scenario") = py::none(), py::kw_only(), py::arg("overrides") = none);
   m.def("_seed", [](const py::object& seed, const std::string& what) { return seed_arg(seed, what); },
         py::arg("seed"), py::arg("what"));
+  m.def("t_interval", &py_t_interval, py::arg("values"));
+  m.def("paired_bootstrap", &py_paired_bootstrap, py::arg("d"), py::arg("resamples"), py::arg("seed"),
+        py::arg("stream"));
 
   py::class_<EnvCore>(m, "EnvCore")
       .def(py::init<const py::object&, const py::object&, const py::object&, const py::object&, bool,
@@ -819,7 +897,7 @@ PYBIND11_MODULE(_amm, m) {
            py::arg("overrides"), py::arg("strict_actions"), py::arg("landmarks"), py::arg("max_landmarks"),
            py::arg("flat"))
       .def("attach_model", &EnvCore::attach_model, py::arg("path"))
-      .def("reset", &EnvCore::reset, py::arg("seed"), py::arg("env"))
+      .def("reset", &EnvCore::reset, py::arg("seed"), py::arg("env"), py::arg("episode") = py::none())
       .def("step", &EnvCore::step, py::arg("action"))
       .def("action_masks", &EnvCore::action_masks)
       .def("render", &EnvCore::render, py::arg("size"), py::arg("rays"))

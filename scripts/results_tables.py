@@ -1,14 +1,17 @@
 #!/usr/bin/env python3
 """Markdown tables for docs/RESULTS.md from an `amm run` output folder.
 
-Usage: scripts/results_tables.py OUT_DIR [--baseline random] [--quality]
+Usage: scripts/results_tables.py OUT_DIR [--baseline random] [--quality] [--extra DIR ...]
 
 Prints, per layout, every method's detected and localized % at t=T and their means over
 steps, each with its 95 % interval (summary.json), then the paired differences against
 the baseline from comparisons.csv, marking with * those whose interval excludes 0.
 With --quality, also the localization quality of summary.json (docs/LOCALIZATION.md,
 "Metrics"): position error of localized steps, first localization, losses, held at t+10,
-own-pose error at t=T. Only reads what `amm run` wrote; computes nothing new.
+own-pose error at t=T. --extra DIR (repeatable) adds the methods of another runner's
+folder in the same shapes (summary.json results, comparisons.csv against OUT_DIR's
+methods: scripts/maskable_ppo_run.py --compare OUT_DIR); what it does not measure shows
+as "-". Only reads what the runs wrote; computes nothing new.
 """
 import csv
 import json
@@ -16,6 +19,8 @@ import sys
 
 
 def fmt(mean, lo, hi):
+    if mean is None:
+        return "-"
     if lo == hi:
         return f"{mean:.1f}"
     return f"{mean:.1f} [{lo:.1f}, {hi:.1f}]"
@@ -28,6 +33,9 @@ def main(argv):
     out = argv[1]
     baseline = argv[argv.index("--baseline") + 1] if "--baseline" in argv else "random"
     summary = json.load(open(f"{out}/summary.json"))
+    extras = [argv[i + 1] for i, a in enumerate(argv[:-1]) if a == "--extra"]
+    for extra in extras:
+        summary["results"] += json.load(open(f"{extra}/summary.json"))["results"]
     seeds = summary["seeds"]
     print(f"Seeds {seeds[0]}..{seeds[-1]} ({len(seeds)} replicates), "
           f"{summary['train_environments']} training / {summary['test_environments']} test environments, "
@@ -45,14 +53,18 @@ def main(argv):
     print("| layout | method | detected (t=T) | detected (mean) | localized (t=T) | localized (mean) |")
     print("|---|---|---:|---:|---:|---:|")
     rows = {}
-    for c in csv.DictReader(open(f"{out}/comparisons.csv")):
+    comparisons = [c for d in [out] + extras for c in csv.DictReader(open(f"{d}/comparisons.csv"))]
+    for c in comparisons:
         if c["baseline"] != baseline:
             continue
         rows.setdefault((c["layout"], c["method"]), {})[(c["metric"], c["window"])] = c
-    for (layout, method), cs in rows.items():
+    for (layout, method), cs in sorted(rows.items(), key=lambda kv: [r["layout"] for r in summary["results"]].index(kv[0][0])):
         cells = []
         for key in (("detected", "final"), ("detected", "mean"), ("localization", "final"), ("localization", "mean")):
-            c = cs[key]
+            c = cs.get(key)
+            if c is None:
+                cells.append("-")
+                continue
             d, lo, hi = float(c["diff"]), float(c["lo"]), float(c["hi"])
             cells.append(f"{d:+.1f} [{lo:+.1f}, {hi:+.1f}]" + (" *" if lo > 0 or hi < 0 else ""))
         print(f"| {layout} | {method} | " + " | ".join(cells) + " |")

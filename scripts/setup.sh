@@ -11,7 +11,7 @@ PACKAGES=(
   libfaiss-dev libopenblas0-pthread libopenblas-dev
   libgtest-dev libgmock-dev libbenchmark-dev
   clang libclang-rt-14-dev libomp-dev
-  pybind11-dev python3-dev python3-numpy python3-pytest python3-venv python3-torch
+  pybind11-dev python3-dev python3-numpy python3-pytest python3-venv python3-torch python3-yaml
   libopenmpi-dev openmpi-bin
 )
 

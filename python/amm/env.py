@@ -39,6 +39,16 @@ def _whole(value, what, lo, hi):
     return int(value)
 
 
+def _option_index(options, key):
+    """options[key] as an int (None when absent): ValueError for a non-integer."""
+    value = options.get(key)
+    if value is None:
+        return None
+    if isinstance(value, (bool, np.bool_)) or not isinstance(value, (int, np.integer)):
+        raise ValueError(f"reset: options['{key}'] must be an integer, got {value!r}")
+    return int(value)
+
+
 def _choice(value, what, allowed):
     if not isinstance(value, str) or value not in allowed:
         raise ValueError(f"{what}: expected one of {allowed}, got {value!r}")
@@ -107,27 +117,27 @@ class Env(_Base):
         """Starts an episode: ``(obs, info)``. ``seed``: an integer in [0, 2**64).
         ``options={"env": K}`` picks environment K of the split, else it is drawn from
         the seed's stream. The same seed (and the same actions) give the same
-        observations, rewards and infos."""
+        observations, rewards and infos. ``options={"episode": K}`` plays `amm run`'s
+        episode K instead (its environment, start pose and noise streams; the seed's
+        stream is not touched): in the test split test episode K as `amm run` tests
+        this method, in the train split the K-th Q-learning episode of its training."""
         if seed is not None:
             seed = _amm._seed(seed, "reset: seed")
-        env = None
+        env = episode = None
         if options:
-            unknown = set(options) - {"env"}
+            unknown = set(options) - {"env", "episode"}
             if unknown:
-                raise ValueError(f"reset: unknown option(s) {sorted(unknown)} (known: 'env')")
-            env = options.get("env")
-            if env is not None:
-                if isinstance(env, (bool, np.bool_)) or not isinstance(env, (int, np.integer)):
-                    raise ValueError(f"reset: options['env'] must be an integer, got {env!r}")
-                env = int(env)
+                raise ValueError(f"reset: unknown option(s) {sorted(unknown)} (known: 'env', 'episode')")
+            env = _option_index(options, "env")
+            episode = _option_index(options, "episode")
         if _gym is not None:  # pragma: no cover
             super().reset(seed=seed)  # seeds self.np_random from the same seed
-        if seed is None and not self._seeded:
+        if seed is None and not self._seeded and episode is None:
             # First reset without a seed: a fresh one from the OS, as Gymnasium does.
             seed = int(np.random.SeedSequence().generate_state(1, np.uint64)[0])
         if seed is not None:
             self._seeded = True
-        return self._core.reset(seed, env)
+        return self._core.reset(seed, env, episode)
 
     def step(self, action):
         """One step: ``(obs, reward, terminated, truncated, info)``. ``reward`` is the
