@@ -57,6 +57,9 @@ def parse_args(argv):
     p.add_argument("--frame", default="lmd_rrt_axis_origin",
                    help="the method whose episode setup (ICS, hence action frame) and streams the agent uses")
     p.add_argument("--ppo", action="append", default=[], metavar="KEY=VALUE", help="a MaskablePPO keyword (repeatable)")
+    p.add_argument("--policy", choices=[METHOD, "forward"], default=METHOD,
+                   help="forward: no training, amm.policies.forward tested the same way (with --frame forward its "
+                        "outputs must equal amm run's forward: a check of the runner)")
     p.add_argument("--quiet", action="store_true")
     a = p.parse_args(argv)
     if a.scenario is None:
@@ -110,12 +113,18 @@ def train(amm, gym, scenario, layout, overrides, frame, seed, budget, ppo_kwargs
     t0 = time.perf_counter()
     model = MaskablePPO("MlpPolicy", env, seed=seed, device="cpu", verbose=0, **ppo_kwargs)
     model.learn(total_timesteps=budget)
-    return model, time.perf_counter() - t0, int(model.num_timesteps), env.next_episode
+    return model, time.perf_counter() - t0, int(model.num_timesteps)
 
 
 def test(amm, scenario, layout, overrides, frame, model):
-    """Each test episode's (poles, detected per step 0..T) under the greedy masked policy."""
+    """Each test episode's (poles, detected per step 0..T) under the greedy masked policy
+    (model None: amm.policies.forward)."""
     env = amm.Env(scenario, layout=layout, split="test", method=frame, obs_mode="flat", overrides=overrides)
+    if model is None:
+        forward = amm.policies.forward(env)
+        act = lambda obs, info: forward(obs, info)  # noqa: E731
+    else:
+        act = lambda obs, info: model.predict(obs, action_masks=env.action_masks(), deterministic=True)[0]  # noqa: E731
     episodes = []
     t0 = time.perf_counter()
     for k in range(env.split_size):
@@ -123,8 +132,7 @@ def test(amm, scenario, layout, overrides, frame, model):
         detected = [int(info["detected"])]
         truncated = False
         while not truncated:
-            action, _ = model.predict(obs, action_masks=env.action_masks(), deterministic=True)
-            obs, _, _, truncated, info = env.step(int(action))
+            obs, _, _, truncated, info = env.step(int(act(obs, info)))
             detected.append(int(info["detected"]))
         episodes.append((int(info["poles"]), detected))
     return episodes, time.perf_counter() - t0
@@ -135,13 +143,31 @@ def pct(episode):
     return [100.0 * d / poles if poles else 0.0 for d in detected]
 
 
+def mean_over_episodes(curves):
+    """Per step, the mean over episodes summed in episode order (as MethodRun::detected_pct(),
+    so that the digits amm prints agree)."""
+    out = [0.0] * len(curves[0])
+    for c in curves:
+        for t, v in enumerate(c):
+            out[t] += v
+    return [v / len(curves) for v in out]
+
+
+def mean_of(v):
+    """The mean summed in order (core/statistics.h, mean_of)."""
+    total = 0.0
+    for x in v:
+        total += x
+    return total / len(v)
+
+
 def window_value(episode, window, early_steps):
     """An episode's detected % over a window, as experiment/aggregate.cpp's episode_value()."""
     v = pct(episode)
     if window == "final":
         return v[-1]
     last = min(len(v), early_steps + 1) if window == "early" else len(v)
-    return sum(v[:last]) / last
+    return mean_of(v[:last])
 
 
 def read_stage(path):
@@ -169,6 +195,7 @@ def fmt(v):
 
 def main(argv):
     a = parse_args(argv)
+    method = a.policy
     import torch
 
     torch.set_num_threads(1)
@@ -193,31 +220,33 @@ def main(argv):
     for seed in seeds:
         overrides = list(a.sets) + [f"seed={seed}", "seeds=1"]
         for layout in layouts:
-            model, train_s, trained, episodes_played = train(amm, gym, scenario, layout, overrides, a.frame, seed,
-                                                             budget, a.ppo_kwargs)
+            if a.policy == METHOD:
+                model, train_s, trained = train(amm, gym, scenario, layout, overrides, a.frame, seed, budget,
+                                                a.ppo_kwargs)
+            else:
+                model, train_s, trained = None, 0.0, 0
             episodes, test_s = test(amm, scenario, layout, overrides, a.frame, model)
             runs[(seed, layout)] = episodes
-            timing[(seed, layout)] = {"train": train_s, "test": test_s, "train_steps": trained,
-                                      "train_episodes": episodes_played}
+            timing[(seed, layout)] = {"train": train_s, "test": test_s, "train_steps": trained}
             if not a.quiet:
                 final = np.mean([pct(e)[-1] for e in episodes])
-                print(f"{layout} seed {seed}: trained {trained} steps ({episodes_played} episodes) in {train_s:.1f} s, "
+                print(f"{layout} seed {seed}: trained {trained} steps in {train_s:.1f} s, "
                       f"tested {len(episodes)} episodes in {test_s:.1f} s: detected {final:.1f} % at t = {steps}",
                       file=sys.stderr)
 
     os.makedirs(a.out, exist_ok=True)
     # Per-seed curves: the mean over test episodes per step, as MethodRun::detected_pct().
-    by_seed = {k: np.mean([pct(e) for e in v], axis=0) for k, v in runs.items()}
+    by_seed = {k: mean_over_episodes([pct(e) for e in v]) for k, v in runs.items()}
     with open(os.path.join(a.out, "episodes.csv"), "w", newline="") as f:
         f.write("seed,layout,method,episode,poles,detected\n")
         for (seed, layout), episodes in runs.items():
             for k, (poles, detected) in enumerate(episodes):
-                f.write(f"{seed},{layout},{METHOD},{k},{poles},{' '.join(map(str, detected))}\n")
+                f.write(f"{seed},{layout},{method},{k},{poles},{' '.join(map(str, detected))}\n")
     with open(os.path.join(a.out, "curves_by_seed.csv"), "w", newline="") as f:
         f.write("seed,layout,method,step,detected_pct,localization_pct,localized_ever_pct\n")
         for (seed, layout), curve in by_seed.items():
             for t, v in enumerate(curve):
-                f.write(f"{seed},{layout},{METHOD},{t},{fmt(v)},,\n")
+                f.write(f"{seed},{layout},{method},{t},{fmt(v)},,\n")
     results = []
     with open(os.path.join(a.out, "curves.csv"), "w", newline="") as f:
         f.write("layout,method,step,detected_pct,localization_pct,detected_lo,detected_hi,localization_lo,localization_hi\n")
@@ -225,11 +254,11 @@ def main(argv):
             curves = [by_seed[(s, layout)] for s in seeds]
             for t in range(steps + 1):
                 m, lo, hi = amm.t_interval([c[t] for c in curves])
-                f.write(f"{layout},{METHOD},{t},{fmt(m)},,{fmt(lo)},{fmt(hi)},,\n")
+                f.write(f"{layout},{method},{t},{fmt(m)},,{fmt(lo)},{fmt(hi)},,\n")
             final = amm.t_interval([c[-1] for c in curves])
-            mean = amm.t_interval([float(np.mean(c)) for c in curves])
+            mean = amm.t_interval([mean_of(c) for c in curves])
             sec = {k: sum(timing[(s, layout)][k] for s in seeds) for k in ("train", "test")}
-            row = {"layout": layout, "method": METHOD, "reference": False}
+            row = {"layout": layout, "method": method, "reference": method != METHOD}
             for key, iv in (("detected_pct_final", final), ("detected_pct_mean", mean)):
                 row[key], row[key + "_lo"], row[key + "_hi"] = iv
             for key in ("localization_pct_final", "localization_pct_mean", "localized_ever_pct_final"):
@@ -243,7 +272,7 @@ def main(argv):
         windows = ["final", "mean"] + (["early"] if early_steps > 0 else [])
         for layout in layouts:
             stages = {s: read_stage(os.path.join(a.compare, "stages", f"{layout}__seed{s}.test.csv")) for s in seeds}
-            for baseline in stages[seeds[0]]:
+            for baseline in [b for b in stages[seeds[0]] if b != method]:
                 for s in seeds:
                     theirs, ours = stages[s][baseline], runs[(s, layout)]
                     if [p for p, _ in theirs] != [p for p, _ in ours] or len(theirs[0][1]) != len(ours[0][1]):
@@ -252,9 +281,9 @@ def main(argv):
                 for window in windows:
                     d = [[window_value(o, window, early_steps) - window_value(b, window, early_steps)
                           for o, b in zip(runs[(s, layout)], stages[s][baseline])] for s in seeds]
-                    stream = f"bootstrap/{layout}/{METHOD}/{baseline}/detected/{window}"
+                    stream = f"bootstrap/{layout}/{method}/{baseline}/detected/{window}"
                     diff, lo, hi = amm.paired_bootstrap(d, resamples, base_seed, stream)
-                    comparisons.append({"layout": layout, "method": METHOD, "baseline": baseline,
+                    comparisons.append({"layout": layout, "method": method, "baseline": baseline,
                                         "metric": "detected", "window": window, "diff": diff, "lo": lo, "hi": hi})
         with open(os.path.join(a.out, "comparisons.csv"), "w", newline="") as f:
             w = csv.writer(f, lineterminator="\n")
@@ -266,7 +295,7 @@ def main(argv):
     summary = {"scenario": values.get("name", ""), "seed": base_seed, "seeds": seeds, "steps": steps,
                "train_environments": int(values["domain_shift"]["train_environments"]),
                "test_environments": int(values["domain_shift"]["test_environments"]), "confidence": 0.95,
-               "method": METHOD, "frame": a.frame, "budget": budget, "ppo": a.ppo_kwargs,
+               "method": method, "frame": a.frame, "budget": budget, "ppo": a.ppo_kwargs,
                "torch": torch.__version__, "torch_threads": torch.get_num_threads(),
                "results": results, "comparisons": comparisons,
                "runs": [{"seed": s, "layout": l, **{k: (round(v, 3) if isinstance(v, float) else v)
