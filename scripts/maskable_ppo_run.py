@@ -106,13 +106,24 @@ def training_env(amm, gym, scenario, layout, overrides, frame):
                                     overrides=overrides))
 
 
-def train(amm, gym, scenario, layout, overrides, frame, seed, budget, ppo_kwargs):
+def train(amm, gym, scenario, layout, overrides, frame, seed, budget, ppo_kwargs, label=None):
     from sb3_contrib import MaskablePPO
+    from stable_baselines3.common.callbacks import BaseCallback
+
+    class Progress(BaseCallback):
+        """One line per rollout on stderr: steps so far and wall time."""
+
+        def _on_step(self):
+            return True
+
+        def _on_rollout_end(self):
+            print(f"{label}: {self.num_timesteps}/{budget} steps, {time.perf_counter() - t0:.0f} s", file=sys.stderr,
+                  flush=True)
 
     env = training_env(amm, gym, scenario, layout, overrides, frame)
     t0 = time.perf_counter()
     model = MaskablePPO("MlpPolicy", env, seed=seed, device="cpu", verbose=0, **ppo_kwargs)
-    model.learn(total_timesteps=budget)
+    model.learn(total_timesteps=budget, callback=Progress() if label else None)
     return model, time.perf_counter() - t0, int(model.num_timesteps)
 
 
@@ -222,7 +233,7 @@ def main(argv):
         for layout in layouts:
             if a.policy == METHOD:
                 model, train_s, trained = train(amm, gym, scenario, layout, overrides, a.frame, seed, budget,
-                                                a.ppo_kwargs)
+                                                a.ppo_kwargs, None if a.quiet else f"{layout} seed {seed}")
             else:
                 model, train_s, trained = None, 0.0, 0
             episodes, test_s = test(amm, scenario, layout, overrides, a.frame, model)
