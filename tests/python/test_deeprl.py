@@ -12,7 +12,7 @@ import numpy as np
 import pytest
 
 import amm
-from conftest import QUICK, SOURCE_DIR, amm_bin, run_cli
+from conftest import QUICK, SOURCE_DIR, run_cli
 
 RUNNER = SOURCE_DIR / "scripts" / "maskable_ppo_run.py"
 TABLES = SOURCE_DIR / "scripts" / "results_tables.py"
@@ -108,9 +108,7 @@ def test_statistics_are_amm_runs(tmp_path):
 
 
 def runner(*args):
-    env = dict(os.environ)
-    p = subprocess.run([sys.executable, str(RUNNER), *map(str, args)], capture_output=True, text=True, timeout=600,
-                       env=env)
+    p = subprocess.run([sys.executable, str(RUNNER), *map(str, args)], capture_output=True, text=True, timeout=600)
     assert p.returncode == 0, p.stderr
     return p.stderr
 
@@ -126,9 +124,10 @@ def test_runner_end_to_end(tmp_path):
     # same per-seed curves, the same paired bootstrap.
     fwd = tmp_path / "forward"
     runner("--compare", run, "--out", fwd, "--policy", "forward", "--frame", "forward", "--quiet")
-    cols = lambda path, method, n: [r.split(",")[:n] for r in open(path).read().splitlines()[1:]  # noqa: E731
-                                    if r.split(",")[2 if n == 5 else 1] == method]
-    assert cols(fwd / "curves_by_seed.csv", "forward", 5) == cols(run / "curves_by_seed.csv", "forward", 5)
+    def detection(path):  # forward's rows of curves_by_seed.csv: seed, layout, method, step, detected_pct
+        return [r.split(",")[:5] for r in open(path).read().splitlines()[1:] if r.split(",")[2] == "forward"]
+
+    assert detection(fwd / "curves_by_seed.csv") == detection(run / "curves_by_seed.csv")
     ours = {(c["baseline"], c["window"]): c for c in csv.DictReader(open(fwd / "comparisons.csv"))}
     assert set(ours) == {(b, w) for b in ("random", "lmd_rrt_axis_origin") for w in ("final", "mean", "early")}
     for c in csv.DictReader(open(run / "comparisons.csv")):
@@ -154,7 +153,6 @@ def test_runner_end_to_end(tmp_path):
     p = subprocess.run([sys.executable, str(TABLES), str(run), "--extra", str(ppo), "--baseline", "forward"],
                        capture_output=True, text=True, timeout=60)
     assert p.returncode == 0, p.stderr
-    assert "| road | maskable_ppo | " in p.stdout
-    row = next(line for line in p.stdout.splitlines() if line.startswith("| road | maskable_ppo | ") and "[" in line
-               and line.count("|") == 7)
-    assert row.endswith("| - | - |")  # paired differences: detection only
+    method_row, paired_row = [line for line in p.stdout.splitlines() if line.startswith("| road | maskable_ppo | ")]
+    assert method_row.endswith("| - | - | - |")  # localization: not measured
+    assert "[" in paired_row and paired_row.endswith("| - | - |")  # paired differences: detection only
