@@ -22,13 +22,15 @@ poles per step 0..T, space-separated, as amm's stage files hold them), summary.j
 folder of the same scenario and seeds), comparisons.csv: the method against every method
 of that run, detected % at windows final / mean / early, each with amm's own paired
 bootstrap (amm.paired_bootstrap: core/statistics.h, the stream experiment/aggregate.cpp
-names) over the run's per-episode values in RUN_DIR/stages/. Then
+names) over the run's per-episode values in RUN_DIR/stages/ (one file per layout and
+seed, or per layout, seed and method). Then
 `scripts/results_tables.py RUN_DIR --extra DIR` shows it beside the run's methods.
 Without SCENARIO, --compare's RUN_DIR/scenario.yaml is the scenario. Torch runs on one
 thread on the CPU. docs/PYTHON.md, "The deep-RL baseline", has the measured numbers.
 """
 import argparse
 import csv
+import glob
 import json
 import os
 import sys
@@ -181,22 +183,35 @@ def window_value(episode, window, early_steps):
     return mean_of(v[:last])
 
 
-def read_stage(path):
-    """{method: [(poles, detected per step), ...]} of an amm run stage file (experiment/stages.cpp)."""
+def stage_files(run_dir, layout, seed):
+    """The stage files of one layout and replicate of an amm run (experiment/stages.cpp):
+    one for every method (stages/<layout>__seed<S>.test.csv, v3) or one per method
+    (stages/<layout>__seed<S>__<method>.test.csv, v4)."""
+    folder = os.path.join(run_dir, "stages")
+    both = os.path.join(folder, f"{layout}__seed{seed}.test.csv")
+    each = sorted(glob.glob(os.path.join(glob.escape(folder), glob.escape(f"{layout}__seed{seed}__") + "*.test.csv")))
+    return ([both] if os.path.exists(both) else []) + each
+
+
+def read_stages(run_dir, layout, seed):
+    """{method: [(poles, detected per step), ...]} of one layout and replicate of an amm run."""
     out = {}
-    with open(path) as f:
-        header = f.readline()
-        if not header.startswith("# amm test stage"):
-            raise SystemExit(f"{path}: not an amm stage file")
-        for line in f:
-            parts = line.rstrip("\n").split(",")
-            if parts[0] == "model":
-                continue
-            method, e, poles, detected = parts[0], int(parts[1]), int(parts[2]), parts[3]
-            episodes = out.setdefault(method, [])
-            if e != len(episodes):
-                raise SystemExit(f"{path}: episodes of {method} out of order")
-            episodes.append((poles, [int(x) for x in detected.split()]))
+    paths = stage_files(run_dir, layout, seed)
+    if not paths:
+        raise SystemExit(f"--compare {run_dir}: no stage file of layout {layout}, seed {seed} in {run_dir}/stages")
+    for path in paths:
+        with open(path) as f:
+            if not f.readline().startswith("# amm test stage"):
+                raise SystemExit(f"{path}: not an amm stage file")
+            for line in f:
+                parts = line.rstrip("\n").split(",")
+                if parts[0] == "model":
+                    continue
+                method, e, poles, detected = parts[0], int(parts[1]), int(parts[2]), parts[3]
+                episodes = out.setdefault(method, [])
+                if e != len(episodes):
+                    raise SystemExit(f"{path}: episodes of {method} out of order")
+                episodes.append((poles, [int(x) for x in detected.split()]))
     return out
 
 
@@ -282,9 +297,14 @@ def main(argv):
     if a.compare:
         windows = ["final", "mean"] + (["early"] if early_steps > 0 else [])
         for layout in layouts:
-            stages = {s: read_stage(os.path.join(a.compare, "stages", f"{layout}__seed{s}.test.csv")) for s in seeds}
-            for baseline in [b for b in stages[seeds[0]] if b != method]:
+            stages = {s: read_stages(a.compare, layout, s) for s in seeds}
+            # The run's methods in its order (summary.json), each found in every replicate's stages.
+            named = [r["method"] for r in json.load(open(os.path.join(a.compare, "summary.json")))["results"]
+                     if r["layout"] == layout]
+            for baseline in [b for b in named if b != method]:
                 for s in seeds:
+                    if baseline not in stages[s]:
+                        raise SystemExit(f"--compare {a.compare}: no test stage of {baseline}, layout {layout}, seed {s}")
                     theirs, ours = stages[s][baseline], runs[(s, layout)]
                     if [p for p, _ in theirs] != [p for p, _ in ours] or len(theirs[0][1]) != len(ours[0][1]):
                         raise SystemExit(f"--compare {a.compare}: seed {s}, layout {layout}: its test episodes "

@@ -69,13 +69,23 @@ def test_episode_option():
     assert not np.array_equal(p0, p1)  # the same environment in the next epoch starts elsewhere
 
 
-def stage_pct(path):
-    """{method: [per-step detected % of each test episode]} of an amm run stage file."""
+def stage_rows(run, layout, seed):
+    """The episode rows (split at commas) of an amm run's stage files of one layout and
+    replicate: method, episode, poles, detected per step, ..."""
+    sys.path.insert(0, str(RUNNER.parent))
+    try:
+        from maskable_ppo_run import stage_files
+    finally:
+        sys.path.pop(0)
+    return [line.split(",") for path in stage_files(str(run), layout, seed)
+            for line in open(path).read().splitlines()[1:] if not line.startswith("model,")]
+
+
+def stage_pct(run, layout, seed):
+    """{method: [per-step detected % of each test episode]} of an amm run's stages."""
     out = {}
-    for line in open(path).read().splitlines()[1:]:
-        p = line.split(",")
-        if p[0] != "model":
-            out.setdefault(p[0], []).append([100.0 * int(d) / int(p[2]) for d in p[3].split()])
+    for p in stage_rows(run, layout, seed):
+        out.setdefault(p[0], []).append([100.0 * int(d) / int(p[2]) for d in p[3].split()])
     return out
 
 
@@ -85,7 +95,7 @@ def test_statistics_are_amm_runs(tmp_path):
     out = tmp_path / "run"
     sets = [x for s in SMALL + ["seeds=2", "layouts=[road]", "methods=[random,forward]"] for x in ("--set", s)]
     run_cli("run", QUICK, "--out", out, "--no-figures", "--quiet", "--threads", "1", *sets)
-    stages = {seed: stage_pct(out / "stages" / f"road__seed{seed}.test.csv") for seed in (1, 2)}
+    stages = {seed: stage_pct(out, "road", seed) for seed in (1, 2)}
     six = lambda values: tuple(f"{v:.6f}" for v in values)  # noqa: E731
     for row in csv.DictReader(open(out / "curves.csv")):
         t, m = int(row["step"]), row["method"]
@@ -148,8 +158,7 @@ def test_runner_end_to_end(tmp_path):
     assert all(0 <= float(r["detected_lo"]) <= float(r["detected_pct"]) <= float(r["detected_hi"]) <= 100 for r in curves)
     episodes = list(csv.DictReader(open(ppo / "episodes.csv")))
     assert len(episodes) == 4 and all(len(e["detected"].split()) == 13 for e in episodes)
-    stage = [line.split(",") for line in open(run / "stages" / "road__seed1.test.csv").read().splitlines()[1:]]
-    assert [e["poles"] for e in episodes] == [p[2] for p in stage if p[0] == "forward"]
+    assert [e["poles"] for e in episodes] == [p[2] for p in stage_rows(run, "road", 1) if p[0] == "forward"]
     p = subprocess.run([sys.executable, str(TABLES), str(run), "--extra", str(ppo), "--baseline", "forward"],
                        capture_output=True, text=True, timeout=60)
     assert p.returncode == 0, p.stderr
