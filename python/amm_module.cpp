@@ -854,6 +854,36 @@ py::tuple py_paired_bootstrap(const py::object& d, const py::object& resamples, 
   return py::make_tuple(i.mean, i.lo, i.hi);
 }
 
+// amm run's interval of curves over replicates (core/statistics.h replicate_bootstrap:
+// the expanded percentile bootstrap of whole replicates) of values[replicate][j], drawing
+// from Rng::stream(seed, stream, 0), as a list of (mean, lo, hi) per j. The draws depend
+// only on the replicate count and `resamples`, so with the stream experiment/aggregate.cpp
+// names ("bootstrap-curves/<layout>/<method>") any statistic j gets the interval `amm run`
+// writes for it (its curves.csv packs more statistics per replicate; each is independent).
+py::list py_replicate_bootstrap(const py::object& values, const py::object& resamples, const py::object& seed,
+                                const py::object& stream) {
+  if (!py::isinstance<py::list>(values) && !py::isinstance<py::tuple>(values)) {
+    throw BadInput("replicate_bootstrap: values: expected a list of replicates (each a sequence of numbers), got " +
+                   show(values));
+  }
+  std::vector<std::vector<double>> rows;
+  for (const py::handle row : values) {
+    rows.push_back(finite_vector(row, "replicate_bootstrap: values[" + std::to_string(rows.size()) + "]"));
+    if (rows.back().size() != rows.front().size())
+      throw BadInput("replicate_bootstrap: values[" + std::to_string(rows.size() - 1) + "] has " +
+                     std::to_string(rows.back().size()) + " numbers, values[0] " + std::to_string(rows.front().size()));
+  }
+  if (rows.empty()) throw BadInput("replicate_bootstrap: values has no replicates");
+  if (!is_integer(resamples) || resamples.cast<long long>() < 1 || resamples.cast<long long>() > 10000000) {
+    throw BadInput("replicate_bootstrap: resamples: expected an integer in [1, 10000000], got " + show(resamples));
+  }
+  Rng rng = Rng::stream(seed_arg(seed, "replicate_bootstrap: seed"), str_arg(stream, "replicate_bootstrap: stream"), 0);
+  py::list out;
+  for (const Interval& i : replicate_bootstrap(rows, static_cast<int>(resamples.cast<long long>()), rng))
+    out.append(py::make_tuple(i.mean, i.lo, i.hi));
+  return out;
+}
+
 }  // namespace
 
 PYBIND11_MODULE(_amm, m) {
@@ -888,6 +918,8 @@ PYBIND11_MODULE(_amm, m) {
         py::arg("seed"), py::arg("what"));
   m.def("t_interval", &py_t_interval, py::arg("values"));
   m.def("paired_bootstrap", &py_paired_bootstrap, py::arg("d"), py::arg("resamples"), py::arg("seed"),
+        py::arg("stream"));
+  m.def("replicate_bootstrap", &py_replicate_bootstrap, py::arg("values"), py::arg("resamples"), py::arg("seed"),
         py::arg("stream"));
 
   py::class_<EnvCore>(m, "EnvCore")

@@ -278,11 +278,14 @@ def main(argv):
         f.write("layout,method,step,detected_pct,localization_pct,detected_lo,detected_hi,localization_lo,localization_hi\n")
         for layout in layouts:
             curves = [by_seed[(s, layout)] for s in seeds]
+            # amm run's curve intervals: one bootstrap of whole replicates per layout and
+            # method (experiment/aggregate.cpp), here over each step and the mean over steps.
+            iv = amm.replicate_bootstrap([list(c) + [mean_of(c)] for c in curves], resamples, base_seed,
+                                         f"bootstrap-curves/{layout}/{method}")
             for t in range(steps + 1):
-                m, lo, hi = amm.t_interval([c[t] for c in curves])
+                m, lo, hi = iv[t]
                 f.write(f"{layout},{method},{t},{fmt(m)},,{fmt(lo)},{fmt(hi)},,\n")
-            final = amm.t_interval([c[-1] for c in curves])
-            mean = amm.t_interval([mean_of(c) for c in curves])
+            final, mean = iv[steps], iv[steps + 1]
             sec = {k: sum(timing[(s, layout)][k] for s in seeds) for k in ("train", "test")}
             row = {"layout": layout, "method": method, "reference": method != METHOD}
             for key, iv in (("detected_pct_final", final), ("detected_pct_mean", mean)):

@@ -10,6 +10,7 @@ import sys
 
 import numpy as np
 import pytest
+import yaml
 
 import amm
 from conftest import QUICK, SOURCE_DIR, run_cli
@@ -97,15 +98,22 @@ def test_statistics_are_amm_runs(tmp_path):
     run_cli("run", QUICK, "--out", out, "--no-figures", "--quiet", "--threads", "1", *sets)
     stages = {seed: stage_pct(out, "road", seed) for seed in (1, 2)}
     six = lambda values: tuple(f"{v:.6f}" for v in values)  # noqa: E731
+    resamples = int(yaml.safe_load(open(out / "scenario.yaml"))["output"]["bootstrap_resamples"])
+    intervals = {}
+    for m in ("random", "forward"):
+        per_seed = []  # per replicate: the curve, step by step
+        for seed in (1, 2):
+            curve = []
+            for t in range(len(stages[seed][m][0])):
+                total = 0.0
+                for episode in stages[seed][m]:
+                    total += episode[t]
+                curve.append(total / len(stages[seed][m]))
+            per_seed.append(curve)
+        intervals[m] = amm.replicate_bootstrap(per_seed, resamples, 1, f"bootstrap-curves/road/{m}")
     for row in csv.DictReader(open(out / "curves.csv")):
         t, m = int(row["step"]), row["method"]
-        per_seed = []
-        for seed in (1, 2):
-            total = 0.0
-            for episode in stages[seed][m]:
-                total += episode[t]
-            per_seed.append(total / len(stages[seed][m]))
-        assert six(amm.t_interval(per_seed)) == (row["detected_pct"], row["detected_lo"], row["detected_hi"])
+        assert six(intervals[m][t]) == (row["detected_pct"], row["detected_lo"], row["detected_hi"])
     d = [[f[-1] - r[-1] for f, r in zip(stages[s]["forward"], stages[s]["random"])] for s in (1, 2)]
     row = next(c for c in csv.DictReader(open(out / "comparisons.csv"))
                if (c["method"], c["baseline"], c["metric"], c["window"]) == ("forward", "random", "detected", "final"))
