@@ -22,10 +22,12 @@ from . import _amm
 
 
 def _unwrapped(env):
-    core = getattr(getattr(env, "unwrapped", env), "_core", None)
-    if core is None:
+    # A Gymnasium wrapper (or the Env under Gymnasium) has .unwrapped; the Env without
+    # Gymnasium installed is itself the environment.
+    inner = getattr(env, "unwrapped", env)
+    if getattr(inner, "_core", None) is None:
         raise ValueError(f"policy: expected an amm.Env (or a wrapper of one), got {env!r}")
-    return env.unwrapped
+    return inner
 
 
 def _seed(seed):
