@@ -23,10 +23,15 @@ void FreeGrid::set(std::int64_t cx, std::int64_t cy) {
 
 void FreeGrid::mark(Vec2 p) { set(cell_floor(p.x * inv_), cell_floor(p.y * inv_)); }
 
+namespace {
+// Samples of a ray of `length` (m) at 1 / inv spacing: s = 0, 1/inv, ... while s < length.
+int sample_count(double length, double inv) { return length > 0 ? static_cast<int>(std::ceil(length * inv)) : 0; }
+}  // namespace
+
 void FreeGrid::mark_ray(Vec2 origin, Vec2 dir, double length) {
   // In cell units the samples are origin / res + i * dir, i = 0, 1, ... while i * res < length.
   const double ox = origin.x * inv_, oy = origin.y * inv_;
-  const int samples = length > 0 ? static_cast<int>(std::ceil(length * inv_)) : 0;
+  const int samples = sample_count(length, inv_);
   for (int i = 0; i < samples; ++i) set(cell_floor(ox + dir.x * i), cell_floor(oy + dir.y * i));
 }
 
@@ -77,8 +82,7 @@ __attribute__((target("avx2"))) void mark_window_avx2(const Window& w, double ox
     __m256d dx[4], dy[4];
     for (int l = 0; l < 4; ++l) {
       lane[l] = k0 + l * quarter;
-      const double length = lane[l] < n ? lengths[lane[l]] : 0.0;
-      count[l] = length > 0 ? static_cast<int>(std::ceil(length * inv)) : 0;
+      count[l] = lane[l] < n ? sample_count(lengths[lane[l]], inv) : 0;
       most = std::max(most, count[l]);
       const Vec2 d = lane[l] < n ? dirs[lane[l]] : Vec2{};
       dx[l] = _mm256_set1_pd(d.x);
@@ -164,10 +168,7 @@ void FreeGrid::mark_rays(Vec2 origin, const Vec2* dirs, const double* lengths, i
     }
     rows[ly * side_x + (lx >> 6)] |= 1ULL << (lx & 63);
   };
-  auto samples_of = [&](int k) {
-    const double length = lengths[k];
-    return length > 0 ? static_cast<int>(std::ceil(length * inv_)) : 0;
-  };
+  auto samples_of = [&](int k) { return sample_count(lengths[k], inv_); };
   if (finite && simd_enabled()) {
     Window w{rows, cx0, cy0, side_x, width, height};
     mark_window_avx2(w, ox, oy, dirs, lengths, n, inv_, [&](Vec2 dir, int i) { mark_sample(dir, i); });

@@ -832,25 +832,40 @@ py::tuple py_t_interval(const py::object& values) {
   return py::make_tuple(i.mean, i.lo, i.hi);
 }
 
+// The per-replicate sequences of a statistics call (`what`: its name and argument), each
+// finite and non-empty; equal lengths when `same_length`.
+std::vector<std::vector<double>> replicate_rows(const py::object& v, const std::string& what, bool same_length) {
+  if (!py::isinstance<py::list>(v) && !py::isinstance<py::tuple>(v)) {
+    throw BadInput(what + ": expected a list of replicates (each a sequence of numbers), got " + show(v));
+  }
+  std::vector<std::vector<double>> rows;
+  for (const py::handle row : v) {
+    rows.push_back(finite_vector(row, what + "[" + std::to_string(rows.size()) + "]"));
+    if (rows.back().empty()) throw BadInput(what + "[" + std::to_string(rows.size() - 1) + "] is empty");
+    if (same_length && rows.back().size() != rows.front().size())
+      throw BadInput(what + "[" + std::to_string(rows.size() - 1) + "] has " + std::to_string(rows.back().size()) +
+                     " numbers, " + what + "[0] " + std::to_string(rows.front().size()));
+  }
+  if (rows.empty()) throw BadInput(what + " has no replicates");
+  return rows;
+}
+
+int resamples_arg(const py::object& resamples, const std::string& what) {
+  if (!is_integer(resamples) || resamples.cast<long long>() < 1 || resamples.cast<long long>() > 10000000) {
+    throw BadInput(what + ": resamples: expected an integer in [1, 10000000], got " + show(resamples));
+  }
+  return static_cast<int>(resamples.cast<long long>());
+}
+
 // amm run's paired bootstrap (core/statistics.h) of d[replicate][episode], drawing from
 // Rng::stream(seed, stream, 0): with the stream experiment/aggregate.cpp names, the same
 // interval `amm run` writes into comparisons.csv for the same differences.
 py::tuple py_paired_bootstrap(const py::object& d, const py::object& resamples, const py::object& seed,
                               const py::object& stream) {
-  if (!py::isinstance<py::list>(d) && !py::isinstance<py::tuple>(d)) {
-    throw BadInput("paired_bootstrap: d: expected a list of replicates (each a sequence of differences), got " + show(d));
-  }
-  std::vector<std::vector<double>> rows;
-  for (const py::handle row : d) {
-    rows.push_back(finite_vector(row, "paired_bootstrap: d[" + std::to_string(rows.size()) + "]"));
-    if (rows.back().empty()) throw BadInput("paired_bootstrap: d[" + std::to_string(rows.size() - 1) + "] is empty");
-  }
-  if (rows.empty()) throw BadInput("paired_bootstrap: d has no replicates");
-  if (!is_integer(resamples) || resamples.cast<long long>() < 1 || resamples.cast<long long>() > 10000000) {
-    throw BadInput("paired_bootstrap: resamples: expected an integer in [1, 10000000], got " + show(resamples));
-  }
+  const std::vector<std::vector<double>> rows = replicate_rows(d, "paired_bootstrap: d", false);
+  const int n = resamples_arg(resamples, "paired_bootstrap");
   Rng rng = Rng::stream(seed_arg(seed, "paired_bootstrap: seed"), str_arg(stream, "paired_bootstrap: stream"), 0);
-  const Interval i = paired_bootstrap(rows, static_cast<int>(resamples.cast<long long>()), rng);
+  const Interval i = paired_bootstrap(rows, n, rng);
   return py::make_tuple(i.mean, i.lo, i.hi);
 }
 
@@ -862,25 +877,11 @@ py::tuple py_paired_bootstrap(const py::object& d, const py::object& resamples, 
 // writes for it (its curves.csv packs more statistics per replicate; each is independent).
 py::list py_replicate_bootstrap(const py::object& values, const py::object& resamples, const py::object& seed,
                                 const py::object& stream) {
-  if (!py::isinstance<py::list>(values) && !py::isinstance<py::tuple>(values)) {
-    throw BadInput("replicate_bootstrap: values: expected a list of replicates (each a sequence of numbers), got " +
-                   show(values));
-  }
-  std::vector<std::vector<double>> rows;
-  for (const py::handle row : values) {
-    rows.push_back(finite_vector(row, "replicate_bootstrap: values[" + std::to_string(rows.size()) + "]"));
-    if (rows.back().size() != rows.front().size())
-      throw BadInput("replicate_bootstrap: values[" + std::to_string(rows.size() - 1) + "] has " +
-                     std::to_string(rows.back().size()) + " numbers, values[0] " + std::to_string(rows.front().size()));
-  }
-  if (rows.empty()) throw BadInput("replicate_bootstrap: values has no replicates");
-  if (!is_integer(resamples) || resamples.cast<long long>() < 1 || resamples.cast<long long>() > 10000000) {
-    throw BadInput("replicate_bootstrap: resamples: expected an integer in [1, 10000000], got " + show(resamples));
-  }
+  const std::vector<std::vector<double>> rows = replicate_rows(values, "replicate_bootstrap: values", true);
+  const int n = resamples_arg(resamples, "replicate_bootstrap");
   Rng rng = Rng::stream(seed_arg(seed, "replicate_bootstrap: seed"), str_arg(stream, "replicate_bootstrap: stream"), 0);
   py::list out;
-  for (const Interval& i : replicate_bootstrap(rows, static_cast<int>(resamples.cast<long long>()), rng))
-    out.append(py::make_tuple(i.mean, i.lo, i.hi));
+  for (const Interval& i : replicate_bootstrap(rows, n, rng)) out.append(py::make_tuple(i.mean, i.lo, i.hi));
   return out;
 }
 

@@ -123,6 +123,16 @@ def test_statistics_are_amm_runs(tmp_path):
         amm.paired_bootstrap([[1.0], []], 100, 1, "x")
     with pytest.raises(ValueError, match="not finite"):
         amm.t_interval([1.0, float("nan")])
+    # replicate_bootstrap's bad input: ragged replicates, none, a bad resample count, NaN.
+    with pytest.raises(ValueError, match=r"values\[1\] has 1 numbers, replicate_bootstrap: values\[0\] 2"):
+        amm.replicate_bootstrap([[1.0, 2.0], [1.0]], 100, 1, "x")
+    with pytest.raises(ValueError, match="no replicates"):
+        amm.replicate_bootstrap([], 100, 1, "x")
+    with pytest.raises(ValueError, match="resamples"):
+        amm.replicate_bootstrap([[1.0]], 0, 1, "x")
+    with pytest.raises(ValueError, match="not finite"):
+        amm.replicate_bootstrap([[1.0], [float("inf")]], 100, 1, "x")
+    assert amm.replicate_bootstrap([[3.0, 4.0]], 100, 1, "x") == [(3.0, 3.0, 3.0), (4.0, 4.0, 4.0)]  # n = 1
 
 
 def runner(*args):
