@@ -18,6 +18,8 @@ std::string format_fixed(double v, int decimals = 6);
 std::string format_number(double v);
 std::string_view trim(std::string_view s);
 std::vector<std::string_view> split(std::string_view s, char sep);
+// The pieces would be views into a temporary that dies at the end of the statement.
+std::vector<std::string_view> split(std::string&& s, char sep) = delete;
 std::optional<double> parse_double(std::string_view s);
 std::optional<long long> parse_int(std::string_view s);
 std::size_t edit_distance(std::string_view a, std::string_view b);

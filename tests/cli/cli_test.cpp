@@ -254,7 +254,8 @@ TEST_F(Cli, RenderTraceShowsWhatThePlannerWeighed) {
     const std::string trace = (dir_ / (std::string(method) + ".csv")).string();
     ASSERT_EQ(run("render " + scenario_ + " --episode test:0 --method " + method + " -q --trace " + trace).code, 0)
         << last_stderr();
-    const std::vector<std::string_view> lines = amm::split(amm::read_file(trace), '\n');
+    const std::string text = amm::read_file(trace);  // kept: the lines are views into it
+    const std::vector<std::string_view> lines = amm::split(text, '\n');
     int decisions = 0;
     for (std::size_t i = 2; i < lines.size(); ++i) {
       if (lines[i].empty()) continue;

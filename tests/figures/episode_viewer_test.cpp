@@ -43,7 +43,8 @@ double field(const std::string& json, const std::string& key, std::size_t& from)
 TEST(EpisodeViewer, DataAreTheTracesRows) {
   const EpisodeRecord& r = road_record();
   const std::string json = episode_viewer_json(r, EpisodeViewerDef{});
-  const std::vector<std::string_view> rows = split(episode_trace_csv(r), '\n');
+  const std::string csv = episode_trace_csv(r);  // kept: the rows are views into it
+  const std::vector<std::string_view> rows = split(csv, '\n');
   std::size_t from = json.find("\"steps\":[");
   ASSERT_NE(from, std::string::npos);
   int steps = 0;
