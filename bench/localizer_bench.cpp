@@ -100,7 +100,7 @@ const Scene& road_scene() {
 
 const Scene& nclt_scene() {
   static const Scene s = [] {
-    const std::string path = std::string(AMM_SHARED_DATA_DIR) + "/nclt_poles.csv";
+    const std::string path = std::string(AMM_POLE_MAPS_DIR) + "/nclt.csv";
     if (!std::filesystem::exists(path)) return Scene{};
     return make_scene(pole_positions(read_pole_csv(path)), 64, 13);
   }();
@@ -115,7 +115,7 @@ const char* scene_name(int which) { return which == 0 ? "road+10%" : which == 1 
 const Scene* scene_of(benchmark::State& state) {
   const Scene& sc = scene(static_cast<int>(state.range(0)));
   if (sc.ok) return &sc;
-  state.SkipWithError("NCLT map not found in ../shared/data");
+  state.SkipWithError("NCLT map not found in data/poles (data/README.md)");
   return nullptr;
 }
 

@@ -308,7 +308,15 @@ int cmd_render(const std::string& scenario, const std::string& layout, const Ren
   const LayoutDef& l = pick_layout(s, layout);
   const EnvRef ref = parse_env_ref(a.episode, s.domain_shift, "--episode");
   if (ref.kind != EnvRef::Test) throw UsageError("--episode: expected test:K, got '" + a.episode + "'");
-  if (!find_method_spec(a.method)) throw UsageError("--method: unknown method '" + a.method + "'");
+  // A registered method, or a transfer NAME@LAYOUT of this scenario (config/method.h).
+  const MethodName name = split_method(a.method);
+  const MethodSpec* base = find_method_spec(name.base);
+  const bool transfer_ok = base && base->learned &&
+                           std::any_of(s.layouts.begin(), s.layouts.end(),
+                                       [&](const LayoutDef& x) { return x.name == name.trained_on; });
+  if (!base || (a.method.find('@') != std::string::npos && !transfer_ok))
+    throw UsageError("--method: unknown method '" + a.method +
+                     "' (a registered method, or NAME@LAYOUT: a learned method and a layout of the scenario)");
   const auto figure = figure_output(a);
   if (!figure && a.video.empty() && a.trace.empty() && a.html.empty())
     throw UsageError("nothing to write: give --figure FILE (or --png FILE), --video FILE, --trace FILE and/or --html FILE");
@@ -361,7 +369,7 @@ int cmd_render(const std::string& scenario, const std::string& layout, const Ren
   if (!a.html.empty()) {
     // The browser viewer, from the very record the trace is written from.
     EpisodeViewerDef view;
-    view.method_label = method_spec(a.method).display;
+    view.method_label = method_display(a.method);
     view.orf_range = s.robot.orf.max_range;
     view.success_radius = s.localization.success_radius;
     write_file_atomic(a.html, episode_viewer_html(record, view));

@@ -56,9 +56,21 @@ const MethodSpec* find_method_spec(const std::string& name) {
   return nullptr;
 }
 
+MethodName split_method(const std::string& name) {
+  const std::size_t at = name.find('@');
+  if (at == std::string::npos) return {name, {}};
+  return {name.substr(0, at), name.substr(at + 1)};
+}
+
 const MethodSpec& method_spec(const std::string& name) {
-  if (const MethodSpec* m = find_method_spec(name)) return *m;
+  if (const MethodSpec* m = find_method_spec(split_method(name).base)) return *m;
   throw Error("unknown method '" + name + "'");
+}
+
+std::string method_display(const std::string& name) {
+  const MethodName n = split_method(name);
+  const std::string& display = method_spec(n.base).display;
+  return n.trained_on.empty() ? display : display + " (trained on " + n.trained_on + ")";
 }
 
 std::unique_ptr<Planner> make_unlearned_planner(const MethodSpec& spec, const ReferenceDef& reference) {

@@ -39,8 +39,20 @@ const std::vector<std::string>& learned_method_names();
 // The method named `name`, or null: what callers with a user's name ask.
 const MethodSpec* find_method_spec(const std::string& name);
 // For names already checked (a loaded scenario's methods): an unknown name is our
-// failure, an amm::Error (core/error.h).
+// failure, an amm::Error (core/error.h). A transfer name NAME@LAYOUT gives NAME's spec.
 const MethodSpec& method_spec(const std::string& name);
+
+// A scenario's method is a registered name, or a transfer NAME@LAYOUT: the learned method
+// NAME with the model that the scenario's layout LAYOUT trains (its environments, its
+// replicate seed), tested on every layout beside NAME (docs/SCENARIOS.md, "methods").
+// Layout names have no '@', so the split is unique. `trained_on` is empty for a
+// registered name.
+struct MethodName {
+  std::string base, trained_on;
+};
+MethodName split_method(const std::string& name);
+// What figures call a method: the spec's display name, "(trained on LAYOUT)" after a transfer's.
+std::string method_display(const std::string& name);
 
 // A fresh planner of a method that needs no model (random and the reference policies);
 // std::logic_error for a learned method. `reference` sets the reference policies

@@ -7,6 +7,7 @@
 #include <cmath>
 #include <map>
 
+#include "config/method.h"
 #include "core/parallel.h"
 #include "core/rng.h"
 #include "core/statistics.h"
@@ -207,11 +208,26 @@ void aggregate(const Scenario& s, ExperimentResult& r, int threads) {
   r.comparisons.clear();
   std::vector<std::array<std::size_t, 2>> pairs;  // (layout, method) x baseline index
   const std::vector<std::string> baselines = comparison_baselines(s);
+  const auto index_of = [&](const std::string& name) {
+    return static_cast<std::size_t>(std::find(s.methods.begin(), s.methods.end(), name) - s.methods.begin());
+  };
+  // (method, baseline) pairs: every method against each baseline, then every transfer
+  // NAME@LAYOUT against NAME trained in-domain (when NAME is a method and no baseline).
+  std::vector<std::array<std::size_t, 2>> against;
+  for (const std::string& b : baselines) {
+    for (std::size_t m = 0; m < methods; ++m) {
+      if (m != index_of(b)) against.push_back({m, index_of(b)});
+    }
+  }
+  for (std::size_t m = 0; m < methods; ++m) {
+    const std::string& base = split_method(s.methods[m]).base;
+    if (base == s.methods[m] || index_of(base) == methods) continue;
+    if (std::find(baselines.begin(), baselines.end(), base) == baselines.end()) against.push_back({m, index_of(base)});
+  }
   for (std::size_t l = 0; l < layouts; ++l) {
-    for (const std::string& b : baselines) {
-      const std::size_t bi = static_cast<std::size_t>(std::find(s.methods.begin(), s.methods.end(), b) - s.methods.begin());
-      for (std::size_t m = 0; m < methods; ++m) {
-        if (m == bi) continue;
+    for (const auto& [m, bi] : against) {
+      const std::string& b = s.methods[bi];
+      {
         for (const char* metric : {"detected", "localization"}) {
           for (const char* window : {"final", "mean", "early"}) {
             if (std::string(window) == "early" && s.output.early_steps <= 0) continue;

@@ -50,9 +50,11 @@ EpisodeTrace play_test_episode(const Scenario& s, const LayoutDef& layout, const
                                const std::vector<std::unique_ptr<RansacLocalizer>>& maps, Planner& planner,
                                const std::string& method, std::uint64_t seed, std::size_t k,
                                EpisodeOutcome& outcome, EpisodeRecord* record) {
+  // A transfer NAME@LAYOUT draws NAME's streams: it differs from NAME by its model alone.
+  const std::string& base = split_method(method).base;
   Rng start = Rng::stream(seed, "test-start", k);
-  Rng rng = Rng::stream(seed, "test/" + method, k);
-  StepLocalizer observer(maps, s.localization, Rng::stream(seed, "localize/" + method, k), outcome.localized, record);
+  Rng rng = Rng::stream(seed, "test/" + base, k);
+  StepLocalizer observer(maps, s.localization, Rng::stream(seed, "localize/" + base, k), outcome.localized, record);
   observer.set_motion_noise(s.robot.odometry);
   EpisodeTrace trace = run_episode(env.map, method_setup(s, layout, method), planner, start, rng, &observer);
   outcome.poles = trace.pole_count;
@@ -103,6 +105,15 @@ EpisodeSetup method_setup(const Scenario& s, const LayoutDef& layout, const std:
   return s.episode_setup(layout, method_spec(method).ics);
 }
 
+const LayoutDef& training_layout(const Scenario& s, const LayoutDef& layout, const std::string& method) {
+  const std::string& source = split_method(method).trained_on;
+  if (source.empty()) return layout;
+  for (const LayoutDef& l : s.layouts) {
+    if (l.name == source) return l;
+  }
+  throw Error("method '" + method + "' names a layout the scenario does not have");
+}
+
 std::uint64_t model_hash(const Scenario& s, const LayoutDef& layout, const std::string& method) {
   Scenario r = reduced(s, layout);
   r.methods = {method};
@@ -129,49 +140,68 @@ std::unique_ptr<Planner> test_planner(const Scenario& s, const MethodSpec& spec,
   return make_unlearned_planner(spec, s.reference);
 }
 
-// One (replicate, layout): its scenario, environments and trained models.
+// One (replicate, layout): its scenario, environments and the models its methods use.
 struct LayoutUnit {
   Scenario scenario;  // the replicate's
   const LayoutDef* layout = nullptr;
   std::optional<EnvironmentSet> envs;
-  std::vector<std::unique_ptr<TrainedMethod>> trained;  // per method (null: no model)
+  std::vector<std::size_t> model;  // per method: its job in the run's model list (kNoModel: none)
   std::vector<std::size_t> todo;  // the methods still to test (indices into scenario.methods), ascending
 };
+constexpr std::size_t kNoModel = static_cast<std::size_t>(-1);
 
-// A learned model of one unit.
+// A learned model: the registered method `method` trained on the environments of unit
+// `unit` (a transfer's is its source layout's unit of the same replicate, so a method and
+// its transfers share one model).
 struct ModelJob {
-  std::size_t unit, method;
+  std::size_t unit;
+  std::string method;
 };
 
-std::vector<ModelJob> model_jobs(std::vector<LayoutUnit>& units) {
+// The models the methods still to test of `pending` (indices into units) need, each once;
+// fills every pending unit's `model`. Units are replicate-major, `layouts` per replicate.
+std::vector<ModelJob> model_jobs(std::vector<LayoutUnit>& units, const std::vector<std::size_t>& pending,
+                                 std::size_t layouts) {
   std::vector<ModelJob> jobs;
-  for (std::size_t u = 0; u < units.size(); ++u) {
-    units[u].trained.resize(units[u].scenario.methods.size());
-    for (const std::size_t m : units[u].todo) {
-      if (method_spec(units[u].scenario.methods[m]).learned) jobs.push_back({u, m});
+  for (const std::size_t i : pending) {
+    LayoutUnit& u = units[i];
+    u.model.assign(u.scenario.methods.size(), kNoModel);
+    for (const std::size_t m : u.todo) {
+      const std::string& method = u.scenario.methods[m];
+      if (!method_spec(method).learned) continue;
+      const std::string& source = training_layout(u.scenario, *u.layout, method).name;
+      std::size_t l = 0;
+      while (u.scenario.layouts[l].name != source) ++l;
+      const ModelJob job{i / layouts * layouts + l, split_method(method).base};
+      const auto same = [&](const ModelJob& j) { return j.unit == job.unit && j.method == job.method; };
+      auto found = std::find_if(jobs.begin(), jobs.end(), same);
+      if (found == jobs.end()) found = jobs.insert(jobs.end(), job);
+      u.model[m] = static_cast<std::size_t>(found - jobs.begin());
     }
   }
   return jobs;
 }
 
-// Trains (or loads) the models of `jobs`. Models are independent, so with more models
-// than threads they train side by side, one thread each; otherwise one after another on
-// all threads. Either way every byte is the same.
-void obtain_models(std::vector<LayoutUnit>& units, const std::vector<ModelJob>& jobs, const RunOptions& options) {
+// Trains (or loads) the models of `jobs` (indices `which` into them) into `models`. Models
+// are independent, so with more models than threads they train side by side, one thread
+// each; otherwise one after another on all threads. Either way every byte is the same.
+void obtain_models(const std::vector<LayoutUnit>& units, const std::vector<ModelJob>& jobs,
+                   const std::vector<std::size_t>& which, std::vector<std::unique_ptr<TrainedMethod>>& models,
+                   const RunOptions& options) {
   const int threads = resolve_threads(options.threads);
-  const auto run = [&](const ModelJob& j, const RunOptions& o, bool progress) {
-    LayoutUnit& u = units[j.unit];
-    u.trained[j.method] = std::make_unique<TrainedMethod>(
-        obtain_model(u.scenario, *u.layout, method_spec(u.scenario.methods[j.method]), *u.envs, o, progress));
+  const auto run = [&](std::size_t j, const RunOptions& o, bool progress) {
+    const LayoutUnit& u = units[jobs[j].unit];
+    models[j] = std::make_unique<TrainedMethod>(
+        obtain_model(u.scenario, *u.layout, method_spec(jobs[j].method), *u.envs, o, progress));
   };
-  if (static_cast<int>(jobs.size()) < 2 || threads < 2) {
-    for (const ModelJob& j : jobs) run(j, options, true);
+  if (static_cast<int>(which.size()) < 2 || threads < 2) {
+    for (const std::size_t j : which) run(j, options, true);
     return;
   }
   RunOptions one = options;
   one.threads = 1;
-  ProgressBar bar("models (" + std::to_string(jobs.size()) + ", side by side)", jobs.size());
-  parallel_for(jobs.size(), threads, [&](std::size_t i) { run(jobs[i], one, false); }, &bar);
+  ProgressBar bar("models (" + std::to_string(which.size()) + ", side by side)", which.size());
+  parallel_for(which.size(), threads, [&](std::size_t i) { run(which[i], one, false); }, &bar);
   bar.finish();
 }
 
@@ -180,20 +210,17 @@ void obtain_models(std::vector<LayoutUnit>& units, const std::vector<ModelJob>& 
 // rank 0 loads the finished ones; the i-th model still to train is trained by rank
 // owner(i, ranks) without touching any file; rank 0 writes the new model files and sends
 // every model to every rank, which rebuilds it from its bytes.
-void obtain_models_across(Cluster& cluster, std::vector<LayoutUnit>& units, const RunOptions& options) {
-  const std::vector<ModelJob> jobs = model_jobs(units);
-  const auto spec_of = [&](const ModelJob& j) -> const MethodSpec& {
-    return method_spec(units[j.unit].scenario.methods[j.method]);
-  };
-  const auto hash_of = [&](const ModelJob& j) {
-    return model_hash(units[j.unit].scenario, *units[j.unit].layout, spec_of(j).name);
+void obtain_models_across(Cluster& cluster, const std::vector<LayoutUnit>& units, const std::vector<ModelJob>& jobs,
+                          std::vector<std::unique_ptr<TrainedMethod>>& models, const RunOptions& options) {
+  const auto hash_of = [&](std::size_t j) {
+    return model_hash(units[jobs[j].unit].scenario, *units[jobs[j].unit].layout, jobs[j].method);
   };
   const std::string todo_bytes = checked_broadcast(cluster, [&] {
     ByteWriter w;
     for (std::size_t j = 0; j < jobs.size(); ++j) {
-      LayoutUnit& u = units[jobs[j].unit];
-      if (auto found = find_model(u.scenario, *u.layout, spec_of(jobs[j]), options)) {
-        u.trained[jobs[j].method] = std::make_unique<TrainedMethod>(std::move(*found));
+      const LayoutUnit& u = units[jobs[j].unit];
+      if (auto found = find_model(u.scenario, *u.layout, method_spec(jobs[j].method), options)) {
+        models[j] = std::make_unique<TrainedMethod>(std::move(*found));
       } else {
         w.u32(static_cast<std::uint32_t>(j));
       }
@@ -204,9 +231,9 @@ void obtain_models_across(Cluster& cluster, std::vector<LayoutUnit>& units, cons
   std::vector<std::size_t> todo;  // indices into jobs
   while (todo_reader.remaining() > 0) todo.push_back(todo_reader.u32());
   const auto share = [&](int rank) {
-    std::vector<ModelJob> out;
+    std::vector<std::size_t> out;
     for (std::size_t i = 0; i < todo.size(); ++i) {
-      if (owner(i, cluster.size()) == rank) out.push_back(jobs[todo[i]]);
+      if (owner(i, cluster.size()) == rank) out.push_back(todo[i]);
     }
     return out;
   };
@@ -215,13 +242,10 @@ void obtain_models_across(Cluster& cluster, std::vector<LayoutUnit>& units, cons
   bare.out_dir.clear();
   bare.models_dir.clear();
   const std::vector<std::string> trained = checked_gather(cluster, [&] {
-    const std::vector<ModelJob> mine = share(cluster.rank());
-    obtain_models(units, mine, bare);
+    const std::vector<std::size_t> mine = share(cluster.rank());
+    obtain_models(units, jobs, mine, models, bare);
     ByteWriter w;
-    for (const ModelJob& j : mine) {
-      const TrainedMethod& t = *units[j.unit].trained[j.method];
-      encode_model(w, t, serialize_model(t.model, hash_of(j)));
-    }
+    for (const std::size_t j : mine) encode_model(w, *models[j], serialize_model(models[j]->model, hash_of(j)));
     return w.data();
   });
 
@@ -240,26 +264,25 @@ void obtain_models_across(Cluster& cluster, std::vector<LayoutUnit>& units, cons
     ByteWriter w;
     for (std::size_t j = 0; j < jobs.size(); ++j) {
       const LayoutUnit& u = units[jobs[j].unit];
-      const TrainedMethod* here = u.trained[jobs[j].method].get();  // found, or trained here
-      const std::string bytes = here ? serialize_model(here->model, hash_of(jobs[j])) : remote_bytes[j];
+      const TrainedMethod* here = models[j].get();  // found, or trained here
+      const std::string bytes = here ? serialize_model(here->model, hash_of(j)) : remote_bytes[j];
       encode_model(w, here ? *here : *remote[j], bytes);
       if (!options.out_dir.empty() && !(here && here->seconds.reused)) {
         fs::create_directories(options.out_dir + "/models");
-        write_file_atomic(model_path(options.out_dir + "/models", *u.layout, spec_of(jobs[j]).name, u.scenario.seed),
-                          bytes);
+        write_file_atomic(model_path(options.out_dir + "/models", *u.layout, jobs[j].method, u.scenario.seed), bytes);
       }
     }
     return w.data();
   });
 
   ByteReader in(all);
-  for (const ModelJob& j : jobs) {
-    LayoutUnit& u = units[j.unit];
+  for (std::size_t j = 0; j < jobs.size(); ++j) {
+    const LayoutUnit& u = units[jobs[j].unit];
     auto t = std::make_unique<TrainedMethod>();
     const std::string_view b = decode_model(in, *t);
-    if (u.trained[j.method]) continue;  // found or trained on this rank
-    t->model = deserialize_model(b, u.layout->name + "/" + spec_of(j).name, hash_of(j));
-    u.trained[j.method] = std::move(t);
+    if (models[j]) continue;  // found or trained on this rank
+    t->model = deserialize_model(b, u.layout->name + "/" + jobs[j].method, hash_of(j));
+    models[j] = std::move(t);
   }
 }
 
@@ -295,8 +318,8 @@ std::vector<MethodRun> unit_runs(const LayoutUnit& u) {
 
 // Test episodes `ks` of one unit, every method still to test on each, into their slots of
 // `runs` (in todo order); each episode's wall time goes into its outcome.
-void test_unit(const LayoutUnit& u, const std::vector<std::size_t>& ks, const RunOptions& options,
-               std::vector<MethodRun>& runs) {
+void test_unit(const LayoutUnit& u, const std::vector<std::unique_ptr<TrainedMethod>>& models,
+               const std::vector<std::size_t>& ks, const RunOptions& options, std::vector<MethodRun>& runs) {
   const Scenario& s = u.scenario;
   const LayoutDef& layout = *u.layout;
   const std::uint64_t seed = layout_seed(s, layout);
@@ -309,7 +332,8 @@ void test_unit(const LayoutUnit& u, const std::vector<std::size_t>& ks, const Ru
       const std::size_t m = u.todo[j];
       const auto t0 = std::chrono::steady_clock::now();
       const MethodSpec& spec = method_spec(s.methods[m]);
-      const std::unique_ptr<Planner> planner = test_planner(s, spec, u.trained[m].get());
+      const std::unique_ptr<Planner> planner =
+          test_planner(s, spec, u.model[m] == kNoModel ? nullptr : models[u.model[m]].get());
       EpisodeOutcome& outcome = runs[j].episodes[k];
       play_test_episode(s, layout, env, maps, *planner, spec.name, seed, k, outcome, nullptr);
       outcome.seconds = seconds_since(t0);
@@ -451,43 +475,49 @@ ExperimentResult run_experiment(const Scenario& s, const RunOptions& options) {
   timing.stages_read = seconds_since(t0);
 
   // Models of the methods still to test (loaded when finished, trained otherwise).
-  std::vector<LayoutUnit> pending;
-  std::vector<std::size_t> pending_index;
+  std::vector<std::size_t> pending;  // indices into units
   ByteReader pending_reader(pending_bytes);
   while (pending_reader.remaining() > 0) {
-    pending_index.push_back(pending_reader.u32());
-    LayoutUnit& u = units[pending_index.back()];
+    pending.push_back(pending_reader.u32());
+    LayoutUnit& u = units[pending.back()];
     const std::uint32_t n = pending_reader.u32();
     for (std::uint32_t j = 0; j < n; ++j) u.todo.push_back(pending_reader.u32());
-    pending.push_back(std::move(u));
   }
   t0 = std::chrono::steady_clock::now();
+  const std::vector<ModelJob> jobs = model_jobs(units, pending, s.layouts.size());
+  std::vector<std::unique_ptr<TrainedMethod>> models(jobs.size());
   if (cluster.size() == 1) {
-    obtain_models(pending, model_jobs(pending), options);
+    std::vector<std::size_t> all(jobs.size());
+    for (std::size_t j = 0; j < jobs.size(); ++j) all[j] = j;
+    obtain_models(units, jobs, all, models, options);
   } else {
-    obtain_models_across(cluster, pending, options);
+    obtain_models_across(cluster, units, jobs, models, options);
   }
   timing.models = seconds_since(t0);
-  for (std::size_t p = 0; p < pending.size(); ++p) {
-    RunTiming::Layout& lt = timing.layouts[unit_layout[pending_index[p]]];
-    for (const auto& t : pending[p].trained) {
-      if (!t) continue;
-      if (t->seconds.reused) {
-        ++timing.models_loaded;
-        continue;
-      }
-      ++timing.models_trained;
-      lt.explore += t->seconds.explore;
-      lt.cluster += t->seconds.cluster;
-      lt.train += t->seconds.train;
+  std::vector<int> uses(jobs.size(), 0);  // pending units still to test with each model
+  for (const std::size_t i : pending) {
+    for (const std::size_t j : units[i].model) {
+      if (j != kNoModel) ++uses[j];
     }
+  }
+  for (std::size_t j = 0; j < jobs.size(); ++j) {
+    const TrainedMethod& t = *models[j];
+    if (t.seconds.reused) {
+      ++timing.models_loaded;
+      continue;
+    }
+    ++timing.models_trained;
+    RunTiming::Layout& lt = timing.layouts[unit_layout[jobs[j].unit]];  // the layout it trained on
+    lt.explore += t.seconds.explore;
+    lt.cluster += t.seconds.cluster;
+    lt.train += t.seconds.train;
   }
 
   // Test episodes: episode k of the p-th pending unit is the (n_0 + ... + n_{p-1} + k)-th
   // of the run, done by its owner(); rank 0 collects each unit's and writes its stages.
   std::size_t first_episode = 0;
-  for (std::size_t p = 0; p < pending.size(); ++p) {
-    LayoutUnit& u = pending[p];
+  for (const std::size_t i : pending) {
+    LayoutUnit& u = units[i];
     t0 = std::chrono::steady_clock::now();
     const std::size_t n = static_cast<std::size_t>(u.scenario.domain_shift.test_environments);
     const auto share = [&](int rank) {
@@ -501,28 +531,29 @@ ExperimentResult run_experiment(const Scenario& s, const RunOptions& options) {
     std::vector<MethodRun> runs = unit_runs(u);
     const std::vector<std::string> shards = checked_gather(cluster, [&] {
       const std::vector<std::size_t> mine = share(cluster.rank());
-      test_unit(u, mine, options, runs);
+      test_unit(u, models, mine, options, runs);
       return cluster.root() ? std::string() : encode_episodes(runs, mine);
     });
     for (int r = 1; r < static_cast<int>(shards.size()); ++r) {
       decode_episodes(shards[static_cast<std::size_t>(r)], share(r), runs);
     }
     const double test_seconds = seconds_since(t0);
-    RunTiming::Layout& lt = timing.layouts[unit_layout[pending_index[p]]];
+    RunTiming::Layout& lt = timing.layouts[unit_layout[i]];
     lt.test += test_seconds;
     lt.stages_run += static_cast<int>(runs.size());
     for (std::size_t j = 0; j < runs.size(); ++j) {
       const std::size_t m = u.todo[j];
       runs[j].seconds.test_layout = test_seconds;
       for (const EpisodeOutcome& o : runs[j].episodes) runs[j].seconds.test += o.seconds;
-      if (const TrainedMethod* t = u.trained[m].get()) {
-        runs[j].seconds.explore = t->seconds.explore;
-        runs[j].seconds.cluster = t->seconds.cluster;
-        runs[j].seconds.train = t->seconds.train;
-        runs[j].seconds.reused = t->seconds.reused;
-        runs[j].model_items = t->items;
-        runs[j].model_bytes = t->bytes;
-        runs[j].train_steps = t->train_steps;
+      if (u.model[m] != kNoModel) {
+        const TrainedMethod& t = *models[u.model[m]];
+        runs[j].seconds.explore = t.seconds.explore;
+        runs[j].seconds.cluster = t.seconds.cluster;
+        runs[j].seconds.train = t.seconds.train;
+        runs[j].seconds.reused = t.seconds.reused;
+        runs[j].model_items = t.items;
+        runs[j].model_bytes = t.bytes;
+        runs[j].train_steps = t.train_steps;
       }
     }
     checked_broadcast(cluster, [&] {
@@ -536,8 +567,11 @@ ExperimentResult run_experiment(const Scenario& s, const RunOptions& options) {
       }
       return std::string();
     });
-    for (std::size_t j = 0; j < runs.size(); ++j) finished[pending_index[p]][u.todo[j]] = std::move(runs[j]);
-    u.trained.clear();  // free the memories
+    for (std::size_t j = 0; j < runs.size(); ++j) finished[i][u.todo[j]] = std::move(runs[j]);
+    for (const std::size_t j : u.model) {
+      if (j != kNoModel && --uses[j] == 0) models[j].reset();  // free the memory after its last unit
+    }
+    u.envs.reset();
   }
 
   // Only rank 0 has every episode: the others return the replicate seeds alone.
@@ -558,7 +592,12 @@ EpisodeRecord record_test_episode(const Scenario& s, const LayoutDef& layout, co
   const std::uint64_t seed = layout_seed(s, layout);
   const MethodSpec& spec = method_spec(method);
   std::unique_ptr<TrainedMethod> trained;
-  if (spec.learned) trained = std::make_unique<TrainedMethod>(obtain_model(s, layout, spec, envs, options));
+  if (spec.learned) {
+    const LayoutDef& source = training_layout(s, layout, method);
+    std::optional<EnvironmentSet> other;  // a transfer's source layout's environments
+    if (&source != &layout) other.emplace(make_environment_set(s, source));
+    trained = std::make_unique<TrainedMethod>(obtain_model(s, source, spec, other ? *other : envs, options));
+  }
   const std::unique_ptr<Planner> planner = test_planner(s, spec, trained.get());
   EpisodeRecord record;
   record.layout = layout.name;

@@ -170,6 +170,9 @@ EnvironmentSet make_environment_set(const Scenario& s, const LayoutDef& layout);
 std::vector<int> candidate_maps(const Scenario& s, const EnvironmentSet& envs, std::uint64_t seed, int k);
 // The episode setup of a method on a layout (its ICS mode set).
 EpisodeSetup method_setup(const Scenario& s, const LayoutDef& layout, const std::string& method);
+// The layout whose environments train `method`'s model when it is tested on `layout`:
+// `layout` itself, or a transfer NAME@SOURCE's layout SOURCE of `s` (config/method.h).
+const LayoutDef& training_layout(const Scenario& s, const LayoutDef& layout, const std::string& method);
 // Hash of everything a (layout, method) model depends on (not the test-only settings:
 // test environments, localization, nnql.unseen).
 std::uint64_t model_hash(const Scenario& s, const LayoutDef& layout, const std::string& method);

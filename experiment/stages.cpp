@@ -42,6 +42,11 @@ std::string yaml_without(const Scenario& s, std::initializer_list<const char*> s
 std::uint64_t stage_hash(const Scenario& s, const LayoutDef& layout, const std::string& method) {
   Scenario r = reduced(s, layout);
   r.methods = {method};
+  // A transfer NAME@LAYOUT's episodes depend on the layout its model trains on too.
+  const std::string& source = split_method(method).trained_on;
+  for (const LayoutDef& l : s.layouts) {
+    if (!source.empty() && l.name == source && l.name != layout.name) r.layouts.push_back(l);
+  }
   return fnv1a64(yaml_without(r, {"output"}));
 }
 
@@ -174,7 +179,7 @@ std::string decode_with(const char* magic, const char* format, const std::string
       // What the scenario allows: no model for an unlearned method; at most the planned
       // training steps, at most one memory item a step, a bounded size per item.
       const std::string where = "line " + std::to_string(line + 2) + ": ";
-      const MethodSpec* spec = find_method_spec(r.method);
+      const MethodSpec* spec = find_method_spec(split_method(r.method).base);
       if (!spec) return where + "unknown method " + r.method;
       if (!spec->learned && (*items != 0 || *bytes != 0 || *train != 0))
         return where + r.method + " has no model, the stage reports one";

@@ -91,9 +91,10 @@ ResultFigureInput result_figure_input(const Scenario& s, const ExperimentResult&
     for (const MethodCurve& curve : result.curves) {
       if (curve.layout != layout.name) continue;
       const MethodSpec& spec = method_spec(curve.method);
-      col.detected.push_back({spec.display, curve.detected_pct, std::nullopt, bands ? curve.detected_lo : none,
+      const std::string label = method_display(curve.method);
+      col.detected.push_back({label, curve.detected_pct, std::nullopt, bands ? curve.detected_lo : none,
                               bands ? curve.detected_hi : none, spec.reference});
-      col.localized.push_back({spec.display, curve.localization_pct, std::nullopt,
+      col.localized.push_back({label, curve.localization_pct, std::nullopt,
                                bands ? curve.localization_lo : none, bands ? curve.localization_hi : none,
                                spec.reference});
     }
@@ -123,9 +124,8 @@ EpisodeHistory episode_figure_history(const Scenario& s, const LayoutDef& layout
 
 EpisodeFigureDef episode_figure_def(const Scenario& s, const LayoutDef& layout, const EpisodeRecord& record) {
   EpisodeFigureDef def;
-  const MethodSpec& spec = method_spec(record.method);
   def.caption = s.name + ", layout " + layout.name + ", test episode " + std::to_string(record.test_index) + ", " +
-                spec.display + ". Frames follow the robot (80 m windows); hypotheses are robot poses on the a-priori "
+                method_display(record.method) + ". Frames follow the robot (80 m windows); hypotheses are robot poses on the a-priori "
                 "map, the dummy-map poles those of the " + std::to_string(s.localization.dummy_maps) +
                 " other candidate maps that stand where this environment has no pole. " + kFigureNames;
   return def;

@@ -12,7 +12,7 @@ function(amm_test name)
   target_include_directories(${name} PRIVATE ${PROJECT_SOURCE_DIR}/tests)
   target_compile_definitions(${name} PRIVATE
     AMM_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
-    AMM_SHARED_DATA_DIR="${PROJECT_SOURCE_DIR}/../shared/data")
+    AMM_POLE_MAPS_DIR="${PROJECT_SOURCE_DIR}/data/poles")
   if(T_CLI)
     add_dependencies(${name} amm)
     gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES ENVIRONMENT "AMM_BIN=$<TARGET_FILE:amm>")

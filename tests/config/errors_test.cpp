@@ -159,6 +159,16 @@ const BadCase kBadCases[] = {
     {"layouts: [circular]\nmethods: [nnql_xyz]\n", 2, "nnql",
      "unknown method 'nnql_xyz' in 'methods.0'; known methods: random"},
     {"layouts: [circular]\nmethods: [random, random]\n", 2, "random]", "'methods.1' repeats 'methods.0'"},
+    // transfers NAME@LAYOUT: a learned method, a layout of the scenario
+    {"layouts: [circular, road]\nmethods: [random@road]\n", 2, "random@",
+     "transfer 'random@road' in 'methods.0': NAME@LAYOUT needs a learned method before the '@'"},
+    {"layouts: [circular, road]\nmethods: [lmd_code@rectangular]\n", 2, "lmd_code@",
+     "transfer 'lmd_code@rectangular' in 'methods.0': NAME@LAYOUT needs one of the scenario's layout names after "
+     "the '@' (circular, road), got 'rectangular'"},
+    {"layouts: [circular]\nmethods: [\"lmd_code@\"]\n", 2, "\"lmd_code@",
+     "needs one of the scenario's layout names after the '@' (circular), got ''"},
+    {"layouts: [circular, road]\nmethods: [lmd_code@road, lmd_code@road]\n", 2, "lmd_code@road]",
+     "'methods.1' repeats 'methods.0'"},
     {"layouts: [circular]\nmethods: []\n", 2, "[]", "'methods' must have between 1 and 64 items, got 0"},
     // cross-field and size limits
     {"layouts: [circular]\nrobot:\n  orf:\n    rays: 720\n", 4, "720",

@@ -52,8 +52,7 @@ TEST(ScenarioFileLayout, MissingOrDirectoryPathIsAnErrorAtThePath) {
 }
 
 TEST(ScenarioFileLayout, NcltMap) {
-  const fs::path csv = fs::path(AMM_SHARED_DATA_DIR) / "nclt_poles.csv";
-  if (!fs::exists(csv)) GTEST_SKIP() << csv << " not found";
+  const fs::path csv = fs::path(AMM_POLE_MAPS_DIR) / "nclt.csv";  // shipped (data/README.md)
   const Scenario s =
       load_scenario_text("layouts:\n  - {type: file, name: nclt, path: \"" + csv.string() + "\"}\n", "t.yaml");
   EXPECT_EQ(fs::path(s.layouts[0].file), fs::absolute(csv).lexically_normal());

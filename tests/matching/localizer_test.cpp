@@ -196,8 +196,7 @@ TEST(Localizer, RefinementReducesError) {
 }
 
 TEST(Localizer, RealNcltMap) {
-  const std::string path = std::string(AMM_SHARED_DATA_DIR) + "/nclt_poles.csv";
-  if (!std::filesystem::exists(path)) GTEST_SKIP() << "real map not found at " << path << " (shared data absent)";
+  const std::string path = std::string(AMM_POLE_MAPS_DIR) + "/nclt.csv";  // shipped (data/README.md)
   const PoleMap pm = read_pole_csv(path);
   const std::vector<Vec2> map = pole_positions(pm);
   const RansacLocalizer loc(pm);

@@ -108,8 +108,7 @@ TEST(PoleCsv, HeaderOptionalCommentsAndErrors) {
 }
 
 TEST(PoleCsv, RealNcltMap) {
-  const std::string path = std::string(AMM_SHARED_DATA_DIR) + "/nclt_poles.csv";
-  if (!std::filesystem::exists(path)) GTEST_SKIP() << "shared data absent: " << path;
+  const std::string path = std::string(AMM_POLE_MAPS_DIR) + "/nclt.csv";  // shipped (data/README.md)
   LayoutDef d = layout(LayoutType::File);
   d.file = path;
   Rng rng(1);
@@ -117,6 +116,27 @@ TEST(PoleCsv, RealNcltMap) {
   EXPECT_EQ(m.size(), 1205u);
   EXPECT_FLOAT_EQ(m.poles[0].x, 8.080f);
   EXPECT_FLOAT_EQ(m.poles[0].y, -1.790f);
+}
+
+// The two KITTI maps shipped beside it: their pole counts and first poles, as converted
+// from the source (data/README.md); every pole is finite and no two coincide.
+TEST(PoleCsv, RealKittiMaps) {
+  struct Expect { const char* file; std::size_t poles; float x, y; };
+  for (const Expect& e : {Expect{"kitti09.csv", 382, 25.180f, 2.683f}, Expect{"kitti10.csv", 194, 9.560f, 0.967f}}) {
+    SCOPED_TRACE(e.file);
+    LayoutDef d = layout(LayoutType::File);
+    d.file = std::string(AMM_POLE_MAPS_DIR) + "/" + e.file;
+    Rng rng(1);
+    const PoleMap m = make_prototype(d, rng);
+    ASSERT_EQ(m.size(), e.poles);
+    EXPECT_FLOAT_EQ(m.poles[0].x, e.x);
+    EXPECT_FLOAT_EQ(m.poles[0].y, e.y);
+    double closest = 1e9;
+    for (std::size_t i = 0; i < m.size(); ++i)
+      for (std::size_t j = i + 1; j < m.size(); ++j)
+        closest = std::min(closest, static_cast<double>(std::hypot(m.poles[i].x - m.poles[j].x, m.poles[i].y - m.poles[j].y)));
+    EXPECT_GT(closest, 1.0);  // measured: 1.30 m (kitti09), 1.22 m (kitti10)
+  }
 }
 
 TEST(DomainShift, TrainEnvironmentCountsAndRegion) {

@@ -1,0 +1,108 @@
+# Transfer (docs/RESULTS.md, "Transfer"): does the learned planner work where it was not
+# trained? `amm run scenarios/transfer.yaml --seeds 3`. fig5.yaml's configuration on seven
+# layouts: the three of Fig. 5, a held-out variant of each (a wider park, a sparser road, a
+# bigger parking lot) and a real pole map (KITTI sequence 09, data/poles/, data/README.md).
+# The proposed method runs trained in-domain on every layout and, as the transfers
+# lmd_rrt_axis_origin@circular / @road / @rectangular (docs/SCENARIOS.md, "methods"), with
+# the model trained on one of the three Fig. 5 layouts; every transfer is compared, paired,
+# with the method trained in-domain. Differences from fig5.yaml: the layouts, the methods,
+# 50 test environments (time), starts that see 3 poles (the real map has isolated poles,
+# data/README.md), no episode figures.
+name: transfer
+seed: 1
+layouts:
+  - type: circular       # Fig. 5's park
+    center: [500, 500]
+    radius: 40
+    count: 100
+  - type: circular       # held out: a park 1.5 times as wide, as dense along the circle
+    name: circular_wide
+    center: [500, 500]
+    radius: 60
+    count: 150
+  - type: road           # Fig. 5's road
+    start: [0, 500]
+    end_x: 1000
+    spacing: 1.0
+  - type: road           # held out: half as many poles per metre
+    name: road_sparse
+    start: [0, 500]
+    end_x: 1000
+    spacing: 2.0
+  - type: rectangular    # Fig. 5's parking lot
+    min: [400, 400]
+    max: [600, 600]
+    spacing: 1.0
+  - type: rectangular    # held out: a lot 1.5 times as large
+    name: rectangular_big
+    min: [350, 350]
+    max: [650, 650]
+    spacing: 1.0
+  - type: file           # a real map: KITTI 09's 382 poles
+    name: kitti09
+    path: ../data/poles/kitti09.csv
+domain_shift:
+  train_environments: 1000
+  test_environments: 50
+  train_change_fraction: 0.1
+  test_change_fraction: 0.1
+  appearance_probability: 0.5
+robot:
+  radius: 0.3
+  orf:
+    rays: 360
+    resolution_deg: 1.0
+    max_range: 10.0
+    range_noise: 0.0     # m, std dev on hit ranges
+    dropout: 0.0         # probability a ray returns nothing
+  odometry:
+    translation_noise: 0.0    # std dev per metre moved
+    rotation_noise_deg: 0.0   # std dev per move
+episode:
+  steps: 100
+  start_attempts: 10000
+  start_min_poles: 3
+actions:
+  translation_steps: [10, 20]
+  rotations_deg: [0]
+local_map:               # the agent's local map (odometry frame)
+  merge_radius: 0.25     # m: a new landmark estimate this close updates a landmark
+  cluster_gap: 0.3       # m: adjacent ray hits closer than this are one pole
+  free_resolution: 0.25  # m: free-space grid cell
+ics:                     # invariant coordinate system
+  axis_step_deg: 1.0     # candidate axis angles, 1 degree apart
+  bin_size: 1.0          # m: entropy histogram bins
+  origin_snap: 1.0       # m: Td
+descriptor:              # local map descriptor (LMD)
+  grid: 8                # 8 x 8 cells
+  cell: 5.0              # m (the paper: 1; see the header)
+  projection_rows: 64    # D
+  fold: 32               # Z
+vpr:
+  classes: 50            # K place classes (the paper: 10,000; see the header)
+rrf:
+  top: 10                # T ranked classes in the reciprocal-rank feature
+nnql:
+  alpha: 0.1
+  gamma: 0.9
+  rho: 2.0               # neighbour radius (L1 on RRFs)
+  rho_insert: 0.0
+  q0: 0.0
+  epsilon_slope: 0.1     # epsilon = 1 / (0.1 (episode + 1) + 1)
+  epsilon_offset: 1.0
+  epochs: 1
+  unseen: action_mean    # Q of an action with no neighbour at test time (the paper: q0)
+localization:
+  success_radius: 1.0    # m: a step is localized below this position error
+  dummy_maps: 2          # candidate maps besides the a-priori map (the paper's dummy environments)
+  local_radius: 0        # the whole local map ("the latest ego-centric local map")
+  tracking: true         # verify the previous step's hypotheses first (docs/LOCALIZATION.md)
+# RANDOM, the reference policy forward, the proposed method trained in-domain, and the
+# proposed method with the model of each Fig. 5 layout (on that layout itself a transfer
+# equals the in-domain method, episode for episode: a check).
+methods: [random, forward, lmd_rrt_axis_origin, lmd_rrt_axis_origin@circular, lmd_rrt_axis_origin@road,
+          lmd_rrt_axis_origin@rectangular]
+output:
+  dir: ""                # "" means out/<name>
+  episodes: 0            # no episode figures/videos
+  early_steps: 30        # comparisons also over steps 0..30, the curves' rising phase
