@@ -133,10 +133,28 @@ Scenario load(const std::string& path, const Common& c) {
   return path.empty() ? builtin_scenario(c.sets) : load_scenario_file(path, c.sets);
 }
 
+// A sweep file (docs/SWEEPS.md) is told from a scenario by its top-level 'scenario' key; a
+// file that does not read as YAML is left to the scenario loader, which says why.
+bool is_sweep_file(const std::string& path) {
+  try {
+    const YamlNode root = read_yaml_file(path);
+    return root.kind == YamlNode::Kind::Map &&
+           std::any_of(root.entries.begin(), root.entries.end(),
+                       [](const YamlNode::Entry& e) { return e.key == "scenario"; });
+  } catch (const ScenarioError&) {
+    return false;
+  }
+}
+
 int cmd_validate(const std::vector<std::string>& files, const Common& c) {
   int status = 0;
   for (const std::string& f : files) {
     try {
+      if (is_sweep_file(f)) {
+        const Sweep sweep = load_sweep_file(f, c.sets);  // every point's scenario loaded and checked
+        std::cout << "ok " << f << " (sweep, " << sweep.points.size() << " points)\n";
+        continue;
+      }
       load_scenario_file(f, c.sets);
       std::cout << "ok " << f << "\n";
     } catch (const ScenarioError& e) {
@@ -439,7 +457,7 @@ int main(int argc, char** argv) {
   app.add_flag("--quiet,-q", common.quiet, "No progress output");
 
   std::vector<std::string> validate_files;
-  auto* validate = app.add_subcommand("validate", "Check scenario files; prints 'ok FILE' for each valid one");
+  auto* validate = app.add_subcommand("validate", "Check scenario and sweep files; prints 'ok FILE' for each valid one");
   validate->add_option("files", validate_files, "Scenario files")->required();
   add_common(validate, common);
 

@@ -27,6 +27,25 @@ TEST_F(Cli, ValidateOkAndBad) {
   EXPECT_EQ(run("validate /nonexistent.yaml").code, 2);
 }
 
+// `validate` checks sweep files too (told by their 'scenario' key): every point loaded.
+TEST_F(Cli, ValidateChecksSweepFilesPointByPoint) {
+  const std::string sweep = (dir_ / "s.yaml").string();
+  std::ofstream(sweep) << "scenario: " << scenario_ << "\npoints:\n  - nnql.epochs=1\n  - nnql.epochs=2\n";
+  const Result ok = run("validate " + sweep + " " + scenario_);
+  EXPECT_EQ(ok.code, 0) << last_stderr();
+  EXPECT_EQ(ok.out, "ok " + sweep + " (sweep, 2 points)\nok " + scenario_ + "\n");
+  const std::string bad = (dir_ / "bad_sweep.yaml").string();
+  std::ofstream(bad) << "scenario: " << scenario_ << "\npoints:\n  - nnql.epochs=1\n  - nnql.epochs=abc\n";
+  EXPECT_EQ(run("validate " + bad).code, 2);
+  const std::string err = last_stderr();
+  EXPECT_NE(err.find(bad + ":4:5: point 1: --set nnql.epochs=abc"), std::string::npos) << err;
+  for (const std::string& shipped : {"shift_fraction", "origin_snap", "descriptor_cell", "place_classes",
+                                     "rrf_length", "train_environments"}) {
+    const std::string f = std::string(AMM_SOURCE_DIR) + "/scenarios/sweeps/" + shipped + ".yaml";
+    EXPECT_EQ(run("validate " + f).code, 0) << last_stderr();
+  }
+}
+
 TEST_F(Cli, PolesAndScanAgree) {
   const Result poles = run("poles " + scenario_ + " --env test:2");
   ASSERT_EQ(poles.code, 0) << last_stderr();
