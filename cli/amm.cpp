@@ -29,6 +29,7 @@
 #include "cluster/work_split.h"
 #include "figures/episode_viewer.h"
 #include "figures/experiment_figures.h"
+#include "figures/sweep_figures.h"
 #include "render/image.h"
 #include "render/figure_file.h"
 #include "render/video.h"
@@ -274,7 +275,7 @@ int cmd_run(const std::string& scenario, std::string out_dir, const std::string&
   return 0;
 }
 
-int cmd_sweep(const std::string& file, std::string out_dir, const Common& c, Cluster& cluster) {
+int cmd_sweep(const std::string& file, std::string out_dir, bool figures, const Common& c, Cluster& cluster) {
   // Rank 0 reads and checks the sweep and its scenarios; the others get them as bytes.
   std::optional<Sweep> here;
   const std::string bytes = checked_broadcast(cluster, [&] {
@@ -287,7 +288,15 @@ int cmd_sweep(const std::string& file, std::string out_dir, const Common& c, Clu
   const std::vector<ExperimentResult> results = run_sweep(sweep, out_dir, options, !c.quiet);
   if (!cluster.root()) return 0;
   write_file_atomic(out_dir + "/sweep.csv", sweep_csv(sweep, results));
-  if (!c.quiet) std::fprintf(stderr, "wrote %s/sweep.csv (%zu points)\n", out_dir.c_str(), sweep.points.size());
+  write_file_atomic(out_dir + "/sweep_summary.csv", sweep_summary_csv(sweep, results));
+  if (figures) {
+    std::vector<std::vector<std::string>> overrides;
+    for (const SweepPoint& p : sweep.points) overrides.push_back(p.overrides);
+    write_sweep_figures(out_dir, sweep.name, overrides, results);
+  }
+  if (!c.quiet)
+    std::fprintf(stderr, "wrote %s/sweep.csv, sweep_summary.csv%s (%zu points)\n", out_dir.c_str(),
+                 figures ? ", sweep.png and sweep.svg" : "", sweep.points.size());
   return 0;
 }
 
@@ -534,10 +543,14 @@ int main(int argc, char** argv) {
   localize->add_option("--top", top_k, "Hypotheses to print")->check(CLI::Range(1, 1000))->capture_default_str();
 
   std::string sweep_file, sweep_out, sweep_seeds;
-  auto* sweep = app.add_subcommand("sweep", "Run every point of a sweep file (a base scenario and --set overrides); writes sweep.csv");
+  auto* sweep = app.add_subcommand(
+      "sweep", "Run every point of a sweep file (a base scenario and --set overrides); writes sweep.csv, "
+               "sweep_summary.csv and the figure sweep.png/.svg");
   sweep->add_option("sweep", sweep_file, "Sweep file (docs/SWEEPS.md)")->required();
   sweep->add_option("--out", sweep_out, "Output folder (default: out/<sweep name>); point K runs in OUT/pointK");
   sweep->add_option("--seeds", sweep_seeds, "Replicates of every point (the same as --set seeds=N)");
+  bool sweep_no_figures = false;
+  sweep->add_flag("--no-figures", sweep_no_figures, "Skip sweep.png and sweep.svg");
   add_common(sweep, common);
 
   BenchOptions bench_options;
@@ -631,7 +644,7 @@ int main(int argc, char** argv) {
     }
     if (*sweep) {
       if (!sweep_seeds.empty()) common.sets.push_back("seeds=" + sweep_seeds);
-      return cmd_sweep(sweep_file, sweep_out, common, *cluster);
+      return cmd_sweep(sweep_file, sweep_out, !sweep_no_figures, common, *cluster);
     }
     if (*render) return cmd_render(scenario, layout, render_args, common);
     if (*train) return cmd_train(scenario, method, model_out, layout, common);

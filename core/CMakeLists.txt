@@ -7,5 +7,6 @@ amm_module(core
   text.cpp
   binary_io.cpp
   statistics.cpp
+  run_metrics.cpp
   def_check.cpp)
 target_link_libraries(amm_core PUBLIC Threads::Threads)

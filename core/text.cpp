@@ -175,4 +175,10 @@ std::string format_number(double v) {
   return std::string(buf, r.ptr);
 }
 
+std::string upper_case(std::string s) {
+  for (char& c : s)
+    if (c >= 'a' && c <= 'z') c = static_cast<char>(c - 'a' + 'A');
+  return s;
+}
+
 }  // namespace amm

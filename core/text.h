@@ -17,6 +17,8 @@ std::string format_fixed(double v, int decimals = 6);
 // The shortest text that reads back as exactly `v` (integers without a decimal point).
 std::string format_number(double v);
 std::string_view trim(std::string_view s);
+// ASCII letters upper-cased, every other byte as is (column titles: "CIRCULAR").
+std::string upper_case(std::string s);
 std::vector<std::string_view> split(std::string_view s, char sep);
 // The pieces would be views into a temporary that dies at the end of the statement.
 std::vector<std::string_view> split(std::string&& s, char sep) = delete;

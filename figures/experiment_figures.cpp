@@ -18,11 +18,6 @@ namespace amm {
 
 namespace {
 
-std::string upper(std::string s) {
-  for (char& c : s) c = static_cast<char>(std::toupper(static_cast<unsigned char>(c)));
-  return s;
-}
-
 // The layout's line, for the road and the rectangle (their poles stand 0..spacing m
 // apart along it, too close to draw one by one in a 200 m window).
 void set_geometry(ResultColumn& col, const LayoutDef& layout) {
@@ -71,7 +66,7 @@ ResultFigureInput result_figure_input(const Scenario& s, const ExperimentResult&
   ResultFigureInput in;
   for (const LayoutDef& layout : s.layouts) {
     ResultColumn col;
-    col.title = upper(layout.name);
+    col.title = upper_case(layout.name);
     const EnvironmentSet envs = make_environment_set(s, layout);
     const Box b = envs.prototype().bounds();
     const Vec2 c{(b.lo.x + b.hi.x) / 2, (b.lo.y + b.hi.y) / 2};

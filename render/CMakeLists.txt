@@ -17,6 +17,7 @@ amm_module(render
   axes.cpp
   episode_figure.cpp
   result_figure.cpp
+  sweep_figure.cpp
   video.cpp)
 # render draws from its own plain input structs (render/episode_figure.h,
 # render/result_figure.h) and needs only core; the bridge from the runner's records to

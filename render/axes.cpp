@@ -88,6 +88,12 @@ Axes::Axes(Canvas& canvas, const PixelRect& plot, const Box& data, bool equal_as
   xstep_ = nice_step(v.lo.x, v.hi.x, mx);
   ystep_ = nice_step(v.lo.y, v.hi.y, my);
   xt_ = nice_ticks(v.lo.x, v.hi.x, mx);
+  if (!style.x_ticks.empty()) {
+    if (style.x_ticks.size() != style.x_tick_labels.size())
+      throw RenderError("axes: " + std::to_string(style.x_ticks.size()) + " x ticks, " +
+                        std::to_string(style.x_tick_labels.size()) + " labels");
+    xt_ = style.x_ticks;
+  }
   yt_ = nice_ticks(v.lo.y, v.hi.y, my);
 }
 
@@ -124,11 +130,12 @@ void Axes::finish() {
   // x ticks below the frame
   ts.h = HAlign::center;
   ts.v = VAlign::top;
-  for (double x : xt_) {
-    const float px = snap(view_.to_px({x, 0}).x);
+  for (std::size_t i = 0; i < xt_.size(); ++i) {
+    const float px = snap(view_.to_px({xt_[i], 0}).x);
     const float y0 = static_cast<float>(plot_.bottom() + fw);
     canvas_.line_px({px, y0}, {px, static_cast<float>(y0 + tick)}, fc, fw);
-    canvas_.text({px, static_cast<float>(y0 + tick + 4 * s)}, format_tick(x, xstep_), ts);
+    const std::string label = style_.x_ticks.empty() ? format_tick(xt_[i], xstep_) : style_.x_tick_labels[i];
+    canvas_.text({px, static_cast<float>(y0 + tick + 4 * s)}, label, ts);
   }
   // y ticks left of the frame
   ts.h = HAlign::right;
@@ -209,8 +216,19 @@ void draw_sample(Canvas& canvas, const LegendEntry& e, float x0, float cy, doubl
 
 double block_row(const AxesStyle& st) { return st.legend_font_px * st.scale * 2.0; }
 double block_heading(const AxesStyle& st) { return st.legend_font_px * st.scale * 2.3; }
+// A column's width (px): the block's, or wider when an entry's label would not fit in it
+// (its width estimated as wrap_text() does, 0.9 cap heights a character, so the block has
+// the same size on every back-end).
+double block_column_width(const LegendBlock& b, const AxesStyle& st) {
+  const LegendMetrics lm = legend_metrics(st);
+  double widest = b.column_width_px * st.scale;
+  for (const LegendEntry& e : b.entries)
+    widest = std::max(widest, lm.pad + lm.sample + lm.gap + 0.9 * st.legend_font_px * st.scale *
+                                                                static_cast<double>(e.label.size()));
+  return widest;
+}
 int block_columns(const LegendBlock& b, int width, const AxesStyle& st) {
-  return std::max(1, static_cast<int>(width / std::max(1.0, b.column_width_px * st.scale)));
+  return std::max(1, static_cast<int>(width / std::max(1.0, block_column_width(b, st))));
 }
 
 // The (row, column) of each entry.
@@ -249,7 +267,7 @@ void draw_legend_block(Canvas& canvas, const PixelRect& rect, const LegendBlock&
     y += block_heading(st);
   }
   const int cols = block_columns(b, rect.w, st);
-  const double cw = b.column_width_px * s;
+  const double cw = block_column_width(b, st);
   TextStyle ts;
   ts.height_px = st.legend_font_px * s;
   ts.v = VAlign::middle;

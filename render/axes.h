@@ -33,6 +33,10 @@ struct AxesStyle {
   double legend_font_px = 10;  // cap height of legend text at scale 1
   int max_x_ticks = 6;    // at most this many ticks per axis (fewer when the panel is small)
   int max_y_ticks = 6;
+  // Explicit x ticks (e.g. a sweep's points) with their labels, same length, in place of
+  // the 1-2-5 ticks; empty: nice_ticks().
+  std::vector<double> x_ticks;
+  std::vector<std::string> x_tick_labels;
   bool grid = true;       // light grid lines at the ticks
   std::string title;      // centred above the plot
   std::string x_label;    // centred below the tick labels
@@ -73,9 +77,9 @@ struct LegendEntry {
 };
 
 // A legend outside the plots (one for a whole figure): an optional heading line, then
-// the entries in equal columns of `column_width_px` (at scale 1), as many per row as fit
-// in the block's width (at least one), row by row in order; an entry with new_row starts
-// a row.
+// the entries in equal columns of `column_width_px` (at scale 1; wider when a label would
+// not fit, by an estimate of 0.9 cap heights a character), as many per row as fit in the
+// block's width (at least one), row by row in order; an entry with new_row starts a row.
 struct LegendBlock {
   std::string heading;
   std::vector<LegendEntry> entries;

@@ -5,6 +5,7 @@
 #include <filesystem>
 
 #include "core/binary_io.h"
+#include "core/run_metrics.h"
 #include "core/statistics.h"
 #include "core/text.h"
 #include "cluster/work_split.h"
@@ -243,6 +244,19 @@ std::vector<ExperimentResult> run_sweep(const Sweep& sweep, const std::string& o
   return results;
 }
 
+namespace {
+
+// A point's own overrides, space separated, as one double-quoted CSV field.
+std::string overrides_field(const SweepPoint& point) {
+  std::string over;
+  for (const std::string& o : point.overrides) over += (over.empty() ? "" : " ") + o;
+  std::string field = "\"";
+  for (const char c : over) field += c == '"' ? std::string("\"\"") : std::string(1, c);
+  return field + '"';
+}
+
+}  // namespace
+
 std::string sweep_csv(const Sweep& sweep, const std::vector<ExperimentResult>& results) {
   std::string out =
       "point,overrides,layout,method,seeds,detected_final,detected_lo,detected_hi,localization_final,localization_lo,"
@@ -250,11 +264,7 @@ std::string sweep_csv(const Sweep& sweep, const std::vector<ExperimentResult>& r
       "localization_mean_hi\n";
   for (std::size_t i = 0; i < results.size(); ++i) {
     const ExperimentResult& r = results[i];
-    std::string over;
-    for (const std::string& o : sweep.points[i].overrides) over += (over.empty() ? "" : " ") + o;
-    std::string field = "\"";
-    for (const char c : over) field += c == '"' ? std::string("\"\"") : std::string(1, c);
-    field += '"';
+    const std::string field = overrides_field(sweep.points[i]);
     for (std::size_t c = 0; c < r.curves.size(); ++c) {
       const MethodCurve& m = r.curves[c];
       const Interval &dm = m.detected_mean, &lm = m.localization_mean;
@@ -264,6 +274,67 @@ std::string sweep_csv(const Sweep& sweep, const std::vector<ExperimentResult>& r
              format_fixed(m.localization_lo.back()) + ',' + format_fixed(m.localization_hi.back()) + ',' +
              format_fixed(dm.mean) + ',' + format_fixed(dm.lo) + ',' + format_fixed(dm.hi) + ',' +
              format_fixed(lm.mean) + ',' + format_fixed(lm.lo) + ',' + format_fixed(lm.hi) + '\n';
+    }
+  }
+  return out;
+}
+
+namespace {
+
+// Replicate k's value of one curve of layout l, method m: its last step ("final") or its
+// mean over steps 0..T ("mean").
+double replicate_value(const Scenario& s, const ExperimentResult& r, std::size_t k, std::size_t l, std::size_t m,
+                       bool localization, bool final_step) {
+  const MethodRun& run = run_at(s, r, k, l, m);
+  const std::vector<double> curve = localization ? run.localization_pct() : run.detected_pct();
+  return final_step ? curve.back() : mean_of(curve);
+}
+
+// scores[layout][replicate] of one method.
+std::vector<std::vector<double>> method_scores(const Scenario& s, const ExperimentResult& r, std::size_t m,
+                                               bool localization, bool final_step) {
+  std::vector<std::vector<double>> scores(s.layouts.size());
+  for (std::size_t l = 0; l < s.layouts.size(); ++l)
+    for (std::size_t k = 0; k < r.seeds.size(); ++k)
+      scores[l].push_back(replicate_value(s, r, k, l, m, localization, final_step));
+  return scores;
+}
+
+}  // namespace
+
+std::string sweep_summary_csv(const Sweep& sweep, const std::vector<ExperimentResult>& results) {
+  std::string out =
+      "point,overrides,method,metric,window,layouts,seeds,iqm,iqm_lo,iqm_hi,improvement_vs_random,"
+      "improvement_lo,improvement_hi\n";
+  for (std::size_t i = 0; i < results.size(); ++i) {
+    const Scenario& s = sweep.points[i].scenario;
+    const ExperimentResult& r = results[i];
+    if (r.runs.empty()) continue;
+    const std::string field = overrides_field(sweep.points[i]);
+    const auto random = std::find(s.methods.begin(), s.methods.end(), "random");
+    for (std::size_t m = 0; m < s.methods.size(); ++m) {
+      for (const bool localization : {false, true}) {
+        for (const bool final_step : {true, false}) {
+          const std::string metric = localization ? "localization" : "detected";
+          const std::string window = final_step ? "final" : "mean";
+          const std::string name = s.methods[m] + "/" + metric + "/" + window;
+          const auto scores = method_scores(s, r, m, localization, final_step);
+          Rng rng = Rng::stream(s.seed, "sweep-iqm/" + name, i);
+          const Interval iqm = interquartile_mean_interval(scores, s.output.bootstrap_resamples, rng);
+          std::string improvement = ",,";  // random itself, or no random in the point
+          if (random != s.methods.end() && s.methods[m] != "random") {
+            const std::size_t b = static_cast<std::size_t>(random - s.methods.begin());
+            Rng prng = Rng::stream(s.seed, "sweep-improvement/" + name, i);
+            const Interval p = probability_of_improvement_interval(
+                scores, method_scores(s, r, b, localization, final_step), s.output.bootstrap_resamples, prng);
+            improvement = format_fixed(p.mean) + ',' + format_fixed(p.lo) + ',' + format_fixed(p.hi);
+          }
+          out += std::to_string(i) + ',' + field + ',' + s.methods[m] + ',' + metric + ',' + window + ',' +
+                 std::to_string(s.layouts.size()) + ',' + std::to_string(r.seeds.size()) + ',' +
+                 format_fixed(iqm.mean) + ',' + format_fixed(iqm.lo) + ',' + format_fixed(iqm.hi) + ',' +
+                 improvement + '\n';
+        }
+      }
     }
   }
   return out;

@@ -42,5 +42,12 @@ std::vector<ExperimentResult> run_sweep(const Sweep& sweep, const std::string& o
 // localization_final,localization_lo,localization_hi,detected_mean,detected_mean_lo,
 // detected_mean_hi,localization_mean,localization_mean_lo,localization_mean_hi
 std::string sweep_csv(const Sweep& sweep, const std::vector<ExperimentResult>& results);
+// sweep_summary.csv: per point, method, metric (detected, localization) and window (final:
+// t = T; mean: over steps 0..T), rliable's aggregates over the point's layouts (tasks) and
+// replicates (runs) of the per-replicate values (core/run_metrics.h): the interquartile
+// mean with its 95 % stratified bootstrap interval, and the probability that the method
+// improves on random, P(method > random), with its interval (empty for random, or when the
+// point has no random). Each statistic draws from its own stream (seed, name, point).
+std::string sweep_summary_csv(const Sweep& sweep, const std::vector<ExperimentResult>& results);
 
 }  // namespace amm

@@ -5,6 +5,8 @@
 #include <fstream>
 
 #include "core/cancel.h"
+#include "core/run_metrics.h"
+#include "core/text.h"
 #include "sweep/sweep.h"
 #include "cluster/work_split.h"
 
@@ -67,6 +69,46 @@ TEST_F(SweepFiles, PointsAndGrid) {
     EXPECT_EQ(back.points[i].overrides, g.points[i].overrides);
     EXPECT_EQ(to_yaml(back.points[i].scenario), to_yaml(g.points[i].scenario));
   }
+}
+
+// sweep_summary.csv: per point and method the IQM over layouts x replicates of the
+// per-replicate values, and P(method > random); random itself has no improvement.
+TEST_F(SweepFiles, SummaryHasTheInterquartileMeanAndTheProbabilityOfImprovement) {
+  write("two.yaml",
+        "name: two\nlayouts: [circular, road]\nmethods: [random, forward]\nseeds: 3\nepisode: {steps: 8}\n"
+        "domain_shift: {train_environments: 10, test_environments: 4}\n");
+  const Sweep sw = load_sweep_file(write("s.yaml", "scenario: two.yaml\npoints:\n  - episode.steps=6\n  - episode.steps=8\n"));
+  std::vector<ExperimentResult> results;
+  for (const SweepPoint& p : sw.points) results.push_back(run_experiment(p.scenario, RunOptions{1, "", ""}));
+  const std::string csv = sweep_summary_csv(sw, results);
+  const std::vector<std::string_view> rows = split(csv, '\n');
+  ASSERT_EQ(rows[0], "point,overrides,method,metric,window,layouts,seeds,iqm,iqm_lo,iqm_hi,improvement_vs_random,"
+                     "improvement_lo,improvement_hi");
+  // 2 points x 2 methods x 2 metrics x 2 windows, and the final empty line.
+  ASSERT_EQ(rows.size(), 1u + 16u + 1u);
+  // Point 1, forward, detected, final: by hand from the runs.
+  const Scenario& s = sw.points[1].scenario;
+  std::vector<std::vector<double>> forward(2), random(2);
+  for (std::size_t l = 0; l < 2; ++l)
+    for (std::size_t k = 0; k < 3; ++k) {
+      forward[l].push_back(run_at(s, results[1], k, l, 1).detected_pct().back());
+      random[l].push_back(run_at(s, results[1], k, l, 0).detected_pct().back());
+    }
+  const std::string want = "1,\"episode.steps=8\",forward,detected,final,2,3," + format_fixed(interquartile_mean(forward));
+  bool found = false;
+  for (const std::string_view row : rows) {
+    if (!row.starts_with(want)) continue;
+    found = true;
+    const std::vector<std::string_view> f = split(row, ',');
+    ASSERT_EQ(f.size(), 13u);
+    EXPECT_EQ(f[10], format_fixed(probability_of_improvement(forward, random)));
+    EXPECT_LE(*parse_double(f[8]), *parse_double(f[7]));
+    EXPECT_GE(*parse_double(f[9]), *parse_double(f[7]));
+  }
+  EXPECT_TRUE(found) << want << "\n" << csv;
+  EXPECT_NE(csv.find("0,\"episode.steps=6\",random,detected,final,2,3,"), std::string::npos);
+  for (const std::string_view row : rows)
+    if (row.find(",random,") != std::string_view::npos) EXPECT_TRUE(row.ends_with(",,,")) << row;
 }
 
 TEST_F(SweepFiles, ErrorsNameLineAndColumn) {
