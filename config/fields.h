@@ -6,6 +6,7 @@
 #include <functional>
 #include <string>
 #include <string_view>
+#include <type_traits>
 #include <variant>
 #include <vector>
 
@@ -34,6 +35,10 @@ struct Field {
   std::string key;
   std::variant<double S::*, int S::*, bool S::*, std::uint64_t S::*, std::string S::*, Vec2 S::*, Choice<S>> member;
   Range range = Range::any();  // numbers; element-wise for points
+  // false for a key added after results were pinned: at its default it is left out of
+  // the text the stage and model hashes read (hashed_yaml()), so adding it changed no
+  // hash of an existing scenario.
+  bool hashed_at_default = true;
 };
 
 template <class S>
@@ -69,12 +74,19 @@ inline std::string yaml_value(std::uint64_t v) { return std::to_string(v); }
 inline std::string yaml_value(const std::string& v) { return yaml_string(v); }
 inline std::string yaml_value(Vec2 v) { return yaml_point(v); }
 
+// `hashed`: leave out the keys not hashed_at_default that hold their default (S{}'s value).
 template <class S>
-void write_fields(std::string& y, const std::string& indent, const S& s, const Fields<S>& fields) {
+void write_fields(std::string& y, const std::string& indent, const S& s, const Fields<S>& fields, bool hashed = false) {
   for (const auto& f : fields) {
-    const std::string value = std::visit(
-        Overloaded{[&](const Choice<S>& c) { return c.write(s); }, [&](auto member) { return yaml_value(s.*member); }},
-        f.member);
+    auto value_of = [&](const S& of) {
+      return std::visit(
+          Overloaded{[&](const Choice<S>& c) { return c.write(of); }, [&](auto member) { return yaml_value(of.*member); }},
+          f.member);
+    };
+    const std::string value = value_of(s);
+    if constexpr (std::is_default_constructible_v<S>) {
+      if (hashed && !f.hashed_at_default && value == value_of(S{})) continue;
+    }
     y += indent + f.key + ": " + value + "\n";
   }
 }

@@ -138,6 +138,10 @@ Scenario builtin_scenario(const std::vector<std::string>& overrides = {});
 const std::string& builtin_scenario_text();
 
 std::string to_yaml(const Scenario& s);
+// to_yaml(s) without the keys added after results were pinned while they hold their
+// defaults (Field::hashed_at_default, config/fields.h): the text the stage and model
+// hashes read, so a new key at its default leaves every existing hash as it was.
+std::string hashed_yaml(const Scenario& s);
 
 // A YAML document read by the scenario loader's own parser, with its limits (size,
 // nesting, nodes; no tags, no duplicate keys) and its messages, for the other strict

@@ -103,6 +103,9 @@ const Fields<IcsDef>& ics_fields() {
       {"bin_phases", &IcsDef::bin_phases, Range::closed(1, 16)},
       {"refine_axis", &IcsDef::refine_axis},
       {"sign", choice(&IcsDef::sign, {IcsSign::Heading, IcsSign::SparseSide}, ics_sign_name)},
+      // Added after the pins: at its default (the paper's rule) not in the hashed text.
+      {"axis_rule", choice(&IcsDef::axis_rule, {IcsAxisRule::Entropy, IcsAxisRule::Robust}, ics_axis_rule_name),
+       Range::any(), false},
   };
   return f;
 }

@@ -10,7 +10,9 @@ namespace amm {
 
 using namespace scenario_detail;
 
-std::string to_yaml(const Scenario& s) {
+namespace {
+
+std::string yaml_text(const Scenario& s, bool hashed) {
   std::string y = "# Resolved scenario: every value explicit (docs/SCENARIOS.md).\n";
   y += "name: " + yaml_string(s.name) + "\n";
   y += "seed: " + std::to_string(s.seed) + "\n";
@@ -18,17 +20,17 @@ std::string to_yaml(const Scenario& s) {
   y += "layouts:\n";
   for (const LayoutDef& l : s.layouts) {
     y += std::string("  - type: ") + type_info(l.type).name + "\n";
-    write_fields(y, "    ", l, layout_common_fields());
-    write_fields(y, "    ", l, type_info(l.type).fields);
+    write_fields(y, "    ", l, layout_common_fields(), hashed);
+    write_fields(y, "    ", l, type_info(l.type).fields, hashed);
   }
   // A top-level section, or a subsection of the previous one, written through its table.
-  const auto section = [&y](const char* name, const auto& def, const auto& fields) {
+  const auto section = [&y, hashed](const char* name, const auto& def, const auto& fields) {
     y += std::string(name) + ":\n";
-    write_fields(y, "  ", def, fields);
+    write_fields(y, "  ", def, fields, hashed);
   };
-  const auto subsection = [&y](const char* name, const auto& def, const auto& fields) {
+  const auto subsection = [&y, hashed](const char* name, const auto& def, const auto& fields) {
     y += std::string("  ") + name + ":\n";
-    write_fields(y, "    ", def, fields);
+    write_fields(y, "    ", def, fields, hashed);
   };
   const auto num = [](double v) { return format_number(v); };
   const auto str = [](const std::string& v) { return yaml_string(v); };
@@ -54,5 +56,11 @@ std::string to_yaml(const Scenario& s) {
   y += "  baselines: " + yaml_list(s.output.baselines, str) + "\n";
   return y;
 }
+
+}  // namespace
+
+std::string to_yaml(const Scenario& s) { return yaml_text(s, false); }
+
+std::string hashed_yaml(const Scenario& s) { return yaml_text(s, true); }
 
 }  // namespace amm

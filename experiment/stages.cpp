@@ -22,7 +22,7 @@ Scenario reduced(const Scenario& s, const LayoutDef& layout) {
 }
 
 std::string yaml_without(const Scenario& s, std::initializer_list<const char*> sections) {
-  const std::string y = to_yaml(s);
+  const std::string y = hashed_yaml(s);
   std::string out;
   bool skipping = false;
   for (std::size_t at = 0; at < y.size();) {

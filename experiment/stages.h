@@ -25,7 +25,7 @@ namespace amm::runner_detail {
 
 // The scenario reduced to what one layout's results depend on.
 Scenario reduced(const Scenario& s, const LayoutDef& layout);
-// to_yaml(s) without the named top-level sections (each from its "name:" line to the next
+// hashed_yaml(s) without the named top-level sections (each from its "name:" line to the next
 // line that starts a top-level key): what a stage or model hash reads.
 std::string yaml_without(const Scenario& s, std::initializer_list<const char*> sections);
 // Hash of what one method's test stage depends on: everything but the output section

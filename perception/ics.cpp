@@ -22,9 +22,12 @@ const char* ics_mode_name(IcsMode m) {
 
 const char* ics_sign_name(IcsSign s) { return s == IcsSign::SparseSide ? "sparse_side" : "heading"; }
 
+const char* ics_axis_rule_name(IcsAxisRule r) { return r == IcsAxisRule::Robust ? "robust" : "entropy"; }
+
 void IcsDef::validate() const {
   if (mode != IcsMode::None && mode != IcsMode::Axis && mode != IcsMode::AxisOrigin) fail_def("ics.mode", "is not a mode");
   if (sign != IcsSign::Heading && sign != IcsSign::SparseSide) fail_def("ics.sign", "is not a sign");
+  if (axis_rule != IcsAxisRule::Entropy && axis_rule != IcsAxisRule::Robust) fail_def("ics.axis_rule", "is not a rule");
   check_positive(axis_step_deg, 180, "ics.axis_step_deg");
   check_positive(bin_size, "ics.bin_size");
   check_at_least(origin_snap, 0, "ics.origin_snap");
@@ -405,8 +408,123 @@ double axis_from_entropies(const std::vector<double>& entropy, const SecondMomen
   return refined_axis(deg2rad(best * def.axis_step_deg), m, def);
 }
 
+std::vector<std::size_t> dominant_line(const std::vector<Vec2>& points) {
+  const std::size_t n = points.size();
+  const double tol = robust_inlier_distance, min_pair2 = robust_min_pair * robust_min_pair;
+  std::size_t best = 0;
+  Vec2 best_at, best_u;
+  for (std::size_t i = 0; i < n; ++i) {
+    for (std::size_t j = i + 1; j < n; ++j) {
+      const Vec2 d = points[j] - points[i];
+      const double len2 = d.norm2();
+      if (len2 < min_pair2) continue;
+      const Vec2 u = d * (1.0 / std::sqrt(len2));
+      // Count the points within tol of the line; stop once it cannot beat the best.
+      const std::size_t max_missed = n - (best + 1);  // best < n: the pair itself is on it
+      std::size_t count = 0, missed = 0;
+      for (std::size_t k = 0; k < n && missed <= max_missed; ++k) {
+        const Vec2 r = points[k] - points[i];
+        if (std::fabs(u.x * r.y - u.y * r.x) <= tol) {
+          ++count;
+        } else {
+          ++missed;
+        }
+      }
+      if (missed <= max_missed && count > best) {
+        best = count;
+        best_at = points[i];
+        best_u = u;
+      }
+    }
+  }
+  std::vector<std::size_t> on_line;
+  if (best < static_cast<std::size_t>(robust_min_inliers)) return on_line;
+  for (std::size_t k = 0; k < n; ++k) {
+    const Vec2 r = points[k] - best_at;
+    if (std::fabs(best_u.x * r.y - best_u.y * r.x) <= tol) on_line.push_back(k);
+  }
+  return on_line;
+}
+
+namespace {
+
+// The averaged entropy of one angle written plainly (the definition of the promise:
+// sub-bin j = floor(projection - smallest), bin k of phase p holds the sub-bins
+// p + (k-1)P + 1 .. p + kP).
+double plain_entropy(const std::vector<double>& xs, const std::vector<double>& ys, double angle, const IcsDef& def) {
+  const std::size_t n = xs.size();
+  const int P = std::max(1, def.bin_phases);
+  const double scale = P / def.bin_size, c = std::cos(angle), si = std::sin(angle);
+  std::vector<double> proj(n);
+  double lo = 1e300;
+  for (std::size_t i = 0; i < n; ++i) {
+    proj[i] = (xs[i] * c + ys[i] * si) * scale;
+    lo = std::min(lo, proj[i]);
+  }
+  std::vector<int> sub(n);
+  int top = 0;
+  for (std::size_t i = 0; i < n; ++i) {
+    sub[i] = static_cast<int>(proj[i] - lo);
+    top = std::max(top, sub[i]);
+  }
+  double sum = 0;
+  std::vector<int> counts;
+  for (int p = 0; p < P; ++p) {
+    counts.assign(static_cast<std::size_t>(top / P + 2), 0);
+    for (std::size_t i = 0; i < n; ++i) ++counts[static_cast<std::size_t>((sub[i] + P - 1 - p) / P)];
+    for (int k : counts) sum += k ? k * std::log(static_cast<double>(k)) : 0.0;
+  }
+  return std::log(static_cast<double>(n)) - sum / (static_cast<double>(n) * P);
+}
+
+}  // namespace
+
+double robust_entropy_axis(const std::vector<Vec2>& points, Vec2 center, const IcsDef& def) {
+  if (points.size() < 2) return -1;
+  const std::vector<std::size_t> idx = dominant_line(points);
+  if (idx.empty()) return max_entropy_axis(points, center, def);
+  std::vector<Vec2> edge;
+  for (std::size_t k : idx) edge.push_back(points[k]);
+  std::vector<double> xs(edge.size()), ys(edge.size());
+  const SecondMoments m = centered_points(edge, center, xs.data(), ys.data());
+  double coarse = 0.5 * std::atan2(2 * m.sxy, m.sxx - m.syy);  // the edge's direction
+  if (coarse < 0) coarse += M_PI;
+  // The entropy rule (candidates within the tolerance of the largest entropy, the largest
+  // variance of them, refined) over the lattice angles within the window.
+  const int steps = std::max(1, static_cast<int>(std::lround(180.0 / def.axis_step_deg)));
+  auto off = [&](double a) {
+    const double d = std::fabs(a - coarse);
+    return std::min(d, M_PI - d);
+  };
+  std::vector<int> window;
+  int nearest = 0;
+  for (int s = 0; s < steps; ++s) {
+    const double a = deg2rad(s * def.axis_step_deg);
+    if (off(a) <= deg2rad(robust_window_deg)) window.push_back(s);
+    if (off(a) < off(deg2rad(nearest * def.axis_step_deg))) nearest = s;
+  }
+  if (window.empty()) window.push_back(nearest);  // a step wider than the window
+  std::vector<double> entropy(window.size());
+  for (std::size_t w = 0; w < window.size(); ++w) entropy[w] = plain_entropy(xs, ys, deg2rad(window[w] * def.axis_step_deg), def);
+  const double h_max = *std::max_element(entropy.begin(), entropy.end());
+  double best_var = -1;
+  int best = window[0];
+  for (std::size_t w = 0; w < window.size(); ++w) {
+    if (entropy[w] < h_max - def.entropy_tolerance) continue;
+    const double a = deg2rad(window[w] * def.axis_step_deg);
+    const double c = std::cos(a), si = std::sin(a);
+    const double var = m.sxx * c * c + 2 * m.sxy * c * si + m.syy * si * si;
+    if (var > best_var * (1 + 1e-12) + 1e-15) {
+      best_var = var;
+      best = window[w];
+    }
+  }
+  return refined_axis(deg2rad(best * def.axis_step_deg), m, def);
+}
+
 Pose2 compute_ics(const LocalMap& map, const Pose2& robot, const IcsDef& def, AxisFinder find_axis) {
   if (def.mode == IcsMode::None) return robot;
+  if (!find_axis) find_axis = def.axis_rule == IcsAxisRule::Robust ? robust_entropy_axis : max_entropy_axis;
   Pose2 frame = robot;
   if (def.mode == IcsMode::AxisOrigin) {
     const int n = map.nearest(robot.p);

@@ -20,6 +20,15 @@
 //   apart: theta); sign = sparse_side: the one toward which fewer landmarks of the whole
 //   local map lie (projection on the axis from the origin > 0), the heading rule on a tie
 //   (docs/DESIGN.md, "ICS sign"). Fewer than two landmarks in range: the robot's heading.
+//   axis_rule = robust (docs/DESIGN.md, "ICS axis under domain shift"): the same rule run on
+//   the landmarks of the dominant straight edge only, within robust_window_deg of that
+//   edge's direction, so landmarks off the edge (appearance poles) cannot tilt it. The
+//   edge: of every pair of landmarks at least robust_min_pair m apart (all pairs, in
+//   index order: deterministic, no random draws), the line through it with the most
+//   landmarks within robust_inlier_distance (first pair on a tie); its landmarks'
+//   principal direction is the coarse angle. Fewer than robust_min_inliers on the best
+//   line (no edge): the entropy rule on all landmarks. axis_rule = entropy (default) is
+//   the paper's rule above, unchanged.
 // - origin: the robot's position, moved to the nearest landmark when that one is within
 //   origin_snap (Td).
 // - mode none: the robot's own frame; axis: ICS axis at the robot's position;
@@ -40,6 +49,17 @@ const char* ics_mode_name(IcsMode m);  // "none", "axis", "axis+origin"
 enum class IcsSign { Heading, SparseSide };
 const char* ics_sign_name(IcsSign s);  // "heading", "sparse_side"
 
+// How the axis angle is found: the paper's entropy rule, or the entropy rule on the
+// dominant straight edge's landmarks (see the promise above).
+enum class IcsAxisRule { Entropy, Robust };
+const char* ics_axis_rule_name(IcsAxisRule r);  // "entropy", "robust"
+
+// The robust rule's constants (not keys).
+inline constexpr double robust_inlier_distance = 0.3;  // m from the line
+inline constexpr double robust_min_pair = 2.0;         // m between the two points of a line
+inline constexpr int robust_min_inliers = 5;           // landmarks on the line for an edge
+inline constexpr double robust_window_deg = 5.0;       // entropy search around the edge
+
 struct IcsDef {
   IcsMode mode = IcsMode::AxisOrigin;
   double axis_step_deg = 1.0;
@@ -50,14 +70,25 @@ struct IcsDef {
   int bin_phases = 4;              // bin offsets the entropy is averaged over (1..16)
   bool refine_axis = true;         // sub-step refinement to the principal direction
   IcsSign sign = IcsSign::Heading;  // +x: nearer the heading, or toward fewer landmarks
+  IcsAxisRule axis_rule = IcsAxisRule::Entropy;  // the paper's rule, or on the dominant edge
   // Throws InputError unless axis_step_deg in (0, 180], bin_size and range positive,
-  // origin_snap and entropy_tolerance at least 0, bin_phases in [1, 16] and sign a sign.
+  // origin_snap and entropy_tolerance at least 0, bin_phases in [1, 16], sign a sign and
+  // axis_rule a rule.
   void validate() const;
 };
 
 // Entropy-maximizing axis angle in [0, pi) for landmark points relative to `center`
 // (before the 180-degree rule); -1 when fewer than two points are given.
 double max_entropy_axis(const std::vector<Vec2>& points, Vec2 center, const IcsDef& def);
+
+// axis_rule robust: the entropy rule on the dominant straight edge's landmarks within
+// robust_window_deg of its direction; max_entropy_axis() on all points when no line holds
+// robust_min_inliers. -1 when fewer than two points are given.
+double robust_entropy_axis(const std::vector<Vec2>& points, Vec2 center, const IcsDef& def);
+// The dominant line's landmarks (indices into points, ascending): the pair line with the
+// most points within robust_inlier_distance; empty when it has fewer than
+// robust_min_inliers.
+std::vector<std::size_t> dominant_line(const std::vector<Vec2>& points);
 
 // The pieces of the axis rule that every implementation of it shares: the fast
 // max_entropy_axis() above and the plain loops it is tested and benchmarked against.
@@ -76,9 +107,9 @@ double refined_axis(double chosen, const SecondMoments& m, const IcsDef& def);
 double axis_from_entropies(const std::vector<double>& entropy, const SecondMoments& m, const IcsDef& def);
 
 // The ICS frame for a robot at `robot` (odometry frame) with this local map. `find_axis`
-// is the axis search (a benchmark passes its baseline; everything else the default).
+// is the axis search (a benchmark passes its baseline; everything else nullptr: the one
+// def.axis_rule names).
 using AxisFinder = double (*)(const std::vector<Vec2>& points, Vec2 center, const IcsDef& def);
-Pose2 compute_ics(const LocalMap& map, const Pose2& robot, const IcsDef& def,
-                  AxisFinder find_axis = max_entropy_axis);
+Pose2 compute_ics(const LocalMap& map, const Pose2& robot, const IcsDef& def, AxisFinder find_axis = nullptr);
 
 }  // namespace amm

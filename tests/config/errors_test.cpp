@@ -118,6 +118,12 @@ const BadCase kBadCases[] = {
      "unknown value 'sparse_sid' for 'ics.sign'; did you mean 'sparse_side'?"},
     {"layouts: [road]\nics:\n  sign: forward\n", 3, "forward",
      "unknown value 'forward' for 'ics.sign'; valid values: heading, sparse_side"},
+    // ics.axis_rule (docs/EXPERIMENTS.md, "ICS axis under domain shift")
+    {"layouts: [road]\nics: {axis_rule: robus}\n", 2, "robus",
+     "unknown value 'robus' for 'ics.axis_rule'; did you mean 'robust'?"},
+    {"layouts: [road]\nics:\n  axis_rule: ransac\n", 3, "ransac",
+     "unknown value 'ransac' for 'ics.axis_rule'; valid values: entropy, robust"},
+    {"layouts: [road]\nics: {axis_rule: 1}\n", 2, "1}", "unknown value '1' for 'ics.axis_rule'"},
     {"layouts: [road]\nnnql: {target: montecarlo}\n", 2, "montecarlo",
      "unknown value 'montecarlo' for 'nnql.target'; did you mean 'monte_carlo'?"},
     {"layouts: [road]\nnnql: {unseen: known}\n", 2, "known",

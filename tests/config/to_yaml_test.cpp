@@ -65,6 +65,23 @@ TEST(ScenarioToYaml, RoundTripsValuesSetInCode) {
   expect_round_trip(s);
 }
 
+// hashed_yaml(): to_yaml() without the keys added after the pins while at their default
+// (ics.axis_rule), so the stage and model hashes of existing scenarios stayed as they were.
+TEST(ScenarioToYaml, HashedTextLeavesOutNewKeysAtTheirDefault) {
+  const Scenario s = load_scenario_text("layouts: [road]\n", "t.yaml");
+  const std::string full = to_yaml(s), hashed = hashed_yaml(s);
+  EXPECT_NE(full.find("\n  axis_rule: entropy\n"), std::string::npos);
+  EXPECT_EQ(hashed.find("axis_rule"), std::string::npos);
+  std::string without = full;
+  without.erase(without.find("  axis_rule: entropy\n"), std::string("  axis_rule: entropy\n").size());
+  EXPECT_EQ(hashed, without);  // nothing else left out
+  const Scenario r = load_scenario_text("layouts: [road]\n", "t.yaml", {"ics.axis_rule=robust"});
+  EXPECT_EQ(r.perception.ics.axis_rule, IcsAxisRule::Robust);
+  EXPECT_NE(hashed_yaml(r).find("\n  axis_rule: robust\n"), std::string::npos);
+  EXPECT_EQ(load_scenario_text(to_yaml(r), "back.yaml").perception.ics.axis_rule, IcsAxisRule::Robust);
+  expect_round_trip(r);
+}
+
 TEST(ScenarioToYaml, WritesEveryKey) {
   const std::string y = to_yaml(load_scenario_text("layouts: [road]\n", "t.yaml"));
   // Every key of every section, each at the start of its line (after indentation).
@@ -73,7 +90,7 @@ TEST(ScenarioToYaml, WritesEveryKey) {
       "train_change_fraction test_change_fraction appearance_probability robot radius orf rays resolution_deg "
       "max_range range_noise dropout odometry translation_noise rotation_noise_deg episode steps start_attempts start_min_poles "
       "actions translation_steps rotations_deg local_map merge_radius cluster_gap free_resolution ics axis_step_deg "
-      "bin_size origin_snap entropy_tolerance bin_phases refine_axis descriptor grid cell projection_rows fold vpr "
+      "bin_size origin_snap entropy_tolerance bin_phases refine_axis axis_rule descriptor grid cell projection_rows fold vpr "
       "classes iterations engine init max_descriptors rrf top nnql alpha gamma rho rho_insert q0 epsilon_slope "
       "epsilon_offset epochs fast_index localization success_radius ransac inlier_radius max_pair_length "
       "min_pair_length pair_tolerance max_pairs max_iterations stop_score confidence score_slack "
@@ -87,7 +104,7 @@ TEST(ScenarioToYaml, WritesEveryKey) {
     const bool found = y.find("\n" + key + ":") != std::string::npos || y.find(" " + key + ":") != std::string::npos;
     EXPECT_TRUE(found) << key << " missing in\n" << y;
   }
-  EXPECT_EQ(n, 88);
+  EXPECT_EQ(n, 89);
   // Only the layout type's own keys.
   EXPECT_EQ(y.find("center:"), std::string::npos) << y;
   EXPECT_EQ(y.find("count:"), std::string::npos) << y;

@@ -120,6 +120,12 @@ TEST(Experiment, ModelHashIgnoresTestOnlySettings) {
   t.nnql.gamma = 0.5;  // training does depend on this
   EXPECT_NE(model_hash(t, t.layouts[0], "lmd_rrt_axis"), h);
   EXPECT_NE(model_hash(s, s.layouts[0], "lmd_rrt_none"), h);
+  // The ICS axis rule changes what is trained (at its default it is not in the text).
+  Scenario robust = s;
+  robust.perception.ics.axis_rule = IcsAxisRule::Robust;
+  EXPECT_NE(model_hash(robust, robust.layouts[0], "lmd_rrt_axis"), h);
+  EXPECT_NE(runner_detail::stage_hash(robust, robust.layouts[0], "lmd_rrt_axis"),
+            runner_detail::stage_hash(s, s.layouts[0], "lmd_rrt_axis"));
   // A test stage depends on localization, not on the output settings, nor on the other
   // methods of the run.
   const std::uint64_t st = runner_detail::stage_hash(s, s.layouts[0], "random");
