@@ -2,7 +2,7 @@
 # Fuzzes one loader: builds tests/fuzz/TARGET_fuzz with clang (libFuzzer,
 # AddressSanitizer, UndefinedBehaviorSanitizer) in build-fuzz/ and runs it.
 #
-# Usage: scripts/fuzz.sh TARGET [SECONDS]    TARGET: scenario, pole_csv or model
+# Usage: scripts/fuzz.sh TARGET [SECONDS]    TARGET: scenario, pole_csv, model or stage
 #        scripts/fuzz.sh [SECONDS]           (the scenario loader; default 60 s)
 # Environment: CXX (default clang++-14, else clang++); FUZZ_SEED=N makes the run
 # repeatable (libFuzzer -seed=N; CI uses it so a green run stays green).
@@ -17,9 +17,9 @@
 set -euo pipefail
 
 target=scenario
-case "${1:-}" in scenario | pole_csv | model) target="$1"; shift ;; esac
+case "${1:-}" in scenario | pole_csv | model | stage) target="$1"; shift ;; esac
 seconds="${1:-60}"
-case "$seconds" in '' | *[!0-9]*) echo "usage: $0 [scenario|pole_csv|model] [SECONDS]" >&2; exit 2 ;; esac
+case "$seconds" in '' | *[!0-9]*) echo "usage: $0 [scenario|pole_csv|model|stage] [SECONDS]" >&2; exit 2 ;; esac
 
 root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 build="$root/build-fuzz"

@@ -6,3 +6,7 @@ foreach(target scenario pole_csv model)
   target_link_libraries(${target}_fuzz PRIVATE amm::app amm::config)
   target_link_options(${target}_fuzz PRIVATE -fsanitize=fuzzer)
 endforeach()
+# The test-stage reader (experiment/stages.h).
+add_executable(stage_fuzz stage_fuzz.cpp)
+target_link_libraries(stage_fuzz PRIVATE amm::experiment)
+target_link_options(stage_fuzz PRIVATE -fsanitize=fuzzer)
