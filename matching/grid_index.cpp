@@ -1,8 +1,10 @@
 #include "matching/grid_index.h"
 
 #include <algorithm>
+#include <atomic>
 #include <bit>
 #include <cmath>
+#include <immintrin.h>
 #include <stdexcept>
 
 namespace amm {
@@ -65,12 +67,91 @@ GridIndex::GridIndex(const std::vector<Vec2>& points, double cell, double reach)
   start_.assign(buckets + 1, 0);
   for (const auto& f : filed) ++start_[f.first + 1];
   for (std::uint64_t b = 0; b < buckets; ++b) start_[b + 1] += start_[b];
-  pts_.resize(filed.size());
+  pts_.assign(filed.size() + kPad, Vec2{});
   ids_.resize(filed.size());
   for (std::size_t k = 0; k < filed.size(); ++k) {
     pts_[k] = points[filed[k].second];
     ids_[k] = filed[k].second;
   }
+}
+
+namespace {
+
+bool cpu_has_avx2() {
+  __builtin_cpu_init();
+  return __builtin_cpu_supports("avx2") != 0;
+}
+
+std::atomic<bool>& simd_switch() {
+  static std::atomic<bool> on{cpu_has_avx2()};
+  return on;
+}
+
+}  // namespace
+
+bool GridIndex::simd_enabled() { return simd_switch().load(std::memory_order_relaxed); }
+bool GridIndex::set_simd(bool on) { return simd_switch().exchange(on && cpu_has_avx2()); }
+
+// Four any_within() queries with AVX2: the images in one vector per coordinate (each lane
+// the scalar expression's multiply, subtract or add, then add: no FMA in this target), the
+// cell coordinates clamped as cell_x/cell_y clamp them (MAXPD/MINPD equal the ternaries
+// for finite values; -0 and +0 truncate alike), then per image the first kPad points of
+// its bucket's run in two vectors, their squared distances summed as norm2() sums them
+// (x^2 + y^2: HADDPD), and the slots beyond the run masked; a longer run's rest is
+// checked one by one.
+__attribute__((target("avx2"))) unsigned any_within_images4_avx2(const GridIndex& g, const double* qx,
+                                                                 const double* qy, double c, double s, Vec2 t,
+                                                                 double radius) {
+  static_assert(GridIndex::kPad == 4);
+  const double r2 = radius * radius;
+  const __m256d vqx = _mm256_loadu_pd(qx), vqy = _mm256_loadu_pd(qy);
+  const __m256d vc = _mm256_set1_pd(c), vs = _mm256_set1_pd(s);
+  const __m256d px = _mm256_add_pd(_mm256_sub_pd(_mm256_mul_pd(vc, vqx), _mm256_mul_pd(vs, vqy)), _mm256_set1_pd(t.x));
+  const __m256d py = _mm256_add_pd(_mm256_add_pd(_mm256_mul_pd(vs, vqx), _mm256_mul_pd(vc, vqy)), _mm256_set1_pd(t.y));
+  const __m256d zero = _mm256_setzero_pd(), inv = _mm256_set1_pd(g.inv_);
+  const __m256d fx = _mm256_min_pd(_mm256_max_pd(_mm256_mul_pd(_mm256_sub_pd(px, _mm256_set1_pd(g.origin_.x)), inv), zero),
+                                   _mm256_set1_pd(g.max_x_));
+  const __m256d fy = _mm256_min_pd(_mm256_max_pd(_mm256_mul_pd(_mm256_sub_pd(py, _mm256_set1_pd(g.origin_.y)), inv), zero),
+                                   _mm256_set1_pd(g.max_y_));
+  alignas(32) double ax[4], ay[4], cx[4], cy[4];
+  _mm256_store_pd(ax, px);
+  _mm256_store_pd(ay, py);
+  _mm256_store_pd(cx, fx);
+  _mm256_store_pd(cy, fy);
+  // Valid slots of a run of n (lanes of the HADDPD result: slots 0, 2, 1, 3).
+  static constexpr int kValid[5] = {0b0000, 0b0001, 0b0101, 0b0111, 0b1111};
+  const __m256d vr2 = _mm256_set1_pd(r2);
+  const double* pts = &g.pts_[0].x;
+  unsigned out = 0;
+  for (int k = 0; k < 4; ++k) {
+    const std::uint64_t b = g.bucket(static_cast<std::int64_t>(cx[k]), static_cast<std::int64_t>(cy[k]));
+    const std::uint32_t st = g.start_[b], e = g.start_[b + 1];
+    const __m256d p2 = _mm256_setr_pd(ax[k], ay[k], ax[k], ay[k]);
+    __m256d d01 = _mm256_sub_pd(_mm256_loadu_pd(pts + 2 * static_cast<std::size_t>(st)), p2);
+    __m256d d23 = _mm256_sub_pd(_mm256_loadu_pd(pts + 2 * static_cast<std::size_t>(st) + 4), p2);
+    d01 = _mm256_mul_pd(d01, d01);
+    d23 = _mm256_mul_pd(d23, d23);
+    const __m256d d2 = _mm256_hadd_pd(d01, d23);  // slots 0, 2, 1, 3
+    const std::uint32_t n = e - st;
+    bool hit = (_mm256_movemask_pd(_mm256_cmp_pd(d2, vr2, _CMP_LE_OQ)) & kValid[n < 4 ? n : 4]) != 0;
+    if (n > 4) {
+      const Vec2 p{ax[k], ay[k]};
+      for (std::uint32_t j = st + 4; j < e; ++j) hit |= (g.pts_[j] - p).norm2() <= r2;
+    }
+    out |= static_cast<unsigned>(hit) << k;
+  }
+  return out;
+}
+
+unsigned GridIndex::any_within_images4(const double* qx, const double* qy, double c, double s, Vec2 t,
+                                       double radius) const {
+  if (simd_enabled()) return any_within_images4_avx2(*this, qx, qy, c, s, t, radius);
+  unsigned out = 0;
+  for (int k = 0; k < 4; ++k) {
+    const Vec2 p{c * qx[k] - s * qy[k] + t.x, s * qx[k] + c * qy[k] + t.y};
+    out |= static_cast<unsigned>(any_within(p, radius)) << k;
+  }
+  return out;
 }
 
 int GridIndex::nearest(Vec2 p, double radius, double* d2) const {

@@ -7,7 +7,9 @@
 // built with reach 0 (each point filed once) and reports each point once. Cells are
 // stored densely when the points' bounding box has few of them (a road, a park) and
 // hashed into a table of about twice the filed entries otherwise (a city: memory stays
-// O(points) whatever the extent).
+// O(points) whatever the extent). any_within_images4() answers four any_within() queries
+// at once, bit for bit the same answers (with AVX2 when the CPU has it, else portably;
+// tests/matching compares both with any_within).
 #pragma once
 
 #include <cstdint>
@@ -35,6 +37,17 @@ class GridIndex {
     for (std::uint32_t k = start_[b], e = start_[b + 1]; k < e; ++k) any |= (pts_[k] - p).norm2() <= r2;
     return any;
   }
+
+  // Bit k (k < 4) is any_within(p_k, radius) for the images
+  //   p_k = {c * qx[k] - s * qy[k] + t.x, s * qx[k] + c * qy[k] + t.y}
+  // (radius <= reach), each coordinate computed in that order with doubles, exactly as
+  // that scalar expression (no fused multiply-add) gives it. qx and qy hold 4 finite values.
+  unsigned any_within_images4(const double* qx, const double* qy, double c, double s, Vec2 t, double radius) const;
+  // Whether any_within_images4 uses its AVX2 path (on when the CPU has AVX2; the same
+  // answers either way). set_simd(false) forces the portable path (tests and
+  // benchmarks); it returns the previous setting. Process-wide.
+  static bool simd_enabled();
+  static bool set_simd(bool on);
 
   // Id (index in the constructor's vector) of the nearest point within `radius` of p
   // (radius <= reach), or -1; ties go to the lower id. *d2 gets the squared distance.
@@ -89,8 +102,14 @@ class GridIndex {
   std::int64_t width_ = 1;        // dense: cells per row
   int shift_ = 63;                // hashed: 2^(64 - shift_) buckets
   std::vector<std::uint32_t> start_{0, 0};  // bucket b holds [start_[b], start_[b+1])
-  std::vector<Vec2> pts_;                   // grouped by bucket
+  // Grouped by bucket, then kPad unused entries (zeros): any_within_images4 reads the
+  // first kPad slots of a bucket's run whatever its length and masks the extra ones.
+  static constexpr std::size_t kPad = 4;
+  std::vector<Vec2> pts_ = std::vector<Vec2>(kPad);
   std::vector<std::uint32_t> ids_;          // original index of pts_[k]
+
+  friend unsigned any_within_images4_avx2(const GridIndex& g, const double* qx, const double* qy, double c, double s,
+                                          Vec2 t, double radius);
 };
 
 }  // namespace amm

@@ -1,6 +1,8 @@
 #include "matching/map_matcher.h"
 
 #include <algorithm>
+#include <atomic>
+#include <bit>
 #include <cmath>
 #include <string>
 
@@ -148,8 +150,18 @@ PoseHypothesis MapMatcher::refine(const Pose2& pose, const std::vector<Vec2>& lo
 // ---------------------------------------------------------------------------------
 // HypothesisSearch
 
+namespace {
+std::atomic<bool>& reference_switch() {
+  static std::atomic<bool> on{false};
+  return on;
+}
+}  // namespace
+
+bool HypothesisSearch::reference_scoring() { return reference_switch().load(std::memory_order_relaxed); }
+bool HypothesisSearch::set_reference_scoring(bool on) { return reference_switch().exchange(on); }
+
 HypothesisSearch::HypothesisSearch(const MapMatcher& matcher, const std::vector<Vec2>& local, int floor)
-    : m_(matcher), local_(local) {
+    : m_(matcher), local_(local), reference_(reference_scoring()) {
   const RansacDef& d = m_.def();
   const std::size_t n = local_.size();
   for (std::size_t i = 0; i < n; ++i) check_point(local_[i], "local", i);
@@ -196,6 +208,8 @@ HypothesisSearch::HypothesisSearch(const MapMatcher& matcher, const std::vector<
   k_tests_.assign(n, 0);
   k_hits_.assign(n, 0);
   others_.reserve(n);
+  qx_.reserve(n + 4);
+  qy_.reserve(n + 4);
   update_bounds();
 }
 
@@ -254,6 +268,16 @@ void HypothesisSearch::try_pair(int i, int j) {
   for (int k : order_) {
     if (k != i && k != j) others_.push_back({local_[static_cast<std::size_t>(k)] - ml, k});
   }
+  qx_.clear();
+  qy_.clear();
+  for (const Test& t : others_) {
+    qx_.push_back(t.q.x);
+    qy_.push_back(t.q.y);
+  }
+  while (qx_.size() % 4 != 0 || qx_.empty()) {
+    qx_.push_back(0);
+    qy_.push_back(0);
+  }
   pos_tests_.assign(others_.size(), 0);
   pos_hits_.assign(others_.size(), 0);
   scan_pairs(ul, ml, len);
@@ -278,6 +302,58 @@ void HypothesisSearch::scan_pairs(Vec2 ul, Vec2 ml, double len) {
 
 template <bool kRecord>
 void HypothesisSearch::consider(double c, double s, Vec2 ml, Vec2 mm) {
+  if (reference_) {
+    consider_reference<kRecord>(c, s, ml, mm);
+    return;
+  }
+  ++tried_;
+  const int n = static_cast<int>(local_.size());
+  // As consider_reference, four landmarks at a time: a block's lookups are independent
+  // (no branch between them), and the early exit is found inside the block that holds
+  // it, so the tests counted and the hits recorded are the reference's.
+  int inliers = 2;
+  const int allowed_misses = n - std::max(threshold_, 2);
+  if (allowed_misses < 0) return;
+  int misses = 0;
+  const std::size_t m = others_.size();
+  const double radius = m_.def().inlier_radius;
+  const GridIndex& grid = m_.grid();
+  for (std::size_t b = 0; b < m; b += 4) {
+    const unsigned lanes = m - b < 4 ? static_cast<unsigned>(m - b) : 4u;
+    const unsigned valid = (1u << lanes) - 1;
+    const unsigned hits = grid.any_within_images4(&qx_[b], &qy_[b], c, s, mm, radius) & valid;
+    const unsigned miss = ~hits & valid;
+    const int block_misses = std::popcount(miss);
+    if (misses + block_misses > allowed_misses) {
+      // The early exit: at the (allowed_misses - misses + 1)-th miss of this block.
+      unsigned rest = miss;
+      for (int k = misses; k < allowed_misses; ++k) rest &= rest - 1;
+      const unsigned last = static_cast<unsigned>(std::countr_zero(rest));  // lane of the exit
+      if constexpr (kRecord) {
+        for (unsigned k = 0; k <= last; ++k) {
+          pos_hits_[b + k] += (hits >> k) & 1u;
+          ++pos_tests_[b + k];
+        }
+      }
+      tests_ += b + last + 1;
+      return;
+    }
+    misses += block_misses;
+    inliers += std::popcount(hits);
+    if constexpr (kRecord) {
+      for (unsigned k = 0; k < lanes; ++k) {
+        pos_hits_[b + k] += (hits >> k) & 1u;
+        ++pos_tests_[b + k];
+      }
+    }
+  }
+  tests_ += m;
+  const double tx = mm.x - (c * ml.x - s * ml.y), ty = mm.y - (s * ml.x + c * ml.y);
+  insert({c, s, tx, ty, c * centroid_.x - s * centroid_.y + tx, s * centroid_.x + c * centroid_.y + ty, inliers});
+}
+
+template <bool kRecord>
+void HypothesisSearch::consider_reference(double c, double s, Vec2 ml, Vec2 mm) {
   ++tried_;
   const int n = static_cast<int>(local_.size());
   // The pair itself: each end lies within pair_tolerance / 2 <= inlier_radius of its

@@ -10,6 +10,11 @@
 // (stop scoring a hypothesis as soon as it has missed too many landmarks to enter the
 // list) never changes the list, only the time taken; nor does the test order (the
 // landmarks that hypotheses hit least often first). finish() refines and ranks them.
+// Hypotheses are scored four landmarks at a time (GridIndex::any_within_images4, AVX2
+// when the CPU has it), stopping at the end of the block in which the early exit falls;
+// the reference scoring (set_reference_scoring) tests one landmark at a time. Both keep
+// the same list, count the same tests() and learn the same test order, field for field
+// (tests/matching/map_matcher_fast_test.cpp).
 #pragma once
 
 #include <cstdint>
@@ -42,6 +47,8 @@ class MapMatcher {
 
   const RansacDef& def() const { return def_; }
   const std::vector<Vec2>& map() const { return map_; }
+  // The inlier index: each landmark filed under the cells within the inlier radius.
+  const GridIndex& grid() const { return grid_; }
   // Sorted by (length, a, b).
   const std::vector<MapPair>& pairs() const { return pairs_; }
   // The map pairs whose length lies within pair_tolerance of `length`.
@@ -99,6 +106,13 @@ class HypothesisSearch {
   // Landmark lookups made while scoring hypotheses.
   std::uint64_t tests() const { return tests_; }
 
+  // Whether new searches score with the plain one-landmark-at-a-time loop (the reference)
+  // instead of blocks of four (the default). The same results either way; for tests and
+  // benchmarks. Returns the previous setting. Process-wide; a search keeps the setting it
+  // was constructed with.
+  static bool reference_scoring();
+  static bool set_reference_scoring(bool on);
+
   // Refines every kept hypothesis, merges those that became the same, drops those below
   // min_score or no longer contenders of the refined best, and ranks: more inliers
   // first, then lower RMS, then (x, y, theta).
@@ -112,6 +126,8 @@ class HypothesisSearch {
   };
   template <bool kRecord>
   void consider(double c, double s, Vec2 mid_local, Vec2 mid_map);
+  template <bool kRecord>
+  void consider_reference(double c, double s, Vec2 mid_local, Vec2 mid_map);
   void insert(const Raw& h);
   void update_bounds();
   void reorder();
@@ -128,6 +144,8 @@ class HypothesisSearch {
   std::vector<int> order_;    // test order: the landmarks hit least often so far first
   std::vector<int> prior_;    // rank in the first order (isolated first), breaks ties
   std::vector<Test> others_;  // the landmarks not in the current pair, in test order
+  std::vector<double> qx_, qy_;  // others_' q by coordinate, zero-padded to whole blocks of 4
+  bool reference_ = false;       // reference_scoring() at construction
   // Lookups and hits per landmark (folded in after each pair) and per position in
   // others_ (current pair), from a sample of the hypotheses.
   std::vector<std::uint64_t> k_tests_, k_hits_;
