@@ -11,11 +11,13 @@
 
 #include <algorithm>
 #include <chrono>
+#include <ctime>
 #include <cmath>
 #include <filesystem>
 #include <memory>
 
 #include "matching/exhaustive_localizer.h"
+#include "matching/grid_index.h"
 #include "matching/map_matcher.h"
 #include "matching/ransac_localizer.h"
 #include "sim/layout.h"
@@ -197,6 +199,50 @@ void BM_TrackedStep(benchmark::State& state) {
   state.SetLabel(scene_name(static_cast<int>(state.range(0))));
 }
 
+double thread_cpu_us() {
+  timespec t{};
+  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &t);
+  return static_cast<double>(t.tv_sec) * 1e6 + static_cast<double>(t.tv_nsec) * 1e-3;
+}
+
+// The hypothesis scoring of HypothesisSearch, block (range(1) = 1: AVX2 when the CPU
+// has it, 0: portable) against the reference (one landmark at a time), on the same case
+// and Rng seed in turn (which goes first alternates), thread CPU time. Reports the ratio
+// of the summed times (fast / reference) and checks the two agree.
+void BM_Scoring(benchmark::State& state) {
+  const Scene* scene_or_null = scene_of(state);
+  if (!scene_or_null) return;
+  const Scene& sc = *scene_or_null;
+  const RansacLocalizer loc(sc.map);
+  const bool simd_was = GridIndex::set_simd(state.range(1) != 0);
+  const bool simd = GridIndex::simd_enabled();
+  const bool ref_was = HypothesisSearch::reference_scoring();
+  double ref_us = 0, fast_us = 0;
+  std::size_t i = 0, differ = 0;
+  for (auto _ : state) {
+    const std::size_t k = i++;
+    const Case& c = sc.cases[k % sc.cases.size()];
+    std::vector<PoseHypothesis> h[2];
+    for (int turn = 0; turn < 2; ++turn) {
+      const bool reference = (turn == 0) == (k % 2 == 0);
+      HypothesisSearch::set_reference_scoring(reference);
+      Rng rng(k);
+      const double t0 = thread_cpu_us();
+      h[reference] = loc.localize(c.local, rng);
+      (reference ? ref_us : fast_us) += thread_cpu_us() - t0;
+    }
+    differ += h[0].size() != h[1].size() || (!h[0].empty() && (h[0][0].pose.p != h[1][0].pose.p || h[0][0].inliers != h[1][0].inliers));
+  }
+  HypothesisSearch::set_reference_scoring(ref_was);
+  GridIndex::set_simd(simd_was);
+  const double n = static_cast<double>(i);
+  state.counters["reference_us"] = ref_us / n;
+  state.counters["fast_us"] = fast_us / n;
+  state.counters["fast/ref"] = fast_us / ref_us;
+  state.counters["differ"] = static_cast<double>(differ);
+  state.SetLabel(std::string(scene_name(static_cast<int>(state.range(0)))) + (simd ? ", avx2" : ", portable"));
+}
+
 void BM_BuildPairTable(benchmark::State& state) {
   const Scene* scene_or_null = scene_of(state);
   if (!scene_or_null) return;
@@ -214,6 +260,7 @@ void BM_BuildPairTable(benchmark::State& state) {
 }  // namespace
 
 BENCHMARK(BM_Localize<RansacLocalizer>)->Name("LocalizeRansac")->DenseRange(0, 2)->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_Scoring)->Name("Scoring")->ArgsProduct({{0, 1, 2}, {0, 1}})->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_TrackedStep)->Name("TrackedStep")->DenseRange(0, 2)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_Localize<ExhaustiveLocalizer>)
     ->Name("LocalizeExhaustive")

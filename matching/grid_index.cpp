@@ -29,7 +29,9 @@ GridIndex::GridIndex(const std::vector<Vec2>& points, double cell, double reach)
     max_x_ = nx - 1;
     max_y_ = ny - 1;
     buckets = static_cast<std::uint64_t>(nx * ny);
+    small_dense_ = buckets < 0x7fffffffu;
   } else {
+    small_dense_ = false;
     max_x_ = max_y_ = 0x1.0p52;
     buckets = std::bit_ceil<std::uint64_t>(std::max<std::uint64_t>(16, 2 * static_cast<std::uint64_t>(filings)));
     shift_ = 64 - std::countr_zero(buckets);
@@ -92,66 +94,122 @@ std::atomic<bool>& simd_switch() {
 bool GridIndex::simd_enabled() { return simd_switch().load(std::memory_order_relaxed); }
 bool GridIndex::set_simd(bool on) { return simd_switch().exchange(on && cpu_has_avx2()); }
 
-// Four any_within() queries with AVX2: the images in one vector per coordinate (each lane
-// the scalar expression's multiply, subtract or add, then add: no FMA in this target), the
-// cell coordinates clamped as cell_x/cell_y clamp them (MAXPD/MINPD equal the ternaries
-// for finite values; -0 and +0 truncate alike), then per image the first kPad points of
-// its bucket's run in two vectors, their squared distances summed as norm2() sums them
-// (x^2 + y^2: HADDPD), and the slots beyond the run masked; a longer run's rest is
-// checked one by one.
-__attribute__((target("avx2"))) unsigned any_within_images4_avx2(const GridIndex& g, const double* qx,
-                                                                 const double* qy, double c, double s, Vec2 t,
-                                                                 double radius) {
-  static_assert(GridIndex::kPad == 4);
+// The AVX2 path: four images per block, in one vector per coordinate (each lane the
+// scalar expression's multiplies, then subtract or add, then add: no FMA in this
+// target); their cell coordinates clamped as cell_x/cell_y clamp them (MAXPD/MINPD equal
+// the ternaries for finite values, and -0 and +0 truncate alike; a NaN of a padding lane
+// clamps to 0) and, on a small dense grid, truncated and combined into bucket indices in
+// int32 lanes; then per image the first kPad points of its bucket's run in two vectors,
+// their squared distances summed as norm2() sums them (x^2 + y^2: HADDPD), the slots
+// beyond the run masked, and a longer run's rest checked one by one.
+__attribute__((target("avx2,popcnt"))) std::size_t GridIndex::test_images_avx2(
+    const double* qx, const double* qy, std::size_t m, double c, double s, Vec2 t, double radius, int max_misses,
+    int* hits, std::uint32_t* pos_tests, std::uint32_t* pos_hits) const {
+  static_assert(kPad == 4);
   const double r2 = radius * radius;
-  const __m256d vqx = _mm256_loadu_pd(qx), vqy = _mm256_loadu_pd(qy);
   const __m256d vc = _mm256_set1_pd(c), vs = _mm256_set1_pd(s);
-  const __m256d px = _mm256_add_pd(_mm256_sub_pd(_mm256_mul_pd(vc, vqx), _mm256_mul_pd(vs, vqy)), _mm256_set1_pd(t.x));
-  const __m256d py = _mm256_add_pd(_mm256_add_pd(_mm256_mul_pd(vs, vqx), _mm256_mul_pd(vc, vqy)), _mm256_set1_pd(t.y));
-  const __m256d zero = _mm256_setzero_pd(), inv = _mm256_set1_pd(g.inv_);
-  const __m256d fx = _mm256_min_pd(_mm256_max_pd(_mm256_mul_pd(_mm256_sub_pd(px, _mm256_set1_pd(g.origin_.x)), inv), zero),
-                                   _mm256_set1_pd(g.max_x_));
-  const __m256d fy = _mm256_min_pd(_mm256_max_pd(_mm256_mul_pd(_mm256_sub_pd(py, _mm256_set1_pd(g.origin_.y)), inv), zero),
-                                   _mm256_set1_pd(g.max_y_));
-  alignas(32) double ax[4], ay[4], cx[4], cy[4];
-  _mm256_store_pd(ax, px);
-  _mm256_store_pd(ay, py);
-  _mm256_store_pd(cx, fx);
-  _mm256_store_pd(cy, fy);
+  const __m256d vtx = _mm256_set1_pd(t.x), vty = _mm256_set1_pd(t.y);
+  const __m256d ox = _mm256_set1_pd(origin_.x), oy = _mm256_set1_pd(origin_.y), inv = _mm256_set1_pd(inv_);
+  const __m256d zero = _mm256_setzero_pd(), mx = _mm256_set1_pd(max_x_), my = _mm256_set1_pd(max_y_);
+  const __m256d vr2 = _mm256_set1_pd(r2);
+  const __m128i width = _mm_set1_epi32(static_cast<std::int32_t>(small_dense_ ? width_ : 0));
   // Valid slots of a run of n (lanes of the HADDPD result: slots 0, 2, 1, 3).
   static constexpr int kValid[5] = {0b0000, 0b0001, 0b0101, 0b0111, 0b1111};
-  const __m256d vr2 = _mm256_set1_pd(r2);
-  const double* pts = &g.pts_[0].x;
-  unsigned out = 0;
-  for (int k = 0; k < 4; ++k) {
-    const std::uint64_t b = g.bucket(static_cast<std::int64_t>(cx[k]), static_cast<std::int64_t>(cy[k]));
-    const std::uint32_t st = g.start_[b], e = g.start_[b + 1];
-    const __m256d p2 = _mm256_setr_pd(ax[k], ay[k], ax[k], ay[k]);
-    __m256d d01 = _mm256_sub_pd(_mm256_loadu_pd(pts + 2 * static_cast<std::size_t>(st)), p2);
-    __m256d d23 = _mm256_sub_pd(_mm256_loadu_pd(pts + 2 * static_cast<std::size_t>(st) + 4), p2);
-    d01 = _mm256_mul_pd(d01, d01);
-    d23 = _mm256_mul_pd(d23, d23);
-    const __m256d d2 = _mm256_hadd_pd(d01, d23);  // slots 0, 2, 1, 3
-    const std::uint32_t n = e - st;
-    bool hit = (_mm256_movemask_pd(_mm256_cmp_pd(d2, vr2, _CMP_LE_OQ)) & kValid[n < 4 ? n : 4]) != 0;
-    if (n > 4) {
-      const Vec2 p{ax[k], ay[k]};
-      for (std::uint32_t j = st + 4; j < e; ++j) hit |= (g.pts_[j] - p).norm2() <= r2;
+  // Where image k's (x, y) lies in xy (UNPCKLPD/UNPCKHPD order).
+  static constexpr int kAt[4] = {0, 4, 2, 6};
+  const double* pts = &pts_[0].x;
+  const std::uint32_t* start = start_.data();
+  int misses = 0, found = 0;
+  for (std::size_t b = 0; b < m; b += 4) {
+    const __m256d vqx = _mm256_loadu_pd(qx + b), vqy = _mm256_loadu_pd(qy + b);
+    const __m256d px = _mm256_add_pd(_mm256_sub_pd(_mm256_mul_pd(vc, vqx), _mm256_mul_pd(vs, vqy)), vtx);
+    const __m256d py = _mm256_add_pd(_mm256_add_pd(_mm256_mul_pd(vs, vqx), _mm256_mul_pd(vc, vqy)), vty);
+    const __m256d fx = _mm256_min_pd(_mm256_max_pd(_mm256_mul_pd(_mm256_sub_pd(px, ox), inv), zero), mx);
+    const __m256d fy = _mm256_min_pd(_mm256_max_pd(_mm256_mul_pd(_mm256_sub_pd(py, oy), inv), zero), my);
+    alignas(32) double xy[8];
+    _mm256_store_pd(xy, _mm256_unpacklo_pd(px, py));      // x0 y0 x2 y2
+    _mm256_store_pd(xy + 4, _mm256_unpackhi_pd(px, py));  // x1 y1 x3 y3
+    std::uint64_t bk[4];
+    if (small_dense_) {
+      const __m128i cx = _mm256_cvttpd_epi32(fx), cy = _mm256_cvttpd_epi32(fy);
+      alignas(16) std::uint32_t b32[4];
+      _mm_store_si128(reinterpret_cast<__m128i*>(b32), _mm_add_epi32(_mm_mullo_epi32(cy, width), cx));
+      for (int k = 0; k < 4; ++k) bk[k] = b32[k];
+    } else {
+      alignas(32) double ax[4], ay[4];
+      _mm256_store_pd(ax, fx);
+      _mm256_store_pd(ay, fy);
+      for (int k = 0; k < 4; ++k) {
+        bk[k] = bucket(static_cast<std::int64_t>(ax[k]), static_cast<std::int64_t>(ay[k]));
+      }
     }
-    out |= static_cast<unsigned>(hit) << k;
+    unsigned hit = 0;
+    for (int k = 0; k < 4; ++k) {
+      const std::uint32_t st = start[bk[k]], e = start[bk[k] + 1];
+      const __m256d p2 = _mm256_broadcast_pd(reinterpret_cast<const __m128d*>(xy + kAt[k]));
+      __m256d d01 = _mm256_sub_pd(_mm256_loadu_pd(pts + 2 * static_cast<std::size_t>(st)), p2);
+      __m256d d23 = _mm256_sub_pd(_mm256_loadu_pd(pts + 2 * static_cast<std::size_t>(st) + 4), p2);
+      d01 = _mm256_mul_pd(d01, d01);
+      d23 = _mm256_mul_pd(d23, d23);
+      const __m256d d2 = _mm256_hadd_pd(d01, d23);  // slots 0, 2, 1, 3
+      const std::uint32_t n = e - st;
+      bool any = (_mm256_movemask_pd(_mm256_cmp_pd(d2, vr2, _CMP_LE_OQ)) & kValid[n < 4 ? n : 4]) != 0;
+      if (n > 4) [[unlikely]] {
+        const Vec2 p{xy[kAt[k]], xy[kAt[k] + 1]};
+        for (std::uint32_t j = st + 4; j < e; ++j) any |= (pts_[j] - p).norm2() <= r2;
+      }
+      hit |= static_cast<unsigned>(any) << k;
+    }
+    const unsigned lanes = m - b < 4 ? static_cast<unsigned>(m - b) : 4u;
+    const unsigned valid = (1u << lanes) - 1;
+    hit &= valid;
+    const unsigned miss = ~hit & valid;
+    const int block_misses = __builtin_popcount(miss);
+    unsigned last = lanes - 1;  // the last lane tested
+    bool exit = false;
+    if (misses + block_misses > max_misses) {
+      // The early exit: at the (max_misses - misses + 1)-th miss of this block.
+      unsigned rest = miss;
+      for (int k = misses; k < max_misses; ++k) rest &= rest - 1;
+      last = static_cast<unsigned>(__builtin_ctz(rest));
+      hit &= (2u << last) - 1;
+      exit = true;
+    }
+    if (pos_tests) {
+      for (unsigned k = 0; k <= last; ++k) {
+        pos_hits[b + k] += (hit >> k) & 1u;
+        ++pos_tests[b + k];
+      }
+    }
+    found += __builtin_popcount(hit);
+    if (exit) {
+      *hits += found;
+      return b + last + 1;
+    }
+    misses += block_misses;
   }
-  return out;
+  *hits += found;
+  return m;
 }
 
-unsigned GridIndex::any_within_images4(const double* qx, const double* qy, double c, double s, Vec2 t,
-                                       double radius) const {
-  if (simd_enabled()) return any_within_images4_avx2(*this, qx, qy, c, s, t, radius);
-  unsigned out = 0;
-  for (int k = 0; k < 4; ++k) {
-    const Vec2 p{c * qx[k] - s * qy[k] + t.x, s * qx[k] + c * qy[k] + t.y};
-    out |= static_cast<unsigned>(any_within(p, radius)) << k;
+std::size_t GridIndex::test_images(const double* qx, const double* qy, std::size_t m, double c, double s, Vec2 t,
+                                   double radius, int max_misses, int* hits, std::uint32_t* pos_tests,
+                                   std::uint32_t* pos_hits) const {
+  if (simd_enabled()) return test_images_avx2(qx, qy, m, c, s, t, radius, max_misses, hits, pos_tests, pos_hits);
+  int misses = 0;
+  std::size_t k = 0;
+  while (k < m) {
+    const bool hit = any_within({c * qx[k] - s * qy[k] + t.x, s * qx[k] + c * qy[k] + t.y}, radius);
+    *hits += hit;
+    misses += !hit;
+    if (pos_tests) {
+      pos_hits[k] += hit;
+      ++pos_tests[k];
+    }
+    ++k;
+    if (misses > max_misses) break;
   }
-  return out;
+  return k;
 }
 
 int GridIndex::nearest(Vec2 p, double radius, double* d2) const {

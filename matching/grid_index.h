@@ -7,9 +7,9 @@
 // built with reach 0 (each point filed once) and reports each point once. Cells are
 // stored densely when the points' bounding box has few of them (a road, a park) and
 // hashed into a table of about twice the filed entries otherwise (a city: memory stays
-// O(points) whatever the extent). any_within_images4() answers four any_within() queries
-// at once, bit for bit the same answers (with AVX2 when the CPU has it, else portably;
-// tests/matching compares both with any_within).
+// O(points) whatever the extent). test_images() answers a run of any_within() queries
+// up to an early exit, with AVX2 four at a time when the CPU has it (the same answers;
+// tests/matching compares both paths with any_within).
 #pragma once
 
 #include <cstdint>
@@ -38,12 +38,19 @@ class GridIndex {
     return any;
   }
 
-  // Bit k (k < 4) is any_within(p_k, radius) for the images
-  //   p_k = {c * qx[k] - s * qy[k] + t.x, s * qx[k] + c * qy[k] + t.y}
-  // (radius <= reach), each coordinate computed in that order with doubles, exactly as
-  // that scalar expression (no fused multiply-add) gives it. qx and qy hold 4 finite values.
-  unsigned any_within_images4(const double* qx, const double* qy, double c, double s, Vec2 t, double radius) const;
-  // Whether any_within_images4 uses its AVX2 path (on when the CPU has AVX2; the same
+  // Tests the images p_k = {c * qx[k] - s * qy[k] + t.x, s * qx[k] + c * qy[k] + t.y}
+  // (each coordinate computed in that order with doubles, no fused multiply-add) in
+  // order k = 0, 1, ... with any_within(p_k, radius) (radius <= reach) until more than
+  // max_misses (>= 0) have missed or all m are tested. Returns how many were tested (the last
+  // one the miss that exceeded max_misses, if any) and adds their hits to *hits; with
+  // pos_tests (and pos_hits) not null, also ++pos_tests[k] and pos_hits[k] += hit for
+  // each tested k. qx and qy hold m finite values and are readable (any values) up to
+  // the next multiple of 4. The AVX2 path looks up four images at a time and stops at
+  // the end of the block that holds the last test: the same answers, counts and records.
+  std::size_t test_images(const double* qx, const double* qy, std::size_t m, double c, double s, Vec2 t,
+                          double radius, int max_misses, int* hits, std::uint32_t* pos_tests,
+                          std::uint32_t* pos_hits) const;
+  // Whether test_images uses its AVX2 path (on when the CPU has AVX2; the same
   // answers either way). set_simd(false) forces the portable path (tests and
   // benchmarks); it returns the previous setting. Process-wide.
   static bool simd_enabled();
@@ -102,14 +109,16 @@ class GridIndex {
   std::int64_t width_ = 1;        // dense: cells per row
   int shift_ = 63;                // hashed: 2^(64 - shift_) buckets
   std::vector<std::uint32_t> start_{0, 0};  // bucket b holds [start_[b], start_[b+1])
-  // Grouped by bucket, then kPad unused entries (zeros): any_within_images4 reads the
+  // Grouped by bucket, then kPad unused entries (zeros): test_images' AVX2 path reads the
   // first kPad slots of a bucket's run whatever its length and masks the extra ones.
   static constexpr std::size_t kPad = 4;
   std::vector<Vec2> pts_ = std::vector<Vec2>(kPad);
   std::vector<std::uint32_t> ids_;          // original index of pts_[k]
+  bool small_dense_ = true;  // dense, and every bucket index fits in an int32
 
-  friend unsigned any_within_images4_avx2(const GridIndex& g, const double* qx, const double* qy, double c, double s,
-                                          Vec2 t, double radius);
+  std::size_t test_images_avx2(const double* qx, const double* qy, std::size_t m, double c, double s, Vec2 t,
+                               double radius, int max_misses, int* hits, std::uint32_t* pos_tests,
+                               std::uint32_t* pos_hits) const;
 };
 
 }  // namespace amm

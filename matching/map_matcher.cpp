@@ -308,46 +308,17 @@ void HypothesisSearch::consider(double c, double s, Vec2 ml, Vec2 mm) {
   }
   ++tried_;
   const int n = static_cast<int>(local_.size());
-  // As consider_reference, four landmarks at a time: a block's lookups are independent
-  // (no branch between them), and the early exit is found inside the block that holds
-  // it, so the tests counted and the hits recorded are the reference's.
+  // As consider_reference, through GridIndex::test_images (with AVX2 four landmarks at
+  // a time: no branch between a block's lookups), which finds the early exit inside the
+  // block that holds it, so the tests counted and the hits recorded are the reference's.
   int inliers = 2;
   const int allowed_misses = n - std::max(threshold_, 2);
   if (allowed_misses < 0) return;
-  int misses = 0;
-  const std::size_t m = others_.size();
-  const double radius = m_.def().inlier_radius;
-  const GridIndex& grid = m_.grid();
-  for (std::size_t b = 0; b < m; b += 4) {
-    const unsigned lanes = m - b < 4 ? static_cast<unsigned>(m - b) : 4u;
-    const unsigned valid = (1u << lanes) - 1;
-    const unsigned hits = grid.any_within_images4(&qx_[b], &qy_[b], c, s, mm, radius) & valid;
-    const unsigned miss = ~hits & valid;
-    const int block_misses = std::popcount(miss);
-    if (misses + block_misses > allowed_misses) {
-      // The early exit: at the (allowed_misses - misses + 1)-th miss of this block.
-      unsigned rest = miss;
-      for (int k = misses; k < allowed_misses; ++k) rest &= rest - 1;
-      const unsigned last = static_cast<unsigned>(std::countr_zero(rest));  // lane of the exit
-      if constexpr (kRecord) {
-        for (unsigned k = 0; k <= last; ++k) {
-          pos_hits_[b + k] += (hits >> k) & 1u;
-          ++pos_tests_[b + k];
-        }
-      }
-      tests_ += b + last + 1;
-      return;
-    }
-    misses += block_misses;
-    inliers += std::popcount(hits);
-    if constexpr (kRecord) {
-      for (unsigned k = 0; k < lanes; ++k) {
-        pos_hits_[b + k] += (hits >> k) & 1u;
-        ++pos_tests_[b + k];
-      }
-    }
-  }
-  tests_ += m;
+  const std::size_t tested =
+      m_.grid().test_images(qx_.data(), qy_.data(), others_.size(), c, s, mm, m_.def().inlier_radius, allowed_misses,
+                            &inliers, kRecord ? pos_tests_.data() : nullptr, kRecord ? pos_hits_.data() : nullptr);
+  tests_ += tested;
+  if (static_cast<int>(tested) - (inliers - 2) > allowed_misses) return;
   const double tx = mm.x - (c * ml.x - s * ml.y), ty = mm.y - (s * ml.x + c * ml.y);
   insert({c, s, tx, ty, c * centroid_.x - s * centroid_.y + tx, s * centroid_.x + c * centroid_.y + ty, inliers});
 }

@@ -181,31 +181,32 @@ void compare_localizers(const std::vector<Vec2>& map, const std::vector<LocalCas
 
 }  // namespace
 
-TEST(GridIndexFast, ImagesFourEqualAnyWithin) {
-  // Dense (road, rectangle) and hashed (a wide random scatter) grids; queries around the
-  // points (many at about the radius), across the whole box and far outside it (clamped
-  // cells), rotated and translated as a search does.
+TEST(GridIndexFast, TestImagesEqualsAnyWithinInOrder) {
+  // Dense (road, rectangle, a cluster whose cells hold runs longer than the four slots
+  // read at once) and hashed (a wide scatter) grids; images around the points (many at
+  // about the radius), across the box and far outside it (clamped cells), rotated and
+  // translated as a search does; every early-exit bound, recording on and off.
   const Switches keep;
   Rng rng(31);
   std::vector<std::vector<Vec2>> maps = {road_map(3), rectangular_map(4),
                                          random_points(rng, 3000, {{-5e4, -5e4}, {5e4, 5e4}})};
-  // Clusters: long runs in one cell (more than the four slots read at once).
   std::vector<Vec2> cluster;
   for (int i = 0; i < 400; ++i) cluster.push_back({rng.uniform(0, 3), rng.uniform(0, 3)});
   maps.push_back(cluster);
+  const std::vector<bool> paths = cpu_avx2() ? std::vector<bool>{false, true} : std::vector<bool>{false};
   for (std::size_t mi = 0; mi < maps.size(); ++mi) {
     const std::vector<Vec2>& pts = maps[mi];
+    ASSERT_EQ(GridIndex(pts, 0.8, 0.2).dense(), mi != 2) << "map " << mi;
     for (double radius : {0.2, 0.05}) {
       const GridIndex g(pts, 4.0 * radius, radius);
       std::size_t hits = 0, total = 0;
-      for (int trial = 0; trial < 20000; ++trial) {
+      for (int trial = 0; trial < 3000; ++trial) {
         const double a = rng.uniform(-M_PI, M_PI);
         const double c = std::cos(a), s = std::sin(a);
-        double qx[4], qy[4];
-        Vec2 want_p[4];
         const Vec2 t = pts[rng.below(pts.size())];
-        for (int k = 0; k < 4; ++k) {
-          // An image near a point (at about the radius), anywhere, or far away.
+        const std::size_t m = rng.below(23);
+        std::vector<double> qx, qy;
+        for (std::size_t k = 0; k < m; ++k) {
           Vec2 target;
           const int kind = static_cast<int>(rng.below(8));
           if (kind < 6) {
@@ -216,22 +217,48 @@ TEST(GridIndexFast, ImagesFourEqualAnyWithin) {
           } else {
             target = Vec2{rng.uniform(-1e6, 1e6), rng.uniform(-1e6, 1e6)};
           }
-          // q with R(c, s) q + t ~ target.
-          const Vec2 d = target - t;
-          qx[k] = c * d.x + s * d.y;
-          qy[k] = -s * d.x + c * d.y;
-          want_p[k] = {c * qx[k] - s * qy[k] + t.x, s * qx[k] + c * qy[k] + t.y};
+          const Vec2 d = target - t;  // q with R(c, s) q + t ~ target
+          qx.push_back(c * d.x + s * d.y);
+          qy.push_back(-s * d.x + c * d.y);
         }
-        unsigned want = 0;
-        for (int k = 0; k < 4; ++k) want |= static_cast<unsigned>(g.any_within(want_p[k], radius)) << k;
-        GridIndex::set_simd(false);
-        EXPECT_EQ(g.any_within_images4(qx, qy, c, s, t, radius), want) << "map " << mi << " trial " << trial;
-        if (cpu_avx2()) {
-          GridIndex::set_simd(true);
-          EXPECT_EQ(g.any_within_images4(qx, qy, c, s, t, radius), want) << "map " << mi << " trial " << trial << " avx2";
+        while (qx.size() % 4 != 0 || qx.empty()) {
+          qx.push_back(rng.uniform(-50, 50));  // padding: any values
+          qy.push_back(rng.uniform(-50, 50));
         }
-        hits += static_cast<std::size_t>(__builtin_popcount(want));
-        total += 4;
+        // The reference: one any_within at a time, in order.
+        std::vector<int> want_hit;
+        for (std::size_t k = 0; k < m; ++k) {
+          want_hit.push_back(g.any_within({c * qx[k] - s * qy[k] + t.x, s * qx[k] + c * qy[k] + t.y}, radius));
+          hits += static_cast<std::size_t>(want_hit.back());
+          ++total;
+        }
+        const int max_misses = static_cast<int>(rng.below(m + 1));
+        int want_hits = 0, misses = 0;
+        std::size_t want_tested = 0;
+        while (want_tested < m) {
+          want_hits += want_hit[want_tested];
+          misses += !want_hit[want_tested];
+          ++want_tested;
+          if (misses > max_misses) break;
+        }
+        for (bool simd : paths) {
+          GridIndex::set_simd(simd);
+          for (bool record : {false, true}) {
+            std::vector<std::uint32_t> tests(m + 4, 7), hit(m + 4, 7);
+            int got_hits = 5;
+            const std::size_t tested = g.test_images(qx.data(), qy.data(), m, c, s, t, radius, max_misses, &got_hits,
+                                                     record ? tests.data() : nullptr, record ? hit.data() : nullptr);
+            const std::string what = "map " + std::to_string(mi) + " trial " + std::to_string(trial) +
+                                     (simd ? " avx2" : " portable") + (record ? " recording" : "");
+            ASSERT_EQ(tested, want_tested) << what;
+            ASSERT_EQ(got_hits, 5 + want_hits) << what;
+            for (std::size_t k = 0; k < m + 4; ++k) {
+              const bool in = record && k < want_tested;
+              ASSERT_EQ(tests[k], in ? 8u : 7u) << what << " k " << k;
+              ASSERT_EQ(hit[k], in ? 7u + static_cast<unsigned>(want_hit[k]) : 7u) << what << " k " << k;
+            }
+          }
+        }
       }
       // Both answers are common (the test is not vacuous).
       EXPECT_GT(hits, total / 5) << "map " << mi;
