@@ -218,7 +218,7 @@ void BM_Scoring(benchmark::State& state) {
   const bool simd = GridIndex::simd_enabled();
   const bool ref_was = HypothesisSearch::reference_scoring();
   double ref_us = 0, fast_us = 0;
-  std::size_t i = 0, differ = 0;
+  std::size_t i = 0, differ = 0, lookups = 0;
   for (auto _ : state) {
     const std::size_t k = i++;
     const Case& c = sc.cases[k % sc.cases.size()];
@@ -227,9 +227,11 @@ void BM_Scoring(benchmark::State& state) {
       const bool reference = (turn == 0) == (k % 2 == 0);
       HypothesisSearch::set_reference_scoring(reference);
       Rng rng(k);
+      RansacStats stats;
       const double t0 = thread_cpu_us();
-      h[reference] = loc.localize(c.local, rng);
+      h[reference] = loc.localize(c.local, rng, stats);
       (reference ? ref_us : fast_us) += thread_cpu_us() - t0;
+      if (reference) lookups += stats.tests;
     }
     differ += h[0].size() != h[1].size() || (!h[0].empty() && (h[0][0].pose.p != h[1][0].pose.p || h[0][0].inliers != h[1][0].inliers));
   }
@@ -240,6 +242,10 @@ void BM_Scoring(benchmark::State& state) {
   state.counters["fast_us"] = fast_us / n;
   state.counters["fast/ref"] = fast_us / ref_us;
   state.counters["differ"] = static_cast<double>(differ);
+  // Lookups per call, and the time per lookup of each (the whole call's time over them).
+  state.counters["lookups"] = static_cast<double>(lookups) / n;
+  state.counters["ref_ns/lookup"] = 1e3 * ref_us / static_cast<double>(lookups);
+  state.counters["fast_ns/lookup"] = 1e3 * fast_us / static_cast<double>(lookups);
   state.SetLabel(std::string(scene_name(static_cast<int>(state.range(0)))) + (simd ? ", avx2" : ", portable"));
 }
 

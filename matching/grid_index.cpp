@@ -115,8 +115,6 @@ __attribute__((target("avx2,popcnt"))) std::size_t GridIndex::test_images_avx2(
   const __m128i width = _mm_set1_epi32(static_cast<std::int32_t>(small_dense_ ? width_ : 0));
   // Valid slots of a run of n (lanes of the HADDPD result: slots 0, 2, 1, 3).
   static constexpr int kValid[5] = {0b0000, 0b0001, 0b0101, 0b0111, 0b1111};
-  // Where image k's (x, y) lies in xy (UNPCKLPD/UNPCKHPD order).
-  static constexpr int kAt[4] = {0, 4, 2, 6};
   const double* pts = &pts_[0].x;
   const std::uint32_t* start = start_.data();
   int misses = 0, found = 0;
@@ -126,15 +124,19 @@ __attribute__((target("avx2,popcnt"))) std::size_t GridIndex::test_images_avx2(
     const __m256d py = _mm256_add_pd(_mm256_add_pd(_mm256_mul_pd(vs, vqx), _mm256_mul_pd(vc, vqy)), vty);
     const __m256d fx = _mm256_min_pd(_mm256_max_pd(_mm256_mul_pd(_mm256_sub_pd(px, ox), inv), zero), mx);
     const __m256d fy = _mm256_min_pd(_mm256_max_pd(_mm256_mul_pd(_mm256_sub_pd(py, oy), inv), zero), my);
-    alignas(32) double xy[8];
-    _mm256_store_pd(xy, _mm256_unpacklo_pd(px, py));      // x0 y0 x2 y2
-    _mm256_store_pd(xy + 4, _mm256_unpackhi_pd(px, py));  // x1 y1 x3 y3
+    const __m256d lo = _mm256_unpacklo_pd(px, py);  // x0 y0 x2 y2
+    const __m256d hi = _mm256_unpackhi_pd(px, py);  // x1 y1 x3 y3
+    // Image k as (x, y, x, y), and its bucket, kept in registers.
+    const __m256d p2s[4] = {_mm256_permute2f128_pd(lo, lo, 0x00), _mm256_permute2f128_pd(hi, hi, 0x00),
+                            _mm256_permute2f128_pd(lo, lo, 0x11), _mm256_permute2f128_pd(hi, hi, 0x11)};
     std::uint64_t bk[4];
     if (small_dense_) {
       const __m128i cx = _mm256_cvttpd_epi32(fx), cy = _mm256_cvttpd_epi32(fy);
-      alignas(16) std::uint32_t b32[4];
-      _mm_store_si128(reinterpret_cast<__m128i*>(b32), _mm_add_epi32(_mm_mullo_epi32(cy, width), cx));
-      for (int k = 0; k < 4; ++k) bk[k] = b32[k];
+      const __m128i b4 = _mm_add_epi32(_mm_mullo_epi32(cy, width), cx);
+      bk[0] = static_cast<std::uint32_t>(_mm_cvtsi128_si32(b4));
+      bk[1] = static_cast<std::uint32_t>(_mm_extract_epi32(b4, 1));
+      bk[2] = static_cast<std::uint32_t>(_mm_extract_epi32(b4, 2));
+      bk[3] = static_cast<std::uint32_t>(_mm_extract_epi32(b4, 3));
     } else {
       alignas(32) double ax[4], ay[4];
       _mm256_store_pd(ax, fx);
@@ -146,7 +148,7 @@ __attribute__((target("avx2,popcnt"))) std::size_t GridIndex::test_images_avx2(
     unsigned hit = 0;
     for (int k = 0; k < 4; ++k) {
       const std::uint32_t st = start[bk[k]], e = start[bk[k] + 1];
-      const __m256d p2 = _mm256_broadcast_pd(reinterpret_cast<const __m128d*>(xy + kAt[k]));
+      const __m256d p2 = p2s[k];
       __m256d d01 = _mm256_sub_pd(_mm256_loadu_pd(pts + 2 * static_cast<std::size_t>(st)), p2);
       __m256d d23 = _mm256_sub_pd(_mm256_loadu_pd(pts + 2 * static_cast<std::size_t>(st) + 4), p2);
       d01 = _mm256_mul_pd(d01, d01);
@@ -155,7 +157,7 @@ __attribute__((target("avx2,popcnt"))) std::size_t GridIndex::test_images_avx2(
       const std::uint32_t n = e - st;
       bool any = (_mm256_movemask_pd(_mm256_cmp_pd(d2, vr2, _CMP_LE_OQ)) & kValid[n < 4 ? n : 4]) != 0;
       if (n > 4) [[unlikely]] {
-        const Vec2 p{xy[kAt[k]], xy[kAt[k] + 1]};
+        const Vec2 p{_mm256_cvtsd_f64(p2), _mm256_cvtsd_f64(_mm256_permute_pd(p2, 1))};
         for (std::uint32_t j = st + 4; j < e; ++j) any |= (pts_[j] - p).norm2() <= r2;
       }
       hit |= static_cast<unsigned>(any) << k;
