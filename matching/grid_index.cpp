@@ -75,6 +75,26 @@ GridIndex::GridIndex(const std::vector<Vec2>& points, double cell, double reach)
     pts_[k] = points[filed[k].second];
     ids_[k] = filed[k].second;
   }
+  if (small_dense_ && reach > 0) {
+    // The rounding of an image's cell coordinate, of a sub-cell's bounds and of a squared
+    // distance is below 1e-15 of the magnitudes involved; the margin is 1e-9 of them.
+    const double margin = 1e-9 * (1 + magnitude + 4 * cell_);
+    const double r2 = (reach + margin) * (reach + margin);
+    near_.assign(buckets, 0);
+    for (const auto& f : filed) {
+      const Vec2 p = points[f.second];
+      const std::int64_t cx = static_cast<std::int64_t>(f.first) % width_, cy = static_cast<std::int64_t>(f.first) / width_;
+      for (int sy = 0; sy < 4; ++sy) {
+        for (int sx = 0; sx < 4; ++sx) {
+          const double lx = origin_.x + (static_cast<double>(cx) + 0.25 * sx) * cell_;
+          const double ly = origin_.y + (static_cast<double>(cy) + 0.25 * sy) * cell_;
+          const double dx = std::max({lx - p.x, 0.0, p.x - (lx + 0.25 * cell_)});
+          const double dy = std::max({ly - p.y, 0.0, p.y - (ly + 0.25 * cell_)});
+          if (dx * dx + dy * dy <= r2) near_[f.first] |= 1u << (4 * sy + sx);
+        }
+      }
+    }
+  }
 }
 
 namespace {
@@ -90,6 +110,33 @@ std::atomic<bool>& simd_switch() {
 }
 
 }  // namespace
+
+// Whether a point of bucket b's run lies within radius of the image p2 = (x, y, x, y)
+// (vr2: radius^2 in every lane): the first four slots in two vectors, squared distances
+// summed as norm2() sums them (x^2 + y^2: HADDPD), the slots beyond the run masked; a
+// longer run's rest checked one by one.
+__attribute__((target("avx2"), always_inline)) inline bool run_hit(const std::uint32_t* start, const double* pts,
+                                                                   std::uint64_t b, __m256d p2, __m256d vr2) {
+  // Valid slots of a run of n (lanes of the HADDPD result: slots 0, 2, 1, 3).
+  static constexpr int kValid[5] = {0b0000, 0b0001, 0b0101, 0b0111, 0b1111};
+  const std::uint32_t st = start[b], e = start[b + 1];
+  __m256d d01 = _mm256_sub_pd(_mm256_loadu_pd(pts + 2 * static_cast<std::size_t>(st)), p2);
+  __m256d d23 = _mm256_sub_pd(_mm256_loadu_pd(pts + 2 * static_cast<std::size_t>(st) + 4), p2);
+  d01 = _mm256_mul_pd(d01, d01);
+  d23 = _mm256_mul_pd(d23, d23);
+  const __m256d d2 = _mm256_hadd_pd(d01, d23);  // slots 0, 2, 1, 3
+  const std::uint32_t n = e - st;
+  bool any = (_mm256_movemask_pd(_mm256_cmp_pd(d2, vr2, _CMP_LE_OQ)) & kValid[n < 4 ? n : 4]) != 0;
+  if (n > 4) [[unlikely]] {
+    const double x = _mm256_cvtsd_f64(p2), y = _mm256_cvtsd_f64(_mm256_permute_pd(p2, 1));
+    const double r2 = _mm256_cvtsd_f64(vr2);
+    for (std::uint32_t j = st + 4; j < e; ++j) {
+      const Vec2 d = Vec2{pts[2 * static_cast<std::size_t>(j)], pts[2 * static_cast<std::size_t>(j) + 1]} - Vec2{x, y};
+      any |= d.norm2() <= r2;
+    }
+  }
+  return any;
+}
 
 bool GridIndex::simd_enabled() { return simd_switch().load(std::memory_order_relaxed); }
 bool GridIndex::set_simd(bool on) { return simd_switch().exchange(on && cpu_has_avx2()); }
@@ -113,8 +160,9 @@ __attribute__((target("avx2,popcnt"))) std::size_t GridIndex::test_images_avx2(
   const __m256d zero = _mm256_setzero_pd(), mx = _mm256_set1_pd(max_x_), my = _mm256_set1_pd(max_y_);
   const __m256d vr2 = _mm256_set1_pd(r2);
   const __m128i width = _mm_set1_epi32(static_cast<std::int32_t>(small_dense_ ? width_ : 0));
-  // Valid slots of a run of n (lanes of the HADDPD result: slots 0, 2, 1, 3).
-  static constexpr int kValid[5] = {0b0000, 0b0001, 0b0101, 0b0111, 0b1111};
+  const __m256d four = _mm256_set1_pd(4.0);
+  const bool masked = !near_.empty();
+  const int* near = reinterpret_cast<const int*>(near_.data());
   const double* pts = &pts_[0].x;
   const std::uint32_t* start = start_.data();
   int misses = 0, found = 0;
@@ -126,41 +174,52 @@ __attribute__((target("avx2,popcnt"))) std::size_t GridIndex::test_images_avx2(
     const __m256d fy = _mm256_min_pd(_mm256_max_pd(_mm256_mul_pd(_mm256_sub_pd(py, oy), inv), zero), my);
     const __m256d lo = _mm256_unpacklo_pd(px, py);  // x0 y0 x2 y2
     const __m256d hi = _mm256_unpackhi_pd(px, py);  // x1 y1 x3 y3
-    // Image k as (x, y, x, y), and its bucket, kept in registers.
-    const __m256d p2s[4] = {_mm256_permute2f128_pd(lo, lo, 0x00), _mm256_permute2f128_pd(hi, hi, 0x00),
-                            _mm256_permute2f128_pd(lo, lo, 0x11), _mm256_permute2f128_pd(hi, hi, 0x11)};
-    std::uint64_t bk[4];
-    if (small_dense_) {
+    unsigned hit = 0;
+    if (masked) {
+      // Only the images in marked sub-cells read their runs.
       const __m128i cx = _mm256_cvttpd_epi32(fx), cy = _mm256_cvttpd_epi32(fy);
       const __m128i b4 = _mm_add_epi32(_mm_mullo_epi32(cy, width), cx);
-      bk[0] = static_cast<std::uint32_t>(_mm_cvtsi128_si32(b4));
-      bk[1] = static_cast<std::uint32_t>(_mm_extract_epi32(b4, 1));
-      bk[2] = static_cast<std::uint32_t>(_mm_extract_epi32(b4, 2));
-      bk[3] = static_cast<std::uint32_t>(_mm_extract_epi32(b4, 3));
+      // Sub-cell coordinates: fx - trunc(fx) is exact, and so is the product by 4.
+      const __m128i sx = _mm256_cvttpd_epi32(_mm256_mul_pd(_mm256_sub_pd(fx, _mm256_cvtepi32_pd(cx)), four));
+      const __m128i sy = _mm256_cvttpd_epi32(_mm256_mul_pd(_mm256_sub_pd(fy, _mm256_cvtepi32_pd(cy)), four));
+      const __m128i bits = _mm_srlv_epi32(_mm_i32gather_epi32(near, b4, 4), _mm_add_epi32(_mm_slli_epi32(sy, 2), sx));
+      unsigned cand = static_cast<unsigned>(_mm_movemask_ps(_mm_castsi128_ps(_mm_slli_epi32(bits, 31))));
+      if (cand) {
+        alignas(16) std::uint32_t bk[4];
+        _mm_store_si128(reinterpret_cast<__m128i*>(bk), b4);
+        alignas(32) double xy[8];
+        _mm256_store_pd(xy, lo);
+        _mm256_store_pd(xy + 4, hi);
+        static constexpr int kAt[4] = {0, 4, 2, 6};  // image k's (x, y) in xy
+        do {
+          const int k = __builtin_ctz(cand);
+          cand &= cand - 1;
+          hit |= static_cast<unsigned>(
+                     run_hit(start, pts, bk[k], _mm256_broadcast_pd(reinterpret_cast<const __m128d*>(xy + kAt[k])), vr2))
+                 << k;
+        } while (cand);
+      }
     } else {
-      alignas(32) double ax[4], ay[4];
-      _mm256_store_pd(ax, fx);
-      _mm256_store_pd(ay, fy);
-      for (int k = 0; k < 4; ++k) {
-        bk[k] = bucket(static_cast<std::int64_t>(ax[k]), static_cast<std::int64_t>(ay[k]));
+      std::uint64_t bk[4];
+      if (small_dense_) {
+        const __m128i cx = _mm256_cvttpd_epi32(fx), cy = _mm256_cvttpd_epi32(fy);
+        const __m128i b4 = _mm_add_epi32(_mm_mullo_epi32(cy, width), cx);
+        bk[0] = static_cast<std::uint32_t>(_mm_cvtsi128_si32(b4));
+        bk[1] = static_cast<std::uint32_t>(_mm_extract_epi32(b4, 1));
+        bk[2] = static_cast<std::uint32_t>(_mm_extract_epi32(b4, 2));
+        bk[3] = static_cast<std::uint32_t>(_mm_extract_epi32(b4, 3));
+      } else {
+        alignas(32) double ax[4], ay[4];
+        _mm256_store_pd(ax, fx);
+        _mm256_store_pd(ay, fy);
+        for (int k = 0; k < 4; ++k) {
+          bk[k] = bucket(static_cast<std::int64_t>(ax[k]), static_cast<std::int64_t>(ay[k]));
+        }
       }
-    }
-    unsigned hit = 0;
-    for (int k = 0; k < 4; ++k) {
-      const std::uint32_t st = start[bk[k]], e = start[bk[k] + 1];
-      const __m256d p2 = p2s[k];
-      __m256d d01 = _mm256_sub_pd(_mm256_loadu_pd(pts + 2 * static_cast<std::size_t>(st)), p2);
-      __m256d d23 = _mm256_sub_pd(_mm256_loadu_pd(pts + 2 * static_cast<std::size_t>(st) + 4), p2);
-      d01 = _mm256_mul_pd(d01, d01);
-      d23 = _mm256_mul_pd(d23, d23);
-      const __m256d d2 = _mm256_hadd_pd(d01, d23);  // slots 0, 2, 1, 3
-      const std::uint32_t n = e - st;
-      bool any = (_mm256_movemask_pd(_mm256_cmp_pd(d2, vr2, _CMP_LE_OQ)) & kValid[n < 4 ? n : 4]) != 0;
-      if (n > 4) [[unlikely]] {
-        const Vec2 p{_mm256_cvtsd_f64(p2), _mm256_cvtsd_f64(_mm256_permute_pd(p2, 1))};
-        for (std::uint32_t j = st + 4; j < e; ++j) any |= (pts_[j] - p).norm2() <= r2;
-      }
-      hit |= static_cast<unsigned>(any) << k;
+      // Image k as (x, y, x, y).
+      const __m256d p2s[4] = {_mm256_permute2f128_pd(lo, lo, 0x00), _mm256_permute2f128_pd(hi, hi, 0x00),
+                              _mm256_permute2f128_pd(lo, lo, 0x11), _mm256_permute2f128_pd(hi, hi, 0x11)};
+      for (int k = 0; k < 4; ++k) hit |= static_cast<unsigned>(run_hit(start, pts, bk[k], p2s[k], vr2)) << k;
     }
     const unsigned lanes = m - b < 4 ? static_cast<unsigned>(m - b) : 4u;
     const unsigned valid = (1u << lanes) - 1;

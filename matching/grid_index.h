@@ -115,6 +115,11 @@ class GridIndex {
   std::vector<Vec2> pts_ = std::vector<Vec2>(kPad);
   std::vector<std::uint32_t> ids_;          // original index of pts_[k]
   bool small_dense_ = true;  // dense, and every bucket index fits in an int32
+  // Small dense grids with reach > 0: per cell, bit 4 sy + sx set when a point filed in
+  // it lies within reach (and a margin far above any rounding) of its sub-cell (sx, sy)
+  // of a 4 x 4 split. A lookup in a sub-cell whose bit is clear finds nothing, so
+  // test_images' AVX2 path reads a run only for the images in marked sub-cells.
+  std::vector<std::uint32_t> near_;
 
   std::size_t test_images_avx2(const double* qx, const double* qy, std::size_t m, double c, double s, Vec2 t,
                                double radius, int max_misses, int* hits, std::uint32_t* pos_tests,
