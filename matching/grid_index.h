@@ -55,6 +55,10 @@ class GridIndex {
   // benchmarks); it returns the previous setting. Process-wide.
   static bool simd_enabled();
   static bool set_simd(bool on);
+  // Whether this index keeps sub-cell masks (a small dense grid with reach > 0), the
+  // case where test_images' AVX2 path is faster than one any_within() at a time
+  // (docs/PERFORMANCE.md, "Localization search, round 5").
+  bool sub_cell_masks() const { return !near_.empty(); }
 
   // Id (index in the constructor's vector) of the nearest point within `radius` of p
   // (radius <= reach), or -1; ties go to the lower id. *d2 gets the squared distance.

@@ -161,7 +161,9 @@ bool HypothesisSearch::reference_scoring() { return reference_switch().load(std:
 bool HypothesisSearch::set_reference_scoring(bool on) { return reference_switch().exchange(on); }
 
 HypothesisSearch::HypothesisSearch(const MapMatcher& matcher, const std::vector<Vec2>& local, int floor)
-    : m_(matcher), local_(local), reference_(reference_scoring()) {
+    : m_(matcher),
+      local_(local),
+      blocks_(!reference_scoring() && GridIndex::simd_enabled() && matcher.grid().sub_cell_masks()) {
   const RansacDef& d = m_.def();
   const std::size_t n = local_.size();
   for (std::size_t i = 0; i < n; ++i) check_point(local_[i], "local", i);
@@ -268,15 +270,17 @@ void HypothesisSearch::try_pair(int i, int j) {
   for (int k : order_) {
     if (k != i && k != j) others_.push_back({local_[static_cast<std::size_t>(k)] - ml, k});
   }
-  qx_.clear();
-  qy_.clear();
-  for (const Test& t : others_) {
-    qx_.push_back(t.q.x);
-    qy_.push_back(t.q.y);
-  }
-  while (qx_.size() % 4 != 0 || qx_.empty()) {
-    qx_.push_back(0);
-    qy_.push_back(0);
+  if (blocks_) {
+    qx_.clear();
+    qy_.clear();
+    for (const Test& t : others_) {
+      qx_.push_back(t.q.x);
+      qy_.push_back(t.q.y);
+    }
+    while (qx_.size() % 4 != 0 || qx_.empty()) {  // test_images reads whole blocks
+      qx_.push_back(0);
+      qy_.push_back(0);
+    }
   }
   pos_tests_.assign(others_.size(), 0);
   pos_hits_.assign(others_.size(), 0);
@@ -302,7 +306,7 @@ void HypothesisSearch::scan_pairs(Vec2 ul, Vec2 ml, double len) {
 
 template <bool kRecord>
 void HypothesisSearch::consider(double c, double s, Vec2 ml, Vec2 mm) {
-  if (reference_) {
+  if (!blocks_) {
     consider_reference<kRecord>(c, s, ml, mm);
     return;
   }

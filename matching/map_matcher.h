@@ -10,11 +10,12 @@
 // (stop scoring a hypothesis as soon as it has missed too many landmarks to enter the
 // list) never changes the list, only the time taken; nor does the test order (the
 // landmarks that hypotheses hit least often first). finish() refines and ranks them.
-// Hypotheses are scored four landmarks at a time (GridIndex::any_within_images4, AVX2
-// when the CPU has it), stopping at the end of the block in which the early exit falls;
-// the reference scoring (set_reference_scoring) tests one landmark at a time. Both keep
-// the same list, count the same tests() and learn the same test order, field for field
-// (tests/matching/map_matcher_fast_test.cpp).
+// On a map whose inlier grid is small and dense (a road, a rectangle: sub-cell masks)
+// and a CPU with AVX2, hypotheses are scored four landmarks at a time
+// (GridIndex::test_images), the early exit found inside the block that holds it;
+// elsewhere, and with set_reference_scoring(true), by the reference loop, one landmark
+// at a time. Both keep the same list, count the same tests() and learn the same test
+// order, field for field (tests/matching/map_matcher_fast_test.cpp).
 #pragma once
 
 #include <cstdint>
@@ -107,9 +108,9 @@ class HypothesisSearch {
   std::uint64_t tests() const { return tests_; }
 
   // Whether new searches score with the plain one-landmark-at-a-time loop (the reference)
-  // instead of blocks of four (the default). The same results either way; for tests and
-  // benchmarks. Returns the previous setting. Process-wide; a search keeps the setting it
-  // was constructed with.
+  // wherever they would score in blocks of four (off by default). The same results
+  // either way; for tests and benchmarks. Returns the previous setting. Process-wide; a
+  // search keeps the setting it was constructed with.
   static bool reference_scoring();
   static bool set_reference_scoring(bool on);
 
@@ -145,7 +146,9 @@ class HypothesisSearch {
   std::vector<int> prior_;    // rank in the first order (isolated first), breaks ties
   std::vector<Test> others_;  // the landmarks not in the current pair, in test order
   std::vector<double> qx_, qy_;  // others_' q by coordinate, zero-padded to whole blocks of 4
-  bool reference_ = false;       // reference_scoring() at construction
+  // Scoring through GridIndex::test_images: not reference_scoring() at construction, and
+  // its AVX2 path on a map grid with sub-cell masks (elsewhere it is not faster).
+  bool blocks_ = false;
   // Lookups and hits per landmark (folded in after each pair) and per position in
   // others_ (current pair), from a sample of the hypotheses.
   std::vector<std::uint64_t> k_tests_, k_hits_;
