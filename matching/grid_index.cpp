@@ -146,9 +146,9 @@ bool GridIndex::set_simd(bool on) { return simd_switch().exchange(on && cpu_has_
 // target); their cell coordinates clamped as cell_x/cell_y clamp them (MAXPD/MINPD equal
 // the ternaries for finite values, and -0 and +0 truncate alike; a NaN of a padding lane
 // clamps to 0) and, on a small dense grid, truncated and combined into bucket indices in
-// int32 lanes; then per image the first kPad points of its bucket's run in two vectors,
-// their squared distances summed as norm2() sums them (x^2 + y^2: HADDPD), the slots
-// beyond the run masked, and a longer run's rest checked one by one.
+// int32 lanes, and their sub-cells looked up in the masks; then run_hit for each image in
+// a marked sub-cell (on grids without masks, for each image). With more than 8 misses
+// still allowed, two blocks go together (one pass over their marked images).
 __attribute__((target("avx2,popcnt"))) std::size_t GridIndex::test_images_avx2(
     const double* qx, const double* qy, std::size_t m, double c, double s, Vec2 t, double radius, int max_misses,
     int* hits, std::uint32_t* pos_tests, std::uint32_t* pos_hits) const {
@@ -165,71 +165,66 @@ __attribute__((target("avx2,popcnt"))) std::size_t GridIndex::test_images_avx2(
   const int* near = reinterpret_cast<const int*>(near_.data());
   const double* pts = &pts_[0].x;
   const std::uint32_t* start = start_.data();
+  static constexpr int kAt[4] = {0, 4, 2, 6};  // image k's (x, y) in a block's xy (UNPCKLPD, UNPCKHPD)
   int misses = 0, found = 0;
-  for (std::size_t b = 0; b < m; b += 4) {
-    const __m256d vqx = _mm256_loadu_pd(qx + b), vqy = _mm256_loadu_pd(qy + b);
-    const __m256d px = _mm256_add_pd(_mm256_sub_pd(_mm256_mul_pd(vc, vqx), _mm256_mul_pd(vs, vqy)), vtx);
-    const __m256d py = _mm256_add_pd(_mm256_add_pd(_mm256_mul_pd(vs, vqx), _mm256_mul_pd(vc, vqy)), vty);
-    const __m256d fx = _mm256_min_pd(_mm256_max_pd(_mm256_mul_pd(_mm256_sub_pd(px, ox), inv), zero), mx);
-    const __m256d fy = _mm256_min_pd(_mm256_max_pd(_mm256_mul_pd(_mm256_sub_pd(py, oy), inv), zero), my);
-    const __m256d lo = _mm256_unpacklo_pd(px, py);  // x0 y0 x2 y2
-    const __m256d hi = _mm256_unpackhi_pd(px, py);  // x1 y1 x3 y3
-    unsigned hit = 0;
-    if (masked) {
-      // Only the images in marked sub-cells read their runs.
-      const __m128i cx = _mm256_cvttpd_epi32(fx), cy = _mm256_cvttpd_epi32(fy);
-      const __m128i b4 = _mm_add_epi32(_mm_mullo_epi32(cy, width), cx);
-      // Sub-cell coordinates: fx - trunc(fx) is exact, and so is the product by 4.
-      const __m128i sx = _mm256_cvttpd_epi32(_mm256_mul_pd(_mm256_sub_pd(fx, _mm256_cvtepi32_pd(cx)), four));
-      const __m128i sy = _mm256_cvttpd_epi32(_mm256_mul_pd(_mm256_sub_pd(fy, _mm256_cvtepi32_pd(cy)), four));
-      const __m128i bits = _mm_srlv_epi32(_mm_i32gather_epi32(near, b4, 4), _mm_add_epi32(_mm_slli_epi32(sy, 2), sx));
-      unsigned cand = static_cast<unsigned>(_mm_movemask_ps(_mm_castsi128_ps(_mm_slli_epi32(bits, 31))));
-      if (cand) {
-        alignas(16) std::uint32_t bk[4];
-        _mm_store_si128(reinterpret_cast<__m128i*>(bk), b4);
-        alignas(32) double xy[8];
-        _mm256_store_pd(xy, lo);
-        _mm256_store_pd(xy + 4, hi);
-        static constexpr int kAt[4] = {0, 4, 2, 6};  // image k's (x, y) in xy
-        do {
-          const int k = __builtin_ctz(cand);
-          cand &= cand - 1;
-          hit |= static_cast<unsigned>(
-                     run_hit(start, pts, bk[k], _mm256_broadcast_pd(reinterpret_cast<const __m128d*>(xy + kAt[k])), vr2))
-                 << k;
-        } while (cand);
-      }
-    } else {
-      std::uint64_t bk[4];
-      if (small_dense_) {
+  std::size_t b = 0;
+  while (b < m) {
+    // Lanes of this step: 8 (two blocks) when 8 images remain and 8 more misses are allowed.
+    const int blocks = (masked && m - b >= 8 && max_misses - misses >= 8) ? 2 : 1;
+    alignas(32) double xy[16];
+    alignas(16) std::uint32_t bk32[8];
+    std::uint64_t bk[4];
+    unsigned cand = 0;
+    for (int h = 0; h < blocks; ++h) {
+      const std::size_t o = b + 4 * static_cast<std::size_t>(h);
+      const __m256d vqx = _mm256_loadu_pd(qx + o), vqy = _mm256_loadu_pd(qy + o);
+      const __m256d px = _mm256_add_pd(_mm256_sub_pd(_mm256_mul_pd(vc, vqx), _mm256_mul_pd(vs, vqy)), vtx);
+      const __m256d py = _mm256_add_pd(_mm256_add_pd(_mm256_mul_pd(vs, vqx), _mm256_mul_pd(vc, vqy)), vty);
+      const __m256d fx = _mm256_min_pd(_mm256_max_pd(_mm256_mul_pd(_mm256_sub_pd(px, ox), inv), zero), mx);
+      const __m256d fy = _mm256_min_pd(_mm256_max_pd(_mm256_mul_pd(_mm256_sub_pd(py, oy), inv), zero), my);
+      _mm256_store_pd(xy + 8 * h, _mm256_unpacklo_pd(px, py));      // x0 y0 x2 y2
+      _mm256_store_pd(xy + 8 * h + 4, _mm256_unpackhi_pd(px, py));  // x1 y1 x3 y3
+      if (masked) {
         const __m128i cx = _mm256_cvttpd_epi32(fx), cy = _mm256_cvttpd_epi32(fy);
         const __m128i b4 = _mm_add_epi32(_mm_mullo_epi32(cy, width), cx);
-        bk[0] = static_cast<std::uint32_t>(_mm_cvtsi128_si32(b4));
-        bk[1] = static_cast<std::uint32_t>(_mm_extract_epi32(b4, 1));
-        bk[2] = static_cast<std::uint32_t>(_mm_extract_epi32(b4, 2));
-        bk[3] = static_cast<std::uint32_t>(_mm_extract_epi32(b4, 3));
+        // Sub-cell coordinates: fx - trunc(fx) is exact, and so is the product by 4.
+        const __m128i sx = _mm256_cvttpd_epi32(_mm256_mul_pd(_mm256_sub_pd(fx, _mm256_cvtepi32_pd(cx)), four));
+        const __m128i sy = _mm256_cvttpd_epi32(_mm256_mul_pd(_mm256_sub_pd(fy, _mm256_cvtepi32_pd(cy)), four));
+        const __m128i bits = _mm_srlv_epi32(_mm_i32gather_epi32(near, b4, 4), _mm_add_epi32(_mm_slli_epi32(sy, 2), sx));
+        cand |= static_cast<unsigned>(_mm_movemask_ps(_mm_castsi128_ps(_mm_slli_epi32(bits, 31)))) << (4 * h);
+        _mm_store_si128(reinterpret_cast<__m128i*>(bk32 + 4 * h), b4);
       } else {
-        alignas(32) double ax[4], ay[4];
-        _mm256_store_pd(ax, fx);
-        _mm256_store_pd(ay, fy);
-        for (int k = 0; k < 4; ++k) {
-          bk[k] = bucket(static_cast<std::int64_t>(ax[k]), static_cast<std::int64_t>(ay[k]));
+        if (small_dense_) {
+          const __m128i b4 = _mm_add_epi32(_mm_mullo_epi32(_mm256_cvttpd_epi32(fy), width), _mm256_cvttpd_epi32(fx));
+          _mm_store_si128(reinterpret_cast<__m128i*>(bk32), b4);
+          for (int k = 0; k < 4; ++k) bk[k] = bk32[k];
+        } else {
+          alignas(32) double ax[4], ay[4];
+          _mm256_store_pd(ax, fx);
+          _mm256_store_pd(ay, fy);
+          for (int k = 0; k < 4; ++k) bk[k] = bucket(static_cast<std::int64_t>(ax[k]), static_cast<std::int64_t>(ay[k]));
         }
+        cand = 0b1111;
       }
-      // Image k as (x, y, x, y).
-      const __m256d p2s[4] = {_mm256_permute2f128_pd(lo, lo, 0x00), _mm256_permute2f128_pd(hi, hi, 0x00),
-                              _mm256_permute2f128_pd(lo, lo, 0x11), _mm256_permute2f128_pd(hi, hi, 0x11)};
-      for (int k = 0; k < 4; ++k) hit |= static_cast<unsigned>(run_hit(start, pts, bk[k], p2s[k], vr2)) << k;
     }
-    const unsigned lanes = m - b < 4 ? static_cast<unsigned>(m - b) : 4u;
+    unsigned hit = 0;
+    while (cand) {
+      const int k = __builtin_ctz(cand);
+      cand &= cand - 1;
+      const std::uint64_t bucket_k = masked ? bk32[k] : bk[k];
+      const __m256d p2 = _mm256_broadcast_pd(reinterpret_cast<const __m128d*>(xy + 8 * (k >> 2) + kAt[k & 3]));
+      hit |= static_cast<unsigned>(run_hit(start, pts, bucket_k, p2, vr2)) << k;
+    }
+    const std::size_t width_now = 4 * static_cast<std::size_t>(blocks);
+    const unsigned lanes = m - b < width_now ? static_cast<unsigned>(m - b) : static_cast<unsigned>(width_now);
     const unsigned valid = (1u << lanes) - 1;
     hit &= valid;
     const unsigned miss = ~hit & valid;
-    const int block_misses = __builtin_popcount(miss);
+    const int step_misses = __builtin_popcount(miss);
     unsigned last = lanes - 1;  // the last lane tested
     bool exit = false;
-    if (misses + block_misses > max_misses) {
-      // The early exit: at the (max_misses - misses + 1)-th miss of this block.
+    if (misses + step_misses > max_misses) {
+      // The early exit: at the (max_misses - misses + 1)-th miss of this step.
       unsigned rest = miss;
       for (int k = misses; k < max_misses; ++k) rest &= rest - 1;
       last = static_cast<unsigned>(__builtin_ctz(rest));
@@ -247,7 +242,8 @@ __attribute__((target("avx2,popcnt"))) std::size_t GridIndex::test_images_avx2(
       *hits += found;
       return b + last + 1;
     }
-    misses += block_misses;
+    misses += step_misses;
+    b += width_now;
   }
   *hits += found;
   return m;
