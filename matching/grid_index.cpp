@@ -147,8 +147,8 @@ bool GridIndex::set_simd(bool on) { return simd_switch().exchange(on && cpu_has_
 // the ternaries for finite values, and -0 and +0 truncate alike; a NaN of a padding lane
 // clamps to 0) and, on a small dense grid, truncated and combined into bucket indices in
 // int32 lanes, and their sub-cells looked up in the masks; then run_hit for each image in
-// a marked sub-cell (on grids without masks, for each image). With more than 8 misses
-// still allowed, two blocks go together (one pass over their marked images).
+// a marked sub-cell (on grids without masks, for each image). With 8 (16) misses still
+// allowed, two (four) blocks go together: one pass over their marked images.
 __attribute__((target("avx2,popcnt"))) std::size_t GridIndex::test_images_avx2(
     const double* qx, const double* qy, std::size_t m, double c, double s, Vec2 t, double radius, int max_misses,
     int* hits, std::uint32_t* pos_tests, std::uint32_t* pos_hits) const {
@@ -169,10 +169,14 @@ __attribute__((target("avx2,popcnt"))) std::size_t GridIndex::test_images_avx2(
   int misses = 0, found = 0;
   std::size_t b = 0;
   while (b < m) {
-    // Lanes of this step: 8 (two blocks) when 8 images remain and 8 more misses are allowed.
-    const int blocks = (masked && m - b >= 8 && max_misses - misses >= 8) ? 2 : 1;
-    alignas(32) double xy[16];
-    alignas(16) std::uint32_t bk32[8];
+    // Blocks of this step: 2 or 4 when that many images remain and as many more misses
+    // are allowed.
+    int blocks = 1;
+    while (masked && blocks < 4 && m - b >= 8 * static_cast<std::size_t>(blocks) && max_misses - misses >= 8 * blocks) {
+      blocks *= 2;
+    }
+    alignas(32) double xy[32];
+    alignas(16) std::uint32_t bk32[16];
     std::uint64_t bk[4];
     unsigned cand = 0;
     for (int h = 0; h < blocks; ++h) {

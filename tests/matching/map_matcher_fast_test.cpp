@@ -204,7 +204,7 @@ TEST(GridIndexFast, TestImagesEqualsAnyWithinInOrder) {
         const double a = rng.uniform(-M_PI, M_PI);
         const double c = std::cos(a), s = std::sin(a);
         const Vec2 t = pts[rng.below(pts.size())];
-        const std::size_t m = rng.below(23);
+        const std::size_t m = rng.below(40);  // up to ten blocks: every step width
         std::vector<double> qx, qy;
         for (std::size_t k = 0; k < m; ++k) {
           Vec2 target;
