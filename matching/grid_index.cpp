@@ -22,7 +22,10 @@ GridIndex::GridIndex(const std::vector<Vec2>& points, double cell, double reach)
   // Two empty cells beyond the box on every side.
   const double nx = std::floor((box.hi.x - origin_.x) * inv_) + 3, ny = std::floor((box.hi.y - origin_.y) * inv_) + 3;
   const double filings = static_cast<double>(points.size()) * (reach > 0 ? 4 : 1);
-  dense_ = nx * ny <= std::max(65536.0, 4 * filings);
+  // Up to 2^16 cells (2^18 with reach > 0: lookups on a road or a 200 m rectangle then
+  // take the masked AVX2 path; such an index answers only exact, order-free queries, so
+  // the layout never changes an answer) or 4 cells a filing.
+  dense_ = nx * ny <= std::max(reach > 0 ? 262144.0 : 65536.0, 4 * filings);
   std::uint64_t buckets = 0;
   if (dense_) {
     width_ = static_cast<std::int64_t>(nx);

@@ -5,7 +5,8 @@
 // <= reach (any_within, nearest) reads the one cell that contains the query point:
 // one short contiguous run of points. for_each_within() answers any radius on an index
 // built with reach 0 (each point filed once) and reports each point once. Cells are
-// stored densely when the points' bounding box has few of them (a road, a park) and
+// stored densely when the points' bounding box has few of them (a road, a park: up to
+// 2^16 cells, 2^18 with reach > 0, or 4 a filing) and
 // hashed into a table of about twice the filed entries otherwise (a city: memory stays
 // O(points) whatever the extent). test_images() answers a run of any_within() queries
 // up to an early exit, with AVX2 four at a time when the CPU has it (the same answers;

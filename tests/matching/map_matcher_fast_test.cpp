@@ -122,9 +122,12 @@ SearchTrace trace(const MapMatcher& m, const std::vector<Vec2>& local, int floor
 }
 
 // The fast search (AVX2 when `simd`, else portable) against the reference on `cases`.
-void compare_searches(const std::vector<Vec2>& map, const std::vector<LocalCase>& cases, const std::string& name) {
+// `blocks`: the map's grid has sub-cell masks, so the block scoring runs (with AVX2).
+void compare_searches(const std::vector<Vec2>& map, const std::vector<LocalCase>& cases, const std::string& name,
+                      bool blocks) {
   const Switches keep;
   const MapMatcher m(map, RansacDef{});
+  EXPECT_EQ(m.grid().sub_cell_masks(), blocks) << name;
   std::size_t compared = 0;
   for (std::size_t c = 0; c < cases.size(); ++c) {
     const std::vector<Vec2>& local = cases[c].local;
@@ -270,18 +273,18 @@ TEST(GridIndexFast, TestImagesEqualsAnyWithinInOrder) {
 TEST(HypothesisSearchFast, EqualsReferenceOnRoads) {
   for (std::uint64_t seed : {7, 19}) {
     const std::vector<Vec2> map = road_map(seed);
-    compare_searches(map, cases_of(map, 40, seed + 1), "road " + std::to_string(seed));
+    compare_searches(map, cases_of(map, 40, seed + 1), "road " + std::to_string(seed), true);
   }
 }
 
 TEST(HypothesisSearchFast, EqualsReferenceOnRectangles) {
   const std::vector<Vec2> map = rectangular_map(5);
-  compare_searches(map, cases_of(map, 40, 6), "rectangular");
+  compare_searches(map, cases_of(map, 40, 6), "rectangular", true);
 }
 
 TEST(HypothesisSearchFast, EqualsReferenceOnNclt) {
   const std::vector<Vec2> map = nclt_map();
-  compare_searches(map, cases_of(map, 40, 9), "nclt");
+  compare_searches(map, cases_of(map, 40, 9), "nclt", false);  // hashed: the reference loop runs
 }
 
 TEST(HypothesisSearchFast, LocalizeEqualsReference) {
