@@ -1,6 +1,8 @@
 #include "matching/map_matcher.h"
 
 #include <algorithm>
+#include <atomic>
+#include <bit>
 #include <cmath>
 #include <string>
 
@@ -148,8 +150,20 @@ PoseHypothesis MapMatcher::refine(const Pose2& pose, const std::vector<Vec2>& lo
 // ---------------------------------------------------------------------------------
 // HypothesisSearch
 
+namespace {
+std::atomic<bool>& reference_switch() {
+  static std::atomic<bool> on{false};
+  return on;
+}
+}  // namespace
+
+bool HypothesisSearch::reference_scoring() { return reference_switch().load(std::memory_order_relaxed); }
+bool HypothesisSearch::set_reference_scoring(bool on) { return reference_switch().exchange(on); }
+
 HypothesisSearch::HypothesisSearch(const MapMatcher& matcher, const std::vector<Vec2>& local, int floor)
-    : m_(matcher), local_(local) {
+    : m_(matcher),
+      local_(local),
+      blocks_(!reference_scoring() && GridIndex::simd_enabled() && matcher.grid().sub_cell_masks()) {
   const RansacDef& d = m_.def();
   const std::size_t n = local_.size();
   for (std::size_t i = 0; i < n; ++i) check_point(local_[i], "local", i);
@@ -196,6 +210,8 @@ HypothesisSearch::HypothesisSearch(const MapMatcher& matcher, const std::vector<
   k_tests_.assign(n, 0);
   k_hits_.assign(n, 0);
   others_.reserve(n);
+  qx_.reserve(n + 4);
+  qy_.reserve(n + 4);
   update_bounds();
 }
 
@@ -254,6 +270,18 @@ void HypothesisSearch::try_pair(int i, int j) {
   for (int k : order_) {
     if (k != i && k != j) others_.push_back({local_[static_cast<std::size_t>(k)] - ml, k});
   }
+  if (blocks_) {
+    qx_.clear();
+    qy_.clear();
+    for (const Test& t : others_) {
+      qx_.push_back(t.q.x);
+      qy_.push_back(t.q.y);
+    }
+    while (qx_.size() % 4 != 0 || qx_.empty()) {  // test_images reads whole blocks
+      qx_.push_back(0);
+      qy_.push_back(0);
+    }
+  }
   pos_tests_.assign(others_.size(), 0);
   pos_hits_.assign(others_.size(), 0);
   scan_pairs(ul, ml, len);
@@ -278,6 +306,29 @@ void HypothesisSearch::scan_pairs(Vec2 ul, Vec2 ml, double len) {
 
 template <bool kRecord>
 void HypothesisSearch::consider(double c, double s, Vec2 ml, Vec2 mm) {
+  if (!blocks_) {
+    consider_reference<kRecord>(c, s, ml, mm);
+    return;
+  }
+  ++tried_;
+  const int n = static_cast<int>(local_.size());
+  // As consider_reference, through GridIndex::test_images (with AVX2 four landmarks at
+  // a time: no branch between a block's lookups), which finds the early exit inside the
+  // block that holds it, so the tests counted and the hits recorded are the reference's.
+  int inliers = 2;
+  const int allowed_misses = n - std::max(threshold_, 2);
+  if (allowed_misses < 0) return;
+  const std::size_t tested =
+      m_.grid().test_images(qx_.data(), qy_.data(), others_.size(), c, s, mm, m_.def().inlier_radius, allowed_misses,
+                            &inliers, kRecord ? pos_tests_.data() : nullptr, kRecord ? pos_hits_.data() : nullptr);
+  tests_ += tested;
+  if (static_cast<int>(tested) - (inliers - 2) > allowed_misses) return;
+  const double tx = mm.x - (c * ml.x - s * ml.y), ty = mm.y - (s * ml.x + c * ml.y);
+  insert({c, s, tx, ty, c * centroid_.x - s * centroid_.y + tx, s * centroid_.x + c * centroid_.y + ty, inliers});
+}
+
+template <bool kRecord>
+void HypothesisSearch::consider_reference(double c, double s, Vec2 ml, Vec2 mm) {
   ++tried_;
   const int n = static_cast<int>(local_.size());
   // The pair itself: each end lies within pair_tolerance / 2 <= inlier_radius of its
