@@ -138,6 +138,9 @@ SweepFigureDef sweep_figure_def(const std::string& name, const std::vector<std::
                                 const std::vector<ExperimentResult>& results) {
   SweepFigureDef def;
   def.x_label = sweep_axis(overrides).name;
+  // Wide enough for the x axis name (estimated as wrap_text() does, 0.9 cap heights a
+  // character at the axis label's 12 px, plus the panel's margins).
+  def.column_width = std::max(def.column_width, static_cast<int>(0.9 * 12.1 * def.x_label.size()) + 110);
   std::size_t seeds = results.empty() ? 0 : results.front().seeds.size();
   for (const ExperimentResult& r : results) seeds = std::min(seeds, r.seeds.size());
   const std::string bars = seeds > 1 ? "Bars: 95 % bootstrap intervals over the replicates. " : "n = 1, no interval. ";

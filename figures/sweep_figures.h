@@ -22,8 +22,8 @@ namespace amm {
 
 SweepFigureInput sweep_figure_input(const std::vector<std::vector<std::string>>& overrides,
                                     const std::vector<ExperimentResult>& results);
-// The title (the sweep's name, its points, replicates and what the bars are), the x axis
-// name and a caption.
+// The title (the sweep's name, its points and replicates), the x axis name, a caption
+// (what the bars are) and columns wide enough for the axis name.
 SweepFigureDef sweep_figure_def(const std::string& name, const std::vector<std::vector<std::string>>& overrides,
                                 const std::vector<ExperimentResult>& results);
 // sweep.png and sweep.svg in `dir`; returns the paths written.

@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
 # Configures and builds amm: scripts/build.sh [BUILD_DIR] [extra cmake arguments...]
-# Default BUILD_DIR is build/ (Release). Uses Ninja when present, 2 jobs unless JOBS is set.
+# Default BUILD_DIR is build/ (Release). Uses Ninja when present, 2 jobs unless JOBS is set;
+# everything unless TARGETS is set.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 dir="${1:-build}"
@@ -12,4 +13,7 @@ if [ ! -f "$dir/CMakeCache.txt" ]; then
 elif [ $# -gt 0 ]; then
   cmake -S . -B "$dir" "$@"
 fi
-cmake --build "$dir" -j "${JOBS:-2}"
+# TARGETS (space separated) builds only those, e.g. TARGETS="amm amm_python" (scripts/demo.sh).
+targets=()
+for t in ${TARGETS:-}; do targets+=(--target "$t"); done
+cmake --build "$dir" -j "${JOBS:-2}" "${targets[@]}"

@@ -3,5 +3,8 @@
 set -euo pipefail
 cd "$(dirname "$0")/.."
 scripts/setup.sh
-scripts/build.sh build
+# Only what the demo needs: the program, then the Python module when it is configured
+# (tests and benchmarks build in scripts/test.sh), so a first result comes sooner.
+TARGETS=amm scripts/build.sh build
+if grep -q '^AMM_PYTHON:BOOL=ON' build/CMakeCache.txt; then TARGETS=amm_python scripts/build.sh build; fi
 build/amm run "$@"
