@@ -15,7 +15,9 @@ constexpr int kLevels = 65;  // Hamming distances 0..64
 // the set bits i of q, ascending. Classes are processed in blocks that stay in L1; the
 // order of additions for each class is the same in every clone, so the AVX2 and the
 // baseline clone give identical bits (only additions: nothing to contract into FMA).
-#if (defined(__x86_64__) || defined(__i386__)) && !defined(__clang__)
+// Not under ThreadSanitizer: the clones' ifunc resolver runs, instrumented, before the
+// sanitizer's runtime is up, and crashes the program at load (AMM_TSAN, .ci/run).
+#if (defined(__x86_64__) || defined(__i386__)) && !defined(__clang__) && !defined(__SANITIZE_THREAD__)
 __attribute__((target_clones("avx2", "default")))
 #endif
 void float_distances(std::uint64_t q, const float* w, const float* base, std::size_t k, float* out) {
