@@ -59,7 +59,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   const std::string method = methods[(data[0] >> 1) & 3];
   const std::string body(reinterpret_cast<const char*>(data) + 1, size - 1);
   const std::string text = raw ? body : "# amm test stage v4 hash=" + hex(kHash) + " body=" + hex(amm::fnv1a64(body)) + "\n" + body;
-  amm::StageExpectation expect;
+  amm::runner_detail::StageExpectation expect;
   expect.episodes = 3;
   expect.steps = 5;
   expect.poles = {40, 41, 42};
@@ -68,7 +68,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   expect.actions = 24;
   amm::MethodRun run;
   run.method = method;
-  const std::string why = amm::decode_stage(text, kHash, expect, run);
+  const std::string why = amm::runner_detail::decode_stage(text, kHash, expect, run);
   if (!why.empty()) {
     if (why.find('\n') != std::string::npos) amm::fuzz::bug("stage", "the reason is not one line", why);
     return 0;
@@ -93,7 +93,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   if (run.train_steps > expect.max_train_steps) amm::fuzz::bug("stage", "more training steps than planned", "");
   amm::MethodRun again;
   again.method = method;
-  const std::string back = amm::decode_stage(amm::encode_stage(kHash, run), kHash, expect, again);
+  const std::string back = amm::runner_detail::decode_stage(amm::runner_detail::encode_stage(kHash, run), kHash, expect, again);
   if (!back.empty()) amm::fuzz::bug("stage", "an accepted stage encodes to one that is refused", back);
   if (!same(run, again)) amm::fuzz::bug("stage", "an accepted stage encodes to another run", "");
   return 0;
