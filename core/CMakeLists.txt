@@ -8,5 +8,6 @@ amm_module(core
   binary_io.cpp
   statistics.cpp
   run_metrics.cpp
+  cpu.cpp
   def_check.cpp)
 target_link_libraries(amm_core PUBLIC Threads::Threads)

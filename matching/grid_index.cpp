@@ -1,4 +1,5 @@
 #include "matching/grid_index.h"
+#include "core/cpu.h"
 
 #include <algorithm>
 #include <atomic>
@@ -102,14 +103,9 @@ GridIndex::GridIndex(const std::vector<Vec2>& points, double cell, double reach)
 
 namespace {
 
-bool cpu_has_avx2() {
-  __builtin_cpu_init();
-  return __builtin_cpu_supports("avx2") != 0;
-}
-
-std::atomic<bool>& simd_switch() {
-  static std::atomic<bool> on{cpu_has_avx2()};
-  return on;
+SimdSwitch& simd_switch() {
+  static SimdSwitch avx2{cpu_has_avx2()};
+  return avx2;
 }
 
 }  // namespace
@@ -141,8 +137,8 @@ __attribute__((target("avx2"), always_inline)) inline bool run_hit(const std::ui
   return any;
 }
 
-bool GridIndex::simd_enabled() { return simd_switch().load(std::memory_order_relaxed); }
-bool GridIndex::set_simd(bool on) { return simd_switch().exchange(on && cpu_has_avx2()); }
+bool GridIndex::simd_enabled() { return simd_switch().on(); }
+bool GridIndex::set_simd(bool on) { return simd_switch().set(on); }
 
 // The AVX2 path: four images per block, in one vector per coordinate (each lane the
 // scalar expression's multiplies, then subtract or add, then add: no FMA in this

@@ -1,4 +1,5 @@
 #include "perception/local_map.h"
+#include "core/cpu.h"
 
 #include "matching/scan_registration.h"
 
@@ -37,14 +38,9 @@ void FreeGrid::mark_ray(Vec2 origin, Vec2 dir, double length) {
 
 namespace {
 
-bool cpu_has_avx2() {
-  __builtin_cpu_init();
-  return __builtin_cpu_supports("avx2") != 0;
-}
-
-std::atomic<bool>& simd_switch() {
-  static std::atomic<bool> on{cpu_has_avx2()};
-  return on;
+SimdSwitch& simd_switch() {
+  static SimdSwitch avx2{cpu_has_avx2()};
+  return avx2;
 }
 
 // mark_rays' dense window: rows of side_x 64-cell words from cell (cx0, cy0).
@@ -56,8 +52,8 @@ struct Window {
 
 }  // namespace
 
-bool FreeGrid::simd_enabled() { return simd_switch().load(std::memory_order_relaxed); }
-bool FreeGrid::set_simd(bool on) { return simd_switch().exchange(on && cpu_has_avx2()); }
+bool FreeGrid::simd_enabled() { return simd_switch().on(); }
+bool FreeGrid::set_simd(bool on) { return simd_switch().set(on); }
 
 // The samples of mark_rays' window with AVX2: four consecutive samples of a ray per
 // vector, four rays a quarter turn apart in turn (their words differ, so the ORs into the

@@ -281,6 +281,33 @@ void draw_legend_block(Canvas& canvas, const PixelRect& rect, const LegendBlock&
   }
 }
 
+void draw_title_text(Canvas& canvas, PixelPoint centre, const std::string& text, double cap_px, double scale) {
+  TextStyle ts;
+  ts.height_px = cap_px;
+  ts.thickness = std::max(1, static_cast<int>(std::lround(2 * scale)));
+  ts.h = HAlign::center;
+  ts.v = VAlign::middle;
+  canvas.text(centre, text, ts);
+}
+
+void draw_footer_rule(Canvas& canvas, int x0, int x1, double y, double scale) {
+  canvas.line_px({static_cast<float>(x0), static_cast<float>(y)}, {static_cast<float>(x1), static_cast<float>(y)},
+                 colors::light_grey, std::max(1.0, scale));
+}
+
+int draw_caption_lines(Canvas& canvas, int x, int y, const std::vector<std::string>& lines, double cap_px,
+                       double scale) {
+  TextStyle cs;
+  cs.height_px = cap_px;
+  cs.color = colors::dark_grey;
+  cs.v = VAlign::middle;
+  for (const std::string& line : lines) {
+    canvas.text({static_cast<float>(x + 5 * scale), static_cast<float>(y + cap_px * 0.95)}, line, cs);
+    y += static_cast<int>(std::lround(cap_px * 1.9));
+  }
+  return y;
+}
+
 std::vector<std::string> wrap_text(const std::string& text, int width, double cap_px) {
   // Both fonts stay under 0.9 cap heights per character on average for prose.
   const std::size_t per_line = static_cast<std::size_t>(std::max(10.0, width / (0.9 * std::max(cap_px, 1.0))));

@@ -91,6 +91,15 @@ int legend_block_height(const LegendBlock& block, int width, const AxesStyle& st
 // Draws the block with its top-left corner at rect.x, rect.y.
 void draw_legend_block(Canvas& canvas, const PixelRect& rect, const LegendBlock& block, const AxesStyle& style);
 
+// Bold text centred on `centre`, `cap_px` high (figure and column titles).
+void draw_title_text(Canvas& canvas, PixelPoint centre, const std::string& text, double cap_px, double scale);
+// A figure's footer: a thin light-grey rule from x0 to x1 at height y (above the legends).
+void draw_footer_rule(Canvas& canvas, int x0, int x1, double y, double scale);
+// Caption lines (wrap_text()) in dark grey from (x, y) down, `cap_px` high, 1.9 cap_px
+// apart; returns the y below the last.
+int draw_caption_lines(Canvas& canvas, int x, int y, const std::vector<std::string>& lines, double cap_px,
+                       double scale);
+
 // Lines of at most about `width` px of text of cap height `cap_px` (words kept whole;
 // measured without a canvas, conservatively for both fonts).
 std::vector<std::string> wrap_text(const std::string& text, int width, double cap_px);

@@ -317,26 +317,16 @@ void draw_result_figure(Canvas& canvas, const ResultFigureInput& input, const Re
   canvas.begin(def.background);
   const Legends leg = legends(input, def);
   const double s = def.scale;
-  if (!def.title.empty()) {
-    TextStyle ts;
-    ts.height_px = 13 * s;
-    ts.thickness = std::max(1, static_cast<int>(std::lround(2 * s)));
-    ts.h = HAlign::center;
-    ts.v = VAlign::middle;
-    canvas.text({size.x / 2, static_cast<float>(header_height(def) / 2.0 + 3 * s)}, def.title, ts);
-  }
+  if (!def.title.empty())
+    draw_title_text(canvas, {size.x / 2, static_cast<float>(header_height(def) / 2.0 + 3 * s)}, def.title, 13 * s, s);
   for (std::size_t c = 0; c < input.columns.size(); ++c) {
     const ResultColumn& col = input.columns[c];
     if (!col.title.empty()) {
-      TextStyle ts;
-      ts.height_px = 15 * def.scale;
-      ts.thickness = std::max(1, static_cast<int>(std::lround(2 * def.scale)));
-      ts.h = HAlign::center;
-      ts.v = VAlign::middle;
       const PixelRect top = result_panel_plot(static_cast<int>(c), 0, def);
-      const double cx = top.x + top.w / 2.0;
-      canvas.text({static_cast<float>(cx), static_cast<float>(header_height(def) + def.title_height / 2.0 + 4 * s)},
-                  col.title, ts);
+      draw_title_text(canvas,
+                      {static_cast<float>(top.x + top.w / 2.0),
+                       static_cast<float>(header_height(def) + def.title_height / 2.0 + 4 * s)},
+                      col.title, 15 * s, s);
     }
     const int ci = static_cast<int>(c);
     draw_environment(canvas, result_panel_plot(ci, 0, def), col, def);
@@ -348,20 +338,12 @@ void draw_result_figure(Canvas& canvas, const ResultFigureInput& input, const Re
   const int w = static_cast<int>(size.x);
   const int x = footer_margin(def);
   int y = panels_bottom(def) + static_cast<int>(std::lround(6 * s));
-  canvas.line_px({static_cast<float>(x), static_cast<float>(y - 3 * s)}, {static_cast<float>(w - x), static_cast<float>(y - 3 * s)},
-                 colors::light_grey, std::max(1.0, s));
+  draw_footer_rule(canvas, x, w - x, y - 3 * s, s);
   draw_legend_block(canvas, {x, y, w - 2 * x, 0}, leg.maps, ls);
   y += legend_block_height(leg.maps, w - 2 * x, ls) + static_cast<int>(std::lround(4 * s));
   draw_legend_block(canvas, {x, y, w - 2 * x, 0}, leg.methods, ls);
   y += legend_block_height(leg.methods, w - 2 * x, ls) + static_cast<int>(std::lround(6 * s));
-  TextStyle cs;
-  cs.height_px = caption_cap(def);
-  cs.color = colors::dark_grey;
-  cs.v = VAlign::middle;
-  for (const std::string& line : leg.caption) {
-    canvas.text({static_cast<float>(x + 5 * s), static_cast<float>(y + caption_cap(def) * 0.95)}, line, cs);
-    y += static_cast<int>(std::lround(caption_cap(def) * 1.9));
-  }
+  draw_caption_lines(canvas, x, y, leg.caption, caption_cap(def), s);
 }
 
 Image render_result_figure(const ResultFigureInput& input, const ResultFigureDef& def, Canvas* canvas) {
