@@ -312,6 +312,13 @@ std::string sweep_summary_csv(const Sweep& sweep, const std::vector<ExperimentRe
     if (r.runs.empty()) continue;
     const std::string field = overrides_field(sweep.points[i]);
     const auto random = std::find(s.methods.begin(), s.methods.end(), "random");
+    // random's scores per (metric, window), once for every method compared with it.
+    std::vector<std::vector<double>> random_scores[2][2];
+    if (random != s.methods.end())
+      for (const bool localization : {false, true})
+        for (const bool final_step : {true, false})
+          random_scores[localization][final_step] =
+              method_scores(s, r, static_cast<std::size_t>(random - s.methods.begin()), localization, final_step);
     for (std::size_t m = 0; m < s.methods.size(); ++m) {
       for (const bool localization : {false, true}) {
         for (const bool final_step : {true, false}) {
@@ -323,10 +330,9 @@ std::string sweep_summary_csv(const Sweep& sweep, const std::vector<ExperimentRe
           const Interval iqm = interquartile_mean_interval(scores, s.output.bootstrap_resamples, rng);
           std::string improvement = ",,";  // random itself, or no random in the point
           if (random != s.methods.end() && s.methods[m] != "random") {
-            const std::size_t b = static_cast<std::size_t>(random - s.methods.begin());
             Rng prng = Rng::stream(s.seed, "sweep-improvement/" + name, i);
             const Interval p = probability_of_improvement_interval(
-                scores, method_scores(s, r, b, localization, final_step), s.output.bootstrap_resamples, prng);
+                scores, random_scores[localization][final_step], s.output.bootstrap_resamples, prng);
             improvement = format_fixed(p.mean) + ',' + format_fixed(p.lo) + ',' + format_fixed(p.hi);
           }
           out += std::to_string(i) + ',' + field + ',' + s.methods[m] + ',' + metric + ',' + window + ',' +

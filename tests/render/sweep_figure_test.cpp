@@ -1,7 +1,9 @@
 // render/sweep_figure.h: a metric with its interval against the swept value.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
+#include <utility>
 #include <vector>
 
 #include "render/sweep_figure.h"
@@ -29,6 +31,18 @@ SweepFigureInput one_column(std::vector<double> values, std::vector<double> lo, 
 
 // Magenta, however pale the antialiasing of a 1.3 px bar leaves it (grey text is not).
 bool magenta_ish(Color c) { return c.r > c.g + 50 && c.b > c.g + 50; }
+
+// The first and last rows in [y0, y1) with a magenta pixel (first > last when none).
+std::pair<int, int> magenta_rows(const Image& img, int y0, int y1) {
+  int first = img.height, last = -1;
+  for (int y = y0; y < y1; ++y)
+    for (int x = 0; x < img.width; ++x)
+      if (magenta_ish(img.at(x, y))) {
+        first = std::min(first, y);
+        last = std::max(last, y);
+      }
+  return {first, last};
+}
 
 Image draw(const SweepFigureInput& in, const SweepFigureDef& def = {}) {
   auto canvas = make_canvas({64, 64});
@@ -64,24 +78,12 @@ TEST(SweepFigure, MarkersAndBarsStandAtTheirValues) {
   // The top panel's rows: below the title row (no figure title here), one plot high.
   const SweepFigureDef def;
   const int y0 = def.title_height, y1 = def.title_height + def.plot_height - 45;  // above the x tick labels
-  int top_y = img.height, bottom_y = -1;
-  for (int y = y0; y < y1; ++y)
-    for (int x = 0; x < img.width; ++x)
-      if (magenta_ish(img.at(x, y))) {
-        top_y = std::min(top_y, y);
-        bottom_y = std::max(bottom_y, y);
-      }
+  const auto [top_y, bottom_y] = magenta_rows(img, y0, y1);
   ASSERT_LT(top_y, bottom_y);
   // On the same 0..100 axis the bars span 80 units, the markers alone 60.
   const SweepFigureInput no_bars = one_column({20, 50, 80}, {}, {});
   const Image plain = draw(no_bars);
-  int plain_top = img.height, plain_bottom = -1;
-  for (int y = y0; y < y1; ++y)
-    for (int x = 0; x < plain.width; ++x)
-      if (magenta_ish(plain.at(x, y))) {
-        plain_top = std::min(plain_top, y);
-        plain_bottom = std::max(plain_bottom, y);
-      }
+  const auto [plain_top, plain_bottom] = magenta_rows(plain, y0, y1);
   EXPECT_NEAR(static_cast<double>(bottom_y - top_y) / (plain_bottom - plain_top), 80.0 / 60.0, 0.12)
       << "bars " << top_y << ".." << bottom_y << ", markers " << plain_top << ".." << plain_bottom;
   // A missing value: fewer magenta pixels, still a figure.
