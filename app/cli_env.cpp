@@ -24,7 +24,8 @@ EnvRef parse_env_ref(const std::string& text, const DomainShiftDef& def, const s
   }
   const auto k = colon == std::string::npos ? std::nullopt : parse_int(text.substr(colon + 1));
   if (!k || *k < 0 || *k >= limit) {
-    throw UsageError(flag + " " + one_line(text, 200) + ": K must be an integer in [0, " + std::to_string(limit - 1) + "]");
+    throw UsageError(flag + " " + one_line(text, 200) + ": K must be an integer in [0, " + std::to_string(limit - 1) +
+                     "]");
   }
   ref.index = static_cast<int>(*k);
   return ref;
@@ -47,8 +48,10 @@ Pose2 parse_pose(const std::string& text) {
     if (x && y && th) {
       // The coordinate limit of every layout and pole file (docs/RELIABILITY.md).
       if (std::fabs(*x) > kMaxPoleCoordinate || std::fabs(*y) > kMaxPoleCoordinate)
-        throw UsageError("--pose: X and Y must lie within |v| <= 100000 m (the coordinate limit of every layout), "
-                         "got '" + text + "'");
+        throw UsageError(
+            "--pose: X and Y must lie within |v| <= 100000 m (the coordinate limit of every layout), "
+            "got '" +
+            text + "'");
       return {{*x, *y}, wrap_angle(deg2rad(*th))};
     }
   }

@@ -3,8 +3,8 @@
 
 #include <string>
 
-#include "core/error.h"
 #include "config/scenario.h"
+#include "core/error.h"
 #include "sim/environment.h"
 #include "sim/range_finder.h"
 

@@ -40,7 +40,8 @@ std::size_t count_pairs(const std::vector<Vec2>& pts, double reach, std::size_t 
         const auto it = cells.find(key(cx + dx, cy + dy));
         if (it == cells.end()) continue;
         for (const int j : it->second) {
-          if (static_cast<std::size_t>(j) > i && (pts[static_cast<std::size_t>(j)] - pts[i]).norm2() <= r2 && ++n > limit)
+          if (static_cast<std::size_t>(j) > i && (pts[static_cast<std::size_t>(j)] - pts[i]).norm2() <= r2 &&
+              ++n > limit)
             return n;
         }
       }
@@ -79,9 +80,8 @@ std::string hypotheses_csv(const std::vector<PoseHypothesis>& hyps, int top_k) {
   return s;
 }
 
-std::vector<PoseHypothesis> localize_hypotheses(const PoleMap& map, const PoleMap& local, int top_k,
-                                                std::uint64_t seed, const std::string& map_name,
-                                                const std::string& local_name) {
+std::vector<PoseHypothesis> localize_hypotheses(const PoleMap& map, const PoleMap& local, int top_k, std::uint64_t seed,
+                                                const std::string& map_name, const std::string& local_name) {
   if (top_k < 1 || top_k > 1000) {
     throw LocalizeError("--top must be in [1, 1000] (got " + std::to_string(top_k) + ")");
   }

@@ -47,7 +47,8 @@ const Recording& recording(LayoutType t) {
   for (int e = 0; e < 8; ++e) {
     rec.episodes.emplace_back();
     Recorder recorder(rec.episodes.back());
-    Rng start = Rng::stream(5, "start", static_cast<std::uint64_t>(e)), act = Rng::stream(5, "act", static_cast<std::uint64_t>(e));
+    Rng start = Rng::stream(5, "start", static_cast<std::uint64_t>(e)),
+        act = Rng::stream(5, "act", static_cast<std::uint64_t>(e));
     run_episode(map, setup, planner, start, act, &recorder);
   }
   return cache.emplace(t, std::move(rec)).first->second;
@@ -262,5 +263,9 @@ void BM_IcsAndCode(benchmark::State& state) {
 BENCHMARK(BM_Perception<0>)->Name("PerceptionUpdate")->DenseRange(0, 2)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_Perception<1>)->Name("LocalMapAddScan")->DenseRange(0, 2)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_IcsAndCode)->DenseRange(0, 2)->Unit(benchmark::kMicrosecond);
-BENCHMARK(BM_IcsAndCodeVsBaseline)->Name("IcsAndCodeVsBaseline")->DenseRange(0, 2)->Iterations(20)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_IcsAndCodeVsBaseline)
+    ->Name("IcsAndCodeVsBaseline")
+    ->DenseRange(0, 2)
+    ->Iterations(20)
+    ->Unit(benchmark::kMillisecond);
 BENCHMARK_MAIN();

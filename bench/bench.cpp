@@ -2,17 +2,17 @@
 
 #include <algorithm>
 #include <chrono>
-#include <cstdio>
 #include <cmath>
+#include <cstdio>
 #include <filesystem>
 #include <memory>
 #include <vector>
 
-#include "episode/episode.h"
-#include "learning/training.h"
 #include "core/parallel.h"
+#include "episode/episode.h"
 #include "experiment/experiment.h"
 #include "experiment/step_localizer.h"
+#include "learning/training.h"
 #include "sim/environment.h"
 #include "sim/layout.h"
 #include "sim/range_finder.h"
@@ -61,7 +61,9 @@ int run_bench(const BenchOptions& o) {
   const RangeFinder orf(robot.orf);
   std::printf("# amm bench: ORF %d rays x %.1f deg, %.1f m; %d scans per layout; one thread\n\n", robot.orf.rays,
               robot.orf.resolution_deg, robot.orf.max_range, o.scans);
-  std::printf("| layout | poles | per-ray b2World::RayCast (us/scan) | production cast (us/scan) | speed-up | rays differing |\n");
+  std::printf(
+      "| layout | poles | per-ray b2World::RayCast (us/scan) | production cast (us/scan) | speed-up | rays differing "
+      "|\n");
   std::printf("|---|---:|---:|---:|---:|---:|\n");
   for (const NamedLayout& nl : bench_layouts(o)) {
     Rng rng(7);
@@ -97,11 +99,13 @@ int run_bench(const BenchOptions& o) {
       }
     }
     const double us_slow = 1e6 * t_slow / o.scans, us_fast = 1e6 * t_fast / o.scans;
-    std::printf("| %s | %zu | %.2f | %.2f | %.1fx | %ld / %ld |\n", nl.name.c_str(), env.map.size(), us_slow,
-                us_fast, us_slow / us_fast, differ, total);
+    std::printf("| %s | %zu | %.2f | %.2f | %.1fx | %ld / %ld |\n", nl.name.c_str(), env.map.size(), us_slow, us_fast,
+                us_slow / us_fast, differ, total);
   }
 
-  std::printf("\n| layout | random-policy episodes | steps/s, simulator only | steps/s, with perception (local map, ICS, LMD) | ms per world build |\n");
+  std::printf(
+      "\n| layout | random-policy episodes | steps/s, simulator only | steps/s, with perception (local map, ICS, LMD) "
+      "| ms per world build |\n");
   std::printf("|---|---:|---:|---:|---:|\n");
   for (const NamedLayout& nl : bench_layouts(o)) {
     Rng rng(11);
@@ -117,8 +121,8 @@ int run_bench(const BenchOptions& o) {
       for (int e = 0; e < o.episodes; ++e) {
         Rng start = Rng::stream(11, "bench-start", static_cast<std::uint64_t>(e));
         Rng act = Rng::stream(11, "bench-episode", static_cast<std::uint64_t>(e));
-        const EpisodeTrace tr = run_episode(train[static_cast<std::size_t>(e) % train.size()].map, setup, planner,
-                                            start, act);
+        const EpisodeTrace tr =
+            run_episode(train[static_cast<std::size_t>(e) % train.size()].map, setup, planner, start, act);
         steps += static_cast<long>(tr.steps.size()) - 1;
       }
       return static_cast<double>(steps) / seconds(t0);
@@ -153,7 +157,9 @@ int run_bench(const BenchOptions& o) {
     std::printf("| %s | %d | %.0f | %.1f | %.2f |\n", nl.name.c_str(), shift.train_environments,
                 static_cast<double>(poles) / shift.train_environments, bytes / 1e6, t_gen);
   }
-  std::printf("\n| layout | ICS mode | descriptors (one random episode per environment, every step) | distinct codes | distinct / descriptors |\n");
+  std::printf(
+      "\n| layout | ICS mode | descriptors (one random episode per environment, every step) | distinct codes | "
+      "distinct / descriptors |\n");
   std::printf("|---|---|---:|---:|---:|\n");
   for (const NamedLayout& nl : bench_layouts(o)) {
     Rng rng(17);
@@ -263,8 +269,8 @@ VariantTally compare_steps(const std::vector<StepOutcome>& ref, const std::vecto
   return out;
 }
 
-EpisodeTally bench_episode(const Scenario& s, const LayoutDef& layout, const EnvironmentSet& envs,
-                           std::uint64_t seed, int k, const std::vector<LocalizationDef>& variants) {
+EpisodeTally bench_episode(const Scenario& s, const LayoutDef& layout, const EnvironmentSet& envs, std::uint64_t seed,
+                           int k, const std::vector<LocalizationDef>& variants) {
   EpisodeTally out;
   std::vector<std::unique_ptr<RansacLocalizer>> maps;
   for (const int id : candidate_maps(s, envs, seed, k)) {
@@ -327,13 +333,15 @@ int run_localization_bench(const BenchOptions& o) {
     d.rival_bound = v.rival_bound;
     defs.push_back(d);
   }
-  std::printf("# amm bench --localization: road layout (defaults, %d training environments), random policy, %d steps, "
-              "whole local map, %d dummy maps, %d thread(s)\n\n",
-              s.domain_shift.train_environments, s.episode.steps, s.localization.dummy_maps, o.threads);
-  std::printf("| odometry | fast path | episodes | step-localizations (maps) | reference (s) | fast path (s) | speed-up | "
-              "maps searched / skipped | localized %% reference / fast | agreement (success, map, pose < 1 cm) | "
-              "disagreements: success / map / pose, reference missed | success and map alike | "
-              "and pose < 3 cm | largest pose difference (cm) |\n");
+  std::printf(
+      "# amm bench --localization: road layout (defaults, %d training environments), random policy, %d steps, "
+      "whole local map, %d dummy maps, %d thread(s)\n\n",
+      s.domain_shift.train_environments, s.episode.steps, s.localization.dummy_maps, o.threads);
+  std::printf(
+      "| odometry | fast path | episodes | step-localizations (maps) | reference (s) | fast path (s) | speed-up | "
+      "maps searched / skipped | localized %% reference / fast | agreement (success, map, pose < 1 cm) | "
+      "disagreements: success / map / pose, reference missed | success and map alike | "
+      "and pose < 3 cm | largest pose difference (cm) |\n");
   std::printf("|---|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|\n");
   std::vector<StepSample> perfect;
   double build_ms = 0;
@@ -349,9 +357,8 @@ int run_localization_bench(const BenchOptions& o) {
     const EnvironmentSet envs = make_environment_set(sn, road);
     const std::uint64_t seed = layout_seed(sn, road);
     std::vector<EpisodeTally> tallies(static_cast<std::size_t>(episodes));
-    parallel_for(static_cast<std::size_t>(episodes), o.threads, [&](std::size_t k) {
-      tallies[k] = bench_episode(sn, road, envs, seed, static_cast<int>(k), defs);
-    });
+    parallel_for(static_cast<std::size_t>(episodes), o.threads,
+                 [&](std::size_t k) { tallies[k] = bench_episode(sn, road, envs, seed, static_cast<int>(k), defs); });
     std::vector<VariantTally> sum(defs.size());
     for (EpisodeTally& t : tallies) {
       for (std::size_t v = 0; v < defs.size(); ++v) sum[v].add(t.variants[v]);
@@ -363,23 +370,25 @@ int run_localization_bench(const BenchOptions& o) {
     for (std::size_t v = 1; v < defs.size(); ++v) {
       const VariantTally& f = sum[v];
       const long maps = f.searched + f.skipped + f.tracked;
-      std::printf("| %s | %s | %d | %ld (%ld) | %.2f | %.2f | %.1fx | %ld / %ld of %ld (%.1f%% / %.1f%%) | %.1f / %.1f | "
-                  "%ld / %ld (%.2f%%) | %ld / %ld / %ld, %ld | %.2f%% | %.2f%% | %.1f |\n",
-                  noisy ? "noisy (2% translation, 0.5 deg a move)" : "perfect", variants[v].name, episodes, f.steps, maps,
-                  ref.seconds, f.seconds, ref.seconds / f.seconds, f.searched, f.skipped, maps,
-                  100.0 * f.searched / maps, 100.0 * f.skipped / maps, 100.0 * ref.localized / ref.steps,
-                  100.0 * f.localized / f.steps, f.agree, f.steps, 100.0 * f.agree / f.steps, f.success_differs,
-                  f.map_differs, f.pose_differs, f.full_missed, 100.0 * f.decisions / f.steps,
-                  100.0 * f.within_3cm / f.steps, 100 * f.max_pose_m);
+      std::printf(
+          "| %s | %s | %d | %ld (%ld) | %.2f | %.2f | %.1fx | %ld / %ld of %ld (%.1f%% / %.1f%%) | %.1f / %.1f | "
+          "%ld / %ld (%.2f%%) | %ld / %ld / %ld, %ld | %.2f%% | %.2f%% | %.1f |\n",
+          noisy ? "noisy (2% translation, 0.5 deg a move)" : "perfect", variants[v].name, episodes, f.steps, maps,
+          ref.seconds, f.seconds, ref.seconds / f.seconds, f.searched, f.skipped, maps, 100.0 * f.searched / maps,
+          100.0 * f.skipped / maps, 100.0 * ref.localized / ref.steps, 100.0 * f.localized / f.steps, f.agree, f.steps,
+          100.0 * f.agree / f.steps, f.success_differs, f.map_differs, f.pose_differs, f.full_missed,
+          100.0 * f.decisions / f.steps, 100.0 * f.within_3cm / f.steps, 100 * f.max_pose_m);
     }
     std::fflush(stdout);
   }
   const std::size_t last = defs.size() - 1;
-  std::printf("\nPer step-localization (one map: the step's time over its %d candidate maps), perfect odometry, by "
-              "local-map size, reference against the default fast path:\n\n",
-              1 + s.localization.dummy_maps);
-  std::printf("| local landmarks | steps | reference median (ms) | fast median (ms) | reference mean (ms) | "
-              "fast mean (ms) | speed-up (means) |\n|---|---:|---:|---:|---:|---:|---:|\n");
+  std::printf(
+      "\nPer step-localization (one map: the step's time over its %d candidate maps), perfect odometry, by "
+      "local-map size, reference against the default fast path:\n\n",
+      1 + s.localization.dummy_maps);
+  std::printf(
+      "| local landmarks | steps | reference median (ms) | fast median (ms) | reference mean (ms) | "
+      "fast mean (ms) | speed-up (means) |\n|---|---:|---:|---:|---:|---:|---:|\n");
   const int edges[] = {0, 50, 100, 200, 300, 400, 1 << 30};
   const double per_map = 1.0 / (1 + s.localization.dummy_maps);
   for (int b = 0; b + 1 < static_cast<int>(std::size(edges)); ++b) {

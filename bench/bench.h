@@ -6,10 +6,10 @@
 namespace amm {
 
 struct BenchOptions {
-  std::string scenario;  // empty: the paper-scale layouts built in
-  int scans = 2000;      // scans per layout and implementation
-  int episodes = 200;    // random-policy episodes for steps per second
-  std::string pole_csv;  // optional real map (file layout) to include
+  std::string scenario;       // empty: the paper-scale layouts built in
+  int scans = 2000;           // scans per layout and implementation
+  int episodes = 200;         // random-policy episodes for steps per second
+  std::string pole_csv;       // optional real map (file layout) to include
   bool localization = false;  // measure the step localizer (its fast paths against the full search) instead
   int noisy_episodes = 0;     // --localization: also this many episodes with odometry noise
   int threads = 1;            // --localization: test episodes run on this many threads (0 = all cores)

@@ -11,8 +11,8 @@
 
 #include <algorithm>
 #include <chrono>
-#include <ctime>
 #include <cmath>
+#include <ctime>
 #include <filesystem>
 #include <memory>
 
@@ -75,7 +75,8 @@ std::vector<Vec2> road_map() {
   std::vector<Vec2> map = pole_positions(make_prototype(d, rng));
   const Box box = Box{{0, 500}, {1000, 500}}.grown(10.0);  // ORF range, as domain shift does
   const std::size_t extra = map.size() / 10;
-  for (std::size_t i = 0; i < extra; ++i) map.push_back({rng.uniform(box.lo.x, box.hi.x), rng.uniform(box.lo.y, box.hi.y)});
+  for (std::size_t i = 0; i < extra; ++i)
+    map.push_back({rng.uniform(box.lo.x, box.hi.x), rng.uniform(box.lo.y, box.hi.y)});
   return map;
 }
 
@@ -177,7 +178,8 @@ void BM_TrackedStep(benchmark::State& state) {
   std::vector<std::vector<PoseHypothesis>> carried;
   Rng rng(5);
   for (const Case& c : sc.cases) {
-    const std::vector<Vec2> before(c.local.begin(), c.local.begin() + static_cast<std::ptrdiff_t>(c.local.size() * 9 / 10));
+    const std::vector<Vec2> before(c.local.begin(),
+                                   c.local.begin() + static_cast<std::ptrdiff_t>(c.local.size() * 9 / 10));
     carried.push_back(loc.localize(before, rng));
   }
   std::vector<double> us;
@@ -233,7 +235,8 @@ void BM_Scoring(benchmark::State& state) {
       (reference ? ref_us : fast_us) += thread_cpu_us() - t0;
       if (reference) lookups += stats.tests;
     }
-    differ += h[0].size() != h[1].size() || (!h[0].empty() && (h[0][0].pose.p != h[1][0].pose.p || h[0][0].inliers != h[1][0].inliers));
+    differ += h[0].size() != h[1].size() ||
+              (!h[0].empty() && (h[0][0].pose.p != h[1][0].pose.p || h[0][0].inliers != h[1][0].inliers));
   }
   HypothesisSearch::set_reference_scoring(ref_was);
   GridIndex::set_simd(simd_was);

@@ -15,9 +15,9 @@
 #include <map>
 #include <memory>
 
+#include "core/rng.h"
 #include "learning/nnql.h"
 #include "learning/state_index.h"
-#include "core/rng.h"
 
 using namespace amm;
 
@@ -216,16 +216,51 @@ void BM_RrfAppendedCompare(benchmark::State& state) {
 
 }  // namespace
 
-BENCHMARK(BM_CodeQuery<BruteForceCodeIndex>)->Name("CodeRadius2/BruteForce")->Arg(100000)->Arg(1000000)->Unit(benchmark::kMicrosecond);
-BENCHMARK(BM_CodeQuery<MultiIndexCodeIndex>)->Name("CodeRadius2/MultiIndexHash")->Arg(100000)->Arg(1000000)->Unit(benchmark::kMicrosecond);
-BENCHMARK(BM_RrfQuery<BruteForceRrfIndex>)->Name("RrfL1le2/BruteForce")->Arg(100000)->Arg(1000000)->Unit(benchmark::kMicrosecond);
-BENCHMARK(BM_RrfQuery<ClassListRrfIndex>)->Name("RrfL1le2/ClassLists")->Arg(100000)->Arg(1000000)->Unit(benchmark::kMicrosecond);
-BENCHMARK(BM_RrfQuery<InvertedRrfIndex>)->Name("RrfL1le2/RankPairLists")->Arg(100000)->Arg(1000000)->Unit(benchmark::kMicrosecond);
-BENCHMARK(BM_RrfCompare)->Name("RrfL1le2/SameQueries")->Args({10000, 0})->Args({100000, 0})->Args({1000000, 0})->Iterations(1)->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_CodeQuery<BruteForceCodeIndex>)
+    ->Name("CodeRadius2/BruteForce")
+    ->Arg(100000)
+    ->Arg(1000000)
+    ->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_CodeQuery<MultiIndexCodeIndex>)
+    ->Name("CodeRadius2/MultiIndexHash")
+    ->Arg(100000)
+    ->Arg(1000000)
+    ->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_RrfQuery<BruteForceRrfIndex>)
+    ->Name("RrfL1le2/BruteForce")
+    ->Arg(100000)
+    ->Arg(1000000)
+    ->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_RrfQuery<ClassListRrfIndex>)
+    ->Name("RrfL1le2/ClassLists")
+    ->Arg(100000)
+    ->Arg(1000000)
+    ->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_RrfQuery<InvertedRrfIndex>)
+    ->Name("RrfL1le2/RankPairLists")
+    ->Arg(100000)
+    ->Arg(1000000)
+    ->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_RrfCompare)
+    ->Name("RrfL1le2/SameQueries")
+    ->Args({10000, 0})
+    ->Args({100000, 0})
+    ->Args({1000000, 0})
+    ->Iterations(1)
+    ->Unit(benchmark::kMicrosecond);
 // 50 classes: one action memory at the end of paper-scale training (~3,000 items) and a
 // whole memory's distinct states (~55,000).
-BENCHMARK(BM_RrfCompare)->Name("RrfL1le2/SameQueries50Classes")->Args({3000, 50})->Args({55000, 50})->Iterations(1)->Unit(benchmark::kMicrosecond);
-BENCHMARK(BM_RrfAppendedCompare)->Name("RrfL1le2/Last256Appended50Classes")->Args({3000, 50})->Iterations(3)->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_RrfCompare)
+    ->Name("RrfL1le2/SameQueries50Classes")
+    ->Args({3000, 50})
+    ->Args({55000, 50})
+    ->Iterations(1)
+    ->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_RrfAppendedCompare)
+    ->Name("RrfL1le2/Last256Appended50Classes")
+    ->Args({3000, 50})
+    ->Iterations(3)
+    ->Unit(benchmark::kMicrosecond);
 // Q-learning steps with the neighbour-list cache against asking the index every step, on
 // the same stream: 16 actions, states a random walk over codes with 14 bits in play
 // (Hamming rho = 2), so states recur as in training with coarse place classes.

@@ -90,8 +90,8 @@ const RankingSetup& ranking_setup() {
     r.floats.centres.resize(k * 64);
     for (std::size_t c = 0; c < k; ++c)
       for (std::size_t i = 0; i < 64; ++i)
-        r.floats.centres[c * 64 + i] =
-            count[c] ? static_cast<float>(sum[c * 64 + i] / count[c]) : static_cast<float>((r.binary.codes[c] >> i) & 1u);
+        r.floats.centres[c * 64 + i] = count[c] ? static_cast<float>(sum[c * 64 + i] / count[c])
+                                                : static_cast<float>((r.binary.codes[c] >> i) & 1u);
     return r;
   }();
   return s;
@@ -141,7 +141,8 @@ void BM_TopBinaryBruteSort(benchmark::State& state) {
       std::sort(keys.begin(), keys.end());
     }
     out.resize(10);
-    for (int t = 0; t < 10; ++t) out[static_cast<std::size_t>(t)] = static_cast<std::int32_t>(keys[static_cast<std::size_t>(t)] & 0xffffffffu);
+    for (int t = 0; t < 10; ++t)
+      out[static_cast<std::size_t>(t)] = static_cast<std::int32_t>(keys[static_cast<std::size_t>(t)] & 0xffffffffu);
   });
   state.SetLabel(partial ? "partial_sort" : "sort");
 }
@@ -214,7 +215,8 @@ void BM_Cluster(benchmark::State& state, PlaceEngine engine) {
   state.counters["reseeded"] = stats.reseeded;
   state.counters["distinct"] = static_cast<double>(stats.distinct);
   state.counters["distortion"] = mean_distortion(pc, data);
-  state.SetLabel(std::string(place_engine_name(engine)) + (uniform ? " uniform " : " structured ") + "hash=" + hex(pc.hash()));
+  state.SetLabel(std::string(place_engine_name(engine)) + (uniform ? " uniform " : " structured ") +
+                 "hash=" + hex(pc.hash()));
 }
 
 // cv::kmeans on the same data as 0/1 float rows, k-means++ seeding, 20 iterations (no
@@ -231,8 +233,9 @@ void BM_ClusterOpenCV(benchmark::State& state) {
   for (auto _ : state) {
     cv::theRNG().state = 12345;
     cv::Mat labels, centres;
-    compactness = cv::kmeans(rows, k, labels, cv::TermCriteria(cv::TermCriteria::COUNT, static_cast<int>(state.range(3)), 0),
-                             1, cv::KMEANS_PP_CENTERS, centres);
+    compactness =
+        cv::kmeans(rows, k, labels, cv::TermCriteria(cv::TermCriteria::COUNT, static_cast<int>(state.range(3)), 0), 1,
+                   cv::KMEANS_PP_CENTERS, centres);
     benchmark::DoNotOptimize(centres.data);
   }
   state.counters["iterations"] = static_cast<double>(state.range(3));
@@ -241,8 +244,8 @@ void BM_ClusterOpenCV(benchmark::State& state) {
 }
 
 void register_clustering() {
-  const auto add = [](const char* name, PlaceEngine e, std::int64_t n, std::int64_t k, std::int64_t t,
-                      std::int64_t it, std::int64_t uniform = 0) {
+  const auto add = [](const char* name, PlaceEngine e, std::int64_t n, std::int64_t k, std::int64_t t, std::int64_t it,
+                      std::int64_t uniform = 0) {
     benchmark::RegisterBenchmark(name, BM_Cluster, e)
         ->Args({n, k, t, it, uniform})
         ->ArgNames({"n", "K", "threads", "iters", "uniform"})

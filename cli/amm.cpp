@@ -1,43 +1,43 @@
 // The `amm` command-line program: argument parsing and calls into the libraries below.
-#include <CLI/CLI.hpp>
 #include <unistd.h>
 
+#include <CLI/CLI.hpp>
 #include <algorithm>
+#include <cerrno>
 #include <chrono>
 #include <cstdio>
-#include <cerrno>
 #include <cstdlib>
 #include <cstring>
 #include <filesystem>
 #include <iostream>
 #include <memory>
-#include <optional>
 #include <new>
+#include <optional>
 
+#include "app/cli_env.h"
+#include "app/localizer_cli.h"
+#include "bench/bench.h"
+#include "cluster/work_split.h"
+#include "config/limits.h"
+#include "config/method.h"
 #include "core/atomic_file.h"
 #include "core/cancel.h"
 #include "core/error.h"
 #include "core/progress.h"
 #include "core/text.h"
-#include "perception/perception.h"
 #include "experiment/experiment.h"
-#include "matching/localizer.h"
-#include "app/localizer_cli.h"
-#include "config/method.h"
-#include "sweep/sweep.h"
-#include "config/limits.h"
-#include "cluster/work_split.h"
 #include "figures/episode_viewer.h"
 #include "figures/experiment_figures.h"
 #include "figures/sweep_figures.h"
-#include "render/image.h"
+#include "matching/localizer.h"
+#include "perception/perception.h"
 #include "render/figure_file.h"
+#include "render/image.h"
 #include "render/video.h"
 #include "sim/layout.h"
 #include "sim/range_finder.h"
 #include "sim/world.h"
-#include "bench/bench.h"
-#include "app/cli_env.h"
+#include "sweep/sweep.h"
 
 namespace {
 
@@ -190,8 +190,8 @@ int cmd_scan(const std::string& scenario, const std::string& env, const std::str
   for (int k = 0; k < scan.rays(); ++k) {
     const Vec2 e = scan.end_point(k);
     out += std::to_string(k) + "," + format_fixed(rad2deg(scan.angle(k))) + "," +
-           format_fixed(scan.range[static_cast<std::size_t>(k)]) + "," + format_fixed(e.x) + "," +
-           format_fixed(e.y) + "," + std::to_string(scan.pole[static_cast<std::size_t>(k)]) + "\n";
+           format_fixed(scan.range[static_cast<std::size_t>(k)]) + "," + format_fixed(e.x) + "," + format_fixed(e.y) +
+           "," + std::to_string(scan.pole[static_cast<std::size_t>(k)]) + "\n";
   }
   std::cout << out;
   return 0;
@@ -311,7 +311,8 @@ std::vector<int> parse_steps(const std::string& text) {
 }
 
 struct RenderArgs {
-  std::string episode = "test:0", method = "lmd_rrt_axis_origin", models, steps, png, figure, format, video, size, trace, html;
+  std::string episode = "test:0", method = "lmd_rrt_axis_origin", models, steps, png, figure, format, video, size,
+              trace, html;
   bool rays = false;
 };
 
@@ -338,15 +339,16 @@ int cmd_render(const std::string& scenario, const std::string& layout, const Ren
   // A registered method, or a transfer NAME@LAYOUT of this scenario (config/method.h).
   const MethodName name = split_method(a.method);
   const MethodSpec* base = find_method_spec(name.base);
-  const bool transfer_ok = base && base->learned &&
-                           std::any_of(s.layouts.begin(), s.layouts.end(),
-                                       [&](const LayoutDef& x) { return x.name == name.trained_on; });
+  const bool transfer_ok =
+      base && base->learned &&
+      std::any_of(s.layouts.begin(), s.layouts.end(), [&](const LayoutDef& x) { return x.name == name.trained_on; });
   if (!base || (a.method.find('@') != std::string::npos && !transfer_ok))
     throw UsageError("--method: unknown method '" + a.method +
                      "' (a registered method, or NAME@LAYOUT: a learned method and a layout of the scenario)");
   const auto figure = figure_output(a);
   if (!figure && a.video.empty() && a.trace.empty() && a.html.empty())
-    throw UsageError("nothing to write: give --figure FILE (or --png FILE), --video FILE, --trace FILE and/or --html FILE");
+    throw UsageError(
+        "nothing to write: give --figure FILE (or --png FILE), --video FILE, --trace FILE and/or --html FILE");
   check_models_dir(a.models);
   // Outputs are checked before the episode is replayed (which may train a model).
   if (figure) check_output_path(figure->first, true);
@@ -362,8 +364,8 @@ int cmd_render(const std::string& scenario, const std::string& layout, const Ren
     fig.steps = parse_steps(a.steps);
     for (const int t : fig.steps) {
       if (t > s.episode.steps)
-        throw UsageError("--steps: step " + std::to_string(t) + " is past the episode's last step (episode.steps = " +
-                         std::to_string(s.episode.steps) + ")");
+        throw UsageError("--steps: step " + std::to_string(t) +
+                         " is past the episode's last step (episode.steps = " + std::to_string(s.episode.steps) + ")");
     }
   }
   fig.show_rays = a.rays;
@@ -400,7 +402,8 @@ int cmd_render(const std::string& scenario, const std::string& layout, const Ren
     view.orf_range = s.robot.orf.max_range;
     view.success_radius = s.localization.success_radius;
     write_file_atomic(a.html, episode_viewer_html(record, view));
-    if (!c.quiet) std::fprintf(stderr, "wrote %s (open it in a browser; it loads nothing from the network)\n", a.html.c_str());
+    if (!c.quiet)
+      std::fprintf(stderr, "wrote %s (open it in a browser; it loads nothing from the network)\n", a.html.c_str());
   }
   if (figure) {
     if (width > 0) {
@@ -430,20 +433,20 @@ int cmd_render(const std::string& scenario, const std::string& layout, const Ren
   return 0;
 }
 
-int cmd_train(const std::string& scenario, const std::string& method, const std::string& out,
-              const std::string& layout, const Common& c) {
+int cmd_train(const std::string& scenario, const std::string& method, const std::string& out, const std::string& layout,
+              const Common& c) {
   const Scenario s = load(scenario, c);
   const LayoutDef& l = pick_layout(s, layout);
   const MethodSpec* spec = find_method_spec(method);
   if (!spec || !spec->learned) {
-    throw UsageError("--method: '" + method + "' is not a learned method (" +
-                     name_list(learned_method_names(), ", ") + ")");
+    throw UsageError("--method: '" + method + "' is not a learned method (" + name_list(learned_method_names(), ", ") +
+                     ")");
   }
   check_output_path(out, true);  // before training, not after
   const TrainedModelInfo info = train_and_save(s, l, method, out, RunOptions{c.threads, "", ""});
   if (!c.quiet) {
-    std::fprintf(stderr, "wrote %s: %zu memory items, %zu bytes in memory, %ld training steps in %.2f s\n",
-                 out.c_str(), info.items, info.bytes, info.steps, info.seconds);
+    std::fprintf(stderr, "wrote %s: %zu memory items, %zu bytes in memory, %ld training steps in %.2f s\n", out.c_str(),
+                 info.items, info.bytes, info.steps, info.seconds);
   }
   return 0;
 }
@@ -466,7 +469,8 @@ int main(int argc, char** argv) {
   app.add_flag("--quiet,-q", common.quiet, "No progress output");
 
   std::vector<std::string> validate_files;
-  auto* validate = app.add_subcommand("validate", "Check scenario and sweep files; prints 'ok FILE' for each valid one");
+  auto* validate =
+      app.add_subcommand("validate", "Check scenario and sweep files; prints 'ok FILE' for each valid one");
   validate->add_option("files", validate_files, "Scenario files")->required();
   add_common(validate, common);
 
@@ -497,7 +501,8 @@ int main(int argc, char** argv) {
   run->add_option("scenario", scenario, "Scenario file");
   run->add_option("--out", out_dir, "Output folder (default: output.dir, else out/<scenario name>)");
   std::string models_dir;
-  run->add_option("--models", models_dir, "Reuse trained models from this folder (else OUT/models; trained when missing)");
+  run->add_option("--models", models_dir,
+                  "Reuse trained models from this folder (else OUT/models; trained when missing)");
   add_common(run, common);
   std::string seeds;
   run->add_option("--seeds", seeds, "Replicates: replicate k uses seed + k (the same as --set seeds=N)");
@@ -506,7 +511,9 @@ int main(int argc, char** argv) {
   run->add_flag("--no-figures", no_figures, "Skip fig5.png and the episode figures and videos");
 
   RenderArgs render_args;
-  auto* render = app.add_subcommand("render", "Draw a test episode: a figure like Fig. 3 (PNG, SVG or PDF), a video (H.264 MP4), a trace (CSV) and/or a browser viewer (HTML)");
+  auto* render = app.add_subcommand("render",
+                                    "Draw a test episode: a figure like Fig. 3 (PNG, SVG or PDF), a video (H.264 MP4), "
+                                    "a trace (CSV) and/or a browser viewer (HTML)");
   render->add_option("scenario", scenario, "Scenario file")->required();
   render->add_option("--episode", render_args.episode, "test:K")->capture_default_str();
   render->add_option("--method", render_args.method, "Method")->capture_default_str();
@@ -518,7 +525,8 @@ int main(int argc, char** argv) {
                      "Episode figure to write: PNG, SVG or PDF (--format, else the extension, chooses)");
   render->add_option("--format", render_args.format, "png, svg or pdf: the --figure file's format");
   render->add_option("--png", render_args.png, "Episode figure to write as PNG (--figure FILE --format png)");
-  render->add_option("--video", render_args.video, "Episode video to write: .mp4 (H.264; else VP9 .webm, else Motion-JPEG .avi), .webm or .avi");
+  render->add_option("--video", render_args.video,
+                     "Episode video to write: .mp4 (H.264; else VP9 .webm, else Motion-JPEG .avi), .webm or .avi");
   render->add_option("--size", render_args.size, "WxH: the figure fits in it; video frames are min(W,H) square");
   render->add_flag("--rays", render_args.rays, "Draw the rays of each frame's step");
   render->add_option("--trace", render_args.trace,
@@ -538,14 +546,16 @@ int main(int argc, char** argv) {
   std::string map_csv, local_csv;
   int top_k = 10;
   auto* localize = app.add_subcommand("localize", "Match local landmarks against a map: ranked pose hypotheses as CSV");
-  localize->add_option("--map", map_csv, "Map CSV (x,y per line; a header names the columns: x,y or pole,x,y)")->required();
+  localize->add_option("--map", map_csv, "Map CSV (x,y per line; a header names the columns: x,y or pole,x,y)")
+      ->required();
   localize->add_option("--local", local_csv, "Local landmarks CSV (as --map)")->required();
   localize->add_option("--top", top_k, "Hypotheses to print")->check(CLI::Range(1, 1000))->capture_default_str();
 
   std::string sweep_file, sweep_out, sweep_seeds;
-  auto* sweep = app.add_subcommand(
-      "sweep", "Run every point of a sweep file (a base scenario and --set overrides); writes sweep.csv, "
-               "sweep_summary.csv and the figure sweep.png/.svg");
+  auto* sweep =
+      app.add_subcommand("sweep",
+                         "Run every point of a sweep file (a base scenario and --set overrides); writes sweep.csv, "
+                         "sweep_summary.csv and the figure sweep.png/.svg");
   sweep->add_option("sweep", sweep_file, "Sweep file (docs/SWEEPS.md)")->required();
   sweep->add_option("--out", sweep_out, "Output folder (default: out/<sweep name>); point K runs in OUT/pointK");
   sweep->add_option("--seeds", sweep_seeds, "Replicates of every point (the same as --set seeds=N)");
@@ -561,8 +571,9 @@ int main(int argc, char** argv) {
   bench->add_option("--poles-csv", bench_options.pole_csv, "Also measure a real pole map (x,y CSV)");
   bench->add_flag("--localization", bench_options.localization,
                   "Instead: the step localizer's tracking against the full search on --episodes road test episodes");
-  bench->add_option("--noisy-episodes", bench_options.noisy_episodes,
-                    "--localization: also this many episodes with odometry noise")
+  bench
+      ->add_option("--noisy-episodes", bench_options.noisy_episodes,
+                   "--localization: also this many episodes with odometry noise")
       ->check(CLI::Range(0, 1000000));
 
   // An unknown subcommand is named (CLI11 would only say that one is required).
@@ -574,12 +585,14 @@ int main(int argc, char** argv) {
     }
     if (arg.empty() || arg[0] == '-') continue;
     std::vector<std::string> names;
-    for (const CLI::App* sub : app.get_subcommands([](const CLI::App*) { return true; })) names.push_back(sub->get_name());
+    for (const CLI::App* sub : app.get_subcommands([](const CLI::App*) { return true; }))
+      names.push_back(sub->get_name());
     if (std::find(names.begin(), names.end(), arg) != names.end()) break;
     if (launcher_rank() == 0) {
       const auto near = closest_match(arg, names);
       std::cerr << "amm: unknown subcommand '" << one_line(arg, 200) << "'"
-                << (near ? "; did you mean '" + *near + "'?" : "; subcommands: " + name_list(names, ", ")) << " (see amm --help)\n";
+                << (near ? "; did you mean '" + *near + "'?" : "; subcommands: " + name_list(names, ", "))
+                << " (see amm --help)\n";
     }
     return 2;
   }

@@ -72,7 +72,8 @@ std::vector<std::string> checked_gather(Cluster& cluster, const std::function<st
   const bool inject = fail_rank && std::atoi(fail_rank) == cluster.rank();
   const Attempt mine = attempt(inject ? std::function<std::string()>([]() -> std::string {
     throw std::runtime_error("injected failure (AMM_FAIL_RANK)");
-  }) : work);
+  })
+                                      : work);
   std::vector<std::string> records = cluster.gather(mine.record);
   std::string verdict;
   for (std::size_t r = 0; r < records.size() && verdict.empty(); ++r) {

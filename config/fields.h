@@ -10,12 +10,11 @@
 #include <variant>
 #include <vector>
 
-#include "core/geometry.h"
 #include "config/reader.h"
 #include "config/text.h"
+#include "core/geometry.h"
 
 namespace amm::scenario_detail {
-
 
 // A member that is one of a fixed set of named values (an enum).
 template <class S>
@@ -79,9 +78,9 @@ template <class S>
 void write_fields(std::string& y, const std::string& indent, const S& s, const Fields<S>& fields, bool hashed = false) {
   for (const auto& f : fields) {
     auto value_of = [&](const S& of) {
-      return std::visit(
-          Overloaded{[&](const Choice<S>& c) { return c.write(of); }, [&](auto member) { return yaml_value(of.*member); }},
-          f.member);
+      return std::visit(Overloaded{[&](const Choice<S>& c) { return c.write(of); },
+                                   [&](auto member) { return yaml_value(of.*member); }},
+                        f.member);
     };
     const std::string value = value_of(s);
     if constexpr (std::is_default_constructible_v<S>) {

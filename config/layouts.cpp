@@ -31,7 +31,6 @@ const LayoutTypeInfo& parse_layout_type(const Reader& r, const Node& n, const st
                         (near ? "; did you mean '" + *near + "'?" : "; valid types: " + join(names)));
 }
 
-
 std::string resolve_layout_file(const MapReader& m) {
   const Node& n = m.need("path", " for layout type 'file'");
   const std::string given = read<std::string>(m.reader(), n, m.path("path"));
@@ -68,9 +67,9 @@ void check_layout(const MapReader& m, LayoutRead& out) {
       // (road and rectangular: their keys are their extent) must be within it too.
       if (!(std::fabs(d.center.x) + d.radius <= kMaxCoordinate && std::fabs(d.center.y) + d.radius <= kMaxCoordinate))
         m.fail(blame({m.loc("center"), m.loc("radius")}),
-               "the circle " + yaml_point(d.center) + " +- " + format_number(d.radius) + " reaches past |v| <= " +
-                   format_number(kMaxCoordinate) + " m, the coordinate limit (" + in_quotes(m.path("center")) +
-                   " and " + in_quotes(m.path("radius")) + ")");
+               "the circle " + yaml_point(d.center) + " +- " + format_number(d.radius) +
+                   " reaches past |v| <= " + format_number(kMaxCoordinate) + " m, the coordinate limit (" +
+                   in_quotes(m.path("center")) + " and " + in_quotes(m.path("radius")) + ")");
       out.size_loc = m.loc("count");
       break;
     case LayoutType::Road:
@@ -87,9 +86,7 @@ void check_layout(const MapReader& m, LayoutRead& out) {
                                                         yaml_point(d.rect_min) + ", max " + yaml_point(d.rect_max));
       out.size_loc = blame({m.loc("min"), m.loc("max"), m.loc("spacing")});
       break;
-    case LayoutType::File:
-      out.size_loc = m.loc("path");
-      break;
+    case LayoutType::File: out.size_loc = m.loc("path"); break;
   }
 
   // The increment rule (r * spacing, r ~ U[0,1)) places on average 2 / spacing poles per

@@ -5,19 +5,18 @@
 // (config/reader.h) that fills the module config structs, each through its field
 // table (config/schema.h), which to_yaml() walks too; config/parse.cpp
 // checks the cross-field rules. See docs/SCENARIOS.md for the format.
-#include "config/scenario.h"
-
 #include <cerrno>
 #include <cstdio>
 #include <cstring>
 #include <filesystem>
 #include <system_error>
 
-#include "core/def_check.h"
 #include "config/limits.h"
 #include "config/parse.h"
+#include "config/scenario.h"
 #include "config/source.h"
 #include "config/yaml_tree.h"
+#include "core/def_check.h"
 
 namespace amm {
 
@@ -41,7 +40,8 @@ void LocalizationDef::validate() const {
   check_positive(success_radius, "localization.success_radius");
   check_closed(dummy_maps, 0, 100, "localization.dummy_maps");
   check_at_least(local_radius, 0, "localization.local_radius");
-  if (mode != LocalizationMode::Global && mode != LocalizationMode::Track) fail_def("localization.mode", "is not a mode");
+  if (mode != LocalizationMode::Global && mode != LocalizationMode::Track)
+    fail_def("localization.mode", "is not a mode");
   tracker().validate();
 }
 

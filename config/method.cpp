@@ -2,10 +2,10 @@
 
 #include <stdexcept>
 
-#include "episode/reference_planners.h"
-#include "episode/action_set.h"
-#include "core/error.h"
 #include "config/scenario.h"
+#include "core/error.h"
+#include "episode/action_set.h"
+#include "episode/reference_planners.h"
 
 namespace amm {
 

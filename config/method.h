@@ -9,19 +9,19 @@
 #include <string>
 #include <vector>
 
-#include "perception/ics.h"
-#include "learning/model.h"
-#include "learning/nnql.h"
 #include "episode/planner.h"
 #include "episode/reference_planners.h"
+#include "learning/model.h"
+#include "learning/nnql.h"
+#include "perception/ics.h"
 
 namespace amm {
 
 enum class PlannerKind { Random, Nnql, Forward, GreedyOracle, Frontier, LookaheadOracle };
 
 struct MethodSpec {
-  std::string name;     // as in scenario files and curves.csv
-  std::string display;  // as in figures (the paper's names)
+  std::string name;      // as in scenario files and curves.csv
+  std::string display;   // as in figures (the paper's names)
   bool learned = false;  // an NNQL planner with a trained model
   StateKind state = StateKind::Rrf;
   IcsMode ics = IcsMode::None;

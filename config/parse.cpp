@@ -4,13 +4,13 @@
 #include <cmath>
 #include <functional>
 
-#include "config/method.h"
-#include "matching/ransac_def.h"
 #include "config/fields.h"
 #include "config/layouts.h"
 #include "config/limits.h"
+#include "config/method.h"
 #include "config/overrides.h"
 #include "config/schema.h"
+#include "matching/ransac_def.h"
 
 namespace amm::scenario_detail {
 
@@ -98,10 +98,10 @@ Scenario parse_scenario(const Node& root, const Reader& r, const std::string& de
       if (s.methods[i].find('@') != std::string::npos) {  // a transfer: NAME@LAYOUT
         const auto& learned = learned_method_names();
         if (std::find(learned.begin(), learned.end(), name.base) == learned.end())
-          r.src.fail(methods->items[i].loc,
-                     "transfer " + in_quotes(s.methods[i]) + " in " + in_quotes(child("methods", i)) +
-                         ": NAME@LAYOUT needs a learned method before the '@' (one of " + join(learned) + "), got " +
-                         in_quotes(name.base));
+          r.src.fail(methods->items[i].loc, "transfer " + in_quotes(s.methods[i]) + " in " +
+                                                in_quotes(child("methods", i)) +
+                                                ": NAME@LAYOUT needs a learned method before the '@' (one of " +
+                                                join(learned) + "), got " + in_quotes(name.base));
         const bool layout_known = std::any_of(read_layouts.begin(), read_layouts.end(),
                                               [&](const LayoutRead& l) { return l.def.name == name.trained_on; });
         if (!layout_known) {
@@ -129,13 +129,13 @@ Scenario parse_scenario(const Node& root, const Reader& r, const std::string& de
   read_fields(lm, s.perception.local_map, local_map_fields());
   // Every valid ray of every scan marks one free-space cell per free_resolution of its
   // length: the product sets the memory and time of each step.
-  const double free_samples =
-      o.rays * std::ceil(o.max_range / s.perception.local_map.free_resolution);
+  const double free_samples = o.rays * std::ceil(o.max_range / s.perception.local_map.free_resolution);
   if (free_samples > kMaxFreeSamplesPerScan)
     r.src.fail(blame({orf.loc("rays"), orf.loc("max_range"), lm.loc("free_resolution")}),
                "a scan would mark " + format_number(free_samples) +
                    " free-space cells (robot.orf.rays * robot.orf.max_range / local_map.free_resolution); the "
-                   "limit is " + format_number(kMaxFreeSamplesPerScan) +
+                   "limit is " +
+                   format_number(kMaxFreeSamplesPerScan) +
                    " (fewer rays, a shorter range or a coarser free_resolution)");
   const MapReader ics = top.section("ics", keys_of(ics_fields()));
   read_fields(ics, s.perception.ics, ics_fields());
@@ -173,8 +173,8 @@ Scenario parse_scenario(const Node& root, const Reader& r, const std::string& de
     if (spec.learned && spec.state == StateKind::Rrf) run_steps += s.domain_shift.train_environments;
   }
   // Every replicate repeats all of it.
-  run_steps *= static_cast<double>(s.episode.steps + 1) * static_cast<double>(s.layouts.size()) *
-               static_cast<double>(s.seeds);
+  run_steps *=
+      static_cast<double>(s.episode.steps + 1) * static_cast<double>(s.layouts.size()) * static_cast<double>(s.seeds);
   const Loc run_blame = blame({ep.loc("steps"), ds.loc("train_environments"), ds.loc("test_environments"),
                                nn.loc("epochs"), top.loc("methods"), top.loc("layouts"), top.loc("seeds")});
   if (run_steps > kMaxRunSteps)
@@ -186,7 +186,8 @@ Scenario parse_scenario(const Node& root, const Reader& r, const std::string& de
   if (run_steps * free_samples > kMaxRunFreeSamples)
     r.src.fail(run_blame, "the run would mark " + format_number(run_steps * free_samples) +
                               " free-space cells (episode steps * robot.orf.rays * robot.orf.max_range / "
-                              "local_map.free_resolution); the limit is " + format_number(kMaxRunFreeSamples));
+                              "local_map.free_resolution); the limit is " +
+                              format_number(kMaxRunFreeSamples));
 
   // localization
   const MapReader loc = top.section("localization", keys_of(localization_fields(), {"ransac"}));

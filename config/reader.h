@@ -20,12 +20,12 @@
 #include <system_error>
 #include <vector>
 
-#include "core/geometry.h"
-#include "core/text.h"
 #include "config/limits.h"
 #include "config/source.h"
 #include "config/text.h"
 #include "config/yaml_tree.h"
+#include "core/geometry.h"
+#include "core/text.h"
 
 namespace amm::scenario_detail {
 

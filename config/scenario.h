@@ -12,14 +12,14 @@
 #include <string>
 #include <vector>
 
+#include "core/error.h"
 #include "episode/action_set.h"
 #include "episode/episode.h"
 #include "episode/reference_planners.h"
 #include "learning/nnql.h"
-#include "perception/perception.h"
-#include "core/error.h"
 #include "matching/pose_tracker.h"
 #include "matching/ransac_def.h"
+#include "perception/perception.h"
 #include "sim/environment.h"
 #include "sim/layout.h"
 #include "sim/robot.h"

@@ -82,13 +82,15 @@ const Fields<EpisodeDef>& episode_fields() {
 }
 
 // Perception: not keys are the local map's pole radius (the layout's) and odometry model
-// (robot.odometry), the ICS range (the ORF's) and the ICS mode (the method's); make_episode_setup() (episode/episode.h) fills them in.
+// (robot.odometry), the ICS range (the ORF's) and the ICS mode (the method's); make_episode_setup() (episode/episode.h)
+// fills them in.
 const Fields<LocalMapDef>& local_map_fields() {
   static const Fields<LocalMapDef> f = {
       {"merge_radius", &LocalMapDef::merge_radius, Range::closed(0.001, 100)},
       {"cluster_gap", &LocalMapDef::cluster_gap, Range::positive(100)},
       {"free_resolution", &LocalMapDef::free_resolution, Range::closed(0.01, 10)},
-      {"registration", choice(&LocalMapDef::registration, {Registration::None, Registration::ScanToMap}, registration_name)},
+      {"registration",
+       choice(&LocalMapDef::registration, {Registration::None, Registration::ScanToMap}, registration_name)},
       {"registration_sigma", &LocalMapDef::registration_sigma, Range::closed(0.001, 10)},
   };
   return f;
@@ -149,7 +151,8 @@ const Fields<NnqlDef>& nnql_fields() {
       {"epochs", &NnqlDef::epochs, Range::closed(1, 1000)},
       {"target", choice(&NnqlDef::target, {NnqlTarget::Td, NnqlTarget::MonteCarlo}, nnql_target_name)},
       {"fast_index", &NnqlDef::fast_index},
-      {"unseen", choice(&NnqlDef::unseen, {NnqlUnseen::Q0, NnqlUnseen::ActionMean, NnqlUnseen::KnownFirst}, nnql_unseen_name)},
+      {"unseen",
+       choice(&NnqlDef::unseen, {NnqlUnseen::Q0, NnqlUnseen::ActionMean, NnqlUnseen::KnownFirst}, nnql_unseen_name)},
   };
   return f;
 }
@@ -161,7 +164,8 @@ const Fields<LocalizationDef>& localization_fields() {  // and the section ransa
       {"local_radius", &LocalizationDef::local_radius, Range::closed(0, 100000)},
       {"tracking", &LocalizationDef::tracking},
       {"rival_bound", &LocalizationDef::rival_bound},
-      {"mode", choice(&LocalizationDef::mode, {LocalizationMode::Global, LocalizationMode::Track}, localization_mode_name)},
+      {"mode",
+       choice(&LocalizationDef::mode, {LocalizationMode::Global, LocalizationMode::Track}, localization_mode_name)},
       {"track_window_scans", &LocalizationDef::track_window_scans, Range::closed(1, 100000)},
       {"track_min_inliers", &LocalizationDef::track_min_inliers, Range::closed(2, 1000000)},
       {"track_min_score", &LocalizationDef::track_min_score, kUnit},
@@ -209,9 +213,9 @@ const Fields<OutputDef>& output_fields() {
   return f;
 }
 
-const std::vector<std::string> kTopKeys = {"name",    "seed",    "seeds",         "layouts", "domain_shift", "robot", "episode",
-                                           "actions", "local_map",    "ics",     "descriptor",   "vpr",   "rrf",
-                                           "nnql",    "localization", "reference", "methods", "output"};
+const std::vector<std::string> kTopKeys = {"name",    "seed",    "seeds",        "layouts",   "domain_shift", "robot",
+                                           "episode", "actions", "local_map",    "ics",       "descriptor",   "vpr",
+                                           "rrf",     "nnql",    "localization", "reference", "methods",      "output"};
 
 const LayoutTypeInfo& type_info(LayoutType t) {
   for (const auto& i : layout_types())

@@ -1,8 +1,7 @@
 // The resolved scenario as YAML: every value explicit, written through the same field
 // tables the loader reads (config/schema.h), so it loads back equal.
-#include "config/scenario.h"
-
 #include "config/fields.h"
+#include "config/scenario.h"
 #include "config/schema.h"
 #include "config/text.h"
 

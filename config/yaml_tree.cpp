@@ -41,14 +41,10 @@ bool is_bool_word(std::string_view s) {
 
 std::string describe(const Node& n) {
   switch (n.kind) {
-    case Node::Kind::Null:
-      return "null";
-    case Node::Kind::List:
-      return "a list";
-    case Node::Kind::Map:
-      return "a map";
-    case Node::Kind::Scalar:
-      break;
+    case Node::Kind::Null: return "null";
+    case Node::Kind::List: return "a list";
+    case Node::Kind::Map: return "a map";
+    case Node::Kind::Scalar: break;
   }
   if (!n.plain) return "string " + in_quotes(n.scalar);
   if (is_bool_word(n.scalar)) return "boolean " + in_quotes(n.scalar);
@@ -249,7 +245,8 @@ YamlNode public_node(const Node& n) {
   out.line = n.loc.line;
   out.col = n.loc.col;
   for (const Node& i : n.items) out.items.push_back(public_node(i));
-  for (const Node::Entry& e : n.entries) out.entries.push_back({e.key, e.key_loc.line, e.key_loc.col, public_node(e.value)});
+  for (const Node::Entry& e : n.entries)
+    out.entries.push_back({e.key, e.key_loc.line, e.key_loc.col, public_node(e.value)});
   return out;
 }
 

@@ -1,5 +1,10 @@
 #include "core/atomic_file.h"
 
+#include <dirent.h>
+#include <fcntl.h>
+#include <sys/stat.h>
+#include <unistd.h>
+
 #include <algorithm>
 #include <cctype>
 #include <cerrno>
@@ -7,13 +12,9 @@
 #include <csignal>
 #include <cstdint>
 #include <cstring>
-#include <dirent.h>
-#include <fcntl.h>
 #include <filesystem>
 #include <map>
 #include <mutex>
-#include <sys/stat.h>
-#include <unistd.h>
 #include <vector>
 
 #include "core/binary_io.h"
@@ -108,7 +109,8 @@ long name_max(const std::string& dir) {
 void check_no_nul(std::string_view path, std::string_view what) {
   const auto at = path.find('\0');
   if (at != std::string_view::npos)
-    throw IoError(std::string(what) + " " + one_line(path.substr(0, at), 400) + "\\x00...: a path must not contain a NUL byte");
+    throw IoError(std::string(what) + " " + one_line(path.substr(0, at), 400) +
+                  "\\x00...: a path must not contain a NUL byte");
 }
 
 std::string temp_path_for(const std::string& target, const std::string& ext) {
@@ -203,10 +205,11 @@ OutputKind check_output_path(const std::string& path, bool allow_devices, std::s
   if (S_ISREG(st.st_mode)) {
     // As cp: a file we may not write is refused, and one whose owner we could not keep.
     if (::access(t.c_str(), W_OK) != 0)
-      throw IoError("cannot write " + path + ": it is write-protected (mode " + octal_mode(st.st_mode) + "): " +
-                    std::strerror(errno));
+      throw IoError("cannot write " + path + ": it is write-protected (mode " + octal_mode(st.st_mode) +
+                    "): " + std::strerror(errno));
     if (::geteuid() != 0 && (st.st_uid != ::geteuid() || !in_group(st.st_gid)))
-      throw IoError("cannot write " + path + ": it belongs to another user or group, whose ownership a replacement "
+      throw IoError("cannot write " + path +
+                    ": it belongs to another user or group, whose ownership a replacement "
                     "could not keep");
     std::string dir = fs::path(t).parent_path().string();
     if (dir.empty()) dir = ".";

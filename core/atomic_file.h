@@ -39,9 +39,9 @@ struct IoError : InputError {
 };
 
 // Caps on what the readers accept (docs/RELIABILITY.md).
-inline constexpr std::size_t kMaxReadBytes = std::size_t{1} << 30;      // default: 1 GiB
+inline constexpr std::size_t kMaxReadBytes = std::size_t{1} << 30;       // default: 1 GiB
 inline constexpr std::size_t kMaxPoleCsvBytes = std::size_t{256} << 20;  // pole/map CSV: 256 MiB
-inline constexpr std::size_t kMaxModelBytes = std::size_t{4} << 30;     // model files: 4 GiB
+inline constexpr std::size_t kMaxModelBytes = std::size_t{4} << 30;      // model files: 4 GiB
 
 // Throws IoError when `path` holds a NUL byte (the C library would stop there).
 void check_no_nul(std::string_view path, std::string_view what);

@@ -30,7 +30,8 @@ std::uint64_t fnv1a64(std::string_view bytes, std::uint64_t h = 0xcbf29ce4842223
 // The little-endian integer of `n` bytes (1..8) at `at`; the caller checks the bounds.
 inline std::uint64_t load_le(std::string_view s, std::size_t at, int n) {
   std::uint64_t v = 0;
-  for (int i = 0; i < n; ++i) v |= static_cast<std::uint64_t>(static_cast<unsigned char>(s[at + static_cast<std::size_t>(i)])) << (8 * i);
+  for (int i = 0; i < n; ++i)
+    v |= static_cast<std::uint64_t>(static_cast<unsigned char>(s[at + static_cast<std::size_t>(i)])) << (8 * i);
   return v;
 }
 
@@ -79,7 +80,9 @@ class ByteReader {
 
  private:
   void need(std::size_t n) const {
-    if (in_.size() - pos_ < n) throw FormatError("truncated (needed " + std::to_string(n) + " more bytes at offset " + std::to_string(pos_) + ")");
+    if (in_.size() - pos_ < n)
+      throw FormatError("truncated (needed " + std::to_string(n) + " more bytes at offset " + std::to_string(pos_) +
+                        ")");
   }
   std::uint64_t get(int n) {
     need(static_cast<std::size_t>(n));

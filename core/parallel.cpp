@@ -18,8 +18,7 @@ int resolve_threads(int requested) {
   return hw == 0 ? 1 : static_cast<int>(hw);
 }
 
-void parallel_for(std::size_t n, int threads, const std::function<void(std::size_t)>& fn,
-                  ProgressBar* progress) {
+void parallel_for(std::size_t n, int threads, const std::function<void(std::size_t)>& fn, ProgressBar* progress) {
   const int t = std::max(1, std::min<int>(resolve_threads(threads), static_cast<int>(std::max<std::size_t>(n, 1))));
   std::atomic<std::size_t> next{0};
   std::atomic<bool> stop{false};

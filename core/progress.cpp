@@ -1,7 +1,8 @@
 #include "core/progress.h"
 
-#include <cstdio>
 #include <unistd.h>
+
+#include <cstdio>
 
 namespace amm {
 namespace {
@@ -11,8 +12,7 @@ ProgressMode g_mode = ProgressMode::Auto;
 void set_progress_mode(ProgressMode mode) { g_mode = mode; }
 ProgressMode progress_mode() { return g_mode; }
 
-ProgressBar::ProgressBar(std::string label, std::size_t total)
-    : label_(std::move(label)), total_(total) {
+ProgressBar::ProgressBar(std::string label, std::size_t total) : label_(std::move(label)), total_(total) {
   start_ = last_draw_ = std::chrono::steady_clock::now();
   switch (g_mode) {
     case ProgressMode::Off: enabled_ = false; break;
@@ -59,8 +59,7 @@ void ProgressBar::finish() {
 }
 
 void ProgressBar::draw(bool final) {
-  const double secs =
-      std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count();
+  const double secs = std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count();
   const double frac = total_ ? static_cast<double>(done_) / static_cast<double>(total_) : 1.0;
   if (bar_) {
     constexpr int width = 30;
@@ -72,8 +71,8 @@ void ProgressBar::draw(bool final) {
                  static_cast<int>(frac * 100), done_, total_, secs,
                  final ? "     " : (" eta " + std::to_string(static_cast<int>(eta)) + "s ").c_str());
   } else {
-    std::fprintf(stderr, "%s: %zu/%zu (%d%%) %.1fs%s\n", label_.c_str(), done_, total_,
-                 static_cast<int>(frac * 100), secs, final ? " done" : "");
+    std::fprintf(stderr, "%s: %zu/%zu (%d%%) %.1fs%s\n", label_.c_str(), done_, total_, static_cast<int>(frac * 100),
+                 secs, final ? " done" : "");
   }
   std::fflush(stderr);
 }

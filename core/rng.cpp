@@ -1,8 +1,8 @@
 #include "core/rng.h"
 
-#include "core/binary_io.h"
-
 #include <cmath>
+
+#include "core/binary_io.h"
 
 namespace amm {
 

@@ -64,10 +64,12 @@ double interquartile_mean(const std::vector<std::vector<double>>& scores) {
   return trimmed_mean(pooled);
 }
 
-double probability_of_improvement(const std::vector<std::vector<double>>& x, const std::vector<std::vector<double>>& y) {
+double probability_of_improvement(const std::vector<std::vector<double>>& x,
+                                  const std::vector<std::vector<double>>& y) {
   check_tasks(x, "probability_of_improvement");
   check_tasks(y, "probability_of_improvement");
-  if (x.size() != y.size()) throw std::invalid_argument("probability_of_improvement: X and Y have different task counts");
+  if (x.size() != y.size())
+    throw std::invalid_argument("probability_of_improvement: X and Y have different task counts");
   double sum = 0;
   for (std::size_t t = 0; t < x.size(); ++t) sum += task_improvement(x[t], y[t]);
   return sum / static_cast<double>(x.size());

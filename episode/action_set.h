@@ -22,8 +22,8 @@ struct ActionSetDef {
 };
 
 struct Action {
-  Vec2 translation;       // in the action frame
-  double rotation = 0;    // rad, added to the heading of the move
+  Vec2 translation;     // in the action frame
+  double rotation = 0;  // rad, added to the heading of the move
 };
 
 class ActionSet {

@@ -4,10 +4,10 @@
 #include <cmath>
 #include <string>
 
+#include "core/def_check.h"
 #include "episode/episode_runner.h"
 #include "episode/executability.h"
 #include "perception/perception.h"
-#include "core/def_check.h"
 #include "sim/odometry.h"
 
 namespace amm {
@@ -37,7 +37,8 @@ Pose2 sample_start_pose(const World& world, const RangeFinder& orf, const Episod
     throw EpisodeError("no collision-free start pose that sees a pole in " + std::to_string(def.start_attempts) +
                        " attempts (episode.start_attempts)");
   throw EpisodeError("no collision-free start pose that sees " + std::to_string(def.start_min_poles) + " poles in " +
-                     std::to_string(def.start_attempts) + " attempts (episode.start_attempts, episode.start_min_poles)");
+                     std::to_string(def.start_attempts) +
+                     " attempts (episode.start_attempts, episode.start_min_poles)");
 }
 
 namespace {
@@ -82,7 +83,7 @@ EpisodeSetup make_episode_setup(double pole_radius, const RobotDef& robot, const
   setup.episode = episode;
   setup.perception = perception;
   setup.perception.local_map.pole_radius = pole_radius;  // the sensor model knows the poles
-  setup.perception.ics.range = robot.orf.max_range;     // landmarks within the ORF range
+  setup.perception.ics.range = robot.orf.max_range;      // landmarks within the ORF range
   setup.perception.local_map.odometry = robot.odometry;  // the registration's prior
   setup.perception.ics.mode = mode;                      // the method's (also its action frame)
   return setup;
@@ -201,8 +202,8 @@ const EpisodeStep& Episode::advance(int action, int executable_count) {
   return trace_.steps.back();
 }
 
-EpisodeTrace run_episode(const PoleMap& map, const EpisodeSetup& setup, Planner& planner, Rng& start_rng,
-                         Rng& rng, EpisodeObserver* observer) {
+EpisodeTrace run_episode(const PoleMap& map, const EpisodeSetup& setup, Planner& planner, Rng& start_rng, Rng& rng,
+                         EpisodeObserver* observer) {
   Episode episode(map, setup, rng);
   episode.reset(start_rng);
   if (observer) observer->on_step(0, episode.world(), episode.scan(), episode.perception(), episode.last());

@@ -11,11 +11,11 @@
 #include <cstdint>
 #include <vector>
 
-#include "episode/action_set.h"
-#include "perception/perception.h"
-#include "episode/planner.h"
 #include "core/error.h"
 #include "core/rng.h"
+#include "episode/action_set.h"
+#include "episode/planner.h"
+#include "perception/perception.h"
 #include "sim/pole_map.h"
 #include "sim/range_finder.h"
 #include "sim/robot.h"
@@ -62,11 +62,11 @@ EpisodeSetup make_episode_setup(double pole_radius, const RobotDef& robot, const
                                 const EpisodeDef& episode, const PerceptionDef& perception, IcsMode mode);
 
 struct EpisodeStep {
-  Pose2 pose;       // true pose after the step
-  Pose2 odometry;   // the robot's estimate, odometry frame
-  int action = -1;  // -1 at step 0 and when the robot stayed
-  int reward = 0;   // poles detected for the first time at this step (step 0: at the start)
-  int detected = 0; // poles detected so far
+  Pose2 pose;          // true pose after the step
+  Pose2 odometry;      // the robot's estimate, odometry frame
+  int action = -1;     // -1 at step 0 and when the robot stayed
+  int reward = 0;      // poles detected for the first time at this step (step 0: at the start)
+  int detected = 0;    // poles detected so far
   int executable = 0;  // executable actions at this step's decision (0 at step 0)
   // The robot's own pose estimate in its local-map frame (the odometry pose, or the
   // registered one under local_map.registration = scan_to_map; the odometry pose when
@@ -101,7 +101,7 @@ Pose2 sample_start_pose(const World& world, const RangeFinder& orf, const Episod
 // The start pose is drawn from `start_rng` alone, so methods compared on the same
 // environment and start stream start from the same pose; everything else (planner,
 // noise) draws from `rng`.
-EpisodeTrace run_episode(const PoleMap& map, const EpisodeSetup& setup, Planner& planner, Rng& start_rng,
-                         Rng& rng, EpisodeObserver* observer = nullptr);
+EpisodeTrace run_episode(const PoleMap& map, const EpisodeSetup& setup, Planner& planner, Rng& start_rng, Rng& rng,
+                         EpisodeObserver* observer = nullptr);
 
 }  // namespace amm

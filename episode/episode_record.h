@@ -12,9 +12,9 @@
 #include <string>
 #include <vector>
 
+#include "core/episode_history.h"
 #include "episode/episode.h"
 #include "episode/planner.h"
-#include "core/episode_history.h"
 
 namespace amm {
 

@@ -18,12 +18,12 @@
 #include <cstdint>
 #include <vector>
 
+#include "core/rng.h"
 #include "episode/action_set.h"
 #include "episode/episode.h"
 #include "episode/executability.h"
-#include "perception/perception.h"
 #include "episode/planner.h"
-#include "core/rng.h"
+#include "perception/perception.h"
 #include "sim/odometry.h"
 #include "sim/pole_map.h"
 #include "sim/range_finder.h"

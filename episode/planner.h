@@ -23,12 +23,12 @@ class RangeFinder;
 
 // What a planner sees before it chooses the action of step `step`.
 struct PlanContext {
-  int step = 0;  // 1..T
+  int step = 0;                                           // 1..T
   const std::vector<std::uint8_t>* executable = nullptr;  // one flag per action
   int executable_count = 0;
-  std::uint64_t code = 0;                 // the local map descriptor (LMD)
-  const Perception* perception = nullptr; // local map and ICS (null when not perceiving)
-  const ActionSet* actions = nullptr;     // the action set (translations in the action frame)
+  std::uint64_t code = 0;                  // the local map descriptor (LMD)
+  const Perception* perception = nullptr;  // local map and ICS (null when not perceiving)
+  const ActionSet* actions = nullptr;      // the action set (translations in the action frame)
   // Ground truth, for reference policies only (a learned planner must not read it): the
   // simulator's world, its range finder, the true destination pose of every action,
   // which poles (by world id) were detected so far, the true pose and the action frame

@@ -5,8 +5,8 @@
 #include <cstring>
 #include <stdexcept>
 
-#include "episode/action_set.h"
 #include "core/def_check.h"
+#include "episode/action_set.h"
 #include "sim/world.h"
 
 namespace amm {

@@ -83,7 +83,7 @@ class FrontierPlanner final : public Planner {
   bool explain(const PlanContext& ctx, std::vector<ActionScore>& out) override;
 
  private:
-  void score(const PlanContext& ctx);  // gain_, reaches_, dest_ of every action
+  void score(const PlanContext& ctx);         // gain_, reaches_, dest_ of every action
   int state(std::int64_t x, std::int64_t y);  // 1 unknown, 2 free, 3 landmark
   bool frontier(std::int64_t x, std::int64_t y);
   std::int64_t cell_of(double v) const;
@@ -135,11 +135,11 @@ class LookaheadOraclePlanner final : public Planner {
   };
   void prepare(const PlanContext& ctx);
   const std::vector<std::int32_t>& poles_seen(const Pose2& pose);  // memoised cast
-  bool is_free(Vec2 p);                                           // memoised World::is_free
-  int fresh(const std::vector<std::int32_t>& poles) const;        // of them, not detected yet
-  int mark(const std::vector<std::int32_t>& poles);  // marks them detected; returns how many were new
-  void unmark(int n);                                // undoes the latest n marks
-  int bound(Vec2 p, int steps_left);                 // undetected poles steps_left moves can reach
+  bool is_free(Vec2 p);                                            // memoised World::is_free
+  int fresh(const std::vector<std::int32_t>& poles) const;         // of them, not detected yet
+  int mark(const std::vector<std::int32_t>& poles);                // marks them detected; returns how many were new
+  void unmark(int n);                                              // undoes the latest n marks
+  int bound(Vec2 p, int steps_left);                               // undetected poles steps_left moves can reach
   int search(const Pose2& pose, int steps_left, int depth);
   // root_value_ and root_fresh_ of every action (-1: not executable; without `exact`,
   // also an action whose total cannot tie the best).

@@ -1,7 +1,5 @@
 // What a run's episodes add up to: per-step curves, their intervals over replicates and
 // the paired comparisons (docs/DESIGN.md, "Statistics").
-#include "experiment/experiment.h"
-
 #include <algorithm>
 #include <array>
 #include <cmath>
@@ -11,6 +9,7 @@
 #include "core/parallel.h"
 #include "core/rng.h"
 #include "core/statistics.h"
+#include "experiment/experiment.h"
 
 namespace amm {
 
@@ -159,8 +158,7 @@ void curve_intervals(const Scenario& s, const std::vector<std::vector<double>>& 
 
 // An episode's value of a metric over a window (docs/DESIGN.md, "Statistics"): `final`
 // (t = T), `mean` (over 0..T) or `early` (over 0..min(early_steps, T)).
-double episode_value(const EpisodeOutcome& o, const std::string& metric, const std::string& window,
-                     int early_steps) {
+double episode_value(const EpisodeOutcome& o, const std::string& metric, const std::string& window, int early_steps) {
   const std::size_t n = o.detected.size();
   const auto at = [&](std::size_t t) { return metric == "detected" ? o.detected_pct(t) : 100.0 * o.localized[t]; };
   if (window == "final") return at(n - 1);
@@ -257,7 +255,8 @@ void aggregate(const Scenario& s, ExperimentResult& r, int threads) {
       }
     }
     if (d.front().empty()) return;
-    Rng rng = Rng::stream(s.seed, "bootstrap/" + c.layout + "/" + c.method + "/" + c.baseline + "/" + c.metric + "/" + c.window, 0);
+    Rng rng = Rng::stream(
+        s.seed, "bootstrap/" + c.layout + "/" + c.method + "/" + c.baseline + "/" + c.metric + "/" + c.window, 0);
     const Interval iv = paired_bootstrap(d, s.output.bootstrap_resamples, rng);
     c.diff = iv.mean;
     c.lo = iv.lo;

@@ -10,8 +10,8 @@
 #include <sstream>
 #include <thread>
 
-#include "learning/model.h"
-#include "learning/training.h"
+#include "cluster/work_split.h"
+#include "config/method.h"
 #include "core/atomic_file.h"
 #include "core/binary_io.h"
 #include "core/cancel.h"
@@ -20,12 +20,12 @@
 #include "core/statistics.h"
 #include "core/text.h"
 #include "episode/episode_record.h"
-#include "config/method.h"
-#include "matching/ransac_localizer.h"
-#include "experiment/step_localizer.h"
-#include "cluster/work_split.h"
 #include "experiment/models.h"
 #include "experiment/stages.h"
+#include "experiment/step_localizer.h"
+#include "learning/model.h"
+#include "learning/training.h"
+#include "matching/ransac_localizer.h"
 
 namespace amm {
 
@@ -48,8 +48,8 @@ std::vector<std::unique_ptr<RansacLocalizer>> candidate_localizers(const Scenari
 // One test episode of one method, exactly as the runner plays it.
 EpisodeTrace play_test_episode(const Scenario& s, const LayoutDef& layout, const Environment& env,
                                const std::vector<std::unique_ptr<RansacLocalizer>>& maps, Planner& planner,
-                               const std::string& method, std::uint64_t seed, std::size_t k,
-                               EpisodeOutcome& outcome, EpisodeRecord* record) {
+                               const std::string& method, std::uint64_t seed, std::size_t k, EpisodeOutcome& outcome,
+                               EpisodeRecord* record) {
   // A transfer NAME@LAYOUT draws NAME's streams: it differs from NAME by its model alone.
   const std::string& base = split_method(method).base;
   Rng start = Rng::stream(seed, "test-start", k);
@@ -146,7 +146,7 @@ struct LayoutUnit {
   const LayoutDef* layout = nullptr;
   std::optional<EnvironmentSet> envs;
   std::vector<std::size_t> model;  // per method: its job in the run's model list (kNoModel: none)
-  std::vector<std::size_t> todo;  // the methods still to test (indices into scenario.methods), ascending
+  std::vector<std::size_t> todo;   // the methods still to test (indices into scenario.methods), ascending
 };
 constexpr std::size_t kNoModel = static_cast<std::size_t>(-1);
 
@@ -201,10 +201,10 @@ void obtain_models(const std::vector<LayoutUnit>& units, const std::vector<Model
   RunOptions one = options;
   one.threads = 1;
   ProgressBar bar("models (" + std::to_string(which.size()) + ", side by side)", which.size());
-  parallel_for(which.size(), threads, [&](std::size_t i) { run(which[i], one, false); }, &bar);
+  parallel_for(
+      which.size(), threads, [&](std::size_t i) { run(which[i], one, false); }, &bar);
   bar.finish();
 }
-
 
 // The models of every unit on every rank of a cluster of two or more (docs/SCALING.md):
 // rank 0 loads the finished ones; the i-th model still to train is trained by rank
@@ -324,21 +324,24 @@ void test_unit(const LayoutUnit& u, const std::vector<std::unique_ptr<TrainedMet
   const LayoutDef& layout = *u.layout;
   const std::uint64_t seed = layout_seed(s, layout);
   ProgressBar bar(layout.name + " seed " + std::to_string(s.seed) + " test episodes", ks.size());
-  parallel_for(ks.size(), options.threads, [&](std::size_t i) {
-    const std::size_t k = ks[i];
-    const Environment env = u.envs->test(static_cast<int>(k));
-    const auto maps = candidate_localizers(s, *u.envs, seed, static_cast<int>(k));
-    for (std::size_t j = 0; j < u.todo.size(); ++j) {
-      const std::size_t m = u.todo[j];
-      const auto t0 = std::chrono::steady_clock::now();
-      const MethodSpec& spec = method_spec(s.methods[m]);
-      const std::unique_ptr<Planner> planner =
-          test_planner(s, spec, u.model[m] == kNoModel ? nullptr : models[u.model[m]].get());
-      EpisodeOutcome& outcome = runs[j].episodes[k];
-      play_test_episode(s, layout, env, maps, *planner, spec.name, seed, k, outcome, nullptr);
-      outcome.seconds = seconds_since(t0);
-    }
-  }, &bar);
+  parallel_for(
+      ks.size(), options.threads,
+      [&](std::size_t i) {
+        const std::size_t k = ks[i];
+        const Environment env = u.envs->test(static_cast<int>(k));
+        const auto maps = candidate_localizers(s, *u.envs, seed, static_cast<int>(k));
+        for (std::size_t j = 0; j < u.todo.size(); ++j) {
+          const std::size_t m = u.todo[j];
+          const auto t0 = std::chrono::steady_clock::now();
+          const MethodSpec& spec = method_spec(s.methods[m]);
+          const std::unique_ptr<Planner> planner =
+              test_planner(s, spec, u.model[m] == kNoModel ? nullptr : models[u.model[m]].get());
+          EpisodeOutcome& outcome = runs[j].episodes[k];
+          play_test_episode(s, layout, env, maps, *planner, spec.name, seed, k, outcome, nullptr);
+          outcome.seconds = seconds_since(t0);
+        }
+      },
+      &bar);
   bar.finish();
 }
 
@@ -417,7 +420,8 @@ ExperimentResult run_experiment(const Scenario& s, const RunOptions& options) {
   const bool keep = !options.out_dir.empty();
   const std::size_t methods = s.methods.size();
   // Every rank keeps the runs it tested (only rank 0's are all of them).
-  std::vector<std::vector<std::optional<MethodRun>>> finished(units.size(), std::vector<std::optional<MethodRun>>(methods));
+  std::vector<std::vector<std::optional<MethodRun>>> finished(units.size(),
+                                                              std::vector<std::optional<MethodRun>>(methods));
   const std::string pending_bytes = checked_broadcast(cluster, [&] {
     ByteWriter w;
     for (std::size_t i = 0; i < units.size(); ++i) {

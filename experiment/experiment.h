@@ -20,10 +20,10 @@
 #include <string>
 #include <vector>
 
-#include "episode/planner.h"
-#include "episode/episode_record.h"
 #include "config/scenario.h"
 #include "core/statistics.h"
+#include "episode/episode_record.h"
+#include "episode/planner.h"
 #include "sim/environment.h"
 
 namespace amm {
@@ -31,9 +31,9 @@ namespace amm {
 class Cluster;
 
 struct RunOptions {
-  int threads = 0;          // 0: all hardware threads
-  std::string out_dir;      // where stages and models are kept (empty: nothing kept)
-  std::string models_dir;   // reuse models from here first (empty: out_dir/models)
+  int threads = 0;         // 0: all hardware threads
+  std::string out_dir;     // where stages and models are kept (empty: nothing kept)
+  std::string models_dir;  // reuse models from here first (empty: out_dir/models)
   // The processes that share the run (cluster/work_split.h; null: this one alone). Every
   // rank calls run_experiment() with the same scenario; rank 0 alone reads and writes
   // files and returns the whole result (the others: the seeds only). Same bytes for
@@ -75,7 +75,7 @@ struct MethodRun {
   StageSeconds seconds;
   std::size_t model_items = 0;  // NNQL memory items (learned methods)
   std::size_t model_bytes = 0;
-  long train_steps = 0;         // Q-learning steps the model was trained with
+  long train_steps = 0;  // Q-learning steps the model was trained with
   // Means over the episodes, per step 0..T (summed in episode order).
   std::vector<double> detected_pct() const;
   std::vector<double> localization_pct() const;    // % of episodes localized at step t
@@ -88,15 +88,15 @@ struct MethodRun {
 struct MethodCurve {
   std::string layout;
   std::string method;
-  std::size_t replicates = 0;  // n, the replicates behind each mean
+  std::size_t replicates = 0;                                              // n, the replicates behind each mean
   std::vector<double> detected_pct, detected_lo, detected_hi;              // per step 0..T
   std::vector<double> localization_pct, localization_lo, localization_hi;  // per step 0..T
   std::vector<double> localized_ever_pct, localized_ever_lo, localized_ever_hi;
   // The mean over steps 0..T of each replicate's curve, as an interval over replicates
   // (the same resamples as the curves).
   Interval detected_mean, localization_mean;
-  StageSeconds seconds;           // summed over replicates; reused only if every one was
-  std::size_t model_items = 0;    // replicate 0's model
+  StageSeconds seconds;         // summed over replicates; reused only if every one was
+  std::size_t model_items = 0;  // replicate 0's model
   std::size_t model_bytes = 0;
   long train_steps = 0;
 };
@@ -104,8 +104,8 @@ struct MethodCurve {
 // A paired comparison of a method with a baseline on one layout (comparisons.csv).
 struct Comparison {
   std::string layout, method, baseline;
-  std::string metric;  // "detected" or "localization"
-  std::string window;  // "final" (t = T) or "mean" (mean over steps 0..T)
+  std::string metric;               // "detected" or "localization"
+  std::string window;               // "final" (t = T) or "mean" (mean over steps 0..T)
   double diff = 0, lo = 0, hi = 0;  // mean paired difference (points) and its 95 % CI
 };
 
@@ -113,12 +113,12 @@ struct Comparison {
 // and method (summary.json "localization_quality"; docs/LOCALIZATION.md "Metrics").
 // Percentiles are nearest-rank over the pooled values; NaN where there is no value.
 struct LocalizationQuality {
-  double error_median_m = NAN, error_p95_m = NAN;        // position error of localized steps
+  double error_median_m = NAN, error_p95_m = NAN;          // position error of localized steps
   double heading_median_deg = NAN, heading_p95_deg = NAN;  // heading error of localized steps
-  double first_localized_step_mean = NAN;  // over the episodes localized at some step
-  double never_localized_pct = NAN;        // episodes never localized
-  double losses_per_episode = NAN;         // steps t with t-1 localized and t not, per episode
-  double held_10_pct = NAN;                // of steps t localized (t + 10 <= T): localized at t + 10 too
+  double first_localized_step_mean = NAN;                  // over the episodes localized at some step
+  double never_localized_pct = NAN;                        // episodes never localized
+  double losses_per_episode = NAN;                         // steps t with t-1 localized and t not, per episode
+  double held_10_pct = NAN;  // of steps t localized (t + 10 <= T): localized at t + 10 too
   double own_error_median_final_m = NAN, own_error_p95_final_m = NAN;  // own pose error at t = T
 };
 
@@ -146,7 +146,7 @@ struct ExperimentResult {
   std::vector<std::uint64_t> seeds;  // replicate k's seed
   // Replicate-major, then layouts in scenario order, then methods in scenario order.
   std::vector<MethodRun> runs;
-  std::vector<MethodCurve> curves;   // layouts in scenario order, methods in scenario order
+  std::vector<MethodCurve> curves;  // layouts in scenario order, methods in scenario order
   std::vector<Comparison> comparisons;
   double total_seconds = 0;
   RunTiming timing;

@@ -3,18 +3,18 @@
 #include <unistd.h>
 
 #include <algorithm>
-#include <cerrno>
-#include <cstring>
 #include <array>
+#include <cerrno>
 #include <chrono>
 #include <cstdio>
+#include <cstring>
 #include <filesystem>
 #include <map>
 #include <optional>
 #include <sstream>
 
-#include "learning/model.h"
-#include "learning/training.h"
+#include "cluster/work_split.h"
+#include "config/method.h"
 #include "core/atomic_file.h"
 #include "core/binary_io.h"
 #include "core/parallel.h"
@@ -22,17 +22,16 @@
 #include "core/statistics.h"
 #include "core/text.h"
 #include "episode/episode_record.h"
-#include "config/method.h"
-#include "matching/ransac_localizer.h"
 #include "experiment/step_localizer.h"
-#include "cluster/work_split.h"
+#include "learning/model.h"
+#include "learning/training.h"
+#include "matching/ransac_localizer.h"
 
 namespace amm::runner_detail {
 
 namespace fs = std::filesystem;
 
-std::string model_path(const std::string& dir, const LayoutDef& layout, const std::string& method,
-                       std::uint64_t seed) {
+std::string model_path(const std::string& dir, const LayoutDef& layout, const std::string& method, std::uint64_t seed) {
   return dir + "/" + layout.name + "__" + method + "__seed" + std::to_string(seed) + ".ammmodel";
 }
 
@@ -67,7 +66,8 @@ std::optional<TrainedMethod> find_model(const Scenario& s, const LayoutDef& layo
     // A model written by `amm train --out DIR/<layout>__<method>.ammmodel`.
     candidates.push_back(options.models_dir + "/" + layout.name + "__" + spec.name + ".ammmodel");
   }
-  if (!options.out_dir.empty()) candidates.push_back(model_path(options.out_dir + "/models", layout, spec.name, s.seed));
+  if (!options.out_dir.empty())
+    candidates.push_back(model_path(options.out_dir + "/models", layout, spec.name, s.seed));
   for (const std::string& path : candidates) {
     if (!fs::exists(path)) continue;
     try {
@@ -123,8 +123,8 @@ TrainedMethod obtain_model(const Scenario& s, const LayoutDef& layout, const Met
   }
   t0 = std::chrono::steady_clock::now();
   const ActionSet actions(setup.actions);
-  out.model.planner = std::make_unique<NnqlPlanner>(spec.name, s.nnql, spec.state, actions.size(),
-                                                    out.model.recognizer.get(), s.rrf);
+  out.model.planner =
+      std::make_unique<NnqlPlanner>(spec.name, s.nnql, spec.state, actions.size(), out.model.recognizer.get(), s.rrf);
   {
     std::optional<ProgressBar> bar;
     if (show_progress) {

@@ -8,10 +8,10 @@
 #include <string>
 #include <string_view>
 
-#include "learning/model.h"
-#include "core/binary_io.h"
 #include "config/method.h"
+#include "core/binary_io.h"
 #include "experiment/experiment.h"
+#include "learning/model.h"
 
 namespace amm::runner_detail {
 
@@ -29,8 +29,7 @@ struct TrainedMethod {
 };
 
 // models/<layout>__<method>__seed<S>.ammmodel: one folder holds every replicate's.
-std::string model_path(const std::string& dir, const LayoutDef& layout, const std::string& method,
-                       std::uint64_t seed);
+std::string model_path(const std::string& dir, const LayoutDef& layout, const std::string& method, std::uint64_t seed);
 long planned_train_steps(const Scenario& s);
 // The checks of a model file `path` to be written in `dir` (RunOptions::keep_in_models_dir),
 // as `amm run` checks its models/ folder: dir a writable folder (its stale temporary

@@ -5,9 +5,9 @@
 #include <cstdio>
 #include <string_view>
 
+#include "config/method.h"
 #include "core/binary_io.h"
 #include "core/text.h"
-#include "config/method.h"
 #include "episode/action_set.h"
 
 namespace amm::runner_detail {
@@ -159,7 +159,7 @@ std::string decode_with(const char* magic, const char* format, const std::string
   if (header.rfind(magic, 0) != 0) return std::string("not an amm test stage (") + format + ")";
   if (header != std::string(magic) + " hash=" + hex(hash) + " body=" + hex(fnv1a64(body))) {
     return header.find("hash=" + hex(hash)) == std::string::npos ? "made by another scenario"
-                                                                    : "checksum mismatch (the file was changed)";
+                                                                 : "checksum mismatch (the file was changed)";
   }
   const auto lines = split(body, '\n');
   const std::size_t want = runs.size() * (1 + static_cast<std::size_t>(episodes));
@@ -186,7 +186,8 @@ std::string decode_with(const char* magic, const char* format, const std::string
       if (*train > expect.max_train_steps)
         return where + std::to_string(*train) + " training steps, more than the scenario's " +
                std::to_string(expect.max_train_steps);
-      if (*items > *train) return where + std::to_string(*items) + " memory items from " + std::to_string(*train) + " steps";
+      if (*items > *train)
+        return where + std::to_string(*items) + " memory items from " + std::to_string(*train) + " steps";
       const auto max_bytes = static_cast<long double>(*items) * expect.max_model_bytes_per_item +
                              static_cast<long double>(expect.actions + 1) * 65536;  // and each empty memory
       if (static_cast<long double>(*bytes) > max_bytes)
@@ -200,7 +201,8 @@ std::string decode_with(const char* magic, const char* format, const std::string
     for (int e = 0; e < episodes; ++e, ++line) {
       const auto f = split(lines[line], ',');
       const std::string where = "line " + std::to_string(line + 2) + ": ";
-      if (f.size() != 8 || f[0] != r.method || parse_int(f[1]) != e) return where + "expected " + r.method + "," + std::to_string(e);
+      if (f.size() != 8 || f[0] != r.method || parse_int(f[1]) != e)
+        return where + "expected " + r.method + "," + std::to_string(e);
       const auto poles = parse_int(f[2]);
       if (!poles || *poles < 0 || *poles > 100'000'000) return where + "bad pole count";
       if (!expect.poles.empty() && *poles != expect.poles[static_cast<std::size_t>(e)])

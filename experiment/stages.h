@@ -18,8 +18,8 @@
 #include <string>
 #include <vector>
 
-#include "experiment/experiment.h"
 #include "config/scenario.h"
+#include "experiment/experiment.h"
 
 namespace amm::runner_detail {
 
@@ -45,8 +45,8 @@ std::string encode_legacy_stage(std::uint64_t hash, const std::vector<MethodRun>
 // lines' bounds (a method without a model reports zeros).
 struct StageExpectation {
   int episodes = 0, steps = 0;
-  std::vector<int> poles;       // per test environment; empty: not checked
-  long max_train_steps = 0;     // planned_train_steps()
+  std::vector<int> poles;                    // per test environment; empty: not checked
+  long max_train_steps = 0;                  // planned_train_steps()
   std::size_t max_model_bytes_per_item = 0;  // memory bytes per item at most (and 64 KiB per action memory)
   int actions = 0;
 };

@@ -26,7 +26,8 @@ bool StepLocalizer::track(std::size_t m, std::vector<PoseHypothesis>& out, int& 
   int changed = 0;
   for (std::size_t k = 0; k < local_.size(); ++k) {
     const std::size_t id = static_cast<std::size_t>(ids_[k]);
-    changed += id >= tr.snapshot.size() || std::isnan(tr.snapshot[id].x) || (local_[k] - tr.snapshot[id]).norm2() > tol2;
+    changed +=
+        id >= tr.snapshot.size() || std::isnan(tr.snapshot[id].x) || (local_[k] - tr.snapshot[id]).norm2() > tol2;
   }
   const MapMatcher& matcher = maps_[m]->matcher();
   std::vector<PoseHypothesis> refined;
@@ -91,8 +92,9 @@ std::vector<PoseHypothesis> StepLocalizer::localize_map(std::size_t m, int rival
   return hyps;
 }
 
-void StepLocalizer::on_step(int, const World&, const Scan& scan, const Perception& perception, const EpisodeStep& step) {
-  throw_if_cancelled();  // a road test episode can run for seconds: Ctrl-C stops it at a step
+void StepLocalizer::on_step(int, const World&, const Scan& scan, const Perception& perception,
+                            const EpisodeStep& step) {
+  throw_if_cancelled();           // a road test episode can run for seconds: Ctrl-C stops it at a step
   const Pose2& own = step.local;  // the robot's own pose in the local-map frame
   // Where the local-map frame lies in the world (pose = frame o own).
   const double ft = wrap_angle(step.pose.theta - own.theta);

@@ -66,17 +66,17 @@ inline constexpr double kFrameTolerance = 1e-6;
 
 // What one step decided (for tests and benchmarks).
 struct StepOutcome {
-  int best_map = -1;     // candidate map of the best hypothesis; -1: no hypothesis at all
-  bool tied = false;     // another map's best has the same score and RMS
+  int best_map = -1;  // candidate map of the best hypothesis; -1: no hypothesis at all
+  bool tied = false;  // another map's best has the same score and RMS
   bool localized = false;
-  PoseHypothesis best;   // that hypothesis (the local frame in map best_map)
-  Pose2 estimate;        // the robot pose it implies: best.pose.compose(odometry)
-  int local = 0;         // local landmarks matched
-  int searched = 0;      // candidate maps searched afresh at this step (the others tracked or skipped)
-  int skipped = 0;       // of the others, maps neither searched nor tracked: they could not rival the best
+  PoseHypothesis best;        // that hypothesis (the local frame in map best_map)
+  Pose2 estimate;             // the robot pose it implies: best.pose.compose(odometry)
+  int local = 0;              // local landmarks matched
+  int searched = 0;           // candidate maps searched afresh at this step (the others tracked or skipped)
+  int skipped = 0;            // of the others, maps neither searched nor tracked: they could not rival the best
   std::uint64_t lookups = 0;  // landmark lookups scoring the hypotheses of this step's searches (the work)
-  bool frame_moved = false;  // the odometry frame has left step 0's place: tracking is off
-  int losses = 0;            // mode track: tracks dropped at this step
+  bool frame_moved = false;   // the odometry frame has left step 0's place: tracking is off
+  int losses = 0;             // mode track: tracks dropped at this step
 };
 
 class StepLocalizer final : public EpisodeObserver {

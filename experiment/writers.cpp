@@ -1,16 +1,15 @@
 // The run's outputs: curves.csv, curves_by_seed.csv, comparisons.csv, summary.json,
 // the results table and scenario.yaml.
-#include "experiment/experiment.h"
-
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <sstream>
 
+#include "config/method.h"
 #include "core/atomic_file.h"
 #include "core/statistics.h"
 #include "core/text.h"
-#include "config/method.h"
+#include "experiment/experiment.h"
 
 namespace amm {
 
@@ -43,8 +42,8 @@ std::string episode_trace_csv(const EpisodeRecord& record) {
     out += (t < record.estimate_maps.size() ? std::to_string(map) : std::string()) + ',';
     // The local-map frame is the odometry frame, whose origin is the start pose.
     const Pose2 own = start.compose(step.local);
-    out += format_fixed(own.p.x) + ',' + format_fixed(own.p.y) + ',' + format_fixed(rad2deg(wrap_angle(own.theta))) + ',' +
-           std::to_string(step.action);
+    out += format_fixed(own.p.x) + ',' + format_fixed(own.p.y) + ',' + format_fixed(rad2deg(wrap_angle(own.theta))) +
+           ',' + std::to_string(step.action);
     q.assign(static_cast<std::size_t>(record.actions), std::string());
     n.assign(static_cast<std::size_t>(record.actions), std::string());
     if (t < record.scores.size()) {
@@ -62,7 +61,8 @@ std::string episode_trace_csv(const EpisodeRecord& record) {
 }
 
 std::string curves_csv(const ExperimentResult& r) {
-  std::string out = "layout,method,step,detected_pct,localization_pct,detected_lo,detected_hi,localization_lo,localization_hi\n";
+  std::string out =
+      "layout,method,step,detected_pct,localization_pct,detected_lo,detected_hi,localization_lo,localization_hi\n";
   for (const MethodCurve& c : r.curves) {
     for (std::size_t t = 0; t < c.detected_pct.size(); ++t) {
       out += c.layout + ',' + c.method + ',' + std::to_string(t) + ',' + format_fixed(c.detected_pct[t]) + ',' +
@@ -110,8 +110,9 @@ std::string json_number(double v, int digits = 4) { return std::isnan(v) ? "null
 
 std::string quality_json(const LocalizationQuality& q) {
   return "\"localization_quality\": {\"error_median_m\": " + json_number(q.error_median_m) +
-         ", \"error_p95_m\": " + json_number(q.error_p95_m) + ", \"heading_median_deg\": " +
-         json_number(q.heading_median_deg) + ", \"heading_p95_deg\": " + json_number(q.heading_p95_deg) +
+         ", \"error_p95_m\": " + json_number(q.error_p95_m) +
+         ", \"heading_median_deg\": " + json_number(q.heading_median_deg) +
+         ", \"heading_p95_deg\": " + json_number(q.heading_p95_deg) +
          ", \"first_localized_step_mean\": " + json_number(q.first_localized_step_mean) +
          ", \"never_localized_pct\": " + json_number(q.never_localized_pct) +
          ", \"losses_per_episode\": " + json_number(q.losses_per_episode) +
@@ -137,20 +138,20 @@ std::string summary_json(const Scenario& s, const ExperimentResult& r, bool with
     const Interval& lm = c.localization_mean;
     out << (i ? "," : "") << "\n    {\"layout\": \"" << json_escape(c.layout) << "\", \"method\": \""
         << json_escape(c.method) << "\", \"reference\": " << (method_spec(c.method).reference ? "true" : "false")
-        << ", " << json_interval("detected_pct_final", c.detected_pct.back(), c.detected_lo.back(), c.detected_hi.back())
+        << ", "
+        << json_interval("detected_pct_final", c.detected_pct.back(), c.detected_lo.back(), c.detected_hi.back())
         << ", " << json_interval("detected_pct_mean", dm.mean, dm.lo, dm.hi) << ", "
         << json_interval("localization_pct_final", c.localization_pct.back(), c.localization_lo.back(),
                          c.localization_hi.back())
         << ", " << json_interval("localization_pct_mean", lm.mean, lm.lo, lm.hi) << ", "
         << json_interval("localized_ever_pct_final", c.localized_ever_pct.back(), c.localized_ever_lo.back(),
                          c.localized_ever_hi.back())
-        << ", " << quality_json(localization_quality(s, r, l, m))
-        << ", \"model_items\": " << c.model_items << ", \"model_bytes\": " << c.model_bytes
-        << ", \"train_steps\": " << c.train_steps;
+        << ", " << quality_json(localization_quality(s, r, l, m)) << ", \"model_items\": " << c.model_items
+        << ", \"model_bytes\": " << c.model_bytes << ", \"train_steps\": " << c.train_steps;
     if (with_seconds) {
       out << ", \"seconds\": {\"explore\": " << format_fixed(c.seconds.explore, 3)
-          << ", \"cluster\": " << format_fixed(c.seconds.cluster, 3) << ", \"train\": " << format_fixed(c.seconds.train, 3)
-          << ", \"test\": " << format_fixed(c.seconds.test, 3)
+          << ", \"cluster\": " << format_fixed(c.seconds.cluster, 3)
+          << ", \"train\": " << format_fixed(c.seconds.train, 3) << ", \"test\": " << format_fixed(c.seconds.test, 3)
           << ", \"test_layout\": " << format_fixed(c.seconds.test_layout, 3)
           << ", \"reused\": " << (c.seconds.reused ? "true" : "false") << "}";
     }
@@ -168,15 +169,16 @@ std::string summary_json(const Scenario& s, const ExperimentResult& r, bool with
   if (with_seconds) {
     const RunTiming& tm = r.timing;
     // One line with seconds_total (what tools that drop the wall times drop).
-    out << ",\n  \"seconds_total\": " << format_fixed(r.total_seconds, 3) << ", \"timing\": {\"environments\": "
-        << format_fixed(tm.environments, 3) << ", \"stages_read\": " << format_fixed(tm.stages_read, 3)
-        << ", \"models\": " << format_fixed(tm.models, 3) << ", \"models_trained\": " << tm.models_trained
-        << ", \"models_loaded\": " << tm.models_loaded << ", \"aggregate\": " << format_fixed(tm.aggregate, 3)
-        << ", \"figures\": " << format_fixed(tm.figures, 3) << ", \"layouts\": [";
+    out << ",\n  \"seconds_total\": " << format_fixed(r.total_seconds, 3)
+        << ", \"timing\": {\"environments\": " << format_fixed(tm.environments, 3)
+        << ", \"stages_read\": " << format_fixed(tm.stages_read, 3) << ", \"models\": " << format_fixed(tm.models, 3)
+        << ", \"models_trained\": " << tm.models_trained << ", \"models_loaded\": " << tm.models_loaded
+        << ", \"aggregate\": " << format_fixed(tm.aggregate, 3) << ", \"figures\": " << format_fixed(tm.figures, 3)
+        << ", \"layouts\": [";
     for (std::size_t l = 0; l < tm.layouts.size(); ++l) {
       const RunTiming::Layout& lt = tm.layouts[l];
-      out << (l ? ", " : "") << "{\"layout\": \"" << json_escape(lt.name) << "\", \"explore\": "
-          << format_fixed(lt.explore, 3) << ", \"cluster\": " << format_fixed(lt.cluster, 3)
+      out << (l ? ", " : "") << "{\"layout\": \"" << json_escape(lt.name)
+          << "\", \"explore\": " << format_fixed(lt.explore, 3) << ", \"cluster\": " << format_fixed(lt.cluster, 3)
           << ", \"train\": " << format_fixed(lt.train, 3) << ", \"test\": " << format_fixed(lt.test, 3)
           << ", \"stages_run\": " << lt.stages_run << ", \"stages_reused\": " << lt.stages_reused << "}";
     }
@@ -207,13 +209,15 @@ std::string results_table(const ExperimentResult& r) {
   char buf[256];
   const bool one = r.seeds.size() < 2;
   std::snprintf(buf, sizeof buf, "  %-12s %-20s %-28s %s\n", "layout", "method",
-                one ? "detected % (t=T)" : "detected % (t=T) [95% CI]", one ? "localized % (t=T)" : "localized % (t=T) [95% CI]");
+                one ? "detected % (t=T)" : "detected % (t=T) [95% CI]",
+                one ? "localized % (t=T)" : "localized % (t=T) [95% CI]");
   out += buf;
   for (const MethodCurve& c : r.curves) {
-    std::snprintf(buf, sizeof buf, "  %-12s %-20s %-28s %s\n", c.layout.c_str(), c.method.c_str(),
-                  table_cell(c.detected_pct.back(), c.detected_lo.back(), c.detected_hi.back(), c.replicates).c_str(),
-                  table_cell(c.localization_pct.back(), c.localization_lo.back(), c.localization_hi.back(),
-                             c.replicates).c_str());
+    std::snprintf(
+        buf, sizeof buf, "  %-12s %-20s %-28s %s\n", c.layout.c_str(), c.method.c_str(),
+        table_cell(c.detected_pct.back(), c.detected_lo.back(), c.detected_hi.back(), c.replicates).c_str(),
+        table_cell(c.localization_pct.back(), c.localization_lo.back(), c.localization_hi.back(), c.replicates)
+            .c_str());
     out += buf;
   }
   bool header = false;

@@ -394,9 +394,8 @@ std::string episode_viewer_json(const EpisodeRecord& r, const EpisodeViewerDef& 
 }
 
 std::string episode_viewer_html(const EpisodeRecord& r, const EpisodeViewerDef& def) {
-  std::string title = def.title.empty()
-                          ? r.layout + " / " + r.method + " / test " + std::to_string(r.test_index)
-                          : def.title;
+  std::string title =
+      def.title.empty() ? r.layout + " / " + r.method + " / test " + std::to_string(r.test_index) : def.title;
   // HTML text: the title is escaped; in the data a '<' (only inside a string) becomes
   // \u003c, so no "</script>" can end the data early.
   std::string html_title;

@@ -2,12 +2,11 @@
 
 #include <algorithm>
 #include <cctype>
-
 #include <filesystem>
 
+#include "config/method.h"
 #include "core/cancel.h"
 #include "core/progress.h"
-#include "config/method.h"
 #include "core/text.h"
 #include "render/canvas.h"
 #include "render/figure_file.h"
@@ -54,10 +53,11 @@ ResultFigureDef result_figure_def(const Scenario& s, const ExperimentResult& res
   const std::string episodes = std::to_string(s.domain_shift.test_environments) + " test episodes";
   def.title = s.name + ": mean of " + std::to_string(n) + (n == 1 ? " seed" : " seeds") + " x " + episodes +
               (n == 1 ? " (n = 1 seed: no interval)" : ", shaded: 95 % bootstrap interval over the seeds");
-  def.caption = "Top: the a-priori environment map, the target environment (test episode 0) and two dummy "
-                "environments (candidate maps that are not the robot's) inside the window. Middle: the environment's "
-                "poles detected by step t. Bottom: test episodes localized at step t. " +
-                std::string(kFigureNames);
+  def.caption =
+      "Top: the a-priori environment map, the target environment (test episode 0) and two dummy "
+      "environments (candidate maps that are not the robot's) inside the window. Middle: the environment's "
+      "poles detected by step t. Bottom: test episodes localized at step t. " +
+      std::string(kFigureNames);
   if (result.seeds.size() < 2) def.x_label += " (" + interval_caption(result) + ")";
   return def;
 }
@@ -89,9 +89,8 @@ ResultFigureInput result_figure_input(const Scenario& s, const ExperimentResult&
       const std::string label = method_display(curve.method);
       col.detected.push_back({label, curve.detected_pct, std::nullopt, bands ? curve.detected_lo : none,
                               bands ? curve.detected_hi : none, spec.reference});
-      col.localized.push_back({label, curve.localization_pct, std::nullopt,
-                               bands ? curve.localization_lo : none, bands ? curve.localization_hi : none,
-                               spec.reference});
+      col.localized.push_back({label, curve.localization_pct, std::nullopt, bands ? curve.localization_lo : none,
+                               bands ? curve.localization_hi : none, spec.reference});
     }
     in.columns.push_back(std::move(col));
   }
@@ -120,8 +119,10 @@ EpisodeHistory episode_figure_history(const Scenario& s, const LayoutDef& layout
 EpisodeFigureDef episode_figure_def(const Scenario& s, const LayoutDef& layout, const EpisodeRecord& record) {
   EpisodeFigureDef def;
   def.caption = s.name + ", layout " + layout.name + ", test episode " + std::to_string(record.test_index) + ", " +
-                method_display(record.method) + ". Frames follow the robot (80 m windows); hypotheses are robot poses on the a-priori "
-                "map, the dummy-map poles those of the " + std::to_string(s.localization.dummy_maps) +
+                method_display(record.method) +
+                ". Frames follow the robot (80 m windows); hypotheses are robot poses on the a-priori "
+                "map, the dummy-map poles those of the " +
+                std::to_string(s.localization.dummy_maps) +
                 " other candidate maps that stand where this environment has no pole. " + kFigureNames;
   return def;
 }

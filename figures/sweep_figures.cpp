@@ -146,10 +146,12 @@ SweepFigureDef sweep_figure_def(const std::string& name, const std::vector<std::
   const std::string bars = seeds > 1 ? "Bars: 95 % bootstrap intervals over the replicates. " : "n = 1, no interval. ";
   def.title = "sweep " + name + ": " + std::to_string(overrides.size()) + " x " + std::to_string(seeds) +
               (seeds == 1 ? " seed" : " seeds");
-  def.caption = bars + "Each point is a whole run of the base scenario with the overrides shown on the x axis. Top: "
+  def.caption = bars +
+                "Each point is a whole run of the base scenario with the overrides shown on the x axis. Top: "
                 "landmarks detected by the last step, bottom: steps localized at the last step (position error "
                 "within localization.success_radius), mean over replicates. Reference policies dashed, hollow "
-                "markers. " + std::string(kFigureNames);
+                "markers. " +
+                std::string(kFigureNames);
   return def;
 }
 

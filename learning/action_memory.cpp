@@ -14,7 +14,8 @@ std::int64_t rrf_radius_units(double radius) {
 
 ActionMemory::ActionMemory(StateKind kind, bool fast) : kind_(kind) {
   if (kind == StateKind::Code) {
-    codes_ = fast ? std::unique_ptr<CodeIndex>(new MultiIndexCodeIndex) : std::unique_ptr<CodeIndex>(new BruteForceCodeIndex);
+    codes_ = fast ? std::unique_ptr<CodeIndex>(new MultiIndexCodeIndex)
+                  : std::unique_ptr<CodeIndex>(new BruteForceCodeIndex);
   } else {
     rrfs_ = fast ? std::unique_ptr<RrfIndex>(new InvertedRrfIndex) : std::unique_ptr<RrfIndex>(new BruteForceRrfIndex);
   }

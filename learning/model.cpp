@@ -63,7 +63,8 @@ NnqlDef read_def(ByteReader& r) {
 constexpr std::size_t kHeadBytes = 8 + 4 + 8;  // magic, version, scenario hash
 
 // Magic, version and scenario hash of the first kHeadBytes (or fewer) bytes.
-void check_head(std::string_view bytes, std::uint64_t scenario_hash, const std::function<ModelError(const std::string&)>& fail) {
+void check_head(std::string_view bytes, std::uint64_t scenario_hash,
+                const std::function<ModelError(const std::string&)>& fail) {
   if (!envelope_magic_ok(bytes, kMagic)) throw fail("not an amm model (bad magic; expected \"AMMMODEL\")");
   if (bytes.size() < kHeadBytes) throw fail("truncated");
   const std::uint32_t version = envelope_version(bytes);
@@ -80,9 +81,9 @@ void check_head(std::string_view bytes, std::uint64_t scenario_hash, const std::
 std::uint64_t rrf_item_bytes(int top) { return 1 + 5 * static_cast<std::uint64_t>(top); }
 
 bool same(const NnqlDef& a, const NnqlDef& b) {
-  return a.alpha == b.alpha && a.gamma == b.gamma && a.rho == b.rho && a.rho_insert == b.rho_insert &&
-         a.q0 == b.q0 && a.epsilon_slope == b.epsilon_slope && a.epsilon_offset == b.epsilon_offset &&
-         a.epochs == b.epochs && a.fast_index == b.fast_index;
+  return a.alpha == b.alpha && a.gamma == b.gamma && a.rho == b.rho && a.rho_insert == b.rho_insert && a.q0 == b.q0 &&
+         a.epsilon_slope == b.epsilon_slope && a.epsilon_offset == b.epsilon_offset && a.epochs == b.epochs &&
+         a.fast_index == b.fast_index;
 }
 }  // namespace
 
@@ -146,7 +147,8 @@ NnqlModel deserialize_model(std::string_view bytes, const std::string& name, std
     r.u64();  // the scenario hash, checked
     NnqlModel model;
     model.method = r.str(256);
-    if (model.method.empty() || model.method.find_first_not_of("abcdefghijklmnopqrstuvwxyz0123456789_") != std::string::npos)
+    if (model.method.empty() ||
+        model.method.find_first_not_of("abcdefghijklmnopqrstuvwxyz0123456789_") != std::string::npos)
       throw fail("the method name is not a method name");
     const std::uint32_t kind = r.u32();
     if (kind > 1) throw fail("unknown state kind " + std::to_string(kind));
@@ -170,18 +172,21 @@ NnqlModel deserialize_model(std::string_view bytes, const std::string& name, std
     }
     const std::uint64_t classes_len = r.u64();
     if (classes_len > r.remaining()) throw fail("truncated place classes");
-    if (static_cast<StateKind>(kind) == StateKind::Code && classes_len > 0) throw fail("place classes in a code-state model");
+    if (static_cast<StateKind>(kind) == StateKind::Code && classes_len > 0)
+      throw fail("place classes in a code-state model");
     if (classes_len > 0) {
       model.recognizer = std::make_unique<KMeansPlaceRecognizer>(
           deserialize_place_classes(r.bytes(static_cast<std::size_t>(classes_len)), name));
     }
-    if (static_cast<StateKind>(kind) == StateKind::Rrf && !model.recognizer) throw fail("RRF states without place classes");
+    if (static_cast<StateKind>(kind) == StateKind::Rrf && !model.recognizer)
+      throw fail("RRF states without place classes");
     if (model.recognizer) {
       // Centres of 0/1 bit vectors are means in [0, 1] (faiss splits an empty cluster by
       // scaling a centre by 1 +- 1/1024); far outside, the distances overflow.
       const PlaceClasses& pc = model.recognizer->classes();
       for (const float f : pc.centres)
-        if (!(f >= -0.5f && f <= 1.5f)) throw fail("a place-class centre of " + format_number(f) + ", outside [-0.5, 1.5]");
+        if (!(f >= -0.5f && f <= 1.5f))
+          throw fail("a place-class centre of " + format_number(f) + ", outside [-0.5, 1.5]");
       if (expect) {
         if (pc.engine != expect->vpr.engine)
           throw fail(std::string("its place classes are ") + place_engine_name(pc.engine) + ", the scenario asks for " +
@@ -229,7 +234,8 @@ NnqlModel deserialize_model(std::string_view bytes, const std::string& name, std
               throw fail("an RRF entry out of range (class " + std::to_string(entry.cls) + ", rank " +
                          std::to_string(entry.rank) + " of " + std::to_string(n) + ")");
             }
-            if (rank_seen[static_cast<std::size_t>(entry.rank)]++) throw fail("an RRF with rank " + std::to_string(entry.rank) + " twice");
+            if (rank_seen[static_cast<std::size_t>(entry.rank)]++)
+              throw fail("an RRF with rank " + std::to_string(entry.rank) + " twice");
             if (!s.rrf.entries.empty() && s.rrf.entries.back().cls >= entry.cls) throw fail("RRF entries out of order");
             s.rrf.entries.push_back(entry);
           }

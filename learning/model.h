@@ -18,9 +18,9 @@
 #include <string>
 #include <string_view>
 
-#include "perception/ics.h"
-#include "learning/nnql.h"
 #include "core/error.h"
+#include "learning/nnql.h"
+#include "perception/ics.h"
 #include "vpr/kmeans_recognizer.h"
 #include "vpr/place_classes.h"
 

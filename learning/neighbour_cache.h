@@ -23,7 +23,7 @@ namespace amm {
 struct NeighbourCacheDef {
   bool enabled = true;  // false: every call asks the index (the baseline of benchmarks and tests)
   std::size_t budget_bytes = std::size_t{256} << 20;  // emptied past this
-  std::size_t rescan_after = 256;  // appended items past which the index is asked afresh
+  std::size_t rescan_after = 256;                     // appended items past which the index is asked afresh
 };
 
 class NeighbourCache {

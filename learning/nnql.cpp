@@ -1,9 +1,9 @@
 #include "learning/nnql.h"
 
-#include "core/def_check.h"
-
 #include <cmath>
 #include <limits>
+
+#include "core/def_check.h"
 
 namespace amm {
 
@@ -23,9 +23,15 @@ const char* nnql_target_name(NnqlTarget t) { return t == NnqlTarget::MonteCarlo 
 
 NnqlPlanner::NnqlPlanner(std::string name, const NnqlDef& def, StateKind kind, int actions,
                          const PlaceRecognizer* recognizer, const RrfDef& rrf)
-    : name_(std::move(name)), def_(validated(def)), kind_(kind), recognizer_(recognizer), rrf_def_(rrf),
-      memory_(std::make_shared<QMemory>(kind, actions, def.fast_index)), neighbours_(kind, def.rho) {
-  if (kind == StateKind::Rrf && !recognizer_) throw std::invalid_argument("NNQL on RRF states needs a place recognizer");
+    : name_(std::move(name)),
+      def_(validated(def)),
+      kind_(kind),
+      recognizer_(recognizer),
+      rrf_def_(rrf),
+      memory_(std::make_shared<QMemory>(kind, actions, def.fast_index)),
+      neighbours_(kind, def.rho) {
+  if (kind == StateKind::Rrf && !recognizer_)
+    throw std::invalid_argument("NNQL on RRF states needs a place recognizer");
 }
 
 const char* nnql_unseen_name(NnqlUnseen u) {

@@ -43,16 +43,16 @@ const char* nnql_target_name(NnqlTarget t);  // "td", "monte_carlo"
 struct NnqlDef {
   double alpha = 0.1;
   double gamma = 0.9;
-  double rho = 2.0;         // neighbour radius: L1 on RRFs, Hamming bits on codes
-  double rho_insert = 0.0;  // insert when no item is this close (0: an exact duplicate)
-  double q0 = 0.0;          // Q of an action with no neighbour (training; test with unseen = q0)
+  double rho = 2.0;                    // neighbour radius: L1 on RRFs, Hamming bits on codes
+  double rho_insert = 0.0;             // insert when no item is this close (0: an exact duplicate)
+  double q0 = 0.0;                     // Q of an action with no neighbour (training; test with unseen = q0)
   NnqlUnseen unseen = NnqlUnseen::Q0;  // test time only: not stored in model files
   // Exploration: epsilon = 1 / (epsilon_slope * (episode + 1) + epsilon_offset).
   double epsilon_slope = 0.1;
   double epsilon_offset = 1.0;
-  int epochs = 1;           // passes over the training environments
+  int epochs = 1;                      // passes over the training environments
   NnqlTarget target = NnqlTarget::Td;  // training only: not stored in model files
-  bool fast_index = true;   // multi-index hash / inverted lists (false: brute force)
+  bool fast_index = true;              // multi-index hash / inverted lists (false: brute force)
   // What the planner relies on: alpha, gamma in [0, 1]; radii in [0, 64]; q0 finite;
   // epsilon_slope >= 0 and epsilon_offset > 0 (epsilon's divisor is never 0); epochs >= 1;
   // target a target.
@@ -62,8 +62,8 @@ struct NnqlDef {
 class NnqlPlanner final : public Planner {
  public:
   // `recognizer` is required for StateKind::Rrf (and must outlive the planner).
-  NnqlPlanner(std::string name, const NnqlDef& def, StateKind kind, int actions,
-              const PlaceRecognizer* recognizer, const RrfDef& rrf = {});
+  NnqlPlanner(std::string name, const NnqlDef& def, StateKind kind, int actions, const PlaceRecognizer* recognizer,
+              const RrfDef& rrf = {});
   // A greedy planner sharing this one's memory (read only): one per test thread. Its
   // rule for actions without neighbours is `unseen` (the model's def may predate it).
   std::unique_ptr<NnqlPlanner> test_copy(NnqlUnseen unseen = NnqlUnseen::Q0) const;

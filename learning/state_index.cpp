@@ -158,10 +158,10 @@ void ClassListRrfIndex::query(const Rrf& rrf, std::int64_t radius_units, std::ve
 std::size_t ClassListRrfIndex::bytes() const {
   std::size_t b = stored_bytes();
   b += postings_.bucket_count() * sizeof(void*);
-  for (const auto& [k, v] : postings_) b += sizeof(k) + sizeof(v) + 2 * sizeof(void*) + v.capacity() * sizeof(std::int32_t);
+  for (const auto& [k, v] : postings_)
+    b += sizeof(k) + sizeof(v) + 2 * sizeof(void*) + v.capacity() * sizeof(std::int32_t);
   return b;
 }
-
 
 // ---- RRFs by (class, rank) ----
 //
@@ -237,7 +237,7 @@ RrfVisitPlan plan_rrf_visits(int query_size, int item_size, std::int64_t radius_
   for (int j = 1; j <= query_size; ++j) mq += kRrfUnit / j;
   for (int r = 1; r <= item_size; ++r) mk += kRrfUnit / r;
   const std::int64_t need = mq + mk - radius_units;  // inside iff 2 S >= need
-  if (need <= 0) {  // S = 0 is inside: sharing nothing does not rule an item out
+  if (need <= 0) {                                   // S = 0 is inside: sharing nothing does not rule an item out
     plan.scan_all = true;
     return plan;
   }
@@ -317,12 +317,12 @@ std::uint64_t posting_key(std::int32_t cls, std::int32_t rank) {
 struct QueryTable {
   static constexpr int kSlots = 128;  // > 2 x kMaxRrfRank: short probes
   std::int32_t cls[kSlots];
-  std::int32_t rank[kSlots];           // 0: an empty slot
-  std::int8_t small[64];               // rank of class c < 64, or 0
-  bool any_large = false;              // a class >= 64 (or negative) is in the table
+  std::int32_t rank[kSlots];  // 0: an empty slot
+  std::int8_t small[64];      // rank of class c < 64, or 0
+  bool any_large = false;     // a class >= 64 (or negative) is in the table
   std::int32_t by_rank[kMaxRrfRank + 1];
-  std::uint64_t mask = 0;              // the bits of the query's classes
-  std::int64_t weight[64];             // per bit: the sum of 1/j (units) of the query ranks j on it
+  std::uint64_t mask = 0;   // the bits of the query's classes
+  std::int64_t weight[64];  // per bit: the sum of 1/j (units) of the query ranks j on it
   // The sum of weight[] over the set bits of byte b of a signature, by that byte's value,
   // for the bytes with a query bit (`active`): a bound in a fixed number of loads.
   std::int64_t byte_weight[8][256];

@@ -149,14 +149,14 @@ class InvertedRrfIndex final : public StoredRrfs {
     std::int32_t row;         // in the group
   };
   struct Group {
-    std::vector<std::int32_t> ids;  // state ids of the group, ascending
+    std::vector<std::int32_t> ids;      // state ids of the group, ascending
     std::vector<std::int32_t> classes;  // k per state: the class at rank 1, 2, ..., k
     bool small_classes = true;          // every class in 0..63
     // (class, rank) -> the group's rows holding that class at that rank.
     std::unordered_map<std::uint64_t, std::vector<Posting>> postings;
   };
-  std::vector<Group> groups_;            // index k (1..kMaxRrfRank); empty groups unused
-  std::vector<std::int32_t> irregular_;  // ids of states that are not ranks 1..k
+  std::vector<Group> groups_;                                 // index k (1..kMaxRrfRank); empty groups unused
+  std::vector<std::int32_t> irregular_;                       // ids of states that are not ranks 1..k
   std::vector<std::pair<std::int32_t, std::int32_t>> where_;  // per id: (k, row), k = -1 irregular
 };
 

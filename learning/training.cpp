@@ -25,28 +25,32 @@ std::vector<std::uint64_t> collect_descriptors(const EnvironmentSet& envs, const
                                                std::uint64_t seed, int threads, ProgressBar* progress) {
   const int n = envs.def().train_environments;
   std::vector<std::vector<std::uint64_t>> per_env(static_cast<std::size_t>(n));
-  parallel_for(static_cast<std::size_t>(n), threads, [&](std::size_t k) {
-    const Environment env = envs.train(static_cast<int>(k));
-    RandomPlanner planner;
-    Rng start = Rng::stream(seed, "explore-start", k);
-    Rng rng = Rng::stream(seed, "explore", k);
-    CodeCollector collector(per_env[k]);
-    run_episode(env.map, setup, planner, start, rng, &collector);
-  }, progress);
+  parallel_for(
+      static_cast<std::size_t>(n), threads,
+      [&](std::size_t k) {
+        const Environment env = envs.train(static_cast<int>(k));
+        RandomPlanner planner;
+        Rng start = Rng::stream(seed, "explore-start", k);
+        Rng rng = Rng::stream(seed, "explore", k);
+        CodeCollector collector(per_env[k]);
+        run_episode(env.map, setup, planner, start, rng, &collector);
+      },
+      progress);
   std::vector<std::uint64_t> codes;
   for (const auto& v : per_env) codes.insert(codes.end(), v.begin(), v.end());
   return codes;
 }
 
-TrainingStats train_q(NnqlPlanner& planner, const EnvironmentSet& envs, const EpisodeSetup& setup,
-                      std::uint64_t seed, int epochs, ProgressBar* progress) {
+TrainingStats train_q(NnqlPlanner& planner, const EnvironmentSet& envs, const EpisodeSetup& setup, std::uint64_t seed,
+                      int epochs, ProgressBar* progress) {
   const auto t0 = std::chrono::steady_clock::now();
   const int n = envs.def().train_environments;
   TrainingStats stats;
   for (int epoch = 0; epoch < epochs; ++epoch) {
     for (int k = 0; k < n; ++k) {
       throw_if_cancelled();
-      const auto index = static_cast<std::uint64_t>(epoch) * static_cast<std::uint64_t>(n) + static_cast<std::uint64_t>(k);
+      const auto index =
+          static_cast<std::uint64_t>(epoch) * static_cast<std::uint64_t>(n) + static_cast<std::uint64_t>(k);
       const Environment env = envs.train(k);
       planner.set_training(true, static_cast<int>(index));
       Rng start = Rng::stream(seed, "train-start", index);

@@ -30,7 +30,7 @@ struct TrainingStats {
   double seconds = 0;
 };
 
-TrainingStats train_q(NnqlPlanner& planner, const EnvironmentSet& envs, const EpisodeSetup& setup,
-                      std::uint64_t seed, int epochs, ProgressBar* progress = nullptr);
+TrainingStats train_q(NnqlPlanner& planner, const EnvironmentSet& envs, const EpisodeSetup& setup, std::uint64_t seed,
+                      int epochs, ProgressBar* progress = nullptr);
 
 }  // namespace amm

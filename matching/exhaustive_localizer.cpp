@@ -4,8 +4,7 @@
 
 namespace amm {
 
-ExhaustiveLocalizer::ExhaustiveLocalizer(std::vector<Vec2> map, const RansacDef& def)
-    : matcher_(std::move(map), def) {}
+ExhaustiveLocalizer::ExhaustiveLocalizer(std::vector<Vec2> map, const RansacDef& def) : matcher_(std::move(map), def) {}
 ExhaustiveLocalizer::ExhaustiveLocalizer(const PoleMap& map, const RansacDef& def)
     : matcher_(pole_positions(map), def) {}
 

@@ -1,12 +1,14 @@
 #include "matching/grid_index.h"
-#include "core/cpu.h"
+
+#include <immintrin.h>
 
 #include <algorithm>
 #include <atomic>
 #include <bit>
 #include <cmath>
-#include <immintrin.h>
 #include <stdexcept>
+
+#include "core/cpu.h"
 
 namespace amm {
 
@@ -45,7 +47,8 @@ GridIndex::GridIndex(const std::vector<Vec2>& points, double cell, double reach)
   // touches is left out; an extra cell costs nothing, a query checks distances).
   std::vector<std::pair<std::uint64_t, std::uint32_t>> filed;
   filed.reserve(static_cast<std::size_t>(filings));
-  const double magnitude = std::max({std::fabs(box.lo.x), std::fabs(box.lo.y), std::fabs(box.hi.x), std::fabs(box.hi.y), 1.0});
+  const double magnitude =
+      std::max({std::fabs(box.lo.x), std::fabs(box.lo.y), std::fabs(box.hi.x), std::fabs(box.hi.y), 1.0});
   const double grow = reach > 0 ? reach + 1e-9 * (1 + reach) + 1e-12 * magnitude : 0.0;
   for (std::size_t i = 0; i < points.size(); ++i) {
     const Vec2 p = points[i];
@@ -87,7 +90,8 @@ GridIndex::GridIndex(const std::vector<Vec2>& points, double cell, double reach)
     near_.assign(buckets, 0);
     for (const auto& f : filed) {
       const Vec2 p = points[f.second];
-      const std::int64_t cx = static_cast<std::int64_t>(f.first) % width_, cy = static_cast<std::int64_t>(f.first) / width_;
+      const std::int64_t cx = static_cast<std::int64_t>(f.first) % width_,
+                         cy = static_cast<std::int64_t>(f.first) / width_;
       for (int sy = 0; sy < 4; ++sy) {
         for (int sx = 0; sx < 4; ++sx) {
           const double lx = origin_.x + (static_cast<double>(cx) + 0.25 * sx) * cell_;
@@ -148,9 +152,11 @@ bool GridIndex::set_simd(bool on) { return simd_switch().set(on); }
 // int32 lanes, and their sub-cells looked up in the masks; then run_hit for each image in
 // a marked sub-cell (on grids without masks, for each image). With 8 (16) misses still
 // allowed, two (four) blocks go together: one pass over their marked images.
-__attribute__((target("avx2,popcnt"))) std::size_t GridIndex::test_images_avx2(
-    const double* qx, const double* qy, std::size_t m, double c, double s, Vec2 t, double radius, int max_misses,
-    int* hits, std::uint32_t* pos_tests, std::uint32_t* pos_hits) const {
+__attribute__((target("avx2,popcnt"))) std::size_t GridIndex::test_images_avx2(const double* qx, const double* qy,
+                                                                               std::size_t m, double c, double s,
+                                                                               Vec2 t, double radius, int max_misses,
+                                                                               int* hits, std::uint32_t* pos_tests,
+                                                                               std::uint32_t* pos_hits) const {
   static_assert(kPad == 4);
   const double r2 = radius * radius;
   const __m256d vc = _mm256_set1_pd(c), vs = _mm256_set1_pd(s);
@@ -205,7 +211,8 @@ __attribute__((target("avx2,popcnt"))) std::size_t GridIndex::test_images_avx2(
           alignas(32) double ax[4], ay[4];
           _mm256_store_pd(ax, fx);
           _mm256_store_pd(ay, fy);
-          for (int k = 0; k < 4; ++k) bk[k] = bucket(static_cast<std::int64_t>(ax[k]), static_cast<std::int64_t>(ay[k]));
+          for (int k = 0; k < 4; ++k)
+            bk[k] = bucket(static_cast<std::int64_t>(ax[k]), static_cast<std::int64_t>(ay[k]));
         }
         cand = 0b1111;
       }

@@ -48,9 +48,8 @@ class GridIndex {
   // each tested k. qx and qy hold m finite values and are readable (any values) up to
   // the next multiple of 4. The AVX2 path looks up four images at a time and stops at
   // the end of the block that holds the last test: the same answers, counts and records.
-  std::size_t test_images(const double* qx, const double* qy, std::size_t m, double c, double s, Vec2 t,
-                          double radius, int max_misses, int* hits, std::uint32_t* pos_tests,
-                          std::uint32_t* pos_hits) const;
+  std::size_t test_images(const double* qx, const double* qy, std::size_t m, double c, double s, Vec2 t, double radius,
+                          int max_misses, int* hits, std::uint32_t* pos_tests, std::uint32_t* pos_hits) const;
   // Whether test_images uses its AVX2 path (on when the CPU has AVX2; the same
   // answers either way). set_simd(false) forces the portable path (tests and
   // benchmarks); it returns the previous setting. Process-wide.
@@ -102,8 +101,8 @@ class GridIndex {
   std::uint64_t bucket(std::int64_t cx, std::int64_t cy) const {
     if (dense_) return static_cast<std::uint64_t>(cy * width_ + cx);
     // Multiply-shift hashing (the high bits of a product mix all the key's bits).
-    const std::uint64_t h = static_cast<std::uint64_t>(cx) * 0x9E3779B97F4A7C15ULL +
-                            static_cast<std::uint64_t>(cy) * 0xC2B2AE3D27D4EB4FULL;
+    const std::uint64_t h =
+        static_cast<std::uint64_t>(cx) * 0x9E3779B97F4A7C15ULL + static_cast<std::uint64_t>(cy) * 0xC2B2AE3D27D4EB4FULL;
     return h >> shift_;
   }
 
@@ -111,15 +110,15 @@ class GridIndex {
   Vec2 origin_;
   double max_x_ = 0, max_y_ = 0;  // the largest cell coordinates
   bool dense_ = true;
-  std::int64_t width_ = 1;        // dense: cells per row
-  int shift_ = 63;                // hashed: 2^(64 - shift_) buckets
+  std::int64_t width_ = 1;                  // dense: cells per row
+  int shift_ = 63;                          // hashed: 2^(64 - shift_) buckets
   std::vector<std::uint32_t> start_{0, 0};  // bucket b holds [start_[b], start_[b+1])
   // Grouped by bucket, then kPad unused entries (zeros): test_images' AVX2 path reads the
   // first kPad slots of a bucket's run whatever its length and masks the extra ones.
   static constexpr std::size_t kPad = 4;
   std::vector<Vec2> pts_ = std::vector<Vec2>(kPad);
-  std::vector<std::uint32_t> ids_;          // original index of pts_[k]
-  bool small_dense_ = true;  // dense, and every bucket index fits in an int32
+  std::vector<std::uint32_t> ids_;  // original index of pts_[k]
+  bool small_dense_ = true;         // dense, and every bucket index fits in an int32
   // Small dense grids with reach > 0: per cell, bit 4 sy + sx set when a point filed in
   // it lies within reach (and a margin far above any rounding) of its sub-cell (sx, sy)
   // of a 4 x 4 split. A lookup in a sub-cell whose bit is clear finds nothing, so

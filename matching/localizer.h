@@ -15,8 +15,8 @@
 #include <vector>
 
 #include "core/error.h"
-#include "core/rng.h"
 #include "core/geometry.h"
+#include "core/rng.h"
 
 namespace amm {
 

@@ -20,12 +20,14 @@ void check_point(Vec2 p, const char* what, std::size_t i) {
     throw LocalizeError(std::string(what) + " landmark " + std::to_string(i) + " has a non-finite coordinate");
   }
   if (std::fabs(p.x) > kMaxCoordinate || std::fabs(p.y) > kMaxCoordinate) {
-    throw LocalizeError(std::string(what) + " landmark " + std::to_string(i) + " is too far from the origin (|v| <= 1e9 m)");
+    throw LocalizeError(std::string(what) + " landmark " + std::to_string(i) +
+                        " is too far from the origin (|v| <= 1e9 m)");
   }
 }
 
 [[noreturn]] void bad(const char* field, const std::string& rule, double got) {
-  throw LocalizeError(std::string("localization.ransac.") + field + " must be " + rule + " (got " + format_fixed(got, 6) + ")");
+  throw LocalizeError(std::string("localization.ransac.") + field + " must be " + rule + " (got " +
+                      format_fixed(got, 6) + ")");
 }
 
 }  // namespace
@@ -44,7 +46,8 @@ void validate(const RansacDef& d) {
   if (d.max_iterations < 1) bad("max_iterations", ">= 1", d.max_iterations);
   if (!(d.stop_score >= 0 && d.stop_score <= 1)) bad("stop_score", "in [0, 1]", d.stop_score);
   if (!(d.confidence > 0 && d.confidence < 1)) bad("confidence", "in (0, 1)", d.confidence);
-  if (d.refine_iterations < 0 || d.refine_iterations > 100) bad("refine_iterations", "in [0, 100]", d.refine_iterations);
+  if (d.refine_iterations < 0 || d.refine_iterations > 100)
+    bad("refine_iterations", "in [0, 100]", d.refine_iterations);
   if (d.max_hypotheses < 1 || d.max_hypotheses > 1000) bad("max_hypotheses", "in [1, 1000]", d.max_hypotheses);
   if (!(d.min_score >= 0 && d.min_score <= 1)) bad("min_score", "in [0, 1]", d.min_score);
   if (!(d.relative_score >= 0 && d.relative_score <= 1)) bad("relative_score", "in [0, 1]", d.relative_score);
@@ -82,8 +85,8 @@ MapMatcher::MapMatcher(std::vector<Vec2> map, const RansacDef& def) : def_(def),
       const double len = (q - map_[i]).norm();
       if (len < lo) return;
       if (pairs_.size() >= def_.max_pairs) {
-        throw LocalizeError("the map has more than localization.ransac.max_pairs = " +
-                            std::to_string(def_.max_pairs) + " landmark pairs shorter than " + format_fixed(hi, 2) +
+        throw LocalizeError("the map has more than localization.ransac.max_pairs = " + std::to_string(def_.max_pairs) +
+                            " landmark pairs shorter than " + format_fixed(hi, 2) +
                             " m; lower localization.ransac.max_pair_length");
       }
       const Vec2 u = (q - map_[i]) * (1.0 / len);
@@ -100,8 +103,8 @@ MapMatcher::MapMatcher(std::vector<Vec2> map, const RansacDef& def) : def_(def),
 std::span<const MapPair> MapMatcher::pairs_near(double length) const {
   const float lo = static_cast<float>(length - def_.pair_tolerance);
   const float hi = static_cast<float>(length + def_.pair_tolerance);
-  const auto b = std::lower_bound(pairs_.begin(), pairs_.end(), lo,
-                                  [](const MapPair& p, float v) { return p.length < v; });
+  const auto b =
+      std::lower_bound(pairs_.begin(), pairs_.end(), lo, [](const MapPair& p, float v) { return p.length < v; });
   const auto e = std::upper_bound(b, pairs_.end(), hi, [](float v, const MapPair& p) { return v < p.length; });
   return {b, e};
 }
@@ -203,9 +206,8 @@ HypothesisSearch::HypothesisSearch(const MapMatcher& matcher, const std::vector<
       if (static_cast<std::size_t>(j) != i) iso[i] = std::min(iso[i], (q - local_[i]).norm2());
     });
   }
-  std::stable_sort(order_.begin(), order_.end(), [&](int a, int b) {
-    return iso[a] != iso[b] ? iso[a] > iso[b] : r2[a] > r2[b];
-  });
+  std::stable_sort(order_.begin(), order_.end(),
+                   [&](int a, int b) { return iso[a] != iso[b] ? iso[a] > iso[b] : r2[a] > r2[b]; });
   for (std::size_t r = 0; r < n; ++r) prior_[static_cast<std::size_t>(order_[r])] = static_cast<int>(r);
   k_tests_.assign(n, 0);
   k_hits_.assign(n, 0);
@@ -253,7 +255,8 @@ void HypothesisSearch::reorder() {
   }
   std::vector<int> idx(n);
   for (std::size_t k = 0; k < n; ++k) idx[k] = static_cast<int>(k);
-  std::sort(idx.begin(), idx.end(), [&](int a, int b) { return key[static_cast<std::size_t>(a)] < key[static_cast<std::size_t>(b)]; });
+  std::sort(idx.begin(), idx.end(),
+            [&](int a, int b) { return key[static_cast<std::size_t>(a)] < key[static_cast<std::size_t>(b)]; });
   order_ = std::move(idx);
 }
 

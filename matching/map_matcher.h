@@ -142,9 +142,9 @@ class HypothesisSearch {
   const MapMatcher& m_;
   const std::vector<Vec2>& local_;
   std::vector<std::pair<int, int>> local_pairs_;
-  std::vector<int> order_;    // test order: the landmarks hit least often so far first
-  std::vector<int> prior_;    // rank in the first order (isolated first), breaks ties
-  std::vector<Test> others_;  // the landmarks not in the current pair, in test order
+  std::vector<int> order_;       // test order: the landmarks hit least often so far first
+  std::vector<int> prior_;       // rank in the first order (isolated first), breaks ties
+  std::vector<Test> others_;     // the landmarks not in the current pair, in test order
   std::vector<double> qx_, qy_;  // others_' q by coordinate, zero-padded to whole blocks of 4
   // Scoring through GridIndex::test_images: not reference_scoring() at construction, and
   // its AVX2 path on a map grid with sub-cell masks (elsewhere it is not faster).
@@ -159,7 +159,7 @@ class HypothesisSearch {
   double relative_ = 0;  // relative_score
   int slack_ = 0;        // score_slack
   int best_ = 0;
-  int threshold_ = 0;    // inliers a new hypothesis needs to change the list
+  int threshold_ = 0;  // inliers a new hypothesis needs to change the list
   double merge_d2_ = 0, merge_cos_ = 1;
   std::uint64_t tried_ = 0;
   std::uint64_t tests_ = 0;  // lookups

@@ -135,7 +135,9 @@ PoseTracker::Step PoseTracker::step(const TrackerInput& in, Rng& rng) {
   last_robot_ = in.robot;
   started_ = true;
   // The answer: most evidence, then most inliers now, then lower RMS.
-  const auto key = [](const MapState& x) { return std::make_tuple(x.evidence, x.hypothesis.inliers, -x.hypothesis.rms); };
+  const auto key = [](const MapState& x) {
+    return std::make_tuple(x.evidence, x.hypothesis.inliers, -x.hypothesis.rms);
+  };
   for (std::size_t m = 0; m < states_.size(); ++m) {
     const MapState& s = states_[m];
     if (!s.tracking) continue;

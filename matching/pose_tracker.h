@@ -26,8 +26,8 @@
 // A map's evidence is, over the last evidence_steps steps, its confirmed inliers minus its
 // contradictions: map landmarks the scan's free space says are not there (within the
 // range, every one of the three rays nearest its bearing valid and reaching kClearance
-// beyond it), at the tracked pose (0 for a step without a confirmed match). The step's answer is the tracking map of most evidence, then most
-// inliers now, then lower RMS; an exact tie between maps is ambiguous (no answer). Every
+// beyond it), at the tracked pose (0 for a step without a confirmed match). The step's answer is the tracking map of
+// most evidence, then most inliers now, then lower RMS; an exact tie between maps is ambiguous (no answer). Every
 // random draw comes from the caller's Rng, so a step is a pure function of (maps, input
 // history, Rng state). The prediction's sigmas are at least kTrackSigmaFloor and
 // kTrackAngleFloorDeg, so with an exact motion too the map keeps correcting a track.
@@ -60,11 +60,11 @@ inline constexpr double kTrackAngleFloorDeg = 0.5;
 int contradictions(const std::vector<Vec2>& map, const Pose2& pose, const Scan& scan);
 
 struct TrackerDef {
-  int window_scans = 5;     // local landmarks supported by one of the last this many scans are searched
-  int min_inliers = 3;      // a confirmed hypothesis has at least this many inliers
-  double min_score = 0.5;   // and at least this fraction of the landmarks it matched
-  int evidence_steps = 100; // steps of confirmed inliers a map's evidence sums
-  int lost_after = 3;       // consecutive misses that drop a track
+  int window_scans = 5;      // local landmarks supported by one of the last this many scans are searched
+  int min_inliers = 3;       // a confirmed hypothesis has at least this many inliers
+  double min_score = 0.5;    // and at least this fraction of the landmarks it matched
+  int evidence_steps = 100;  // steps of confirmed inliers a map's evidence sums
+  int lost_after = 3;        // consecutive misses that drop a track
   // Throws InputError unless window_scans >= 1, min_inliers >= 2, min_score in [0, 1],
   // evidence_steps >= 1 and lost_after >= 1.
   void validate() const;

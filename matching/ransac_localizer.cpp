@@ -24,8 +24,8 @@ std::vector<PoseHypothesis> RansacLocalizer::localize(const std::vector<Vec2>& l
   return localize(local, rng, stats);
 }
 
-std::vector<PoseHypothesis> RansacLocalizer::localize(const std::vector<Vec2>& local, Rng& rng,
-                                                      RansacStats& stats, int floor) const {
+std::vector<PoseHypothesis> RansacLocalizer::localize(const std::vector<Vec2>& local, Rng& rng, RansacStats& stats,
+                                                      int floor) const {
   stats = {};
   // One draw from the caller, always: the caller's stream does not depend on our work.
   Rng r(rng.next_u64());

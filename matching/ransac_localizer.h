@@ -32,11 +32,11 @@ namespace amm {
 int ransac_iterations(double w, double confidence);
 
 struct RansacStats {
-  int iterations = 0;              // local pairs tried
-  int local_pairs = 0;             // local pairs of usable length
-  std::uint64_t hypotheses = 0;    // poses hypothesised (2 per matching map pair)
-  std::uint64_t tests = 0;         // landmark lookups while scoring them
-  int threshold = 0;               // inliers a raw hypothesis needed at the end to be kept
+  int iterations = 0;            // local pairs tried
+  int local_pairs = 0;           // local pairs of usable length
+  std::uint64_t hypotheses = 0;  // poses hypothesised (2 per matching map pair)
+  std::uint64_t tests = 0;       // landmark lookups while scoring them
+  int threshold = 0;             // inliers a raw hypothesis needed at the end to be kept
 };
 
 class RansacLocalizer : public Localizer {

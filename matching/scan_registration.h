@@ -15,8 +15,8 @@
 //      translation, or the heading for a pure turn, that makes it exact) and, unless one
 //      of those already explains kEnoughFraction of the estimates, each pair of
 //      correspondences whose lengths agree within kGateSigmas * sigma_m (the rigid motion
-//      that maps the pair; at most kMaxPairHypotheses, in the order of the estimates); a hypothesis outside kGateSigmas of the prior (Mahalanobis) is
-//      dropped; each is scored by the estimates with a landmark within kInlierSigmas *
+//      that maps the pair; at most kMaxPairHypotheses, in the order of the estimates); a hypothesis outside kGateSigmas
+//      of the prior (Mahalanobis) is dropped; each is scored by the estimates with a landmark within kInlierSigmas *
 //      sigma_m of their image; the best has the most inliers, then the smallest
 //      Mahalanobis distance from the prediction, then the order tried;
 //   3. refinement: Gauss-Newton on the best hypothesis's inliers (nearest landmark within
@@ -34,7 +34,7 @@ inline constexpr double kGateSigmas = 4.0;
 inline constexpr double kInlierSigmas = 3.0;
 inline constexpr int kRefineIterations = 3;
 inline constexpr int kMaxPairHypotheses = 512;  // pairs of correspondences tried at most
-inline constexpr double kEnoughFraction = 0.8;   // pairs are skipped when a single already explains this
+inline constexpr double kEnoughFraction = 0.8;  // pairs are skipped when a single already explains this
 
 struct ScanRegistration {
   Pose2 pose;       // the scan's pose in the map frame

@@ -42,10 +42,12 @@ std::uint32_t DescriptorEncoder::hash(const std::vector<std::uint8_t>& x) const 
 std::uint32_t DescriptorEncoder::hash_direct(const std::vector<std::uint8_t>& x) const {
   std::vector<double> y(static_cast<std::size_t>(def_.projection_rows), 0.0);
   for (int i = 0; i < def_.projection_rows; ++i) {
-    for (int c = 0; c < n_; ++c) y[static_cast<std::size_t>(i)] += p_[static_cast<std::size_t>(i * n_ + c)] * x[static_cast<std::size_t>(c)];
+    for (int c = 0; c < n_; ++c)
+      y[static_cast<std::size_t>(i)] += p_[static_cast<std::size_t>(i * n_ + c)] * x[static_cast<std::size_t>(c)];
   }
   std::vector<double> z(static_cast<std::size_t>(def_.fold), 0.0);
-  for (int i = 0; i < def_.projection_rows; ++i) z[static_cast<std::size_t>(i % def_.fold)] += y[static_cast<std::size_t>(i)];
+  for (int i = 0; i < def_.projection_rows; ++i)
+    z[static_cast<std::size_t>(i % def_.fold)] += y[static_cast<std::size_t>(i)];
   std::uint32_t bits = 0;
   for (int j = 0; j < def_.fold; ++j) bits |= static_cast<std::uint32_t>(z[static_cast<std::size_t>(j)] > 0) << j;
   return bits;

@@ -18,10 +18,10 @@
 namespace amm {
 
 struct DescriptorDef {
-  int grid = 8;                 // cells per side
-  double cell = 1.0;            // m
-  int projection_rows = 64;     // D
-  int fold = 32;                // Z, at most 32
+  int grid = 8;                   // cells per side
+  double cell = 1.0;              // m
+  int projection_rows = 64;       // D
+  int fold = 32;                  // Z, at most 32
   std::uint64_t seed = 20240607;  // the projection matrix's seed
   // Throws InputError unless grid in [1, 1024], cell positive, projection_rows in
   // [1, 65536] and fold in [1, 32] (the code has 32 bits per map).
@@ -49,9 +49,9 @@ class DescriptorEncoder {
 
  private:
   DescriptorDef def_;
-  int n_;                      // grid^2
-  std::vector<double> p_;      // D x n
-  std::vector<double> folded_; // n x Z: column c of the folded matrix, contiguous
+  int n_;                       // grid^2
+  std::vector<double> p_;       // D x n
+  std::vector<double> folded_;  // n x Z: column c of the folded matrix, contiguous
 };
 
 }  // namespace amm

@@ -8,7 +8,6 @@
 
 #include "core/def_check.h"
 
-
 namespace amm {
 
 const char* ics_mode_name(IcsMode m) {
@@ -25,7 +24,8 @@ const char* ics_sign_name(IcsSign s) { return s == IcsSign::SparseSide ? "sparse
 const char* ics_axis_rule_name(IcsAxisRule r) { return r == IcsAxisRule::Robust ? "robust" : "entropy"; }
 
 void IcsDef::validate() const {
-  if (mode != IcsMode::None && mode != IcsMode::Axis && mode != IcsMode::AxisOrigin) fail_def("ics.mode", "is not a mode");
+  if (mode != IcsMode::None && mode != IcsMode::Axis && mode != IcsMode::AxisOrigin)
+    fail_def("ics.mode", "is not a mode");
   if (sign != IcsSign::Heading && sign != IcsSign::SparseSide) fail_def("ics.sign", "is not a sign");
   if (axis_rule != IcsAxisRule::Entropy && axis_rule != IcsAxisRule::Robust) fail_def("ics.axis_rule", "is not a rule");
   check_positive(axis_step_deg, 180, "ics.axis_step_deg");
@@ -47,12 +47,12 @@ namespace {
 struct AxisSearch {
   int steps = 0;
   double step_deg = 0;
-  std::vector<double> cos_t, sin_t;     // direction table, rebuilt when the step changes
-  std::vector<double> clogc;            // c log c for c = 0, 1, ..., grown on demand
-  std::vector<double> xs, ys;           // points relative to the centre
-  std::vector<double> lo, hi;           // per angle: smallest / largest projection (sub-bins)
+  std::vector<double> cos_t, sin_t;  // direction table, rebuilt when the step changes
+  std::vector<double> clogc;         // c log c for c = 0, 1, ..., grown on demand
+  std::vector<double> xs, ys;        // points relative to the centre
+  std::vector<double> lo, hi;        // per angle: smallest / largest projection (sub-bins)
   std::vector<double> var, bound, entropy, least;
-  std::vector<unsigned char> known;     // entropy[s] computed
+  std::vector<unsigned char> known;  // entropy[s] computed
   std::vector<int> counts;
 
   void prepare(int new_steps, double new_step_deg, std::size_t n) {
@@ -113,11 +113,10 @@ void window_sums_any(const int* counts, std::size_t used, std::size_t P, const d
   }
 }
 
-
 // lo[s] / hi[s] = min / max over i of (x_i cos_s + y_i sin_s) * scale, with min and max
 // as `v < lo ? v : lo` and `hi < v ? v : hi` (what the lanes of MINPD / MAXPD do).
-void projection_ranges_scalar(const double* xs, const double* ys, std::size_t n, const double* cs,
-                              const double* sn, std::size_t S, double scale, double* lo, double* hi) {
+void projection_ranges_scalar(const double* xs, const double* ys, std::size_t n, const double* cs, const double* sn,
+                              std::size_t S, double scale, double* lo, double* hi) {
   for (std::size_t s = 0; s < S; ++s) {
     double l = 1e300, h = -1e300;
     for (std::size_t i = 0; i < n; ++i) {
@@ -179,8 +178,8 @@ template <class V, int L>
   return s;
 }
 
-void projection_ranges_sse2(const double* xs, const double* ys, std::size_t n, const double* cs,
-                            const double* sn, std::size_t S, double scale, double* lo, double* hi) {
+void projection_ranges_sse2(const double* xs, const double* ys, std::size_t n, const double* cs, const double* sn,
+                            std::size_t S, double scale, double* lo, double* hi) {
   const std::size_t s = projection_ranges_lanes<DoubleX2, 2>(xs, ys, n, cs, sn, S, scale, lo, hi);
   projection_ranges_scalar(xs, ys, n, cs + s, sn + s, S - s, scale, lo + s, hi + s);
 }
@@ -505,7 +504,8 @@ double robust_entropy_axis(const std::vector<Vec2>& points, Vec2 center, const I
   }
   if (window.empty()) window.push_back(nearest);  // a step wider than the window
   std::vector<double> entropy(window.size());
-  for (std::size_t w = 0; w < window.size(); ++w) entropy[w] = plain_entropy(xs, ys, deg2rad(window[w] * def.axis_step_deg), def);
+  for (std::size_t w = 0; w < window.size(); ++w)
+    entropy[w] = plain_entropy(xs, ys, deg2rad(window[w] * def.axis_step_deg), def);
   const double h_max = *std::max_element(entropy.begin(), entropy.end());
   double best_var = -1;
   int best = window[0];

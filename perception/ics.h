@@ -37,8 +37,8 @@
 
 #include <vector>
 
-#include "perception/local_map.h"
 #include "core/geometry.h"
+#include "perception/local_map.h"
 
 namespace amm {
 
@@ -63,13 +63,13 @@ inline constexpr double robust_window_deg = 5.0;       // entropy search around 
 struct IcsDef {
   IcsMode mode = IcsMode::AxisOrigin;
   double axis_step_deg = 1.0;
-  double bin_size = 1.0;     // m
-  double origin_snap = 1.0;  // m (Td)
-  double range = 10.0;       // m: landmarks used for the axis (the ORF range)
-  double entropy_tolerance = 0.1;  // nats: angles this close to the maximum are ties
-  int bin_phases = 4;              // bin offsets the entropy is averaged over (1..16)
-  bool refine_axis = true;         // sub-step refinement to the principal direction
-  IcsSign sign = IcsSign::Heading;  // +x: nearer the heading, or toward fewer landmarks
+  double bin_size = 1.0;                         // m
+  double origin_snap = 1.0;                      // m (Td)
+  double range = 10.0;                           // m: landmarks used for the axis (the ORF range)
+  double entropy_tolerance = 0.1;                // nats: angles this close to the maximum are ties
+  int bin_phases = 4;                            // bin offsets the entropy is averaged over (1..16)
+  bool refine_axis = true;                       // sub-step refinement to the principal direction
+  IcsSign sign = IcsSign::Heading;               // +x: nearer the heading, or toward fewer landmarks
   IcsAxisRule axis_rule = IcsAxisRule::Entropy;  // the paper's rule, or on the dominant edge
   // Throws InputError unless axis_step_deg in (0, 180], bin_size and range positive,
   // origin_snap and entropy_tolerance at least 0, bin_phases in [1, 16], sign a sign and

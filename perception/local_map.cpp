@@ -1,13 +1,14 @@
 #include "perception/local_map.h"
-#include "core/cpu.h"
 
-#include "matching/scan_registration.h"
+#include <immintrin.h>
 
 #include <algorithm>
 #include <atomic>
-#include <immintrin.h>
 #include <cmath>
 #include <limits>
+
+#include "core/cpu.h"
+#include "matching/scan_registration.h"
 
 namespace amm {
 
@@ -91,8 +92,10 @@ __attribute__((target("avx2"))) void mark_window_avx2(const Window& w, double ox
       for (int l = 0; l < 4; ++l) {
         const __m256d vx = _mm256_add_pd(ox4, _mm256_mul_pd(dx[l], iv));
         const __m256d vy = _mm256_add_pd(oy4, _mm256_mul_pd(dy[l], iv));
-        const __m256d fx = _mm256_sub_pd(_mm256_round_pd(_mm256_add_pd(vx, offset), _MM_FROUND_TO_ZERO | _MM_FROUND_NO_EXC), offset);
-        const __m256d fy = _mm256_sub_pd(_mm256_round_pd(_mm256_add_pd(vy, offset), _MM_FROUND_TO_ZERO | _MM_FROUND_NO_EXC), offset);
+        const __m256d fx =
+            _mm256_sub_pd(_mm256_round_pd(_mm256_add_pd(vx, offset), _MM_FROUND_TO_ZERO | _MM_FROUND_NO_EXC), offset);
+        const __m256d fy =
+            _mm256_sub_pd(_mm256_round_pd(_mm256_add_pd(vy, offset), _MM_FROUND_TO_ZERO | _MM_FROUND_NO_EXC), offset);
         // Window offsets: exact integers; a lane far outside converts to INT32_MIN.
         const __m128i lx = _mm256_cvttpd_epi32(_mm256_sub_pd(fx, cx0));
         const __m128i ly = _mm256_cvttpd_epi32(_mm256_sub_pd(fy, cy0));
@@ -158,7 +161,8 @@ void FreeGrid::mark_rays(Vec2 origin, const Vec2* dirs, const double* lengths, i
     const std::int64_t cx = finite ? offset_floor(vx) : cell_floor(vx);
     const std::int64_t cy = finite ? offset_floor(vy) : cell_floor(vy);
     const std::int64_t lx = cx - cx0, ly = cy - cy0;
-    if (static_cast<std::uint64_t>(lx) >= width || static_cast<std::uint64_t>(ly) >= height) {  // cannot happen; stay exact
+    if (static_cast<std::uint64_t>(lx) >= width ||
+        static_cast<std::uint64_t>(ly) >= height) {  // cannot happen; stay exact
       set(cx, cy);
       return;
     }
@@ -261,7 +265,8 @@ std::int64_t merge_cell(double v) {
 
 std::int64_t LocalMap::cell_key(Vec2 p) const {
   const std::int64_t cx = merge_cell(p.x / def_.merge_radius), cy = merge_cell(p.y / def_.merge_radius);
-  return static_cast<std::int64_t>((static_cast<std::uint64_t>(cx) << 32) ^ (static_cast<std::uint64_t>(cy) & 0xffffffff));
+  return static_cast<std::int64_t>((static_cast<std::uint64_t>(cx) << 32) ^
+                                   (static_cast<std::uint64_t>(cy) & 0xffffffff));
 }
 
 int LocalMap::nearest(Vec2 p) const {

@@ -36,10 +36,10 @@ enum class Registration { None, ScanToMap };
 const char* registration_name(Registration r);  // "none", "scan_to_map"
 
 struct LocalMapDef {
-  double merge_radius = 0.25;    // m: a new estimate this close to a landmark updates it
-  double cluster_gap = 0.3;      // m: adjacent hit end points closer than this are one pole
-  double free_resolution = 0.25; // m: cell size of the free-space grid
-  double pole_radius = 0.1;      // m: the sensor model's pole radius (centre = surface + r)
+  double merge_radius = 0.25;     // m: a new estimate this close to a landmark updates it
+  double cluster_gap = 0.3;       // m: adjacent hit end points closer than this are one pole
+  double free_resolution = 0.25;  // m: cell size of the free-space grid
+  double pole_radius = 0.1;       // m: the sensor model's pole radius (centre = surface + r)
   Registration registration = Registration::None;
   double registration_sigma = 0.05;  // m: std dev of a pole estimate against its landmark
   // The robot's odometry noise model: the prior of the registration. Not a key: filled
@@ -72,7 +72,11 @@ struct Landmark {
 class FreeGrid {
  public:
   explicit FreeGrid(double resolution = 0.25) : res_(resolution), inv_(1.0 / resolution) {}
-  void clear() { tiles_.clear(); last_key_ = kNoTile; last_ = nullptr; }
+  void clear() {
+    tiles_.clear();
+    last_key_ = kNoTile;
+    last_ = nullptr;
+  }
   void mark(Vec2 p);
   // Marks the cells of the points origin + dir * s for s = 0, resolution, 2 resolution,
   // ... while s < length (dir a unit vector).
@@ -106,7 +110,7 @@ class FreeGrid {
   // Values beyond (and NaN) saturate to the edge cell: never undefined behaviour, and
   // the scenario's ranges keep real maps far inside (docs/RELIABILITY.md).
   static std::int64_t cell_floor(double v) {
-    constexpr double kLimit = 549755813888.0;    // 2^39
+    constexpr double kLimit = 549755813888.0;  // 2^39
     // Strict comparisons (same values as >=, <=): they compile to maxsd/minsd, no branch.
     v = v > -kLimit ? v : -kLimit;  // NaN -> -kLimit
     v = v < kLimit ? v : kLimit;

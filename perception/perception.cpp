@@ -10,7 +10,8 @@ void PerceptionDef::validate() const {
   descriptor.validate();
 }
 
-Perception::Perception(const PerceptionDef& def) : def_(validated(def)), map_(def.local_map), encoder_(def.descriptor) {}
+Perception::Perception(const PerceptionDef& def)
+    : def_(validated(def)), map_(def.local_map), encoder_(def.descriptor) {}
 
 void Perception::clear() {
   map_.clear();

@@ -5,8 +5,8 @@
 // Every call goes to the library; nothing here re-implements it. Errors of bad input
 // (scenario, layout, environment, pose, action, model, map files) are ValueError with
 // the library's message; so are arguments of the wrong type (every argument arrives as a
-// Python object and is checked here, so pybind11 never raises its TypeError). Each observation array is allocated by NumPy and written once
-// from the simulator's buffers; no array aliases a buffer the next step overwrites, so
+// Python object and is checked here, so pybind11 never raises its TypeError). Each observation array is allocated by
+// NumPy and written once from the simulator's buffers; no array aliases a buffer the next step overwrites, so
 // observations kept across steps stay valid.
 #include <pybind11/numpy.h>
 #include <pybind11/pybind11.h>
@@ -22,21 +22,21 @@
 #include <string>
 #include <vector>
 
-#include "episode/episode_runner.h"
-#include "episode/reference_planners.h"
-#include "learning/model.h"
-#include "core/atomic_file.h"
-#include "core/rng.h"
-#include "core/statistics.h"
-#include "experiment/experiment.h"
-#include "matching/localizer.h"
+#include "app/cli_env.h"
 #include "app/localizer_cli.h"
 #include "config/method.h"
 #include "config/scenario.h"
+#include "core/atomic_file.h"
+#include "core/rng.h"
+#include "core/statistics.h"
+#include "episode/episode_runner.h"
+#include "episode/reference_planners.h"
+#include "experiment/experiment.h"
+#include "learning/model.h"
+#include "matching/localizer.h"
 #include "render/canvas.h"
 #include "render/episode_figure.h"
 #include "sim/layout.h"
-#include "app/cli_env.h"
 #include "vpr/error.h"
 #include "vpr/rrf.h"
 
@@ -164,7 +164,8 @@ py::array_t<double> poles_array(const PoleMap& map) {
 }
 
 // A float64 array of numbers (anything np.asarray takes), or a ValueError naming `what`.
-py::array_t<double, py::array::c_style> float_array(const py::handle& v, const std::string& what, const char* expected) {
+py::array_t<double, py::array::c_style> float_array(const py::handle& v, const std::string& what,
+                                                    const char* expected) {
   py::object a;
   try {
     a = py::module_::import("numpy").attr("ascontiguousarray")(v, py::arg("dtype") = "float64");
@@ -402,8 +403,9 @@ class EnvCore {
   // file (amm.policies.nnql): the model and its greedy test copy, as `amm run` tests it.
   std::pair<std::unique_ptr<NnqlModel>, std::unique_ptr<Planner>> load_planner(const std::string& path) const {
     if (!spec_.learned) {
-      throw BadInput("nnql: the environment's method '" + method_ +
-                     "' is not learned: make the environment with the model's method (e.g. method=\"lmd_rrt_axis_origin\")");
+      throw BadInput(
+          "nnql: the environment's method '" + method_ +
+          "' is not learned: make the environment with the model's method (e.g. method=\"lmd_rrt_axis_origin\")");
     }
     const ModelExpectation expect = model_expectation(scenario_, method_);
     auto model = std::make_unique<NnqlModel>(load_model(path, model_hash(scenario_, layout_, method_), &expect));
@@ -563,7 +565,8 @@ class EnvCore {
   py::array_t<std::uint8_t> render(int size, bool rays) {
     Episode& e = running();
     if (!record_) throw std::runtime_error("render: the environment was made without render_mode=\"rgb_array\"");
-    if (size < 64 || size > 8192) throw BadInput("render: size must be in [64, 8192] pixels, got " + std::to_string(size));
+    if (size < 64 || size > 8192)
+      throw BadInput("render: size must be in [64, 8192] pixels, got " + std::to_string(size));
     if (!canvas_) canvas_ = make_canvas();
     EpisodeHistory in;
     in.poles = environment_.map.positions();
@@ -574,11 +577,12 @@ class EnvCore {
     def.frame_size = size;
     def.show_rays = rays;
     const Image img = render_episode_frame(*canvas_, in, e.t(), def);
-    py::array_t<std::uint8_t> out({static_cast<py::ssize_t>(img.height), static_cast<py::ssize_t>(img.width),
-                                   static_cast<py::ssize_t>(3)});
+    py::array_t<std::uint8_t> out(
+        {static_cast<py::ssize_t>(img.height), static_cast<py::ssize_t>(img.width), static_cast<py::ssize_t>(3)});
     std::uint8_t* dst = out.mutable_data();
     const std::uint8_t* src = img.bgr.data();
-    for (std::size_t i = 0, n = static_cast<std::size_t>(img.width) * static_cast<std::size_t>(img.height); i < n; ++i) {
+    for (std::size_t i = 0, n = static_cast<std::size_t>(img.width) * static_cast<std::size_t>(img.height); i < n;
+         ++i) {
       dst[3 * i] = src[3 * i + 2];
       dst[3 * i + 1] = src[3 * i + 1];
       dst[3 * i + 2] = src[3 * i];
@@ -760,8 +764,8 @@ class EnvCore {
   Rng master_;
   Rng rng_, start_rng_;
   int env_index_ = -1;
-  long long episodes_ = 0;   // resets so far (policies begin an episode when it changes)
-  bool executable_ = true;   // the last step's action was executable (info["executable"])
+  long long episodes_ = 0;  // resets so far (policies begin an episode when it changes)
+  bool executable_ = true;  // the last step's action was executable (info["executable"])
   Environment environment_;
   std::unique_ptr<Episode> episode_;  // refers to environment_.map and rng_
 
@@ -781,7 +785,9 @@ class PolicyCore {
  public:
   PolicyCore(std::string name, std::unique_ptr<Planner> planner, std::uint64_t seed,
              std::unique_ptr<NnqlModel> model = nullptr)
-      : name_(std::move(name)), model_(std::move(model)), planner_(std::move(planner)),
+      : name_(std::move(name)),
+        model_(std::move(model)),
+        planner_(std::move(planner)),
         rng_(Rng::stream(seed, "python/policy", 0)) {}
   int choose(EnvCore& env) {
     if (bound_ && bound_ != &env) throw BadInput("policy " + name_ + ": bound to another environment");
@@ -910,13 +916,18 @@ PYBIND11_MODULE(_amm, m) {
   m.def("localize", &py_localize, py::arg("map_xy"), py::arg("local_xy"), py::arg("top") = 5,
         py::arg("seed") = kLocalizeCliSeed);
   m.def("methods", [] { return method_names(); });
-  m.def("layouts", [](const py::object& scenario, const py::object& overrides) {
-    std::vector<std::string> names;
-    for (const LayoutDef& l : load_scenario(scenario_path(scenario), overrides_arg(overrides)).layouts) names.push_back(l.name);
-    return names;
-  }, py::arg("scenario") = py::none(), py::kw_only(), py::arg("overrides") = none);
-  m.def("_seed", [](const py::object& seed, const std::string& what) { return seed_arg(seed, what); },
-        py::arg("seed"), py::arg("what"));
+  m.def(
+      "layouts",
+      [](const py::object& scenario, const py::object& overrides) {
+        std::vector<std::string> names;
+        for (const LayoutDef& l : load_scenario(scenario_path(scenario), overrides_arg(overrides)).layouts)
+          names.push_back(l.name);
+        return names;
+      },
+      py::arg("scenario") = py::none(), py::kw_only(), py::arg("overrides") = none);
+  m.def(
+      "_seed", [](const py::object& seed, const std::string& what) { return seed_arg(seed, what); }, py::arg("seed"),
+      py::arg("what"));
   m.def("t_interval", &py_t_interval, py::arg("values"));
   m.def("paired_bootstrap", &py_paired_bootstrap, py::arg("d"), py::arg("resamples"), py::arg("seed"),
         py::arg("stream"));
@@ -924,8 +935,8 @@ PYBIND11_MODULE(_amm, m) {
         py::arg("stream"));
 
   py::class_<EnvCore>(m, "EnvCore")
-      .def(py::init<const py::object&, const py::object&, const py::object&, const py::object&, bool,
-                    const py::object&, bool, const std::string&, int, bool>(),
+      .def(py::init<const py::object&, const py::object&, const py::object&, const py::object&, bool, const py::object&,
+                    bool, const std::string&, int, bool>(),
            py::arg("scenario"), py::arg("layout"), py::arg("split"), py::arg("method"), py::arg("record"),
            py::arg("overrides"), py::arg("strict_actions"), py::arg("landmarks"), py::arg("max_landmarks"),
            py::arg("flat"))

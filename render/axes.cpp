@@ -1,10 +1,10 @@
 #include "render/axes.h"
 
-#include "core/text.h"
-
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+
+#include "core/text.h"
 
 namespace amm {
 
@@ -168,8 +168,8 @@ void Axes::finish() {
     tt.height_px = style_.font_px * s * 1.35;
     tt.h = HAlign::center;
     tt.v = VAlign::baseline;
-    canvas_.text({static_cast<float>(plot_.x + plot_.w / 2.0), static_cast<float>(plot_.y - fw - 8 * s)},
-                 style_.title, tt);
+    canvas_.text({static_cast<float>(plot_.x + plot_.w / 2.0), static_cast<float>(plot_.y - fw - 8 * s)}, style_.title,
+                 tt);
   }
 }
 
@@ -205,7 +205,8 @@ void draw_sample(Canvas& canvas, const LegendEntry& e, float x0, float cy, doubl
       const float inset = static_cast<float>(e.marker_repeat ? 3 * s : 5 * s);
       canvas.marker_px({x0 + inset, cy}, e.marker, e.marker_size_px * s, e.color, 1.5 * s);
       if (e.marker_repeat)
-        canvas.marker_px({static_cast<float>(x0 + sample - inset), cy}, e.marker, e.marker_size_px * s, e.color, 1.5 * s);
+        canvas.marker_px({static_cast<float>(x0 + sample - inset), cy}, e.marker, e.marker_size_px * s, e.color,
+                         1.5 * s);
     }
     return;
   }
@@ -223,8 +224,8 @@ double block_column_width(const LegendBlock& b, const AxesStyle& st) {
   const LegendMetrics lm = legend_metrics(st);
   double widest = b.column_width_px * st.scale;
   for (const LegendEntry& e : b.entries)
-    widest = std::max(widest, lm.pad + lm.sample + lm.gap + 0.9 * st.legend_font_px * st.scale *
-                                                                static_cast<double>(e.label.size()));
+    widest = std::max(
+        widest, lm.pad + lm.sample + lm.gap + 0.9 * st.legend_font_px * st.scale * static_cast<double>(e.label.size()));
   return widest;
 }
 int block_columns(const LegendBlock& b, int width, const AxesStyle& st) {

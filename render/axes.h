@@ -28,19 +28,19 @@ double nice_ceil(double v);
 std::string format_tick(double v, double step);
 
 struct AxesStyle {
-  double scale = 1;       // multiplies font sizes, tick lengths and line widths
-  double font_px = 11;    // cap height of tick labels at scale 1 (labels: x 1.1, title: x 1.35)
+  double scale = 1;            // multiplies font sizes, tick lengths and line widths
+  double font_px = 11;         // cap height of tick labels at scale 1 (labels: x 1.1, title: x 1.35)
   double legend_font_px = 10;  // cap height of legend text at scale 1
-  int max_x_ticks = 6;    // at most this many ticks per axis (fewer when the panel is small)
+  int max_x_ticks = 6;         // at most this many ticks per axis (fewer when the panel is small)
   int max_y_ticks = 6;
   // Explicit x ticks (e.g. a sweep's points) with their labels, same length, in place of
   // the 1-2-5 ticks; empty: nice_ticks().
   std::vector<double> x_ticks;
   std::vector<std::string> x_tick_labels;
-  bool grid = true;       // light grid lines at the ticks
-  std::string title;      // centred above the plot
-  std::string x_label;    // centred below the tick labels
-  std::string y_label;    // vertical, left of the tick labels
+  bool grid = true;     // light grid lines at the ticks
+  std::string title;    // centred above the plot
+  std::string x_label;  // centred below the tick labels
+  std::string y_label;  // vertical, left of the tick labels
   Color frame_color = colors::black;
   Color grid_color = {232, 232, 232};
   // Fill inside the plot; transparent (the default) leaves the canvas background, which
@@ -57,7 +57,7 @@ AxesMargins axes_margins(const AxesStyle& style);
 struct LegendEntry {
   std::string label;
   Color color;
-  bool line = true;           // a line sample; false: a marker sample
+  bool line = true;  // a line sample; false: a marker sample
   Marker marker = Marker::dot;
   double marker_size_px = 6;  // at scale 1
   bool dashed = false;        // line sample: dashed
@@ -121,8 +121,7 @@ class Axes {
   void legend(std::span<const LegendEntry> entries, std::optional<Corner> corner = std::nullopt,
               std::span<const Vec2> avoid = {});
   // The corner legend() would choose and how many `avoid` points its box would cover.
-  std::pair<Corner, std::size_t> legend_corner(std::span<const LegendEntry> entries,
-                                               std::span<const Vec2> avoid) const;
+  std::pair<Corner, std::size_t> legend_corner(std::span<const LegendEntry> entries, std::span<const Vec2> avoid) const;
   // A message centred in the plot (e.g. "no data").
   void message(const std::string& text);
 

@@ -204,12 +204,13 @@ class CairoCanvas final : public Canvas {
     stroke(width, color);
   }
 
-  void draw_strokes(std::span<const PixelPoint> points, std::span<const std::size_t> starts, bool closed,
-                    double width, Color color) override {
+  void draw_strokes(std::span<const PixelPoint> points, std::span<const std::size_t> starts, bool closed, double width,
+                    Color color) override {
     if (!(width > 0)) return;
     cairo_new_path(cr_);
     for (std::size_t i = 0; i < starts.size(); ++i) {
-      const std::size_t b = starts[i], e = std::min(i + 1 < starts.size() ? starts[i + 1] : points.size(), points.size());
+      const std::size_t b = starts[i],
+                        e = std::min(i + 1 < starts.size() ? starts[i + 1] : points.size(), points.size());
       if (e < b + 2) continue;
       bool open = false;  // a non-finite point breaks the subpath, as a gap
       for (std::size_t k = b; k < e; ++k) {

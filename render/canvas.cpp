@@ -15,9 +15,7 @@ constexpr int kFont = cv::FONT_HERSHEY_SIMPLEX;
 constexpr double kTwoPi = 2.0 * M_PI;
 
 // Enough segments that a chord is at most ~2.5 px long.
-int circle_segments(double r_px) {
-  return std::clamp(static_cast<int>(std::ceil(kTwoPi * r_px / 2.5)), 10, 128);
-}
+int circle_segments(double r_px) { return std::clamp(static_cast<int>(std::ceil(kTwoPi * r_px / 2.5)), 10, 128); }
 
 PixelPoint pp(double x, double y) { return {static_cast<float>(x), static_cast<float>(y)}; }
 
@@ -125,8 +123,8 @@ void Canvas::begin(Color background) {
   texts_.clear();
   set_clip(std::nullopt);
   clear(background);
-  view_ = ViewTransform({{0, 0}, {static_cast<double>(width()), static_cast<double>(height())}},
-                        {0, 0, width(), height()});
+  view_ =
+      ViewTransform({{0, 0}, {static_cast<double>(width()), static_cast<double>(height())}}, {0, 0, width(), height()});
 }
 
 Image Canvas::render() {
@@ -138,7 +136,9 @@ Image Canvas::render() {
 std::string Canvas::encode(FigureFormat format) {
   if (!writes(format))
     throw RenderError("the " + backend_name() + " canvas does not write " +
-                      (format == FigureFormat::svg ? "SVG" : format == FigureFormat::pdf ? "PDF" : "PNG") +
+                      (format == FigureFormat::svg   ? "SVG"
+                       : format == FigureFormat::pdf ? "PDF"
+                                                     : "PNG") +
                       " (a vector format needs the cairo back-end)");
   std::string bytes = encode_picture(format, texts_);
   texts_.clear();
@@ -169,8 +169,8 @@ Image Canvas::compose(std::span<const QueuedText> texts) {
       if (st.v == VAlign::top) y += sz.height;
       if (st.v == VAlign::middle) y += sz.height / 2.0;
       if (st.v == VAlign::bottom) y -= base;
-      cv::putText(dst, t.s, cv::Point(static_cast<int>(std::lround(x)), static_cast<int>(std::lround(y))), kFont,
-                  scale, col, thick, cv::LINE_AA);
+      cv::putText(dst, t.s, cv::Point(static_cast<int>(std::lround(x)), static_cast<int>(std::lround(y))), kFont, scale,
+                  col, thick, cv::LINE_AA);
       continue;
     }
     // Vertical: draw a coverage mask horizontally, rotate it, blend the colour through it.
@@ -343,7 +343,8 @@ void Canvas::draw_markers(std::span<const PixelPoint> centres, Marker m, double 
         pts.insert(pts.end(), {pp(c.x, c.y - h), pp(c.x + h, c.y), pp(c.x, c.y + h), pp(c.x - h, c.y)});
         break;
       case Marker::triangle:
-        pts.insert(pts.end(), {pp(c.x, c.y - h), pp(c.x + h * 0.866, c.y + h * 0.5), pp(c.x - h * 0.866, c.y + h * 0.5)});
+        pts.insert(pts.end(),
+                   {pp(c.x, c.y - h), pp(c.x + h * 0.866, c.y + h * 0.5), pp(c.x - h * 0.866, c.y + h * 0.5)});
         break;
       case Marker::plus:
         pts.insert(pts.end(), {pp(c.x - h, c.y), pp(c.x + h, c.y)});
@@ -421,7 +422,6 @@ void Canvas::draw_polygon(std::span<const PixelPoint> points, Color color) {
     scratch_.insert(scratch_.end(), {{p[idx[0]], color}, {p[idx[k]], color}, {p[idx[k + 1]], color}});
   flush(scratch_);
 }
-
 
 // ---- text ---------------------------------------------------------------------------------
 

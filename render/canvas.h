@@ -26,10 +26,10 @@
 #include <string>
 #include <vector>
 
-#include "render/color.h"
 #include "core/error.h"
-#include "render/image.h"
 #include "core/geometry.h"
+#include "render/color.h"
+#include "render/image.h"
 
 namespace amm {
 
@@ -68,9 +68,7 @@ class ViewTransform {
     return {static_cast<float>(rect_.x + (w.x - view_.lo.x) * sx_),
             static_cast<float>(rect_.y + (view_.hi.y - w.y) * sy_)};
   }
-  Vec2 to_world(PixelPoint p) const {
-    return {view_.lo.x + (p.x - rect_.x) / sx_, view_.hi.y - (p.y - rect_.y) / sy_};
-  }
+  Vec2 to_world(PixelPoint p) const { return {view_.lo.x + (p.x - rect_.x) / sx_, view_.hi.y - (p.y - rect_.y) / sy_}; }
   double px_per_unit_x() const { return sx_; }
   double px_per_unit_y() const { return sy_; }
   const Box& view() const { return view_; }  // the effective (possibly grown) box
@@ -115,7 +113,6 @@ struct CanvasDef {
 
 // The file formats of a picture: PNG from every back-end, SVG and PDF from a vector one.
 enum class FigureFormat { png, svg, pdf };
-
 
 class Canvas {
  public:

@@ -25,8 +25,7 @@ bool finite(Vec2 v) { return std::isfinite(v.x) && std::isfinite(v.y); }
 
 Box frame_view(const EpisodeHistory& in, int step, const EpisodeFigureDef& def) {
   switch (def.view) {
-    case EpisodeView::fixed:
-      return def.fixed_view;
+    case EpisodeView::fixed: return def.fixed_view;
     case EpisodeView::fit: {
       Box b{{1e300, 1e300}, {-1e300, -1e300}};
       for (const Pose2& p : in.poses) {
@@ -120,7 +119,8 @@ void dashed_px(Canvas& canvas, const std::vector<PixelPoint>& pts, double dash, 
       const double step = std::min(len - u, on ? dash - phase : period - phase);
       if (on) {
         const PixelPoint a{static_cast<float>(ax + dx * u / len), static_cast<float>(ay + dy * u / len)};
-        const PixelPoint b{static_cast<float>(ax + dx * (u + step) / len), static_cast<float>(ay + dy * (u + step) / len)};
+        const PixelPoint b{static_cast<float>(ax + dx * (u + step) / len),
+                           static_cast<float>(ay + dy * (u + step) / len)};
         canvas.line_px(a, b, c, width);
       }
       u += step;
@@ -154,7 +154,8 @@ LegendBlock glyph_legend(const EpisodeHistory& in, const EpisodeFigureDef& def, 
   det.overlay_color = def.detected_color;
   det.overlay_size_px = 10.6;
   b.entries.push_back(det);
-  if (!x.dummies.empty()) b.entries.push_back(marker("dummy-map pole (no pole there)", def.dummy_color, Marker::plus, 6));
+  if (!x.dummies.empty())
+    b.entries.push_back(marker("dummy-map pole (no pole there)", def.dummy_color, Marker::plus, 6));
   if (def.show_trajectory) {
     LegendEntry t{"true trajectory, steps 0..t", def.trajectory_color, true, Marker::dot, 4.4};
     t.line_width_px = 1.4;
@@ -182,7 +183,8 @@ LegendBlock glyph_legend(const EpisodeHistory& in, const EpisodeFigureDef& def, 
   for (const auto& h : in.hypotheses) any_hypothesis = any_hypothesis || !h.empty();
   if (any_hypothesis)
     for (int k = 0; k < 3; ++k) {
-      b.entries.push_back(marker(score_label(k, def.hypothesis_min_score), def.hypothesis_colors[k], Marker::circle, 13));
+      b.entries.push_back(
+          marker(score_label(k, def.hypothesis_min_score), def.hypothesis_colors[k], Marker::circle, 13));
       b.entries.back().new_row = k == 0;  // the score bins in a row of their own
     }
   return b;
@@ -198,7 +200,8 @@ int footer_height(const EpisodeHistory& in, const EpisodeFigureDef& def, int wid
   const int margin = static_cast<int>(std::lround(8 * s));
   int h = static_cast<int>(std::lround(6 * s)) + legend_block_height(glyph_legend(in, def, x), width - 2 * margin, st);
   std::vector<std::string> lines;
-  if (!def.caption.empty()) lines = wrap_text(def.caption, width - 2 * margin - static_cast<int>(10 * s), caption_cap(def));
+  if (!def.caption.empty())
+    lines = wrap_text(def.caption, width - 2 * margin - static_cast<int>(10 * s), caption_cap(def));
   if (!lines.empty()) h += static_cast<int>(std::ceil(4 * s + lines.size() * caption_cap(def) * 1.9));
   if (caption) *caption = lines;
   return h + margin;
@@ -269,7 +272,8 @@ void draw_frame(Canvas& canvas, const PixelRect& rect, const EpisodeHistory& in,
       contour.insert(contour.end(), {a, b});
     }
     canvas.fill_triangles(fan, def.ray_color);
-    canvas.segments(contour, def.ray_color.with_alpha(std::min(1.0, def.ray_color.a / 255.0 * 3)), std::max(0.8, 0.8 * k));
+    canvas.segments(contour, def.ray_color.with_alpha(std::min(1.0, def.ray_color.a / 255.0 * 3)),
+                    std::max(0.8, 0.8 * k));
   }
 
   // Poles.
@@ -321,7 +325,8 @@ void draw_frame(Canvas& canvas, const PixelRect& rect, const EpisodeHistory& in,
     for (const ScoredPose& h : in.hypotheses[t])
       if (h.score > def.hypothesis_min_score && finite(h.pose.p) && std::isfinite(h.pose.theta)) hs.push_back(h);
     std::stable_sort(hs.begin(), hs.end(), [](const ScoredPose& a, const ScoredPose& b) { return a.score > b.score; });
-    if (static_cast<int>(hs.size()) > def.max_hypotheses) hs.resize(static_cast<std::size_t>(std::max(0, def.max_hypotheses)));
+    if (static_cast<int>(hs.size()) > def.max_hypotheses)
+      hs.resize(static_cast<std::size_t>(std::max(0, def.max_hypotheses)));
     const double ring = 7.5 * k, len = def.hypothesis_length_px * k;
     for (int bin = 0; bin < 3; ++bin) {
       std::vector<Vec2> at, seg;
@@ -330,7 +335,8 @@ void draw_frame(Canvas& canvas, const PixelRect& rect, const EpisodeHistory& in,
         const PixelPoint a = canvas.to_px(it->pose.p);
         const double c = std::cos(it->pose.theta), sn = std::sin(it->pose.theta);
         at.push_back(it->pose.p);
-        seg.push_back(canvas.view().to_world({static_cast<float>(a.x + ring * c), static_cast<float>(a.y - ring * sn)}));
+        seg.push_back(
+            canvas.view().to_world({static_cast<float>(a.x + ring * c), static_cast<float>(a.y - ring * sn)}));
         seg.push_back(canvas.view().to_world(
             {static_cast<float>(a.x + (ring + len) * c), static_cast<float>(a.y - (ring + len) * sn)}));
       }

@@ -47,14 +47,14 @@ struct EpisodeFigureDef {
   int columns = 3;
   int frame_size = 400;  // px: one frame (plot, ticks, title), square
   EpisodeView view = EpisodeView::follow;
-  double half_width = 40;  // m: follow window (the paper's frames show 80 m)
-  double fit_margin = 10;  // m: fit window margin (the ORF range)
+  double half_width = 40;                  // m: follow window (the paper's frames show 80 m)
+  double fit_margin = 10;                  // m: fit window margin (the ORF range)
   Box fixed_view{{460, 460}, {540, 540}};  // m: used with EpisodeView::fixed
   bool show_rays = false;
   bool show_trajectory = true;
-  bool show_counts = true;  // "detected k/N" in the frame's top-left corner
-  bool legend = true;       // the glyph legend and the caption below the grid
-  std::string caption;      // below the legend, wrapped (e.g. the episode and the method)
+  bool show_counts = true;            // "detected k/N" in the frame's top-left corner
+  bool legend = true;                 // the glyph legend and the caption below the grid
+  std::string caption;                // below the legend, wrapped (e.g. the episode and the method)
   double hypothesis_min_score = 0.5;  // strictly greater is drawn
   int max_hypotheses = 50;            // the best ones by score, per frame
   double hypothesis_length_px = 10;   // heading tick beyond the ring, at frame_size 400
@@ -96,7 +96,6 @@ void draw_episode_figure(Canvas& canvas, const EpisodeHistory& input, const Epis
 
 // The whole grid as an image. Without a canvas, a default one is created for the call (about 40 ms
 // of OSMesa set-up; pass one to draw many figures).
-Image render_episode_figure(const EpisodeHistory& input, const EpisodeFigureDef& def = {},
-                            Canvas* canvas = nullptr);
+Image render_episode_figure(const EpisodeHistory& input, const EpisodeFigureDef& def = {}, Canvas* canvas = nullptr);
 
 }  // namespace amm

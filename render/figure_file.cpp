@@ -35,7 +35,8 @@ FigureFormat figure_format(const std::string& path, const std::string& format) {
   if (!ext.empty()) ext.erase(0, 1);
   const std::optional<FigureFormat> by_ext = parse(ext);
   if (!format.empty()) {
-    const bool lower = std::none_of(format.begin(), format.end(), [](char c) { return std::isupper(static_cast<unsigned char>(c)); });
+    const bool lower =
+        std::none_of(format.begin(), format.end(), [](char c) { return std::isupper(static_cast<unsigned char>(c)); });
     const std::optional<FigureFormat> f = lower ? parse(format) : std::nullopt;
     if (!f) throw FigureFormatError("--format " + format + ": expected png, svg or pdf");
     if (by_ext && *by_ext != *f)

@@ -21,13 +21,15 @@ Image::Image(int w, int h, Color fill) : width(w), height(h) {
 
 Color Image::at(int x, int y) const {
   assert(x >= 0 && y >= 0 && x < width && y < height);
-  const std::size_t i = (static_cast<std::size_t>(y) * static_cast<std::size_t>(width) + static_cast<std::size_t>(x)) * 3;
+  const std::size_t i =
+      (static_cast<std::size_t>(y) * static_cast<std::size_t>(width) + static_cast<std::size_t>(x)) * 3;
   return {bgr[i + 2], bgr[i + 1], bgr[i]};
 }
 
 void Image::set(int x, int y, Color c) {
   assert(x >= 0 && y >= 0 && x < width && y < height);
-  const std::size_t i = (static_cast<std::size_t>(y) * static_cast<std::size_t>(width) + static_cast<std::size_t>(x)) * 3;
+  const std::size_t i =
+      (static_cast<std::size_t>(y) * static_cast<std::size_t>(width) + static_cast<std::size_t>(x)) * 3;
   bgr[i] = c.b;
   bgr[i + 1] = c.g;
   bgr[i + 2] = c.r;

@@ -1,18 +1,18 @@
 #include "render/osmesa_canvas.h"
 
 #define GL_GLEXT_PROTOTYPES 1
-#include <GL/osmesa.h>
 #include <GL/gl.h>
 #include <GL/glext.h>
+#include <GL/osmesa.h>
 
 #include <algorithm>
 #include <atomic>
 #include <cmath>
-#include <opencv2/core.hpp>
-#include <opencv2/imgproc.hpp>
 #include <cstdint>
 #include <cstring>
 #include <mutex>
+#include <opencv2/core.hpp>
+#include <opencv2/imgproc.hpp>
 #include <string>
 #include <vector>
 
@@ -51,13 +51,11 @@ void check_gl(const char* what) {
   if (e == GL_NO_ERROR) return;
   while (glGetError() != GL_NO_ERROR) {
   }
-  throw RenderError(std::string("OSMesa canvas: ") + what + " failed: " + gl_error_name(e) + " (0x" +
-                    [&] {
-                      char b[16];
-                      std::snprintf(b, sizeof b, "%04x", static_cast<unsigned>(e));
-                      return std::string(b);
-                    }() +
-                    ")");
+  throw RenderError(std::string("OSMesa canvas: ") + what + " failed: " + gl_error_name(e) + " (0x" + [&] {
+    char b[16];
+    std::snprintf(b, sizeof b, "%04x", static_cast<unsigned>(e));
+    return std::string(b);
+  }() + ")");
 }
 
 class OsmesaCanvas final : public Canvas {
@@ -320,9 +318,9 @@ class OsmesaCanvas final : public Canvas {
 
   const std::uint64_t id_;
   OSMesaContext ctx_ = nullptr;
-  int factor_ = 1;                    // supersampling: the buffer is factor_ times larger each way
-  std::vector<std::uint8_t> buffer_;  // RGBA, OSMesa's framebuffer 0
-  std::vector<std::uint8_t> scratch_; // supersampled read-back
+  int factor_ = 1;                     // supersampling: the buffer is factor_ times larger each way
+  std::vector<std::uint8_t> buffer_;   // RGBA, OSMesa's framebuffer 0
+  std::vector<std::uint8_t> scratch_;  // supersampled read-back
   cv::Mat small_;
   int w_ = 0, h_ = 0;
   int max_w_ = 0, max_h_ = 0;

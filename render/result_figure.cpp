@@ -129,7 +129,8 @@ Legends legends(const ResultFigureInput& in, const ResultFigureDef& def) {
   l.methods.heading = def.methods_heading;
   l.methods.entries = method_entries(in, def);
   const int width = static_cast<int>(in.columns.size()) * def.column_width;
-  if (!def.caption.empty()) l.caption = wrap_text(def.caption, width - static_cast<int>(20 * def.scale), caption_cap(def));
+  if (!def.caption.empty())
+    l.caption = wrap_text(def.caption, width - static_cast<int>(20 * def.scale), caption_cap(def));
   return l;
 }
 
@@ -294,8 +295,7 @@ int footer_height(const Legends& l, int figure_width, const ResultFigureDef& def
   const int width = figure_width - 2 * footer_margin(def);
   int h = static_cast<int>(std::lround(6 * s)) + legend_block_height(l.maps, width, st) +
           static_cast<int>(std::lround(4 * s)) + legend_block_height(l.methods, width, st);
-  if (!l.caption.empty())
-    h += static_cast<int>(std::ceil(6 * s + l.caption.size() * caption_cap(def) * 1.9));
+  if (!l.caption.empty()) h += static_cast<int>(std::ceil(6 * s + l.caption.size() * caption_cap(def) * 1.9));
   return h + static_cast<int>(std::lround(8 * s));
 }
 

@@ -26,9 +26,9 @@
 #include <string>
 #include <vector>
 
+#include "core/geometry.h"
 #include "render/canvas.h"
 #include "render/image.h"
-#include "core/geometry.h"
 
 namespace amm {
 
@@ -45,8 +45,8 @@ struct MethodSeries {
 };
 
 struct ResultColumn {
-  std::string title;  // e.g. "CIRCULAR"
-  Box view{{400, 400}, {600, 600}};  // m: the environment panel's window (ROAD: a portion)
+  std::string title;                              // e.g. "CIRCULAR"
+  Box view{{400, 400}, {600, 600}};               // m: the environment panel's window (ROAD: a portion)
   std::vector<Vec2> map, target, dummy1, dummy2;  // poles of each environment
   // The layout's line (the road, the rectangle's perimeter; closed: back to the first
   // point), drawn thin under the poles and named `geometry_label` in the legend. Poles of
@@ -65,15 +65,15 @@ struct ResultFigureInput {
 };
 
 struct ResultFigureDef {
-  int column_width = 440;  // px
-  int title_height = 34;   // px: the column title row
-  int env_height = 420;    // px: top panel (plot square inside)
-  int plot_height = 300;   // px: each of the two curve panels
-  double scale = 1;        // multiplies all fonts, markers and line widths
+  int column_width = 440;       // px
+  int title_height = 34;        // px: the column title row
+  int env_height = 420;         // px: top panel (plot square inside)
+  int plot_height = 300;        // px: each of the two curve panels
+  double scale = 1;             // multiplies all fonts, markers and line widths
   std::optional<double> y_max;  // fixed y range for the curve panels
-  std::string title;             // above the column titles (e.g. the run and its seed count)
-  std::string caption;           // below the legend, wrapped (e.g. what the bands are)
-  double band_alpha = 0.14;      // band fill opacity (its edges: 3x as opaque)
+  std::string title;            // above the column titles (e.g. the run and its seed count)
+  std::string caption;          // below the legend, wrapped (e.g. what the bands are)
+  double band_alpha = 0.14;     // band fill opacity (its edges: 3x as opaque)
   std::string x_label = "t [steps]";
   std::string detected_label = "detected landmarks [%]";
   std::string localized_label = "localization accuracy [%]";

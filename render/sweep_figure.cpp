@@ -9,7 +9,9 @@ namespace amm {
 
 namespace {
 
-int header_height(const SweepFigureDef& def) { return def.title.empty() ? 0 : static_cast<int>(std::lround(30 * def.scale)); }
+int header_height(const SweepFigureDef& def) {
+  return def.title.empty() ? 0 : static_cast<int>(std::lround(30 * def.scale));
+}
 int footer_margin(const SweepFigureDef& def) { return static_cast<int>(std::lround(8 * def.scale)); }
 double caption_cap(const SweepFigureDef& def) { return 9.5 * def.scale; }
 

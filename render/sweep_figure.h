@@ -25,15 +25,15 @@
 namespace amm {
 
 struct SweepSeries {
-  std::string name;                  // display name
+  std::string name;                    // display name
   std::vector<double> values, lo, hi;  // per point (lo, hi: empty for no interval)
   std::optional<Color> color;          // unset: palette(index of the name in the legend)
   bool dashed = false;
 };
 
 struct SweepColumn {
-  std::string title;                       // e.g. "CIRCULAR"
-  std::vector<SweepSeries> top, bottom;    // the two panels
+  std::string title;                     // e.g. "CIRCULAR"
+  std::vector<SweepSeries> top, bottom;  // the two panels
 };
 
 struct SweepFigureInput {

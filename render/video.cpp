@@ -131,7 +131,8 @@ VideoResult VideoWriter::finish() {
   const auto size = fs::file_size(m.tmp, ec);
   if (m.frames == 0 || ec || size == 0) {
     fs::remove(m.tmp, ec);
-    throw RenderError("video " + m.final_path + (m.frames == 0 ? ": no frame was written" : ": the encoder wrote nothing"));
+    throw RenderError("video " + m.final_path +
+                      (m.frames == 0 ? ": no frame was written" : ": the encoder wrote nothing"));
   }
   try {
     keep_target_attributes(m.tmp, m.final_path);  // an existing file keeps its mode and owner

@@ -34,9 +34,9 @@ std::vector<VideoCodec> default_video_codecs();  // avc1/.mp4 (H.264), VP90/.web
 std::vector<VideoCodec> video_codecs_for_extension(const std::string& extension);
 
 struct VideoResult {
-  std::string path;    // the file written (its extension is the codec's)
-  std::string fourcc;  // the codec used
-  std::string codec;   // its name, e.g. "H.264"
+  std::string path;                 // the file written (its extension is the codec's)
+  std::string fourcc;               // the codec used
+  std::string codec;                // its name, e.g. "H.264"
   bool fallback = false;            // not the first codec asked for
   std::vector<std::string> failed;  // codecs tried before, "fourcc/.ext"
   int frames = 0, width = 0, height = 0;

@@ -43,7 +43,9 @@ Box clipped_region(const PoleMap& prototype, double margin) {
 }  // namespace
 
 EnvironmentSet::EnvironmentSet(PoleMap prototype, DomainShiftDef def, std::uint64_t seed, double appearance_margin)
-    : prototype_(std::move(prototype)), def_(validated(def)), seed_(seed),
+    : prototype_(std::move(prototype)),
+      def_(validated(def)),
+      seed_(seed),
       region_(clipped_region(prototype_, appearance_margin)) {}
 
 Environment EnvironmentSet::train(int k) const {

@@ -77,13 +77,13 @@ void LayoutDef::validate() const {
       check_point(rect_min, "layout.min.x", "layout.min.y");
       check_point(rect_max, "layout.max.x", "layout.max.y");
       check_positive(spacing, 1e5, "layout.spacing");
-      if (!(rect_max.x > rect_min.x && rect_max.y > rect_min.y)) fail_def("layout.max", "must be greater than min in both x and y");
+      if (!(rect_max.x > rect_min.x && rect_max.y > rect_min.y))
+        fail_def("layout.max", "must be greater than min in both x and y");
       break;
     case LayoutType::File:
       if (file.empty()) fail_def("layout.path", "must not be empty for a file layout");
       return;
-    default:
-      fail_def("layout.type", "is not a layout type");
+    default: fail_def("layout.type", "is not a layout type");
   }
   if (!(expected_poles() <= kMaxPrototypePoles)) {
     fail_def("layout", "would have more than 10^7 poles (kMaxPrototypePoles; increase spacing or shorten it)");
@@ -113,16 +113,12 @@ PoleMap make_prototype(const LayoutDef& def, Rng& rng) {
       }
       break;
     }
-    case LayoutType::File:
-      m = read_pole_csv(def.file);
-      break;
+    case LayoutType::File: m = read_pole_csv(def.file); break;
   }
   return m;
 }
 
-PoleMap read_pole_csv(const std::string& path) {
-  return parse_pole_csv(read_file(path, kMaxPoleCsvBytes), path);
-}
+PoleMap read_pole_csv(const std::string& path) { return parse_pole_csv(read_file(path, kMaxPoleCsvBytes), path); }
 
 PoleMap parse_pole_csv(const std::string& text_in, const std::string& name) {
   // A leading UTF-8 byte order mark (spreadsheets write one) is skipped, as the YAML
@@ -172,8 +168,9 @@ PoleMap parse_pole_csv(const std::string& text_in, const std::string& name) {
     const std::size_t need = std::max(ix, iy) + 1;
     if (fields.size() < need) {
       throw LayoutError(at(indent) + "expected " + std::to_string(need) + " fields (" +
-                        (need == 2 ? std::string("x,y") : "x in column " + std::to_string(ix + 1) + ", y in column " +
-                                                              std::to_string(iy + 1)) +
+                        (need == 2
+                             ? std::string("x,y")
+                             : "x in column " + std::to_string(ix + 1) + ", y in column " + std::to_string(iy + 1)) +
                         "), got '" + one_line(line, 80) + "'");
     }
     double v[2];

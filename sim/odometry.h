@@ -15,7 +15,7 @@ namespace amm {
 struct OdometryDef {
   double translation_noise = 0.0;   // std dev per metre moved (fraction)
   double rotation_noise_deg = 0.0;  // std dev per move (degrees)
-  void validate() const {  // both at least 0 and finite
+  void validate() const {           // both at least 0 and finite
     check_at_least(translation_noise, 0, "odometry.translation_noise");
     check_at_least(rotation_noise_deg, 0, "odometry.rotation_noise_deg");
   }

@@ -1,11 +1,11 @@
 #include "sim/range_finder.h"
 
-#include <algorithm>
 #include <box2d/box2d.h>
+
+#include <algorithm>
 #include <cmath>
 
 #include "core/def_check.h"
-
 #include "sim/world.h"
 
 namespace amm {
@@ -146,8 +146,7 @@ void RangeFinder::corrupt(Scan& scan, Rng& rng) const {
   }
 }
 
-void cast_reference(const PoleMap& map, double pole_radius, const RangeFinderDef& def, const Pose2& pose,
-                    Scan& out) {
+void cast_reference(const PoleMap& map, double pole_radius, const RangeFinderDef& def, const Pose2& pose, Scan& out) {
   const auto n = static_cast<std::size_t>(def.rays);
   out.pose = pose;
   out.resolution = deg2rad(def.resolution_deg);

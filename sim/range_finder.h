@@ -33,16 +33,16 @@ struct RangeFinderDef {
 };
 
 struct Scan {
-  Pose2 pose;  // the true pose the scan was taken from (world frame)
+  Pose2 pose;             // the true pose the scan was taken from (world frame)
   double resolution = 0;  // rad
   double max_range = 0;
   std::vector<float> range;
-  std::vector<std::int32_t> pole;  // hit pole id, or -1
+  std::vector<std::int32_t> pole;   // hit pole id, or -1
   std::vector<std::uint8_t> valid;  // 0: dropped (no return; says nothing about free space)
 
   int rays() const { return static_cast<int>(range.size()); }
   double angle(int k) const { return k * resolution; }  // robot frame
-  Vec2 end_point(int k) const;                         // world frame
+  Vec2 end_point(int k) const;                          // world frame
   bool hit(int k) const { return pole[static_cast<std::size_t>(k)] >= 0; }
 };
 
@@ -60,15 +60,14 @@ class RangeFinder {
   void reset(const Pose2& pose, Scan& out) const;
 
   RangeFinderDef def_;
-  double resolution_;  // rad
+  double resolution_;              // rad
   std::vector<double> cos_, sin_;  // robot-frame ray directions
   bool full_circle_ = false;       // rays * resolution = 360 degrees
   mutable std::vector<int> near_;  // scratch for cast() (a RangeFinder is used by one thread)
   mutable std::vector<double> best_;
 };
 
-void cast_reference(const PoleMap& map, double pole_radius, const RangeFinderDef& def,
-                    const Pose2& pose, Scan& out);
+void cast_reference(const PoleMap& map, double pole_radius, const RangeFinderDef& def, const Pose2& pose, Scan& out);
 
 // Distance along a unit ray from `origin` to a circle, or a negative value for a miss.
 // The origin must lie outside the circle.

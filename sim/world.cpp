@@ -1,7 +1,8 @@
 #include "sim/world.h"
 
-#include <algorithm>
 #include <box2d/box2d.h>
+
+#include <algorithm>
 
 #include "core/def_check.h"
 
@@ -69,8 +70,7 @@ void World::poles_near(Vec2 p, double radius, std::vector<int>& out, bool sorted
   CollectPoles collect(out);
   world_->QueryAABB(&collect, box);
   const double r2 = radius * radius;
-  out.erase(std::remove_if(out.begin(), out.end(), [&](int id) { return (pole(id) - p).norm2() > r2; }),
-            out.end());
+  out.erase(std::remove_if(out.begin(), out.end(), [&](int id) { return (pole(id) - p).norm2() > r2; }), out.end());
   if (sorted) std::sort(out.begin(), out.end());
 }
 

@@ -22,7 +22,7 @@ namespace amm {
 struct WorldDef {
   double pole_radius = 0.1;   // m
   double robot_radius = 0.3;  // m
-  void validate() const;  // both radii positive and finite
+  void validate() const;      // both radii positive and finite
 };
 
 class World {

@@ -4,11 +4,11 @@
 #include <cstdio>
 #include <filesystem>
 
+#include "cluster/work_split.h"
 #include "core/binary_io.h"
 #include "core/run_metrics.h"
 #include "core/statistics.h"
 #include "core/text.h"
-#include "cluster/work_split.h"
 
 namespace amm {
 
@@ -48,7 +48,8 @@ struct Reader {
   }
   std::string string(const YamlNode& n, const std::string& key) const {
     if (n.kind != YamlNode::Kind::Scalar) fail(n, "expected a string for " + yaml_quoted(key) + ", got " + what(n));
-    if (n.scalar.find('\0') != std::string::npos) fail(n, "a NUL byte (\\0) in " + yaml_quoted(key) + " is not allowed");
+    if (n.scalar.find('\0') != std::string::npos)
+      fail(n, "a NUL byte (\\0) in " + yaml_quoted(key) + " is not allowed");
     return n.scalar;
   }
   // One KEY.PATH=VALUE override (the scenario loader checks the rest).
@@ -67,7 +68,8 @@ struct Reader {
     std::vector<std::string> out;
     if (n.kind == YamlNode::Kind::Scalar) return {override_text(n, key)};
     list(n, key, 0, kMaxOverrides);
-    for (std::size_t i = 0; i < n.items.size(); ++i) out.push_back(override_text(n.items[i], key + "." + std::to_string(i)));
+    for (std::size_t i = 0; i < n.items.size(); ++i)
+      out.push_back(override_text(n.items[i], key + "." + std::to_string(i)));
     return out;
   }
 };
@@ -94,7 +96,8 @@ Sweep load_sweep_file(const std::string& path, const std::vector<std::string>& e
   const Reader r{path};
   const YamlNode root = read_yaml_file(path);
   if (root.kind == YamlNode::Kind::Null) r.fail(root, "empty sweep file: expected 'scenario' and 'points' or 'grid'");
-  if (root.kind != YamlNode::Kind::Map) r.fail(root, "expected a map of sweep keys at the top level, got " + what(root));
+  if (root.kind != YamlNode::Kind::Map)
+    r.fail(root, "expected a map of sweep keys at the top level, got " + what(root));
   static const std::vector<std::string> keys{"name", "scenario", "set", "points", "grid"};
   const YamlNode *name = nullptr, *scenario = nullptr, *set = nullptr, *points = nullptr, *grid = nullptr;
   for (const YamlNode::Entry& e : root.entries) {
@@ -113,7 +116,8 @@ Sweep load_sweep_file(const std::string& path, const std::vector<std::string>& e
   if (name) {
     sweep.name = r.string(*name, "name");
     if (!name_ok(sweep.name)) {
-      r.fail(*name, "'name' must be 1 to 64 characters from [A-Za-z0-9_.-] (not '.' or '..'), got " + yaml_quoted(sweep.name));
+      r.fail(*name,
+             "'name' must be 1 to 64 characters from [A-Za-z0-9_.-] (not '.' or '..'), got " + yaml_quoted(sweep.name));
     }
   } else if (!name_ok(sweep.name)) {
     sweep.name = "sweep";
@@ -123,7 +127,9 @@ Sweep load_sweep_file(const std::string& path, const std::vector<std::string>& e
   if (base.empty()) r.fail(*scenario, "'scenario' must not be empty");
   if (base.is_relative()) base = fs::path(path).parent_path() / base;
   const std::vector<std::string> common = set ? r.overrides(*set, "set") : std::vector<std::string>{};
-  if (!points == !grid) r.fail(points ? *points : root, "give exactly one of 'points' (a list of override lists) and 'grid' (values per key)");
+  if (!points == !grid)
+    r.fail(points ? *points : root,
+           "give exactly one of 'points' (a list of override lists) and 'grid' (values per key)");
 
   // The base scenario with the sweep's own overrides: its errors are its file's.
   std::vector<std::string> first = common;
@@ -148,7 +154,8 @@ Sweep load_sweep_file(const std::string& path, const std::vector<std::string>& e
       wanted.push_back({r.overrides(points->items[i], "points." + std::to_string(i)), &points->items[i]});
     }
   } else {
-    if (grid->kind != YamlNode::Kind::Map) r.fail(*grid, "expected a map KEY.PATH: [values] for 'grid', got " + what(*grid));
+    if (grid->kind != YamlNode::Kind::Map)
+      r.fail(*grid, "expected a map KEY.PATH: [values] for 'grid', got " + what(*grid));
     if (grid->entries.empty() || grid->entries.size() > kMaxGridKeys) {
       r.fail(*grid, "'grid' must have between 1 and " + std::to_string(kMaxGridKeys) + " keys, got " +
                         std::to_string(grid->entries.size()));
@@ -162,7 +169,8 @@ Sweep load_sweep_file(const std::string& path, const std::vector<std::string>& e
       if (total > kMaxPoints) r.fail(e.value, "the grid has more than " + std::to_string(kMaxPoints) + " points");
       values.emplace_back();
       for (const YamlNode& v : e.value.items) {
-        if (v.kind != YamlNode::Kind::Scalar) r.fail(v, "expected a scalar value in " + yaml_quoted(key) + ", got " + what(v));
+        if (v.kind != YamlNode::Kind::Scalar)
+          r.fail(v, "expected a scalar value in " + yaml_quoted(key) + ", got " + what(v));
         values.back().push_back(e.key + "=" + value_text(v));
         if (values.back().back().size() > kMaxOverrideLength) r.fail(v, "the override is too long");
         loads({values.back().back()}, v, yaml_quoted(values.back().back()));  // each value alone
@@ -208,7 +216,8 @@ Sweep decode_sweep(const std::string& bytes) {
     SweepPoint p;
     const std::uint32_t k = r.u32();
     for (std::uint32_t j = 0; j < k; ++j) p.overrides.push_back(r.str());
-    p.scenario = load_scenario_text(std::string(r.bytes(r.u64())), "<sweep point " + std::to_string(i) + " from rank 0>");
+    p.scenario =
+        load_scenario_text(std::string(r.bytes(r.u64())), "<sweep point " + std::to_string(i) + " from rank 0>");
     sweep.points.push_back(std::move(p));
   }
   return sweep;
@@ -331,14 +340,14 @@ std::string sweep_summary_csv(const Sweep& sweep, const std::vector<ExperimentRe
           std::string improvement = ",,";  // random itself, or no random in the point
           if (random != s.methods.end() && s.methods[m] != "random") {
             Rng prng = Rng::stream(s.seed, "sweep-improvement/" + name, i);
-            const Interval p = probability_of_improvement_interval(
-                scores, random_scores[localization][final_step], s.output.bootstrap_resamples, prng);
+            const Interval p = probability_of_improvement_interval(scores, random_scores[localization][final_step],
+                                                                   s.output.bootstrap_resamples, prng);
             improvement = format_fixed(p.mean) + ',' + format_fixed(p.lo) + ',' + format_fixed(p.hi);
           }
           out += std::to_string(i) + ',' + field + ',' + s.methods[m] + ',' + metric + ',' + window + ',' +
                  std::to_string(s.layouts.size()) + ',' + std::to_string(r.seeds.size()) + ',' +
-                 format_fixed(iqm.mean) + ',' + format_fixed(iqm.lo) + ',' + format_fixed(iqm.hi) + ',' +
-                 improvement + '\n';
+                 format_fixed(iqm.mean) + ',' + format_fixed(iqm.lo) + ',' + format_fixed(iqm.hi) + ',' + improvement +
+                 '\n';
         }
       }
     }

@@ -12,8 +12,8 @@
 #include <string>
 #include <vector>
 
-#include "experiment/experiment.h"
 #include "config/scenario.h"
+#include "experiment/experiment.h"
 
 namespace amm {
 

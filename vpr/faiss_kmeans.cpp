@@ -75,8 +75,8 @@ std::vector<float> faiss_lloyd(const std::vector<float>& points, std::size_t n, 
   cp.int_centroids = false;
   cp.update_index = false;
   cp.frozen_centroids = false;
-  cp.min_points_per_centroid = 1;         // we decide K; no "too few points" warning
-  cp.max_points_per_centroid = INT_MAX;   // we subsample ourselves (max_descriptors)
+  cp.min_points_per_centroid = 1;        // we decide K; no "too few points" warning
+  cp.max_points_per_centroid = INT_MAX;  // we subsample ourselves (max_descriptors)
   cp.seed = seed;
   const ThreadScope scope(threads);
   try {

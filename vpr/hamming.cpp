@@ -23,8 +23,7 @@ namespace {
   for (std::size_t j = 0; j < n; ++j) out[j] = static_cast<std::uint8_t>(std::popcount(q ^ codes[j]));
 }
 
-[[gnu::always_inline]] inline NearestCode nearest_kernel(std::uint64_t q, const std::uint64_t* codes,
-                                                         std::size_t n) {
+[[gnu::always_inline]] inline NearestCode nearest_kernel(std::uint64_t q, const std::uint64_t* codes, std::size_t n) {
   NearestCode best;
   for (std::size_t j = 0; j < n; ++j) {
     const int d = std::popcount(q ^ codes[j]);
@@ -45,8 +44,8 @@ NearestCode nearest_portable(std::uint64_t q, const std::uint64_t* codes, std::s
 }
 
 #if AMM_X86
-__attribute__((target("popcnt"))) void to_all_popcnt(std::uint64_t q, const std::uint64_t* codes,
-                                                      std::size_t n, std::uint8_t* out) {
+__attribute__((target("popcnt"))) void to_all_popcnt(std::uint64_t q, const std::uint64_t* codes, std::size_t n,
+                                                     std::uint8_t* out) {
   to_all_kernel(q, codes, n, out);
 }
 __attribute__((target("popcnt"))) NearestCode nearest_popcnt(std::uint64_t q, const std::uint64_t* codes,
@@ -213,8 +212,7 @@ const char* popcount_path_name(PopcountPath path) {
   return "portable";
 }
 
-void hamming_to_all(std::uint64_t q, const std::uint64_t* codes, std::size_t n, std::uint8_t* out,
-                    PopcountPath path) {
+void hamming_to_all(std::uint64_t q, const std::uint64_t* codes, std::size_t n, std::uint8_t* out, PopcountPath path) {
 #if AMM_X86
   switch (effective_popcount_path(path)) {
     case PopcountPath::Avx512: return to_all_avx512(q, codes, n, out);

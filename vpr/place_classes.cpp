@@ -62,7 +62,8 @@ std::vector<std::uint64_t> seed_kmeanspp(const std::vector<std::uint64_t>& x, in
   std::uint64_t total = 0;
   for (std::size_t b = 0; b < blocks; ++b) {
     std::uint64_t s = 0;
-    for (std::size_t i = b * kBlock; i < std::min(n, (b + 1) * kBlock); ++i) s += std::uint32_t{nearest[i]} * nearest[i];
+    for (std::size_t i = b * kBlock; i < std::min(n, (b + 1) * kBlock); ++i)
+      s += std::uint32_t{nearest[i]} * nearest[i];
     block_sum[b] = s;
     total += s;
   }
@@ -119,7 +120,8 @@ std::vector<std::uint64_t> seed_random(const std::vector<std::uint64_t>& x, int 
     const std::uint64_t c = x[idx[i]];
     if (taken.insert(c).second) centres.push_back(c);
   }
-  if (static_cast<int>(centres.size()) < k) throw VprError("random seeding ran out of distinct descriptors (internal error)");
+  if (static_cast<int>(centres.size()) < k)
+    throw VprError("random seeding ran out of distinct descriptors (internal error)");
   return centres;
 }
 
@@ -164,7 +166,8 @@ const char* place_engine_name(PlaceEngine engine) { return name_of(kEngineNames,
 
 PlaceEngine parse_place_engine(std::string_view name) {
   if (const auto e = value_of(kEngineNames, name)) return *e;
-  throw VprError("unknown place-classes engine '" + std::string(name) + "' (expected " + names_list(kEngineNames) + ")");
+  throw VprError("unknown place-classes engine '" + std::string(name) + "' (expected " + names_list(kEngineNames) +
+                 ")");
 }
 
 const char* place_init_name(PlaceInit init) { return name_of(kInitNames, init); }
@@ -214,8 +217,8 @@ void PlaceClassesDef::validate() const {
   if (init != PlaceInit::KMeansPlusPlus && init != PlaceInit::Random) throw VprError("place classes: unknown init");
 }
 
-PlaceClasses build_place_classes(const std::vector<std::uint64_t>& descriptors, const PlaceClassesDef& def,
-                                 Rng& rng, int threads, PlaceClassesStats* stats_out, ProgressBar* progress) {
+PlaceClasses build_place_classes(const std::vector<std::uint64_t>& descriptors, const PlaceClassesDef& def, Rng& rng,
+                                 int threads, PlaceClassesStats* stats_out, ProgressBar* progress) {
   def.validate();
   if (descriptors.empty()) throw VprError("place classes: no descriptors to cluster");
 

@@ -84,9 +84,8 @@ struct PlaceClassesStats {
 // parallel_for (0 = all cores). `progress`, when given, advances once per iteration
 // (total def.iterations; the rest at once on early convergence). Throws VprError on an
 // empty input or a bad def, Cancelled on Ctrl-C.
-PlaceClasses build_place_classes(const std::vector<std::uint64_t>& descriptors, const PlaceClassesDef& def,
-                                 Rng& rng, int threads = 1, PlaceClassesStats* stats = nullptr,
-                                 ProgressBar* progress = nullptr);
+PlaceClasses build_place_classes(const std::vector<std::uint64_t>& descriptors, const PlaceClassesDef& def, Rng& rng,
+                                 int threads = 1, PlaceClassesStats* stats = nullptr, ProgressBar* progress = nullptr);
 
 // Throws VprError when the classes are malformed (no classes, sizes that do not match
 // the engine, non-finite centres).

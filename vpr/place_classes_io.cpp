@@ -59,22 +59,22 @@ PlaceClasses deserialize_place_classes(std::string_view bytes, const std::string
     fail(name, "unknown engine " + std::to_string(engine) + " (expected 0 = kmajority or 1 = faiss)");
   const std::uint64_t k = load_le(bytes, 16, 4);
   const auto dims = static_cast<std::uint32_t>(load_le(bytes, 20, 4));
-  if (dims != PlaceClasses::kDims)
-    fail(name, "descriptor dimension " + std::to_string(dims) + " (expected 64)");
+  if (dims != PlaceClasses::kDims) fail(name, "descriptor dimension " + std::to_string(dims) + " (expected 64)");
   if (k == 0 || k > 0x7fffffffu) fail(name, "bad class count " + std::to_string(k));
   const bool binary = engine == static_cast<std::uint32_t>(PlaceEngine::KMajority);
   const std::uint64_t payload = binary ? k * 8 : k * PlaceClasses::kDims * 4;
   const std::uint64_t expected = kHeaderBytes + payload + kChecksumBytes;
   if (size < expected)
-    fail(name, "truncated: " + have + ", expected " + std::to_string(expected) + " for " + std::to_string(k) +
-                   " classes");
+    fail(name,
+         "truncated: " + have + ", expected " + std::to_string(expected) + " for " + std::to_string(k) + " classes");
   if (size > expected)
     fail(name, std::to_string(size - expected) + " unexpected bytes after the checksum (" + have + ", expected " +
                    std::to_string(expected) + ")");
   const std::uint64_t stored = envelope_stored_checksum(bytes);
   const std::uint64_t computed = envelope_computed_checksum(bytes);
   if (stored != computed)
-    fail(name, "checksum mismatch (stored " + hex0x(stored) + ", computed " + hex0x(computed) + "): the file is corrupt");
+    fail(name,
+         "checksum mismatch (stored " + hex0x(stored) + ", computed " + hex0x(computed) + "): the file is corrupt");
 
   PlaceClasses out;
   out.engine = static_cast<PlaceEngine>(engine);
@@ -98,8 +98,6 @@ void save_place_classes(const std::string& path, const PlaceClasses& classes) {
   write_file_atomic(path, serialize_place_classes(classes));
 }
 
-PlaceClasses load_place_classes(const std::string& path) {
-  return deserialize_place_classes(read_file(path), path);
-}
+PlaceClasses load_place_classes(const std::string& path) { return deserialize_place_classes(read_file(path), path); }
 
 }  // namespace amm

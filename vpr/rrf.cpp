@@ -72,8 +72,6 @@ std::int64_t l1_units(const Rrf& a, const Rrf& b) {
   return sum;
 }
 
-double l1(const Rrf& a, const Rrf& b) {
-  return static_cast<double>(l1_units(a, b)) / static_cast<double>(kRrfUnit);
-}
+double l1(const Rrf& a, const Rrf& b) { return static_cast<double>(l1_units(a, b)) / static_cast<double>(kRrfUnit); }
 
 }  // namespace amm

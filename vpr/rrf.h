@@ -45,7 +45,7 @@ inline constexpr RrfUnitTable kRrfUnits{};
 }  // namespace detail
 
 struct RrfDef {
-  int top = 10;  // T: how many ranked classes carry a value (1..kMaxRrfRank)
+  int top = 10;           // T: how many ranked classes carry a value (1..kMaxRrfRank)
   void validate() const;  // throws VprError unless top is in 1..kMaxRrfRank
 };
 

@@ -1,4 +1,6 @@
 // app/localizer_cli.h: `amm localize`, its CSV and its errors.
+#include "app/localizer_cli.h"
+
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -13,7 +15,6 @@
 #include "core/atomic_file.h"
 #include "core/rng.h"
 #include "core/text.h"
-#include "app/localizer_cli.h"
 #include "matching/ransac_localizer.h"
 #include "sim/layout.h"
 #include "tests/support/matching_cases.h"
@@ -107,4 +108,3 @@ TEST(LocalizeCli, ThetaStaysInHalfOpenRange) {
   h.pose.theta = -1e-12;
   EXPECT_EQ(hypotheses_csv({h, h}, 1), "rank,x,y,theta_deg,score\n1,1.000000,2.000000,0.000000,0.500000\n");
 }
-

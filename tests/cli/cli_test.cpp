@@ -39,8 +39,8 @@ TEST_F(Cli, ValidateChecksSweepFilesPointByPoint) {
   EXPECT_EQ(run("validate " + bad).code, 2);
   const std::string err = last_stderr();
   EXPECT_NE(err.find(bad + ":4:5: point 1: --set nnql.epochs=abc"), std::string::npos) << err;
-  for (const std::string& shipped : {"shift_fraction", "origin_snap", "descriptor_cell", "place_classes",
-                                     "rrf_length", "train_environments"}) {
+  for (const std::string& shipped :
+       {"shift_fraction", "origin_snap", "descriptor_cell", "place_classes", "rrf_length", "train_environments"}) {
     const std::string f = std::string(AMM_SOURCE_DIR) + "/scenarios/sweeps/" + shipped + ".yaml";
     EXPECT_EQ(run("validate " + f).code, 0) << last_stderr();
   }
@@ -81,10 +81,11 @@ TEST_F(Cli, PolesAndScanAgree) {
 }
 
 TEST_F(Cli, BadArgumentsExitTwoWithOneLine) {
-  for (const std::string& args : {"poles " + scenario_ + " --env test:99", "poles " + scenario_ + " --env bogus",
-                                  "scan " + scenario_ + " --pose 1,2", "scan " + scenario_ + " --pose a,b,c",
-                                  "poles " + scenario_ + " --layout nope", "run " + scenario_ + " --set episode.steps=0",
-                                  "run " + scenario_ + " --threads -1"}) {
+  for (const std::string& args :
+       {"poles " + scenario_ + " --env test:99", "poles " + scenario_ + " --env bogus",
+        "scan " + scenario_ + " --pose 1,2", "scan " + scenario_ + " --pose a,b,c",
+        "poles " + scenario_ + " --layout nope", "run " + scenario_ + " --set episode.steps=0",
+        "run " + scenario_ + " --threads -1"}) {
     const Result r = run(args);
     EXPECT_EQ(r.code, 2) << args;
     const std::string err = last_stderr();
@@ -217,7 +218,8 @@ TEST_F(Cli, RenderWritesTheFigureInTheFormatAsked) {
 // map within the success radius; with exact odometry the own pose is the true pose.
 TEST_F(Cli, RenderWritesATrace) {
   const std::string trace = (dir_ / "ep.csv").string();
-  ASSERT_EQ(run("render " + scenario_ + " --episode test:1 --method forward --trace " + trace).code, 0) << last_stderr();
+  ASSERT_EQ(run("render " + scenario_ + " --episode test:1 --method forward --trace " + trace).code, 0)
+      << last_stderr();
   const std::string text = amm::read_file(trace);
   const std::vector<std::string_view> lines = amm::split(text, '\n');
   ASSERT_GE(lines.size(), 3u);

@@ -78,8 +78,8 @@ TEST_F(Hardening, NulBytesInPathsAreRefused) {
   EXPECT_NE(one_err().find("NUL"), std::string::npos) << one_err();
   // output.dir with a NUL: refused before anything is created (out/x was).
   const std::string x = (dir_ / "x").string();
-  EXPECT_EQ(run("run " + scenario_ + " -q --no-figures --set methods=[random] --set 'output.dir=\"" + x + "\\0y\"'").code,
-            2);
+  EXPECT_EQ(
+      run("run " + scenario_ + " -q --no-figures --set methods=[random] --set 'output.dir=\"" + x + "\\0y\"'").code, 2);
   EXPECT_NE(one_err().find("output.dir"), std::string::npos) << one_err();
   EXPECT_FALSE(fs::exists(x));
   // The file functions refuse one too.
@@ -93,8 +93,9 @@ TEST_F(Hardening, NulBytesInPathsAreRefused) {
 
 TEST_F(Hardening, BudgetsCountReplicates) {
   // 1,000 replicates of a run of about 1.1e6 steps: 1.1e9 steps, refused (it said ok).
-  for (const std::string& cmd : {"validate " + scenario_ + " --set seeds=1000 --set episode.steps=100000",
-                                 "run " + scenario_ + " --seeds 1000 --set episode.steps=100000 --out " + (dir_ / "b").string()}) {
+  for (const std::string& cmd :
+       {"validate " + scenario_ + " --set seeds=1000 --set episode.steps=100000",
+        "run " + scenario_ + " --seeds 1000 --set episode.steps=100000 --out " + (dir_ / "b").string()}) {
     EXPECT_EQ(wait_exit(spawn(cmd), 60), 2) << cmd;  // (the run used to start)
     EXPECT_NE(one_err().find("seeds *"), std::string::npos) << one_err();
     expect_one_line(one_err(), cmd);
@@ -183,7 +184,8 @@ TEST_F(Hardening, ModelContentsMatchTheScenario) {
 
 TEST_F(Hardening, StagesMatchTheScenario) {
   const std::string out = (dir_ / "s").string();
-  const std::string args = "run " + scenario_ + " --set layouts=[circular] --set methods=[random,lmd_code] --no-figures -q --out " + out;
+  const std::string args =
+      "run " + scenario_ + " --set layouts=[circular] --set methods=[random,lmd_code] --no-figures -q --out " + out;
   ASSERT_EQ(run(args).code, 0) << last_stderr();
   // A stage per method (experiment/stages.h).
   const std::string stage = out + "/stages/circular__seed5__random.test.csv";
@@ -228,7 +230,8 @@ TEST_F(Hardening, StagesMatchTheScenario) {
 
 TEST_F(Hardening, WideNumbersPrintInFull) {
   // A 64-byte buffer cut them (1e100 printed as about 1e62).
-  EXPECT_EQ(amm::format_fixed(1e100, 0), "10000000000000000159028911097599180468360808563945281389781327557747838772170381060813469985856815104");
+  EXPECT_EQ(amm::format_fixed(1e100, 0),
+            "10000000000000000159028911097599180468360808563945281389781327557747838772170381060813469985856815104");
   EXPECT_EQ(amm::format_fixed(-1e300).size(), 1u + 301u + 7u);
   EXPECT_EQ(amm::format_fixed(-0.0000001), "0.000000");
   // The CLI's poses keep the coordinate limit of every layout (docs/RELIABILITY.md).
@@ -325,9 +328,7 @@ TEST_F(Hardening, ModelHeadersAreReadFirst) {
   // A 3.9 GB junk file (sparse) where a model should be: reported from its first bytes,
   // never read whole (under a 4 GB address limit that was "out of memory", exit 1).
   const fs::path junk = dir_ / "junk.ammmodel";
-  {
-    std::ofstream(junk) << "JUNKJUNKJUNKJUNKJUNKJUNK";
-  }
+  { std::ofstream(junk) << "JUNKJUNKJUNKJUNKJUNKJUNK"; }
   fs::resize_file(junk, std::uintmax_t{3900} << 20);
   const auto t0 = std::chrono::steady_clock::now();
   try {
@@ -362,8 +363,11 @@ TEST_F(Hardening, ModelHeadersAreReadFirst) {
   const amm::Scenario s = amm::load_scenario_file(scenario_, {"methods=[lmd_code]", "layouts=[circular]"});
   const std::uint64_t hash = amm::model_hash(s, s.layouts[0], "lmd_code");
   const std::string model = (dir_ / "m.ammmodel").string();
-  ASSERT_EQ(run("train " + scenario_ + " --set methods=[lmd_code] --set layouts=[circular] --method lmd_code -q --out " +
-                model).code, 0) << last_stderr();
+  ASSERT_EQ(run("train " + scenario_ +
+                " --set methods=[lmd_code] --set layouts=[circular] --method lmd_code -q --out " + model)
+                .code,
+            0)
+      << last_stderr();
   const amm::ModelExpectation e = amm::model_expectation(s, "lmd_code");
   EXPECT_NO_THROW(amm::load_model(model, hash, &e));
   fs::resize_file(model, std::uintmax_t{3900} << 20);
@@ -371,7 +375,8 @@ TEST_F(Hardening, ModelHeadersAreReadFirst) {
     amm::load_model(model, hash, &e);
     ADD_FAILURE() << "loaded";
   } catch (const amm::ModelError& err) {
-    EXPECT_NE(std::string(err.what()).find("more than a model of this scenario can have"), std::string::npos) << err.what();
+    EXPECT_NE(std::string(err.what()).find("more than a model of this scenario can have"), std::string::npos)
+        << err.what();
   }
   // Through the runner: reported and retrained.
   const std::string models = (dir_ / "models").string();
@@ -404,7 +409,8 @@ TEST_F(Hardening, SilentClampsAreRefused) {
 TEST_F(Hardening, RunOutputsAreCheckedBeforeWork) {
   // Inside --out: a folder where curves.csv goes, a FIFO where summary.json goes, a file
   // where models/ goes; a --png FIFO without a reader. Each used to fail after the work.
-  const std::string slow = scenario_ + " --set layouts=[circular] --set methods=[lmd_code]"
+  const std::string slow = scenario_ +
+                           " --set layouts=[circular] --set methods=[lmd_code]"
                            " --set domain_shift.train_environments=50000 --set episode.steps=900";
   const fs::path a = dir_ / "a", b = dir_ / "b", c = dir_ / "c";
   fs::create_directories(a / "curves.csv");
@@ -414,10 +420,10 @@ TEST_F(Hardening, RunOutputsAreCheckedBeforeWork) {
   std::ofstream(c / "models") << "x";
   const fs::path fifo = dir_ / "f.png";
   ASSERT_EQ(mkfifo(fifo.c_str(), 0600), 0);
-  for (const std::string& args : {"run " + slow + " --out " + a.string(), "run " + slow + " --out " + b.string(),
-                                  "run " + slow + " --out " + c.string(),
-                                  "render " + slow + " --method lmd_code --png " + fifo.string(),
-                                  "render " + slow + " --method lmd_code --video " + (dir_ / "v.mkv").string()}) {
+  for (const std::string& args :
+       {"run " + slow + " --out " + a.string(), "run " + slow + " --out " + b.string(),
+        "run " + slow + " --out " + c.string(), "render " + slow + " --method lmd_code --png " + fifo.string(),
+        "render " + slow + " --method lmd_code --video " + (dir_ / "v.mkv").string()}) {
     EXPECT_EQ(wait_exit(spawn(args), 60), 2) << args;
     expect_one_line(one_err(), args);
   }
@@ -430,8 +436,11 @@ TEST_F(Hardening, RunOutputsAreCheckedBeforeWork) {
   const fs::path dead_video = out / "ep.tmp-999999999.mp4";
   const fs::path live = out / ("curves.csv.tmp-" + std::to_string(::getpid()));
   for (const fs::path& p : {dead, dead_video, live}) std::ofstream(p) << "half";
-  ASSERT_EQ(run("run " + scenario_ + " --set layouts=[circular] --set methods=[random] -q --no-figures --out " +
-                out.string()).code, 0) << last_stderr();
+  ASSERT_EQ(
+      run("run " + scenario_ + " --set layouts=[circular] --set methods=[random] -q --no-figures --out " + out.string())
+          .code,
+      0)
+      << last_stderr();
   EXPECT_FALSE(fs::exists(dead));
   EXPECT_FALSE(fs::exists(dead_video));
   EXPECT_TRUE(fs::exists(live));
@@ -475,8 +484,8 @@ TEST_F(Hardening, OtherCommandsRunOnRankZeroAlone) {
   // wrote one file).
   const std::string model = (dir_ / "m.ammmodel").string();
   for (const char* var : {"OMPI_COMM_WORLD_RANK", "PMI_RANK", "PMIX_RANK"}) {
-    const std::string cmd = "env " + std::string(var) + "=1 " + std::getenv("AMM_BIN") + " validate " + scenario_ +
-                            " 2>" + stderr_path();
+    const std::string cmd =
+        "env " + std::string(var) + "=1 " + std::getenv("AMM_BIN") + " validate " + scenario_ + " 2>" + stderr_path();
     FILE* f = popen(cmd.c_str(), "r");
     ASSERT_NE(f, nullptr);
     char buf[256];
@@ -489,7 +498,9 @@ TEST_F(Hardening, OtherCommandsRunOnRankZeroAlone) {
   }
   const char* bin = std::getenv("AMM_BIN");
   EXPECT_EQ(std::system(("env OMPI_COMM_WORLD_RANK=1 " + std::string(bin) + " train " + scenario_ +
-                         " --method lmd_code -q --out " + model).c_str()), 0);
+                         " --method lmd_code -q --out " + model)
+                            .c_str()),
+            0);
   EXPECT_FALSE(fs::exists(model));
   const std::string zero = "env OMPI_COMM_WORLD_RANK=0 " + std::string(bin) + " validate " + scenario_ + " >/dev/null";
   EXPECT_EQ(std::system(zero.c_str()), 0);

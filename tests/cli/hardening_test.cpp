@@ -5,7 +5,6 @@
 // Hardening (docs/RELIABILITY.md): every input bounded, every output safe, every file
 // checked, Ctrl-C everywhere. One test per defect class.
 
-
 TEST_F(Hardening, UnboundedWorkIsRefused) {
   // In-range values whose product would take gigabytes: refused before anything runs,
   // naming the keys.
@@ -34,16 +33,17 @@ TEST_F(Hardening, UnboundedWorkIsRefused) {
 
 TEST_F(Hardening, ExtremeNumbersAreRefusedOrCarried) {
   for (const char* set : {"robot.odometry.translation_noise=1e18", "local_map.merge_radius=1e-300",
-                                 "robot.odometry.rotation_noise_deg=1e300", "robot.orf.range_noise=1e300",
-                                 "localization.ransac.inlier_radius=1e-300"}) {
+                          "robot.odometry.rotation_noise_deg=1e300", "robot.orf.range_noise=1e300",
+                          "localization.ransac.inlier_radius=1e-300"}) {
     EXPECT_EQ(run("validate " + scenario_ + " --set " + set).code, 2) << set;
     expect_one_line(one_err(), set);
   }
   // The extremes that are allowed run (under the sanitizers: without a report).
-  const Result r = run("run " + scenario_ + " --quiet --no-figures --out " + (dir_ / "x").string() +
-                       " --set layouts=[circular] --set domain_shift.train_environments=2 --set domain_shift.test_environments=2"
-                       " --set episode.steps=5 --set robot.odometry.translation_noise=10"
-                       " --set robot.odometry.rotation_noise_deg=360 --set local_map.merge_radius=0.001");
+  const Result r =
+      run("run " + scenario_ + " --quiet --no-figures --out " + (dir_ / "x").string() +
+          " --set layouts=[circular] --set domain_shift.train_environments=2 --set domain_shift.test_environments=2"
+          " --set episode.steps=5 --set robot.odometry.translation_noise=10"
+          " --set robot.odometry.rotation_noise_deg=360 --set local_map.merge_radius=0.001");
   EXPECT_EQ(r.code, 0) << last_stderr();
   // The local map's integer cells saturate instead of overflowing, whatever the pose.
   amm::LocalMapDef tiny;
@@ -131,8 +131,10 @@ TEST_F(Hardening, ModelContentsAreValidated) {
   const std::uint64_t hash = amm::model_hash(s, s.layouts[0], "lmd_code");
   // Trained with 8 actions, its hash made this scenario's (24 actions): it used to
   // crash (use-after-free); now it is reported and retrained.
-  ASSERT_EQ(run("train " + scenario_ + set + " --set actions.translation_steps=[10] --method lmd_code -q --out " +
-                model).code, 0)
+  ASSERT_EQ(
+      run("train " + scenario_ + set + " --set actions.translation_steps=[10] --method lmd_code -q --out " + model)
+          .code,
+      0)
       << last_stderr();
   forge_model(model, hash);
   const std::string a = (dir_ / "a").string();
@@ -250,8 +252,7 @@ TEST_F(Hardening, CtrlCStopsEveryCommand) {
   EXPECT_FALSE(fs::exists(tmp));
   // describe and localize stop at the first Ctrl-C (a million poles take seconds).
   const std::string slow = " --set layouts.0.count=1000000 --set layouts.0.radius=20000";
-  for (const std::string& args : {"describe " + scenario_ + slow + " --pose 0,0,0",
-                                  "poles " + scenario_ + slow}) {
+  for (const std::string& args : {"describe " + scenario_ + slow + " --pose 0,0,0", "poles " + scenario_ + slow}) {
     const pid_t p = spawn(args);
     EXPECT_TRUE(catches_sigint(p, 30)) << args;
     std::this_thread::sleep_for(std::chrono::milliseconds(200));
@@ -306,7 +307,8 @@ TEST_F(Hardening, OutputsAndArgumentsAreCheckedBeforeWork) {
   // would take hours, each refusal comes within a minute (startup on a loaded machine).
   const std::string file = (dir_ / "plain").string();
   std::ofstream(file) << "x";
-  const std::string slow = scenario_ + " --set layouts=[circular] --set methods=[lmd_code]"
+  const std::string slow = scenario_ +
+                           " --set layouts=[circular] --set methods=[lmd_code]"
                            " --set domain_shift.train_environments=50000"
                            " --set episode.steps=900";
   for (const std::string& args : {"run " + slow + " --out " + file, "run " + slow + " --out " + file + "/sub",

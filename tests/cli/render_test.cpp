@@ -10,7 +10,8 @@ namespace amm_cli_test {
 TEST_F(Cli, RenderKeepsTheModelItTrainsInTheModelsFolder) {
   const fs::path models = dir_ / "models";
   fs::create_directories(models);
-  const std::string args = "render " + scenario_ + " --episode test:1 --method lmd_rrt_axis --models " + models.string();
+  const std::string args =
+      "render " + scenario_ + " --episode test:1 --method lmd_rrt_axis --models " + models.string();
   const std::string t1 = (dir_ / "t1.csv").string(), t2 = (dir_ / "t2.csv").string();
   ASSERT_EQ(run(args + " -q --trace " + t1).code, 0) << last_stderr();
   const fs::path kept = models / "circular__lmd_rrt_axis__seed5.ammmodel";
@@ -41,7 +42,8 @@ TEST_F(Cli, RenderRefusesAModelPathItCannotWrite) {
   const fs::path models = dir_ / "models";
   fs::create_directories(models / "circular__lmd_rrt_axis__seed5.ammmodel");  // a folder in its place
   const std::string trace = (dir_ / "t.csv").string();
-  const Result r = run("render " + scenario_ + " --method lmd_rrt_axis --models " + models.string() + " --trace " + trace);
+  const Result r =
+      run("render " + scenario_ + " --method lmd_rrt_axis --models " + models.string() + " --trace " + trace);
   EXPECT_EQ(r.code, 2);
   EXPECT_NE(last_stderr().find("circular__lmd_rrt_axis__seed5.ammmodel"), std::string::npos) << last_stderr();
   EXPECT_FALSE(fs::exists(trace));
@@ -49,8 +51,9 @@ TEST_F(Cli, RenderRefusesAModelPathItCannotWrite) {
   fs::remove(models / "circular__lmd_rrt_axis__seed5.ammmodel");
   const fs::path stale = models / "circular__lmd_rrt_axis__seed5.ammmodel.tmp-999999999";
   std::ofstream(stale) << "partial";
-  ASSERT_EQ(run("render " + scenario_ + " --method lmd_rrt_axis -q --models " + models.string() + " --trace " + trace).code,
-            0)
+  ASSERT_EQ(
+      run("render " + scenario_ + " --method lmd_rrt_axis -q --models " + models.string() + " --trace " + trace).code,
+      0)
       << last_stderr();
   EXPECT_FALSE(fs::exists(stale));
   EXPECT_TRUE(fs::is_regular_file(models / "circular__lmd_rrt_axis__seed5.ammmodel"));
@@ -63,7 +66,8 @@ namespace amm_cli_test {
 // --html writes one page from the same replay as --trace: its data hold the trace's rows.
 TEST_F(Cli, RenderWritesABrowserViewer) {
   const std::string html = (dir_ / "ep.html").string(), trace = (dir_ / "ep.csv").string();
-  ASSERT_EQ(run("render " + scenario_ + " --episode test:2 --method forward -q --html " + html + " --trace " + trace).code, 0)
+  ASSERT_EQ(
+      run("render " + scenario_ + " --episode test:2 --method forward -q --html " + html + " --trace " + trace).code, 0)
       << last_stderr();
   const std::string page = amm::read_file(html);
   EXPECT_EQ(page.rfind("<!DOCTYPE html>", 0), 0u);

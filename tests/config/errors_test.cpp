@@ -126,8 +126,7 @@ const BadCase kBadCases[] = {
     {"layouts: [road]\nics: {axis_rule: 1}\n", 2, "1}", "unknown value '1' for 'ics.axis_rule'"},
     {"layouts: [road]\nnnql: {target: montecarlo}\n", 2, "montecarlo",
      "unknown value 'montecarlo' for 'nnql.target'; did you mean 'monte_carlo'?"},
-    {"layouts: [road]\nnnql: {unseen: known}\n", 2, "known",
-     "unknown value 'known' for 'nnql.unseen'"},
+    {"layouts: [road]\nnnql: {unseen: known}\n", 2, "known", "unknown value 'known' for 'nnql.unseen'"},
     // the reference policies (docs/SCENARIOS.md, `reference`)
     {"layouts: [road]\nreference: {horizon: 0}\n", 2, "0}", "'reference.horizon' must be in [1, 5], got 0"},
     {"layouts: [road]\nreference: {horizon: 6}\n", 2, "6}", "'reference.horizon' must be in [1, 5], got 6"},
@@ -238,7 +237,8 @@ const BadCase kBadCases[] = {
     {"layouts: [circular]\nrobot:\n  radius: 1\n  orf: {rays: 3, rays: 4}\n", 4, "rays: 4",
      "duplicate key 'robot.orf.rays' (first given at line 4, column 9)"},
     {"layouts: [circular]\n? [a]\n: 1\n", 2, "[a]", "a key in the scenario must be a plain name, got a list"},
-    {"layouts: [circular]\n\"seed\": 3\n", 2, "\"seed\"", "a key in the scenario must be a plain name, got string 'seed'"},
+    {"layouts: [circular]\n\"seed\": 3\n", 2, "\"seed\"",
+     "a key in the scenario must be a plain name, got string 'seed'"},
     {"layouts: [circular]\nrobot: {'radius': 1}\n", 2, "'radius'",
      "a key in 'robot' must be a plain name, got string 'radius'"},
     {"layouts: [circular]\n---\nseed: 2\n", 2, nullptr, "expected a single YAML document, found another one here"},
@@ -305,4 +305,3 @@ TEST(ScenarioErrors, ErrorsInAFileNameTheFile) {
   const fs::path p = dir.write("bad.yaml", "layouts: [circular]\nepisode:\n  steps: many\n");
   EXPECT_EQ(file_error_of(p.string()), p.string() + ":3:10: expected an integer for 'episode.steps', got 'many'");
 }
-

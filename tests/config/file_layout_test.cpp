@@ -57,4 +57,3 @@ TEST(ScenarioFileLayout, NcltMap) {
       load_scenario_text("layouts:\n  - {type: file, name: nclt, path: \"" + csv.string() + "\"}\n", "t.yaml");
   EXPECT_EQ(fs::path(s.layouts[0].file), fs::absolute(csv).lexically_normal());
 }
-

@@ -110,4 +110,3 @@ TEST(ScenarioOverrides, ApplyToFilesAndTheBuiltin) {
   // An override can supply the required section of an empty file.
   EXPECT_EQ(load_scenario_text("", "t.yaml", {"layouts=[road]"}).layouts[0].type, LayoutType::Road);
 }
-

@@ -1,5 +1,7 @@
 // The strict scenario loader (config/scenario.h, docs/SCENARIOS.md): defaults, the shipped
 // scenarios, values read.
+#include "config/scenario.h"
+
 #include <gtest/gtest.h>
 #include <unistd.h>
 
@@ -10,7 +12,6 @@
 #include <string>
 #include <vector>
 
-#include "config/scenario.h"
 #include "tests/support/scenario_support.h"
 #include "tests/support/scenes.h"
 
@@ -299,4 +300,3 @@ TEST(Scenario, AnchorsAndAliasesAreExpanded) {
   EXPECT_NE(error_of("layouts:\n  - &a {type: circular}\n  - *a\n").find("duplicate layout name 'circular'"),
             std::string::npos);
 }
-

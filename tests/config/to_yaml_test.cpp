@@ -88,9 +88,11 @@ TEST(ScenarioToYaml, WritesEveryKey) {
   const std::string keys =
       "name seed layouts type start end_x spacing pole_radius domain_shift train_environments test_environments "
       "train_change_fraction test_change_fraction appearance_probability robot radius orf rays resolution_deg "
-      "max_range range_noise dropout odometry translation_noise rotation_noise_deg episode steps start_attempts start_min_poles "
+      "max_range range_noise dropout odometry translation_noise rotation_noise_deg episode steps start_attempts "
+      "start_min_poles "
       "actions translation_steps rotations_deg local_map merge_radius cluster_gap free_resolution ics axis_step_deg "
-      "bin_size origin_snap entropy_tolerance bin_phases refine_axis axis_rule descriptor grid cell projection_rows fold vpr "
+      "bin_size origin_snap entropy_tolerance bin_phases refine_axis axis_rule descriptor grid cell projection_rows "
+      "fold vpr "
       "classes iterations engine init max_descriptors rrf top nnql alpha gamma rho rho_insert q0 epsilon_slope "
       "epsilon_offset epochs fast_index localization success_radius ransac inlier_radius max_pair_length "
       "min_pair_length pair_tolerance max_pairs max_iterations stop_score confidence score_slack "
@@ -109,4 +111,3 @@ TEST(ScenarioToYaml, WritesEveryKey) {
   EXPECT_EQ(y.find("center:"), std::string::npos) << y;
   EXPECT_EQ(y.find("count:"), std::string::npos) << y;
 }
-

@@ -108,10 +108,11 @@ TEST(Parallel, RethrowsSmallestFailingIndex) {
 TEST(Parallel, CancellationStopsAndThrows) {
   reset_cancel();
   std::atomic<int> ran{0};
-  EXPECT_THROW(parallel_for(100000, 2, [&](std::size_t i) {
-                 if (i == 10) request_cancel();
-                 ran++;
-               }),
+  EXPECT_THROW(parallel_for(100000, 2,
+                            [&](std::size_t i) {
+                              if (i == 10) request_cancel();
+                              ran++;
+                            }),
                Cancelled);
   EXPECT_LT(ran.load(), 100000);
   reset_cancel();

@@ -1,10 +1,10 @@
 // The rliable-style aggregates (core/run_metrics.h) against values worked out by hand and
 // against their defining properties.
+#include "core/run_metrics.h"
+
 #include <gtest/gtest.h>
 
 #include <stdexcept>
-
-#include "core/run_metrics.h"
 
 using namespace amm;
 

@@ -1,9 +1,10 @@
+#include "core/statistics.h"
+
 #include <gtest/gtest.h>
 
 #include <cmath>
 
 #include "core/rng.h"
-#include "core/statistics.h"
 
 using namespace amm;
 
@@ -186,7 +187,7 @@ TEST(Statistics, ExpandedTailMatchesAHandComputation) {
   EXPECT_NEAR(expanded_tail(5), 0.000954100552, 1e-9);
   EXPECT_NEAR(expanded_tail(6), 0.002431803166, 1e-9);
   EXPECT_NEAR(expanded_tail(10), 0.008550639026, 1e-9);
-  EXPECT_LT(expanded_tail(2), 1e-20);  // two replicates: the ends are their two values
+  EXPECT_LT(expanded_tail(2), 1e-20);      // two replicates: the ends are their two values
   EXPECT_GT(expanded_tail(1000), 0.0245);  // tends to the plain (1 - level) / 2
   EXPECT_LT(expanded_tail(1000), 0.025);
   EXPECT_THROW(expanded_tail(1), std::invalid_argument);
@@ -246,7 +247,8 @@ TEST(Statistics, ReplicateBootstrapEdgeCases) {
   EXPECT_EQ(one[1].hi, 100.0);
   EXPECT_EQ(rng.next_u64(), untouched.next_u64());
   // All replicates equal (0, 100 and in between): a point, exactly.
-  const std::vector<Interval> equal = replicate_bootstrap({{0, 100, 41.34}, {0, 100, 41.34}, {0, 100, 41.34}}, 1000, rng);
+  const std::vector<Interval> equal =
+      replicate_bootstrap({{0, 100, 41.34}, {0, 100, 41.34}, {0, 100, 41.34}}, 1000, rng);
   for (std::size_t j = 0; j < 3; ++j) {
     EXPECT_EQ(equal[j].lo, equal[j].mean) << j;
     EXPECT_EQ(equal[j].hi, equal[j].mean) << j;

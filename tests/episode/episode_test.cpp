@@ -1,3 +1,5 @@
+#include "episode/episode.h"
+
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -5,7 +7,6 @@
 #include <set>
 
 #include "episode/action_set.h"
-#include "episode/episode.h"
 #include "episode/episode_runner.h"
 #include "episode/planner.h"
 #include "sim/environment.h"
@@ -206,8 +207,9 @@ TEST(Episode, StartPoseSeesTheRequiredNumberOfPoles) {
     sample_start_pose(one, orf, def, rng);
     FAIL() << "expected an EpisodeError";
   } catch (const EpisodeError& e) {
-    EXPECT_NE(std::string(e.what()).find("sees 2 poles in 50 attempts (episode.start_attempts, episode.start_min_poles)"),
-              std::string::npos)
+    EXPECT_NE(
+        std::string(e.what()).find("sees 2 poles in 50 attempts (episode.start_attempts, episode.start_min_poles)"),
+        std::string::npos)
         << e.what();
   }
 }

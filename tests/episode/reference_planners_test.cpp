@@ -1,5 +1,7 @@
 // The reference policies (episode/reference_planners.h): their rules checked by brute
 // force, and their behaviour pinned on fixed seeds.
+#include "episode/reference_planners.h"
+
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -12,7 +14,6 @@
 #include "episode/episode_record.h"
 #include "episode/executability.h"
 #include "perception/perception.h"
-#include "episode/reference_planners.h"
 #include "sim/layout.h"
 #include "sim/range_finder.h"
 #include "sim/world.h"

@@ -1,15 +1,16 @@
+#include "experiment/experiment.h"
+
 #include <gtest/gtest.h>
 
 #include <algorithm>
 #include <filesystem>
 
-#include "learning/model.h"
 #include "core/atomic_file.h"
 #include "core/binary_io.h"
 #include "core/rng.h"
 #include "core/text.h"
-#include "experiment/experiment.h"
 #include "experiment/stages.h"
+#include "learning/model.h"
 
 using namespace amm;
 
@@ -150,7 +151,8 @@ TEST(Experiment, InterruptedRunResumesToTheSameBytes) {
   // Simulate a run stopped after the first layout: its stage and models exist, the
   // second layout's do not.
   run_experiment(s, RunOptions{1, part, ""});
-  for (const std::string& method : s.methods) std::filesystem::remove(part + "/stages/road__seed3__" + method + ".test.csv");
+  for (const std::string& method : s.methods)
+    std::filesystem::remove(part + "/stages/road__seed3__" + method + ".test.csv");
   std::filesystem::remove(part + "/models/road__lmd_code__seed3.ammmodel");
   const ExperimentResult resumed = run_experiment(s, RunOptions{2, part, ""});
   EXPECT_EQ(curves_csv(resumed), reference);
@@ -462,7 +464,8 @@ TEST(Replicates, StagesOfTheEarlierFormatAreReadOrRerunNeverMisread) {
   old.methods = {"random", "forward"};
   const std::vector<MethodRun> old_runs{first.runs[0], first.runs[2]};
   const std::string legacy = runner_detail::legacy_stage_path(options, layout, rep.seed);
-  write_file_atomic(legacy, runner_detail::encode_legacy_stage(runner_detail::legacy_stage_hash(old, layout), old_runs));
+  write_file_atomic(legacy,
+                    runner_detail::encode_legacy_stage(runner_detail::legacy_stage_hash(old, layout), old_runs));
   const std::string random_stage = read_file(stages[0]), forward_stage = read_file(stages[2]);
   std::filesystem::remove(stages[0]);
   std::filesystem::remove(stages[2]);
@@ -476,7 +479,8 @@ TEST(Replicates, StagesOfTheEarlierFormatAreReadOrRerunNeverMisread) {
   EXPECT_EQ(read_file(stages[2]), forward_stage);
   // A v3 file whose methods were renamed: the hash no longer matches, so it is re-run.
   std::string text = read_file(legacy);
-  for (std::size_t at = 0; (at = text.find("forward", at)) != std::string::npos; at += 13) text.replace(at, 7, "greedy_oracle");
+  for (std::size_t at = 0; (at = text.find("forward", at)) != std::string::npos; at += 13)
+    text.replace(at, 7, "greedy_oracle");
   write_file_atomic(legacy, text);
   std::filesystem::remove(stages[2]);
   testing::internal::CaptureStderr();

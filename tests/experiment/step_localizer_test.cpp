@@ -3,16 +3,17 @@
 // fixed-seed test episodes, with perfect odometry (where tracking skips most searches)
 // and with odometry noise (where it must fall back); the same random stream; the same
 // outcomes whatever the thread count; and the scenario key.
+#include "experiment/step_localizer.h"
+
 #include <gtest/gtest.h>
 
 #include <memory>
 #include <string>
 #include <vector>
 
-#include "episode/planner.h"
 #include "core/parallel.h"
+#include "episode/planner.h"
 #include "experiment/experiment.h"
-#include "experiment/step_localizer.h"
 #include "tests/support/errors.h"
 
 using namespace amm;
@@ -130,7 +131,8 @@ void compare(const Pair& p, Agreement& a, const std::string& where) {
 }
 
 // Test episodes 0..episodes-1 of `s` compared; every decision must agree.
-Agreement agreement(const Scenario& s, const EnvironmentSet& envs, int episodes, const LocalizationDef* fast = nullptr) {
+Agreement agreement(const Scenario& s, const EnvironmentSet& envs, int episodes,
+                    const LocalizationDef* fast = nullptr) {
   Agreement a;
   for (int k = 0; k < episodes; ++k) compare(play(s, envs, k, fast), a, "episode " + std::to_string(k));
   EXPECT_EQ(a.decisions, a.steps);
@@ -196,14 +198,16 @@ TEST(StepLocalizer, RefusesABadLocalizationDef) {
   };
   EXPECT_EQ(refused([](LocalizationDef& d) { d.success_radius = 0; }),
             "localization.success_radius must be positive and finite, got 0");
-  EXPECT_EQ(refused([](LocalizationDef& d) { d.dummy_maps = -1; }), "localization.dummy_maps must be in [0, 100], got -1");
+  EXPECT_EQ(refused([](LocalizationDef& d) { d.dummy_maps = -1; }),
+            "localization.dummy_maps must be in [0, 100], got -1");
   EXPECT_EQ(refused([](LocalizationDef& d) { d.local_radius = -2; }),
             "localization.local_radius must be at least 0 and finite, got -2");
   EXPECT_NE(refused([](LocalizationDef& d) { d.ransac.inlier_radius = 0; }).find("inlier_radius"), std::string::npos);
   EXPECT_EQ(refused([](LocalizationDef&) {}), "(no error)");
   OutputDef out;
   out.bootstrap_resamples = 0;
-  EXPECT_EQ(test::error_of_type([&] { out.validate(); }), "output.bootstrap_resamples must be at least 1 and finite, got 0");
+  EXPECT_EQ(test::error_of_type([&] { out.validate(); }),
+            "output.bootstrap_resamples must be at least 1 and finite, got 0");
 }
 
 TEST(StepLocalizer, OutcomesDoNotDependOnTheThreadCount) {
@@ -270,7 +274,8 @@ TEST(StepLocalizer, ScenarioKey) {
   const Scenario r = load_scenario_text("layouts: [road]\nlocalization: {rival_bound: false}\n", "t.yaml");
   EXPECT_FALSE(r.localization.rival_bound);
   EXPECT_FALSE(load_scenario_text(to_yaml(r), "back.yaml").localization.rival_bound);
-  EXPECT_THROW(load_scenario_text("layouts: [road]\nlocalization: {rival_bound: yes please}\n", "t.yaml"), ScenarioError);
+  EXPECT_THROW(load_scenario_text("layouts: [road]\nlocalization: {rival_bound: yes please}\n", "t.yaml"),
+               ScenarioError);
   EXPECT_EQ(load_scenario_text("layouts: [road]\noutput: {early_steps: 30}\n", "t.yaml").output.early_steps, 30);
   try {
     load_scenario_text("layouts: [road]\noutput: {early_steps: -1}\n", "t.yaml");

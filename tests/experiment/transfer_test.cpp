@@ -1,9 +1,9 @@
 // Transfers NAME@LAYOUT (config/method.h): the learned method NAME with the model that
 // layout LAYOUT trains, tested on every layout beside NAME trained in-domain.
 #include <gtest/gtest.h>
+#include <unistd.h>
 
 #include <filesystem>
-#include <unistd.h>
 
 #include "config/method.h"
 #include "core/atomic_file.h"
@@ -49,8 +49,7 @@ void expect_same_episodes(const MethodRun& a, const MethodRun& b) {
 }
 
 struct TempDir {
-  std::filesystem::path path =
-      std::filesystem::temp_directory_path() / ("amm_transfer_" + std::to_string(::getpid()));
+  std::filesystem::path path = std::filesystem::temp_directory_path() / ("amm_transfer_" + std::to_string(::getpid()));
   ~TempDir() { std::filesystem::remove_all(path); }
 };
 

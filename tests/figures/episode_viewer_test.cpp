@@ -1,12 +1,13 @@
+#include "figures/episode_viewer.h"
+
 #include <gtest/gtest.h>
 
 #include <string>
 #include <vector>
 
-#include "core/text.h"
 #include "config/scenario.h"
+#include "core/text.h"
 #include "experiment/experiment.h"
-#include "figures/episode_viewer.h"
 
 using namespace amm;
 

@@ -1,11 +1,12 @@
 // figures/experiment_figures.h: what the figures take from a run and an episode record.
+#include "figures/experiment_figures.h"
+
 #include <gtest/gtest.h>
 
 #include <string>
 #include <vector>
 
 #include "config/scenario.h"
-#include "figures/experiment_figures.h"
 
 namespace amm {
 namespace {
@@ -54,7 +55,7 @@ TEST(ExperimentFigures, ResultFigureNamesSeedsAndLayoutLines) {
       EXPECT_GT(col.view.hi.y, l.rect_max.y);
     }
     ASSERT_FALSE(col.detected.empty());
-    EXPECT_FALSE(col.detected[0].lo.empty());       // bands with 5 seeds
+    EXPECT_FALSE(col.detected[0].lo.empty());            // bands with 5 seeds
     EXPECT_TRUE(in1.columns[c].detected[0].lo.empty());  // none with one
   }
 }
@@ -85,7 +86,6 @@ TEST(ExperimentFigures, EpisodeHistoryHasTheOwnEstimateAndTheDummyPoles) {
 
 }  // namespace
 }  // namespace amm
-
 
 namespace amm {
 

@@ -1,9 +1,9 @@
 // figures/sweep_figures.h: the sweep figure's x axis and series from a sweep's results.
+#include "figures/sweep_figures.h"
+
 #include <gtest/gtest.h>
 
 #include <cmath>
-
-#include "figures/sweep_figures.h"
 
 using namespace amm;
 

@@ -14,8 +14,8 @@
 #include <string>
 #include <vector>
 
-#include "learning/model.h"
 #include "core/binary_io.h"
+#include "learning/model.h"
 #include "tests/fuzz/fuzz_checks.h"
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
@@ -45,12 +45,14 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     if (amm::serialize_model(model, hash) != bytes) amm::fuzz::bug("model", "a loaded model saves to other bytes", "");
     if (e) {
       const amm::QMemory& mem = model.planner->memory();
-      if (mem.actions() != expect.actions) amm::fuzz::bug("model", "the expectation's action count was not enforced", "");
+      if (mem.actions() != expect.actions)
+        amm::fuzz::bug("model", "the expectation's action count was not enforced", "");
       std::vector<std::int32_t> ids;
       for (int a = 0; a < mem.actions(); ++a) {
         mem.action(a).neighbours(amm::NnqlState{}, model.planner->def().rho, ids);
         for (const std::int32_t id : ids)
-          if (id < 0 || static_cast<std::size_t>(id) >= mem.action(a).size()) amm::fuzz::bug("model", "a neighbour id out of range", "");
+          if (id < 0 || static_cast<std::size_t>(id) >= mem.action(a).size())
+            amm::fuzz::bug("model", "a neighbour id out of range", "");
       }
     }
   }

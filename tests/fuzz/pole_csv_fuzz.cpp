@@ -37,7 +37,8 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   }
   // Outside the try: printed poles that do not read back are a bug.
   const amm::PoleMap back = amm::parse_pole_csv(printed, "printed.csv");
-  if (back.size() != map.size()) amm::fuzz::bug("pole_csv", "pole,x,y round trip changed the count", printed.substr(0, 200));
+  if (back.size() != map.size())
+    amm::fuzz::bug("pole_csv", "pole,x,y round trip changed the count", printed.substr(0, 200));
   for (std::size_t i = 0; i < map.size(); ++i) {
     if (std::fabs(back.poles[i].x - map.poles[i].x) > 0.01 || std::fabs(back.poles[i].y - map.poles[i].y) > 0.01)
       amm::fuzz::bug("pole_csv", "pole,x,y round trip moved a pole", printed.substr(0, 200));

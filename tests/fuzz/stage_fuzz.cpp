@@ -58,7 +58,8 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   const bool raw = data[0] & 1;
   const std::string method = methods[(data[0] >> 1) & 3];
   const std::string body(reinterpret_cast<const char*>(data) + 1, size - 1);
-  const std::string text = raw ? body : "# amm test stage v4 hash=" + hex(kHash) + " body=" + hex(amm::fnv1a64(body)) + "\n" + body;
+  const std::string text =
+      raw ? body : "# amm test stage v4 hash=" + hex(kHash) + " body=" + hex(amm::fnv1a64(body)) + "\n" + body;
   amm::runner_detail::StageExpectation expect;
   expect.episodes = 3;
   expect.steps = 5;
@@ -88,12 +89,14 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     }
   }
   if (method == "random" || method == "forward") {
-    if (run.model_items || run.model_bytes || run.train_steps) amm::fuzz::bug("stage", "an unlearned method with a model", "");
+    if (run.model_items || run.model_bytes || run.train_steps)
+      amm::fuzz::bug("stage", "an unlearned method with a model", "");
   }
   if (run.train_steps > expect.max_train_steps) amm::fuzz::bug("stage", "more training steps than planned", "");
   amm::MethodRun again;
   again.method = method;
-  const std::string back = amm::runner_detail::decode_stage(amm::runner_detail::encode_stage(kHash, run), kHash, expect, again);
+  const std::string back =
+      amm::runner_detail::decode_stage(amm::runner_detail::encode_stage(kHash, run), kHash, expect, again);
   if (!back.empty()) amm::fuzz::bug("stage", "an accepted stage encodes to one that is refused", back);
   if (!same(run, again)) amm::fuzz::bug("stage", "an accepted stage encodes to another run", "");
   return 0;

@@ -5,16 +5,16 @@
 #include <cmath>
 #include <string>
 
+#include "core/error.h"
 #include "episode/action_set.h"
-#include "perception/descriptor.h"
 #include "episode/episode.h"
 #include "episode/episode_runner.h"
-#include "perception/local_map.h"
 #include "learning/nnql.h"
+#include "perception/descriptor.h"
+#include "perception/local_map.h"
 #include "perception/perception.h"
-#include "core/error.h"
-#include "support/errors.h"
 #include "sim/layout.h"
+#include "support/errors.h"
 
 namespace amm {
 namespace {
@@ -52,7 +52,8 @@ TEST(AgentDefs, DescriptorRefusesAFoldBeyondItsBits) {
 
 TEST(AgentDefs, LocalMapChecksItsDef) {
   auto local_map = [](auto edit) { return test::refused<LocalMap, LocalMapDef>(edit); };
-  EXPECT_EQ(local_map([](LocalMapDef& d) { d.merge_radius = 0; }), "local_map.merge_radius must be positive and finite, got 0");
+  EXPECT_EQ(local_map([](LocalMapDef& d) { d.merge_radius = 0; }),
+            "local_map.merge_radius must be positive and finite, got 0");
   EXPECT_EQ(local_map([](LocalMapDef& d) { d.free_resolution = std::nan(""); }),
             "local_map.free_resolution must be positive and finite, got nan");
   EXPECT_EQ(local_map([](LocalMapDef&) {}), "(no error)");
@@ -71,9 +72,12 @@ TEST(AgentDefs, PerceptionChecksEachPart) {
 
 TEST(AgentDefs, ActionSetNeedsATranslationAndARotation) {
   auto actions = [](auto edit) { return test::refused<ActionSet, ActionSetDef>(edit); };
-  EXPECT_EQ(actions([](ActionSetDef& a) { a.translation_steps.clear(); }), "actions.translation_steps must not be empty");
+  EXPECT_EQ(actions([](ActionSetDef& a) { a.translation_steps.clear(); }),
+            "actions.translation_steps must not be empty");
   EXPECT_EQ(actions([](ActionSetDef& a) { a.rotations_deg.clear(); }), "actions.rotations_deg must not be empty");
-  EXPECT_EQ(actions([](ActionSetDef& a) { a.translation_steps = {10, -5}; }),
+  EXPECT_EQ(actions([](ActionSetDef& a) {
+              a.translation_steps = {10, -5};
+            }),
             "actions.translation_steps must be positive and finite, got -5");
 }
 
@@ -106,7 +110,8 @@ TEST(AgentDefs, AnEpisodeRefusesASetupWhoseCopiesDisagree) {
             "perception.ics.range must equal robot.orf.max_range (use make_episode_setup)");
   s = make_episode_setup(0.1, RobotDef{}, {}, {}, {}, IcsMode::None);
   s.episode.start_attempts = 0;
-  EXPECT_EQ(error_of_type([&] { Episode e(map, s, rng); }), "episode.start_attempts must be at least 1 and finite, got 0");
+  EXPECT_EQ(error_of_type([&] { Episode e(map, s, rng); }),
+            "episode.start_attempts must be at least 1 and finite, got 0");
   s = make_episode_setup(0.1, RobotDef{}, {}, {}, {}, IcsMode::None);
   s.robot.radius = 0;
   EXPECT_EQ(error_of_type([&] { Episode e(map, s, rng); }), "world.robot_radius must be positive and finite, got 0");

@@ -1,8 +1,9 @@
+#include "learning/model.h"
+
 #include <gtest/gtest.h>
 
 #include <filesystem>
 
-#include "learning/model.h"
 #include "core/atomic_file.h"
 
 using namespace amm;

@@ -1,9 +1,10 @@
+#include "learning/neighbour_cache.h"
+
 #include <gtest/gtest.h>
 
 #include <algorithm>
 #include <numeric>
 
-#include "learning/neighbour_cache.h"
 #include "core/rng.h"
 
 using namespace amm;
@@ -61,13 +62,9 @@ void expect_cache_equals_index(StateKind kind, double radius, const NeighbourCac
 
 }  // namespace
 
-TEST(NeighbourCache, RrfListsEqualTheIndex) {
-  expect_cache_equals_index(StateKind::Rrf, 2.0, {}, 1);
-}
+TEST(NeighbourCache, RrfListsEqualTheIndex) { expect_cache_equals_index(StateKind::Rrf, 2.0, {}, 1); }
 
-TEST(NeighbourCache, CodeListsEqualTheIndex) {
-  expect_cache_equals_index(StateKind::Code, 2.0, {}, 2);
-}
+TEST(NeighbourCache, CodeListsEqualTheIndex) { expect_cache_equals_index(StateKind::Code, 2.0, {}, 2); }
 
 TEST(NeighbourCache, RescansAndBudgetClearsStayExact) {
   NeighbourCacheDef def;

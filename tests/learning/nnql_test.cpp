@@ -1,10 +1,10 @@
+#include "learning/nnql.h"
+
 #include <gtest/gtest.h>
 
 #include <algorithm>
-
 #include <cmath>
 
-#include "learning/nnql.h"
 #include "core/error.h"
 #include "core/rng.h"
 
@@ -90,7 +90,7 @@ TEST(Nnql, NeighbourhoodMeanAndQ0) {
   NnqlState a{0b0000, {}}, b{0b0011, {}}, far{~0ULL, {}};
   p.memory().action(0).insert(a, 1.0);
   p.memory().action(0).insert(b, 3.0);
-  EXPECT_DOUBLE_EQ(p.q_value(a, 0), 2.0);          // both within Hamming 2
+  EXPECT_DOUBLE_EQ(p.q_value(a, 0), 2.0);             // both within Hamming 2
   EXPECT_DOUBLE_EQ(p.q_value({0b0111, {}}, 0), 3.0);  // only b within 2
   EXPECT_DOUBLE_EQ(p.q_value(far, 0), -7.0);
 }

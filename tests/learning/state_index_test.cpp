@@ -1,9 +1,10 @@
+#include "learning/state_index.h"
+
 #include <gtest/gtest.h>
 
 #include <algorithm>
 #include <cstdio>
 
-#include "learning/state_index.h"
 #include "core/rng.h"
 
 using namespace amm;
@@ -39,7 +40,8 @@ TEST(CodeIndex, MultiIndexEqualsBruteForce) {
   std::vector<std::int32_t> a, b;
   long total = 0;
   for (int q = 0; q < 600; ++q) {
-    const std::uint64_t c = q % 10 == 0 ? rng.next_u64() : flip_bits(bases[rng.below(bases.size())], static_cast<int>(rng.below(4)), rng);
+    const std::uint64_t c =
+        q % 10 == 0 ? rng.next_u64() : flip_bits(bases[rng.below(bases.size())], static_cast<int>(rng.below(4)), rng);
     for (int radius = 0; radius <= 3; ++radius) {
       brute.query(c, radius, a);
       mih.query(c, radius, b);
@@ -203,7 +205,8 @@ void check_adversarial(const std::vector<std::int32_t>& ids, std::uint64_t seed)
   std::vector<Rrf> pool;
   auto random_ranked = [&](int top) {
     std::vector<std::int32_t> r = ids;
-    for (int i = n - 1; i > 0; --i) std::swap(r[static_cast<std::size_t>(i)], r[rng.below(static_cast<std::uint64_t>(i) + 1)]);
+    for (int i = n - 1; i > 0; --i)
+      std::swap(r[static_cast<std::size_t>(i)], r[rng.below(static_cast<std::uint64_t>(i) + 1)]);
     r.resize(static_cast<std::size_t>(std::min({top, n, kMaxRrfRank})));
     return by_rank(r);
   };
@@ -232,7 +235,8 @@ void check_adversarial(const std::vector<std::int32_t>& ids, std::uint64_t seed)
   std::vector<std::int32_t> a, b;
   long total = 0;
   for (int q = 0; q < 120; ++q) {
-    const Rrf query = q % 7 == 6 ? pool[rng.below(pool.size())] : random_ranked(q % 5 == 0 ? static_cast<int>(rng.below(15)) : 10);
+    const Rrf query =
+        q % 7 == 6 ? pool[rng.below(pool.size())] : random_ranked(q % 5 == 0 ? static_cast<int>(rng.below(15)) : 10);
     std::vector<std::int64_t> radii{0, kRrfUnit, 2 * kRrfUnit, 3 * kRrfUnit};
     for (int t = 0; t < 3; ++t) {
       const std::int64_t d = l1_units(query, pool[rng.below(pool.size())]);

@@ -1,4 +1,6 @@
 // matching/grid_index.h: nearest and radius queries against brute force.
+#include "matching/grid_index.h"
+
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -13,7 +15,6 @@
 #include "core/atomic_file.h"
 #include "core/rng.h"
 #include "core/text.h"
-#include "matching/grid_index.h"
 #include "sim/layout.h"
 #include "tests/support/matching_cases.h"
 
@@ -56,7 +57,8 @@ TEST(GridIndex, HashedCellsForWideSparseMapsAreExactToo) {
   Rng rng(12);
   // 300 points over 2,000 km: far too many cells to store densely.
   std::vector<Vec2> pts = random_points(rng, 300, {{-1e6, -1e6}, {1e6, 1e6}});
-  for (int i = 0; i < 300; ++i) pts.push_back(pts[static_cast<std::size_t>(i)] + Vec2{rng.uniform(-1, 1), rng.uniform(-1, 1)});
+  for (int i = 0; i < 300; ++i)
+    pts.push_back(pts[static_cast<std::size_t>(i)] + Vec2{rng.uniform(-1, 1), rng.uniform(-1, 1)});
   const GridIndex g(pts, 0.8, 0.4), g0(pts, 3.0);
   EXPECT_FALSE(g.dense());
   EXPECT_FALSE(g0.dense());

@@ -98,8 +98,8 @@ TEST(Localizer, ExhaustiveFindsTheBestRawHypothesisAndKeepsOnlyContenders) {
     const auto h = ex.localize(c.local, unused);
     ASSERT_FALSE(h.empty());
     EXPECT_GE(h[0].inliers, best_raw);  // refinement never loses inliers
-    const int floor = std::min(static_cast<int>(std::ceil(def.relative_score * h[0].inliers - 1e-9)),
-                               h[0].inliers - def.score_slack);
+    const int floor =
+        std::min(static_cast<int>(std::ceil(def.relative_score * h[0].inliers - 1e-9)), h[0].inliers - def.score_slack);
     for (const auto& x : h) {
       EXPECT_GE(x.inliers, floor);
       EXPECT_DOUBLE_EQ(x.score, static_cast<double>(x.inliers) / c.local.size());
@@ -142,8 +142,8 @@ TEST(Localizer, AliasedGridGivesSeveralDistinctHypotheses) {
   ASSERT_GE(c.local.size(), 5u);
   RansacDef def;
   def.max_hypotheses = 400;  // every placement of the patch inside the grid, 4 turns each
-  for (const Localizer* loc : std::initializer_list<const Localizer*>{
-           new RansacLocalizer(grid, def), new ExhaustiveLocalizer(grid, def)}) {
+  for (const Localizer* loc :
+       std::initializer_list<const Localizer*>{new RansacLocalizer(grid, def), new ExhaustiveLocalizer(grid, def)}) {
     const std::unique_ptr<const Localizer> owned(loc);
     const auto h = loc->localize(c.local, rng);
     ASSERT_GE(h.size(), 16u);
@@ -154,8 +154,8 @@ TEST(Localizer, AliasedGridGivesSeveralDistinctHypotheses) {
     for (const Vec2& p : c.local) cen = cen + p * (1.0 / c.local.size());
     for (std::size_t a = 0; a < h.size(); ++a) {
       for (std::size_t b = a + 1; b < h.size(); ++b) {
-        const bool apart = (h[a].pose.apply(cen) - h[b].pose.apply(cen)).norm() > 0.5 ||
-                           ang_error_deg(h[a].pose, h[b].pose) > 5.0;
+        const bool apart =
+            (h[a].pose.apply(cen) - h[b].pose.apply(cen)).norm() > 0.5 || ang_error_deg(h[a].pose, h[b].pose) > 5.0;
         EXPECT_TRUE(apart) << a << " and " << b << " are the same hypothesis";
       }
       if (a) {
@@ -163,7 +163,8 @@ TEST(Localizer, AliasedGridGivesSeveralDistinctHypotheses) {
       }
     }
     bool has_truth = false;
-    for (const auto& x : h) has_truth = has_truth || (pos_error(x.pose, truth) < 0.01 && ang_error_deg(x.pose, truth) < 0.01);
+    for (const auto& x : h)
+      has_truth = has_truth || (pos_error(x.pose, truth) < 0.01 && ang_error_deg(x.pose, truth) < 0.01);
     EXPECT_TRUE(has_truth);
   }
 }

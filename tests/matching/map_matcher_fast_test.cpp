@@ -87,7 +87,8 @@ std::vector<LocalCase> cases_of(const std::vector<Vec2>& map, int count, std::ui
   return out;
 }
 
-void expect_same(const std::vector<PoseHypothesis>& fast, const std::vector<PoseHypothesis>& ref, const std::string& what) {
+void expect_same(const std::vector<PoseHypothesis>& fast, const std::vector<PoseHypothesis>& ref,
+                 const std::string& what) {
   ASSERT_EQ(fast.size(), ref.size()) << what;
   for (std::size_t k = 0; k < ref.size(); ++k) {
     EXPECT_TRUE(same_bits(fast[k].pose.p.x, ref[k].pose.p.x)) << what << " #" << k;

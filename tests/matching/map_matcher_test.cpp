@@ -1,4 +1,6 @@
 // matching/map_matcher.h: the pair table and the RANSAC bound.
+#include "matching/map_matcher.h"
+
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -13,7 +15,6 @@
 #include "core/atomic_file.h"
 #include "core/rng.h"
 #include "core/text.h"
-#include "matching/map_matcher.h"
 #include "matching/ransac_localizer.h"
 #include "sim/layout.h"
 #include "tests/support/matching_cases.h"

@@ -1,6 +1,8 @@
 // The drift localizer on crafted episodes: it confirms the true pose, follows a drifting
 // local frame, loses a kidnapped robot and re-localizes it, and prefers the map whose
 // evidence is larger over a dummy map.
+#include "matching/pose_tracker.h"
+
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -9,7 +11,6 @@
 
 #include "core/error.h"
 #include "core/rng.h"
-#include "matching/pose_tracker.h"
 #include "matching/ransac_localizer.h"
 
 using namespace amm;

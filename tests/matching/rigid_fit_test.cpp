@@ -1,4 +1,6 @@
 // matching/rigid_fit.h: the Procrustes fit.
+#include "matching/rigid_fit.h"
+
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -13,7 +15,6 @@
 #include "core/atomic_file.h"
 #include "core/rng.h"
 #include "core/text.h"
-#include "matching/rigid_fit.h"
 #include "sim/layout.h"
 #include "tests/support/matching_cases.h"
 

@@ -1,13 +1,14 @@
 // register_scan_to_map against plain expectations: an exact prior is returned bit for bit,
 // a known rigid error is recovered, a parameter with a zero sigma never moves, and a
 // correspondence outside the gate is not taken.
+#include "matching/scan_registration.h"
+
 #include <gtest/gtest.h>
 
 #include <cmath>
 #include <vector>
 
 #include "core/rng.h"
-#include "matching/scan_registration.h"
 
 using namespace amm;
 

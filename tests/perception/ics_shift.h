@@ -40,9 +40,9 @@ const char* edge_scene_name(EdgeScene s);  // "edge", "corner"
 // One local map as the promise says (range: the ORF's and the ICS's, 10 m by default).
 struct ShiftedScene {
   LocalMap map;
-  Pose2 pose;          // the robot (odometry frame = the rotated scene's frame)
-  double phi = 0;      // the edge direction, radians
-  double period = 180; // degrees: 180 for an edge, 90 for a corner
+  Pose2 pose;           // the robot (odometry frame = the rotated scene's frame)
+  double phi = 0;       // the edge direction, radians
+  double period = 180;  // degrees: 180 for an edge, 90 for a corner
 };
 ShiftedScene shifted_scene(EdgeScene scene, double fraction, double range, std::uint64_t seed, std::uint64_t index);
 // The ICS axis (compute_ics in mode axis) of the scene against its edge, degrees.

@@ -17,7 +17,9 @@ int main(int argc, char** argv) {
     std::fprintf(stderr, "usage: ics_shift_table [MAPS >= 1] [SEED]\n");
     return 2;
   }
-  std::printf("| scene | shift | error: entropy median / p95 / <= 1 deg | error: robust median / p95 / <= 1 deg | change: entropy median / p95 / > 45 deg | change: robust median / p95 / > 45 deg |\n");
+  std::printf(
+      "| scene | shift | error: entropy median / p95 / <= 1 deg | error: robust median / p95 / <= 1 deg | change: "
+      "entropy median / p95 / > 45 deg | change: robust median / p95 / > 45 deg |\n");
   std::printf("|---|---|---|---|---|---|\n");
   for (EdgeScene scene : {EdgeScene::Edge, EdgeScene::Corner}) {
     for (double f : {0.0, 0.1, 0.3, 0.5}) {
@@ -27,9 +29,11 @@ int main(int argc, char** argv) {
       const AxisErrorStats b = shifted_axis_errors(scene, f, r, seed, maps);
       const AxisErrorStats ca = shifted_axis_errors(scene, f, e, seed, maps, true);
       const AxisErrorStats cb = shifted_axis_errors(scene, f, r, seed, maps, true);
-      std::printf("| %s | %.0f %% | %.2f / %.2f / %.1f %% | %.2f / %.2f / %.1f %% | %.2f / %.2f / %.1f %% | %.2f / %.2f / %.1f %% |\n",
-                  edge_scene_name(scene), 100 * f, a.median, a.p95, 100 * a.within_1deg, b.median, b.p95,
-                  100 * b.within_1deg, ca.median, ca.p95, 100 * ca.above_45deg, cb.median, cb.p95, 100 * cb.above_45deg);
+      std::printf(
+          "| %s | %.0f %% | %.2f / %.2f / %.1f %% | %.2f / %.2f / %.1f %% | %.2f / %.2f / %.1f %% | %.2f / %.2f / %.1f "
+          "%% |\n",
+          edge_scene_name(scene), 100 * f, a.median, a.p95, 100 * a.within_1deg, b.median, b.p95, 100 * b.within_1deg,
+          ca.median, ca.p95, 100 * ca.above_45deg, cb.median, cb.p95, 100 * cb.above_45deg);
     }
   }
   return 0;

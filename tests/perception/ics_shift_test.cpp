@@ -1,5 +1,7 @@
 // ics.axis_rule robust against the paper's entropy rule (perception/ics.h; the harness:
 // tests/perception/ics_shift.h).
+#include "tests/perception/ics_shift.h"
+
 #include <gtest/gtest.h>
 
 #include <bit>
@@ -9,7 +11,6 @@
 
 #include "core/error.h"
 #include "perception/ics.h"
-#include "tests/perception/ics_shift.h"
 
 using namespace amm;
 using namespace amm::test;
@@ -53,7 +54,7 @@ TEST(IcsRobust, DominantLineIsTheEdge) {
     if (k != 3 && k != 13) want.push_back(k);
   }
   EXPECT_EQ(on, want);
-  EXPECT_TRUE(dominant_line({{0, 0}, {3, 0}, {6, 0}, {9, 0}, {5, 5}}).empty());  // 4 on the line
+  EXPECT_TRUE(dominant_line({{0, 0}, {3, 0}, {6, 0}, {9, 0}, {5, 5}}).empty());        // 4 on the line
   EXPECT_TRUE(dominant_line({{0, 0}, {0.5, 0}, {1, 0}, {1.5, 0}, {1.9, 0}}).empty());  // no pair 2 m apart
 }
 
@@ -104,8 +105,10 @@ TEST(IcsRobust, Deterministic) {
     for (std::uint64_t i = 0; i < 40; ++i) {
       const ShiftedScene s = shifted_scene(i % 2 ? EdgeScene::Corner : EdgeScene::Edge, 0.5, 10.0, 9, i);
       const auto bits = std::bit_cast<std::uint64_t>(compute_ics(s.map, s.pose, r).theta);
-      if (pass == 0) first.push_back(bits);
-      else EXPECT_EQ(bits, first[i]) << "map " << i;
+      if (pass == 0)
+        first.push_back(bits);
+      else
+        EXPECT_EQ(bits, first[i]) << "map " << i;
     }
   }
   // Too few points: -1 (the robot's heading), as the entropy rule.

@@ -1,3 +1,5 @@
+#include "perception/perception.h"
+
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -5,11 +7,10 @@
 #include <cmath>
 #include <cstdio>
 
+#include "core/rng.h"
 #include "perception/descriptor.h"
 #include "perception/ics.h"
 #include "perception/local_map.h"
-#include "perception/perception.h"
-#include "core/rng.h"
 #include "sim/environment.h"
 #include "sim/layout.h"
 #include "sim/range_finder.h"
@@ -85,7 +86,8 @@ TEST(FreeGrid, MultiRayEqualsSingleRay) {
       }
       FreeGrid batched(0.25), single(0.25);
       batched.mark_rays(origin, dirs.data(), lengths.data(), n);
-      for (int k = 0; k < n; ++k) single.mark_ray(origin, dirs[static_cast<std::size_t>(k)], lengths[static_cast<std::size_t>(k)]);
+      for (int k = 0; k < n; ++k)
+        single.mark_ray(origin, dirs[static_cast<std::size_t>(k)], lengths[static_cast<std::size_t>(k)]);
       ASSERT_EQ(batched.count(), single.count()) << "trial " << trial << " simd " << simd;
       for (double y = origin.y - longest - 1; y <= origin.y + longest + 1; y += 0.25) {
         for (double x = origin.x - longest - 1; x <= origin.x + longest + 1; x += 0.25) {
@@ -153,7 +155,8 @@ TEST(Ics, LineOfPolesGivesItsAngle) {
     const Vec2 base{rng.uniform(-50, 50), rng.uniform(-50, 50)};
     for (int i = -12; i <= 12; ++i) {
       const double s = i * 0.8 + rng.uniform(-0.2, 0.2);
-      m.poles.push_back({static_cast<float>(base.x + s * std::cos(phi)), static_cast<float>(base.y + s * std::sin(phi))});
+      m.poles.push_back(
+          {static_cast<float>(base.x + s * std::cos(phi)), static_cast<float>(base.y + s * std::sin(phi))});
     }
     // A robot 2 m beside the line, any heading; odometry frame = world frame.
     const Pose2 robot{base + rotate({0.5, 2.0}, phi), rng.uniform(-M_PI, M_PI)};
@@ -218,7 +221,7 @@ TEST(Ics, SignFollowsTheHeadingOrTheSparseSide) {
     EXPECT_NEAR(std::fabs(theta_deg(behind, heading)), toward_heading, 0.1) << heading;
     EXPECT_NEAR(std::fabs(theta_deg(even, heading)), toward_heading, 0.1) << heading;
     def.sign = IcsSign::SparseSide;
-    EXPECT_NEAR(theta_deg(behind, heading), 0.0, 0.1) << heading;  // toward the unseen +x
+    EXPECT_NEAR(theta_deg(behind, heading), 0.0, 0.1) << heading;                      // toward the unseen +x
     EXPECT_NEAR(std::fabs(theta_deg(even, heading)), toward_heading, 0.1) << heading;  // a tie
   }
   def.sign = IcsSign::SparseSide;  // mirrored: the seen side is +x, so +x turns round
@@ -478,8 +481,8 @@ TEST(Ics, FastAxisSearchEqualsTheReferenceLoop) {
     const int kind = trial % 4;
     for (int i = 0; i < n; ++i) {
       if (kind == 0) pts.push_back({rng.uniform(-10, 10), rng.uniform(-10, 10)});
-      if (kind == 1) pts.push_back({std::floor(rng.uniform(-6, 6)), std::floor(rng.uniform(-6, 6))});  // lattice
-      if (kind == 2) pts.push_back({rng.uniform(-10, 10), 0.5});                                      // a line
+      if (kind == 1) pts.push_back({std::floor(rng.uniform(-6, 6)), std::floor(rng.uniform(-6, 6))});   // lattice
+      if (kind == 2) pts.push_back({rng.uniform(-10, 10), 0.5});                                        // a line
       if (kind == 3) pts.push_back(i % 3 ? Vec2{1, 2} : Vec2{rng.uniform(-3, 3), rng.uniform(-3, 3)});  // duplicates
     }
     for (const IcsDef& def : defs) {

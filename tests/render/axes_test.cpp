@@ -1,4 +1,6 @@
 // render/axes.h: ticks.
+#include "render/axes.h"
+
 #include <gtest/gtest.h>
 #include <unistd.h>
 
@@ -10,7 +12,6 @@
 #include <vector>
 
 #include "core/atomic_file.h"
-#include "render/axes.h"
 #include "tests/support/render_support.h"
 
 namespace amm {

@@ -32,8 +32,8 @@ void draw_scene(Canvas& c) {
   c.fill_circles_px(dots, 4, colors::green);
   c.circles_px(dots, 8, colors::orange, 1.5);
   int k = 0;
-  for (Marker m : {Marker::dot, Marker::circle, Marker::square, Marker::diamond, Marker::triangle, Marker::plus,
-                   Marker::cross}) {
+  for (Marker m :
+       {Marker::dot, Marker::circle, Marker::square, Marker::diamond, Marker::triangle, Marker::plus, Marker::cross}) {
     const Vec2 at[] = {{3.0 + 3 * k++, 11}};
     c.markers(at, m, 16, colors::purple, 2);
   }
@@ -68,8 +68,8 @@ TEST(RenderCairoCanvas, DrawsTheSameShapesAsTheOsmesaCanvas) {
   EXPECT_GT(agreement(a, b, 40), 0.985);
   // Colour by colour, the areas agree (thin strokes within a fifth: their edges differ).
   const PixelRect all{0, 0, 300, 200}, marker_row{0, 75, 300, 30};
-  for (const Color c : {colors::red, colors::blue, colors::green, colors::black, colors::olive, colors::cyan,
-                        colors::pink}) {
+  for (const Color c :
+       {colors::red, colors::blue, colors::green, colors::black, colors::olive, colors::cyan, colors::pink}) {
     const int na = count_near(a, all, c, 30), nb = count_near(b, all, c, 30);
     EXPECT_NEAR(nb, na, std::max(12.0, 0.2 * na)) << int(c.r) << "," << int(c.g) << "," << int(c.b);
   }
@@ -130,8 +130,9 @@ TEST(RenderCairoCanvas, TextIsPlacedByItsAnchorInItsOwnFont) {
     EXPECT_NEAR(x1 - x0, size.x, 0.15 * size.x) << backend;
     EXPECT_NEAR(y0, 40 - 7, 3) << backend;  // the cap top: half a cap height above the anchor
     // The vertical text: taller than wide, around its anchor.
-    const int ink = count_near(img, {20 - static_cast<int>(vsize.x) / 2 - 2, 80 - static_cast<int>(vsize.y) / 2 - 2,
-                                     static_cast<int>(vsize.x) + 4, static_cast<int>(vsize.y) + 4},
+    const int ink = count_near(img,
+                               {20 - static_cast<int>(vsize.x) / 2 - 2, 80 - static_cast<int>(vsize.y) / 2 - 2,
+                                static_cast<int>(vsize.x) + 4, static_cast<int>(vsize.y) + 4},
                                colors::black, 120);
     EXPECT_GT(ink, 20) << backend;
   }

@@ -1,4 +1,6 @@
 // render/canvas.h: the OSMesa canvas without a display.
+#include "render/canvas.h"
+
 #include <gtest/gtest.h>
 #include <unistd.h>
 
@@ -10,7 +12,6 @@
 #include <vector>
 
 #include "core/atomic_file.h"
-#include "render/canvas.h"
 #include "tests/support/render_support.h"
 
 namespace amm {
@@ -50,7 +51,7 @@ TEST(RenderCanvas, FilledCircleAppearsAtItsWorldPosition) {
   canvas->fill_circle_m({105, 207}, 1.0, colors::red);
   const Image img = canvas->render();
   EXPECT_TRUE(near(img.at(50, 30), colors::red));
-  EXPECT_TRUE(near(img.at(56, 30), colors::red));  // inside the 10 px radius
+  EXPECT_TRUE(near(img.at(56, 30), colors::red));    // inside the 10 px radius
   EXPECT_TRUE(near(img.at(50, 42), colors::white));  // outside
   EXPECT_TRUE(near(img.at(150, 50), colors::white));
   EXPECT_TRUE(near(img.at(50, 70), colors::white));  // the mirror image of the disc

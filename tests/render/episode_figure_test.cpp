@@ -1,4 +1,6 @@
 // render/episode_figure.h: the episode figure (Fig. 3 style).
+#include "render/episode_figure.h"
+
 #include <gtest/gtest.h>
 #include <unistd.h>
 
@@ -10,7 +12,6 @@
 #include <vector>
 
 #include "core/atomic_file.h"
-#include "render/episode_figure.h"
 #include "tests/support/render_support.h"
 
 namespace amm {
@@ -26,7 +27,7 @@ TEST(RenderEpisodeFigure, HasTheRequestedSizeAndSkipsStepsBeyondTheEpisode) {
   def.legend = false;
   EXPECT_EQ(episode_figure_steps(in, def), (std::vector<int>{1, 4, 6, 9}));
   Image img = render_episode_figure(in, def, canvas.get());
-  EXPECT_EQ(img.width, 600);  // 3 columns
+  EXPECT_EQ(img.width, 600);   // 3 columns
   EXPECT_EQ(img.height, 400);  // 2 rows
   def.steps = {2};
   img = render_episode_figure(in, def, canvas.get());

@@ -1,5 +1,7 @@
 // render/figure_file.h: the format rule, and every figure in every format opens (PNG
 // decodes, SVG parses as XML, PDF has a page) and shows the same picture.
+#include "render/figure_file.h"
+
 #include <gtest/gtest.h>
 #include <libxml/parser.h>
 #include <libxml/tree.h>
@@ -14,7 +16,6 @@
 
 #include "core/atomic_file.h"
 #include "render/episode_figure.h"
-#include "render/figure_file.h"
 #include "render/result_figure.h"
 #include "tests/support/render_support.h"
 
@@ -28,9 +29,9 @@ TEST(RenderFigureFile, FormatComesFromTheOptionOrTheExtension) {
   EXPECT_EQ(figure_format("fig.SVG"), FigureFormat::svg);
   EXPECT_EQ(figure_format("fig.pdf"), FigureFormat::pdf);
   EXPECT_EQ(figure_format("fig.pdf", "pdf"), FigureFormat::pdf);
-  EXPECT_EQ(figure_format("fig", "svg"), FigureFormat::svg);          // no extension: the option
-  EXPECT_EQ(figure_format("fig.figure", "pdf"), FigureFormat::pdf);   // an unknown one: the option
-  EXPECT_THROW(figure_format("fig.png", "svg"), FigureFormatError);   // contradiction
+  EXPECT_EQ(figure_format("fig", "svg"), FigureFormat::svg);         // no extension: the option
+  EXPECT_EQ(figure_format("fig.figure", "pdf"), FigureFormat::pdf);  // an unknown one: the option
+  EXPECT_THROW(figure_format("fig.png", "svg"), FigureFormatError);  // contradiction
   EXPECT_THROW(figure_format("fig.svg", "png"), FigureFormatError);
   EXPECT_THROW(figure_format("fig.png", "jpeg"), FigureFormatError);  // unknown format
   EXPECT_THROW(figure_format("fig.png", "PNG"), FigureFormatError);   // lower case only

@@ -1,4 +1,6 @@
 // render/image.h: PNG files.
+#include "render/image.h"
+
 #include <gtest/gtest.h>
 #include <unistd.h>
 
@@ -11,7 +13,6 @@
 
 #include "core/atomic_file.h"
 #include "render/canvas.h"
-#include "render/image.h"
 #include "tests/support/render_support.h"
 
 namespace amm {

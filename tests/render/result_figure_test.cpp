@@ -1,4 +1,6 @@
 // render/result_figure.h: the result figure (Fig. 5 style).
+#include "render/result_figure.h"
+
 #include <gtest/gtest.h>
 #include <unistd.h>
 
@@ -10,7 +12,6 @@
 #include <vector>
 
 #include "core/atomic_file.h"
-#include "render/result_figure.h"
 #include "tests/support/render_support.h"
 
 namespace amm {
@@ -47,8 +48,10 @@ TEST(RenderResultFigure, MethodLinesAreDrawnInTheirColoursInTheirPanels) {
     for (int i = 0; i < 20; ++i) col.map.push_back({500 + 40 * std::cos(i * 0.314), 500 + 40 * std::sin(i * 0.314)});
     col.target = col.map;
     col.detected.push_back(flat_series("A", 50, magenta));
-    if (c == 0) col.localized.push_back(flat_series("B", 25, teal));
-    else col.localized.push_back({"B", {}, teal, {}, {}, false});  // not available yet
+    if (c == 0)
+      col.localized.push_back(flat_series("B", 25, teal));
+    else
+      col.localized.push_back({"B", {}, teal, {}, {}, false});  // not available yet
     in.columns.push_back(col);
   }
   ResultFigureDef def;
@@ -93,7 +96,7 @@ TEST(RenderResultFigure, LayoutLineIsDrawnUnderThePolesAndStandsForThePolesOnIt)
   col.title = "ROAD";
   col.view = {{400, 400}, {600, 600}};
   for (int i = 0; i <= 200; ++i) col.map.push_back({400.0 + i, 500});  // on the line
-  col.map.push_back({500, 550});                                        // off it
+  col.map.push_back({500, 550});                                       // off it
   col.target = col.map;
   col.geometry = {{0, 500}, {1000, 500}};
   col.geometry_hide_m = 0.05;

@@ -1,4 +1,6 @@
 // render/sweep_figure.h: a metric with its interval against the swept value.
+#include "render/sweep_figure.h"
+
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -6,7 +8,6 @@
 #include <utility>
 #include <vector>
 
-#include "render/sweep_figure.h"
 #include "tests/support/render_support.h"
 
 namespace amm {

@@ -1,4 +1,6 @@
 // render/video.h: episode videos and the codec fallback.
+#include "render/video.h"
+
 #include <gtest/gtest.h>
 #include <unistd.h>
 
@@ -10,7 +12,6 @@
 #include <vector>
 
 #include "core/atomic_file.h"
-#include "render/video.h"
 #include "tests/support/render_support.h"
 
 namespace amm {
@@ -88,7 +89,6 @@ TEST(RenderVideo, UnfinishedVideoLeavesNoFile) {
   EXPECT_THROW(VideoWriter((dir.path / "v.mp4").string(), 32, 32, 5, {{"ZZZZ", "mp4"}}), RenderError);
   EXPECT_TRUE(dir.files().empty());
 }
-
 
 }  // namespace
 }  // namespace amm

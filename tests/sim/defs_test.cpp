@@ -7,12 +7,12 @@
 
 #include "core/error.h"
 #include "sim/environment.h"
-#include "support/errors.h"
 #include "sim/layout.h"
 #include "sim/odometry.h"
 #include "sim/range_finder.h"
 #include "sim/robot.h"
 #include "sim/world.h"
+#include "support/errors.h"
 
 namespace amm {
 namespace {
@@ -31,7 +31,9 @@ TEST(SimDefs, WorldAndOdometryRefuseBadValues) {
   LayoutDef l;
   Rng rng(1);
   const PoleMap map = make_prototype(l, rng);
-  EXPECT_EQ(error_of_type([&] { World w(map, WorldDef{-0.1, 0.3}); }),
+  EXPECT_EQ(error_of_type([&] {
+              World w(map, WorldDef{-0.1, 0.3});
+            }),
             "world.pole_radius must be positive and finite, got -0.1");
   OdometryDef o;
   o.rotation_noise_deg = -1;
@@ -65,7 +67,8 @@ TEST(SimDefs, LayoutRefusesWhatItCannotGenerate) {
   const auto none = [](LayoutDef&) {};
   for (LayoutType t : {LayoutType::Circular, LayoutType::Road, LayoutType::Rectangular})
     EXPECT_EQ(layout(t, none), "(no error)") << layout_type_name(t);
-  EXPECT_EQ(layout(LayoutType::Circular, [](LayoutDef& d) { d.count = 0; }), "layout.count must be in [1, 1000000], got 0");
+  EXPECT_EQ(layout(LayoutType::Circular, [](LayoutDef& d) { d.count = 0; }),
+            "layout.count must be in [1, 1000000], got 0");
   EXPECT_EQ(layout(LayoutType::Circular, [](LayoutDef& d) { d.radius = -1; }),
             "layout.radius must be in (0, 100000], got -1");
   EXPECT_EQ(layout(LayoutType::Circular, [](LayoutDef& d) { d.pole_radius = 0; }),
@@ -79,9 +82,13 @@ TEST(SimDefs, LayoutRefusesWhatItCannotGenerate) {
   // In range one by one, too many poles together: refused before any is made.
   EXPECT_NE(layout(LayoutType::Road, [](LayoutDef& d) { d.spacing = 1e-5; }).find("more than 10^7 poles"),
             std::string::npos);
-  EXPECT_EQ(layout(LayoutType::Rectangular, [](LayoutDef& d) { d.rect_max = {500, 300}; }),
+  EXPECT_EQ(layout(LayoutType::Rectangular,
+                   [](LayoutDef& d) {
+                     d.rect_max = {500, 300};
+                   }),
             "layout.max must be greater than min in both x and y");
-  EXPECT_EQ(layout(LayoutType::File, [](LayoutDef& d) { d.file.clear(); }), "layout.path must not be empty for a file layout");
+  EXPECT_EQ(layout(LayoutType::File, [](LayoutDef& d) { d.file.clear(); }),
+            "layout.path must not be empty for a file layout");
   LayoutDef road;
   road.type = LayoutType::Road;
   road.road_start = {0, 0};

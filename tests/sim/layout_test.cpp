@@ -1,3 +1,5 @@
+#include "sim/layout.h"
+
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -7,7 +9,6 @@
 
 #include "core/atomic_file.h"
 #include "sim/environment.h"
-#include "sim/layout.h"
 #include "tests/support/scenes.h"
 
 using namespace amm;
@@ -121,7 +122,11 @@ TEST(PoleCsv, RealNcltMap) {
 // The two KITTI maps shipped beside it: their pole counts and first poles, as converted
 // from the source (data/README.md); every pole is finite and no two coincide.
 TEST(PoleCsv, RealKittiMaps) {
-  struct Expect { const char* file; std::size_t poles; float x, y; };
+  struct Expect {
+    const char* file;
+    std::size_t poles;
+    float x, y;
+  };
   for (const Expect& e : {Expect{"kitti09.csv", 382, 25.180f, 2.683f}, Expect{"kitti10.csv", 194, 9.560f, 0.967f}}) {
     SCOPED_TRACE(e.file);
     LayoutDef d = layout(LayoutType::File);
@@ -134,7 +139,8 @@ TEST(PoleCsv, RealKittiMaps) {
     double closest = 1e9;
     for (std::size_t i = 0; i < m.size(); ++i)
       for (std::size_t j = i + 1; j < m.size(); ++j)
-        closest = std::min(closest, static_cast<double>(std::hypot(m.poles[i].x - m.poles[j].x, m.poles[i].y - m.poles[j].y)));
+        closest = std::min(closest,
+                           static_cast<double>(std::hypot(m.poles[i].x - m.poles[j].x, m.poles[i].y - m.poles[j].y)));
     EXPECT_GT(closest, 1.0);  // measured: 1.30 m (kitti09), 1.22 m (kitti10)
   }
 }

@@ -1,13 +1,14 @@
-#include <gtest/gtest.h>
+#include "sim/range_finder.h"
 
 #include <box2d/box2d.h>
+#include <gtest/gtest.h>
+
 #include <cmath>
 #include <type_traits>
 
 #include "sim/environment.h"
 #include "sim/layout.h"
 #include "sim/odometry.h"
-#include "sim/range_finder.h"
 #include "sim/world.h"
 #include "tests/support/scenes.h"
 
@@ -44,8 +45,8 @@ PoleMap random_scene(Rng& rng, int n, double half) {
 
 TEST(RayCircle, HandCases) {
   EXPECT_NEAR(ray_circle({0, 0}, {1, 0}, {5, 0}, 1), 4.0, 1e-12);
-  EXPECT_LT(ray_circle({0, 0}, {-1, 0}, {5, 0}, 1), 0);       // behind
-  EXPECT_LT(ray_circle({0, 0}, {0, 1}, {5, 0}, 1), 0);        // beside
+  EXPECT_LT(ray_circle({0, 0}, {-1, 0}, {5, 0}, 1), 0);           // behind
+  EXPECT_LT(ray_circle({0, 0}, {0, 1}, {5, 0}, 1), 0);            // beside
   EXPECT_NEAR(ray_circle({0, 0}, {1, 0}, {5, 1}, 1), 5.0, 1e-9);  // tangent
 }
 
@@ -130,8 +131,10 @@ TEST(RangeFinder, MultiRayEqualsReferenceOnRandomScenes) {
         ASSERT_EQ(fast.pole[k], ref.pole[k]) << "scene " << scene << " ray " << k;
         ASSERT_NEAR(fast.range[k], ref.range[k], 1e-5) << "scene " << scene << " ray " << k;
         // Box2D works in float: near-grazing rays can differ in pole or by ~1 mm in range.
-        if (per_ray.pole[k] != fast.pole[k] || std::fabs(per_ray.range[k] - fast.range[k]) > 1e-3) ++box2d_differs;
-        else ASSERT_NEAR(per_ray.range[k], fast.range[k], 1e-3);
+        if (per_ray.pole[k] != fast.pole[k] || std::fabs(per_ray.range[k] - fast.range[k]) > 1e-3)
+          ++box2d_differs;
+        else
+          ASSERT_NEAR(per_ray.range[k], fast.range[k], 1e-3);
       }
     }
   }

@@ -3,7 +3,6 @@
 #pragma once
 
 #include <gtest/gtest.h>
-
 #include <sys/resource.h>
 #include <sys/stat.h>
 #include <sys/wait.h>
@@ -20,19 +19,19 @@
 #include <functional>
 #include <thread>
 
-#include "perception/local_map.h"
-#include "learning/model.h"
+#include "config/method.h"
+#include "config/scenario.h"
 #include "core/atomic_file.h"
 #include "core/binary_io.h"
 #include "core/cancel.h"
+#include "core/def_check.h"
 #include "core/text.h"
 #include "experiment/experiment.h"
-#include "config/method.h"
-#include "config/scenario.h"
-#include "core/def_check.h"
+#include "learning/model.h"
 #include "learning/nnql.h"
-#include "vpr/place_classes.h"
+#include "perception/local_map.h"
 #include "sim/layout.h"
+#include "vpr/place_classes.h"
 
 namespace fs = std::filesystem;
 
@@ -154,7 +153,8 @@ inline void expect_one_line(const std::string& err, const std::string& what) {
 
 // Rewrites a model file's scenario hash (bytes 12..19), optionally patches bytes, and
 // recomputes the checksum: a file whose envelope is valid and whose contents are not.
-inline void forge_model(const std::string& path, std::uint64_t hash, std::size_t at = 0, const std::string& patch = "") {
+inline void forge_model(const std::string& path, std::uint64_t hash, std::size_t at = 0,
+                        const std::string& patch = "") {
   std::string b = amm::read_file(path);
   for (int i = 0; i < 8; ++i) b[12 + i] = static_cast<char>((hash >> (8 * i)) & 0xff);
   if (!patch.empty()) b.replace(at, patch.size(), patch);
@@ -162,7 +162,6 @@ inline void forge_model(const std::string& path, std::uint64_t hash, std::size_t
   for (int i = 0; i < 8; ++i) b[b.size() - 8 + i] = static_cast<char>((sum >> (8 * i)) & 0xff);
   std::ofstream(path, std::ios::binary | std::ios::trunc) << b;
 }
-
 
 }  // namespace amm_cli_test
 

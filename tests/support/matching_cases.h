@@ -37,7 +37,7 @@ struct LocalCase {
 // noise, plus outliers (a fraction `outlier_frac` of the result) at least 1 m from any
 // map pole, then shuffled.
 inline LocalCase make_local(const std::vector<Vec2>& map, const Pose2& truth, double radius, double outlier_frac,
-                     double noise, Rng& rng) {
+                            double noise, Rng& rng) {
   LocalCase c;
   c.truth = truth;
   for (const Vec2& m : map) {
@@ -60,9 +60,12 @@ inline LocalCase make_local(const std::vector<Vec2>& map, const Pose2& truth, do
 }
 
 inline double pos_error(const Pose2& a, const Pose2& b) { return (a.p - b.p).norm(); }
-inline double ang_error_deg(const Pose2& a, const Pose2& b) { return std::fabs(rad2deg(wrap_angle(a.theta - b.theta))); }
+inline double ang_error_deg(const Pose2& a, const Pose2& b) {
+  return std::fabs(rad2deg(wrap_angle(a.theta - b.theta)));
+}
 
-inline bool recovered(const std::vector<PoseHypothesis>& h, const Pose2& truth, double max_m = 0.1, double max_deg = 1.0) {
+inline bool recovered(const std::vector<PoseHypothesis>& h, const Pose2& truth, double max_m = 0.1,
+                      double max_deg = 1.0) {
   return !h.empty() && pos_error(h[0].pose, truth) < max_m && ang_error_deg(h[0].pose, truth) < max_deg;
 }
 

@@ -30,7 +30,7 @@ inline std::string slurp(const fs::path& p) {
 
 // The message of the ScenarioError the text raises, or "(no error)".
 inline std::string error_of(const std::string& text, const std::vector<std::string>& overrides = {},
-                     const std::string& origin = "t.yaml") {
+                            const std::string& origin = "t.yaml") {
   try {
     load_scenario_text(text, origin, overrides);
   } catch (const ScenarioError& e) {

@@ -138,7 +138,7 @@ inline double purity(const PlaceRecognizer& r, const Clustered& data) {
 }
 
 inline PlaceClasses build(const std::vector<std::uint64_t>& codes, PlaceEngine engine, int classes, std::uint64_t seed,
-                   int threads = 1, PlaceClassesStats* stats = nullptr, int iterations = 20) {
+                          int threads = 1, PlaceClassesStats* stats = nullptr, int iterations = 20) {
   PlaceClassesDef def;
   def.engine = engine;
   def.classes = classes;

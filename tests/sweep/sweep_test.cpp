@@ -1,14 +1,15 @@
 // Sweep files (sweep/sweep.h) and the work split's one-process cluster (cluster/work_split.h).
+#include "sweep/sweep.h"
+
 #include <gtest/gtest.h>
 
 #include <filesystem>
 #include <fstream>
 
+#include "cluster/work_split.h"
 #include "core/cancel.h"
 #include "core/run_metrics.h"
 #include "core/text.h"
-#include "sweep/sweep.h"
-#include "cluster/work_split.h"
 
 using namespace amm;
 
@@ -41,8 +42,8 @@ struct SweepFiles : ::testing::Test {
 };
 
 TEST_F(SweepFiles, PointsAndGrid) {
-  const Sweep p = load_sweep_file(
-      write("p.yaml", "scenario: base.yaml\nset: [episode.steps=7]\npoints:\n  - nnql.epochs=2\n  - [seed=4, seeds=2]\n"));
+  const Sweep p = load_sweep_file(write(
+      "p.yaml", "scenario: base.yaml\nset: [episode.steps=7]\npoints:\n  - nnql.epochs=2\n  - [seed=4, seeds=2]\n"));
   EXPECT_EQ(p.name, "p");
   ASSERT_EQ(p.points.size(), 2u);
   EXPECT_EQ(p.points[0].overrides, std::vector<std::string>{"nnql.epochs=2"});
@@ -52,8 +53,9 @@ TEST_F(SweepFiles, PointsAndGrid) {
   EXPECT_EQ(p.points[1].scenario.seeds, 2);
 
   // The first key varies slowest; the command line's overrides come last.
-  const Sweep g = load_sweep_file(write("g.yaml", "name: grid\nscenario: base.yaml\ngrid:\n  seed: [1, 2]\n  "
-                                                  "episode.steps: [5, 6, 7]\n"),
+  const Sweep g = load_sweep_file(write("g.yaml",
+                                        "name: grid\nscenario: base.yaml\ngrid:\n  seed: [1, 2]\n  "
+                                        "episode.steps: [5, 6, 7]\n"),
                                   {"nnql.epochs=3"});
   EXPECT_EQ(g.name, "grid");
   ASSERT_EQ(g.points.size(), 6u);
@@ -77,13 +79,15 @@ TEST_F(SweepFiles, SummaryHasTheInterquartileMeanAndTheProbabilityOfImprovement)
   write("two.yaml",
         "name: two\nlayouts: [circular, road]\nmethods: [random, forward]\nseeds: 3\nepisode: {steps: 8}\n"
         "domain_shift: {train_environments: 10, test_environments: 4}\n");
-  const Sweep sw = load_sweep_file(write("s.yaml", "scenario: two.yaml\npoints:\n  - episode.steps=6\n  - episode.steps=8\n"));
+  const Sweep sw =
+      load_sweep_file(write("s.yaml", "scenario: two.yaml\npoints:\n  - episode.steps=6\n  - episode.steps=8\n"));
   std::vector<ExperimentResult> results;
   for (const SweepPoint& p : sw.points) results.push_back(run_experiment(p.scenario, RunOptions{1, "", ""}));
   const std::string csv = sweep_summary_csv(sw, results);
   const std::vector<std::string_view> rows = split(csv, '\n');
-  ASSERT_EQ(rows[0], "point,overrides,method,metric,window,layouts,seeds,iqm,iqm_lo,iqm_hi,improvement_vs_random,"
-                     "improvement_lo,improvement_hi");
+  ASSERT_EQ(rows[0],
+            "point,overrides,method,metric,window,layouts,seeds,iqm,iqm_lo,iqm_hi,improvement_vs_random,"
+            "improvement_lo,improvement_hi");
   // 2 points x 2 methods x 2 metrics x 2 windows, and the final empty line.
   ASSERT_EQ(rows.size(), 1u + 16u + 1u);
   // Point 1, forward, detected, final: by hand from the runs.
@@ -94,7 +98,8 @@ TEST_F(SweepFiles, SummaryHasTheInterquartileMeanAndTheProbabilityOfImprovement)
       forward[l].push_back(run_at(s, results[1], k, l, 1).detected_pct().back());
       random[l].push_back(run_at(s, results[1], k, l, 0).detected_pct().back());
     }
-  const std::string want = "1,\"episode.steps=8\",forward,detected,final,2,3," + format_fixed(interquartile_mean(forward));
+  const std::string want =
+      "1,\"episode.steps=8\",forward,detected,final,2,3," + format_fixed(interquartile_mean(forward));
   bool found = false;
   for (const std::string_view row : rows) {
     if (!row.starts_with(want)) continue;
@@ -112,13 +117,15 @@ TEST_F(SweepFiles, SummaryHasTheInterquartileMeanAndTheProbabilityOfImprovement)
 }
 
 TEST_F(SweepFiles, ErrorsNameLineAndColumn) {
-  EXPECT_EQ(error("scenario: base.yaml\npoint:\n  - seed=2\n"), ":2:1: unknown key 'point' in the sweep; did you mean 'points'?");
+  EXPECT_EQ(error("scenario: base.yaml\npoint:\n  - seed=2\n"),
+            ":2:1: unknown key 'point' in the sweep; did you mean 'points'?");
   EXPECT_EQ(error("points:\n  - seed=2\n"),
             ":1:1: missing required key 'scenario' (the base scenario file, relative to the sweep file)");
   EXPECT_EQ(error("scenario: base.yaml\npoints:\n  - seed\n"),
             ":3:5: expected an override KEY.PATH=VALUE for 'points.0', got 'seed'");
-  EXPECT_NE(error("scenario: base.yaml\npoints:\n  - [episode.steps=abc]\n").find(":3:5: point 0: --set episode.steps=abc: "),
-            std::string::npos);
+  EXPECT_NE(
+      error("scenario: base.yaml\npoints:\n  - [episode.steps=abc]\n").find(":3:5: point 0: --set episode.steps=abc: "),
+      std::string::npos);
   EXPECT_NE(error("scenario: base.yaml\ngrid:\n  episode.steps: [3, -1]\n").find(":3:22: 'episode.steps=-1': --set"),
             std::string::npos);
   EXPECT_EQ(error("scenario: base.yaml\npoints: [seed=1]\ngrid: {seed: [1]}\n"),
@@ -135,7 +142,8 @@ TEST_F(SweepFiles, ErrorsNameLineAndColumn) {
   EXPECT_EQ(error(big), ":4:18: the grid has more than 1000 points");
   // The base scenario's own errors name its file.
   write("bad.yaml", "layouts: [circular]\nepisode: {steps: x}\n");
-  EXPECT_NE(error("scenario: bad.yaml\npoints: [seed=1]\n").find("bad.yaml:2:18: expected an integer"), std::string::npos);
+  EXPECT_NE(error("scenario: bad.yaml\npoints: [seed=1]\n").find("bad.yaml:2:18: expected an integer"),
+            std::string::npos);
 }
 
 TEST(Sweeps, TheShippedExampleLoads) {

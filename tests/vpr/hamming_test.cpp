@@ -1,5 +1,8 @@
 // vpr/hamming.h: the popcount paths and the smallest-distance selection.
+#include "vpr/hamming.h"
+
 #include <gtest/gtest.h>
+#include <unistd.h>
 
 #include <algorithm>
 #include <bit>
@@ -9,12 +12,10 @@
 #include <map>
 #include <numeric>
 #include <string>
-#include <unistd.h>
 
 #include "core/atomic_file.h"
 #include "core/rng.h"
 #include "tests/support/vpr_data.h"
-#include "vpr/hamming.h"
 
 using namespace amm;
 using namespace amm::test;
@@ -61,10 +62,12 @@ TEST(VprHamming, SmallestByDistanceEqualsSort) {
     std::vector<std::uint8_t> d(n);
     for (std::size_t j = 0; j < n; ++j)
       d[j] = trial >= 60 ? static_cast<std::uint8_t>(64 - j * 65 / n)
-                         : static_cast<std::uint8_t>(std::min(64, lo + static_cast<int>(rng.below(static_cast<std::uint64_t>(span)))));
+                         : static_cast<std::uint8_t>(
+                               std::min(64, lo + static_cast<int>(rng.below(static_cast<std::uint64_t>(span)))));
     std::vector<double> dd(d.begin(), d.end());
     const auto expect = brute_rank(dd);
-    for (const std::size_t t : {std::size_t{0}, std::size_t{1}, std::size_t{3}, std::size_t{10}, std::size_t{32}, std::size_t{33}, n, n + 4}) {
+    for (const std::size_t t : {std::size_t{0}, std::size_t{1}, std::size_t{3}, std::size_t{10}, std::size_t{32},
+                                std::size_t{33}, n, n + 4}) {
       std::vector<std::int32_t> out(std::min(t, n), -1);
       smallest_by_distance(d.data(), n, t, out.data());
       ASSERT_TRUE(std::equal(out.begin(), out.end(), expect.begin())) << "n=" << n << " t=" << t;
@@ -82,4 +85,3 @@ TEST(VprHamming, NearestTiesGoToSmallestIndex) {
     EXPECT_EQ(nearest_code(0, codes.data(), 0, p).index, -1);
   }
 }
-

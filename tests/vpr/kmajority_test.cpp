@@ -1,5 +1,8 @@
 // vpr/kmajority.h: assignment, the per-bit majority update and the reseed rule by hand.
+#include "vpr/kmajority.h"
+
 #include <gtest/gtest.h>
+#include <unistd.h>
 
 #include <algorithm>
 #include <bit>
@@ -9,12 +12,10 @@
 #include <map>
 #include <numeric>
 #include <string>
-#include <unistd.h>
 
 #include "core/atomic_file.h"
 #include "core/rng.h"
 #include "tests/support/vpr_data.h"
-#include "vpr/kmajority.h"
 #include "vpr/place_classes.h"
 
 using namespace amm;
@@ -44,9 +45,9 @@ TEST(VprKMajority, UpdateIsPerBitMajorityWithTiesKeepingTheOldBit) {
   std::vector<std::uint64_t> centres = {0b01, 0b10, 0x0, 0x1234};
   const auto sizes = kmajority_update(x, cls, centres);
   EXPECT_EQ(sizes, (std::vector<std::uint32_t>{2, 2, 4, 0}));
-  EXPECT_EQ(centres[0], 0b01u);  // both bits tied 1:1 -> previous bits (01)
-  EXPECT_EQ(centres[1], 0b10u);  // both bits tied 1:1 -> previous bits (10)
-  EXPECT_EQ(centres[2], 0xf0u);  // bits 4-6: 4/4, bit 7: 3/4
+  EXPECT_EQ(centres[0], 0b01u);    // both bits tied 1:1 -> previous bits (01)
+  EXPECT_EQ(centres[1], 0b10u);    // both bits tied 1:1 -> previous bits (10)
+  EXPECT_EQ(centres[2], 0xf0u);    // bits 4-6: 4/4, bit 7: 3/4
   EXPECT_EQ(centres[3], 0x1234u);  // empty: unchanged
 }
 
@@ -69,4 +70,3 @@ TEST(VprKMajority, ReseedRuleByHand) {
   EXPECT_EQ(same, (std::vector<std::uint64_t>{0x1, 0xf0}));
   EXPECT_EQ(none.reseeded + none.unfilled, 0);
 }
-

@@ -1,5 +1,8 @@
 // vpr/kmeans_recognizer.h: ranking and top-k against brute force, ties by index.
+#include "vpr/kmeans_recognizer.h"
+
 #include <gtest/gtest.h>
+#include <unistd.h>
 
 #include <algorithm>
 #include <bit>
@@ -9,12 +12,10 @@
 #include <map>
 #include <numeric>
 #include <string>
-#include <unistd.h>
 
 #include "core/atomic_file.h"
 #include "core/rng.h"
 #include "tests/support/vpr_data.h"
-#include "vpr/kmeans_recognizer.h"
 #include "vpr/place_classes.h"
 #include "vpr/place_recognizer.h"
 
@@ -31,7 +32,8 @@ TEST(VprRanking, BinaryRankAndTopEqualBruteForce) {
       for (const std::uint64_t q : queries) {
         const auto expect = brute_rank(hamming_dists(q, codes));
         expect_top_consistent(r, q, expect);
-        for (int c = 0; c < 997; c += 97) ASSERT_EQ(r.distance(q, c), std::popcount(q ^ codes[static_cast<std::size_t>(c)]));
+        for (int c = 0; c < 997; c += 97)
+          ASSERT_EQ(r.distance(q, c), std::popcount(q ^ codes[static_cast<std::size_t>(c)]));
       }
     }
   }
@@ -114,4 +116,3 @@ TEST(VprRanking, MalformedClassesAreRejected) {
   both.centres.assign(64, 0.f);
   EXPECT_THROW(KMeansPlaceRecognizer{both}, VprError);
 }
-

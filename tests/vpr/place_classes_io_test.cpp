@@ -1,5 +1,6 @@
 // vpr/place_classes_io.cpp: the place-classes file, its round trip and each defect.
 #include <gtest/gtest.h>
+#include <unistd.h>
 
 #include <algorithm>
 #include <bit>
@@ -9,7 +10,6 @@
 #include <map>
 #include <numeric>
 #include <string>
-#include <unistd.h>
 
 #include "core/atomic_file.h"
 #include "core/rng.h"
@@ -131,4 +131,3 @@ TEST(VprPersistence, EachDefectHasItsOwnMessage) {
     EXPECT_NE(std::string(e.what()).find(missing), std::string::npos);
   }
 }
-

@@ -1,5 +1,8 @@
 // vpr/place_classes.h: clustering by both engines (build_place_classes).
+#include "vpr/place_classes.h"
+
 #include <gtest/gtest.h>
+#include <unistd.h>
 
 #include <algorithm>
 #include <bit>
@@ -9,14 +12,12 @@
 #include <map>
 #include <numeric>
 #include <string>
-#include <unistd.h>
 
 #include "core/atomic_file.h"
 #include "core/rng.h"
 #include "tests/support/vpr_data.h"
 #include "vpr/kmajority.h"
 #include "vpr/kmeans_recognizer.h"
-#include "vpr/place_classes.h"
 
 using namespace amm;
 using namespace amm::test;
@@ -39,8 +40,7 @@ TEST(VprClustering, BothEnginesRecoverSeparatedClusters) {
       EXPECT_GE(p, 0.9) << place_engine_name(engine) << " seed " << seed;
       sum += p;
       if (engine == PlaceEngine::KMajority) {
-        for (const std::uint64_t c : data.centres)
-          exact_centres += std::count(pc.codes.begin(), pc.codes.end(), c) > 0;
+        for (const std::uint64_t c : data.centres) exact_centres += std::count(pc.codes.begin(), pc.codes.end(), c) > 0;
       }
     }
     EXPECT_GE(sum / 4, 0.97) << place_engine_name(engine);
@@ -96,7 +96,6 @@ TEST(VprClustering, MajorityRuleOnAHandCase) {
   EXPECT_TRUE(stats.converged);
   EXPECT_EQ(stats.iterations, 2);  // one update, then an assignment that changes nothing
 }
-
 
 TEST(VprClustering, EmptyClustersAreReseededAndEveryClassIsUsedAtConvergence) {
   // Many classes on little structure: centres compete and some clusters empty out.
@@ -164,7 +163,8 @@ TEST(VprClustering, FaissThreadsDoNotChangeResultsOnALargerRun) {
   std::vector<std::uint64_t> base(150), codes;
   for (auto& b : base) b = rng.next_u64();
   for (int i = 0; i < 6000; ++i)
-    codes.push_back(flip_bits(base[static_cast<std::size_t>(rng.below(base.size()))], static_cast<int>(rng.below(6)), rng));
+    codes.push_back(
+        flip_bits(base[static_cast<std::size_t>(rng.below(base.size()))], static_cast<int>(rng.below(6)), rng));
   const PlaceClasses one = build(codes, PlaceEngine::Faiss, 300, 3, 1, nullptr, 6);
   const PlaceClasses two = build(codes, PlaceEngine::Faiss, 300, 3, 2, nullptr, 6);
   EXPECT_EQ(one.hash(), two.hash());
@@ -197,4 +197,3 @@ TEST(VprClustering, BadInputsAreErrors) {
   EXPECT_EQ(PlaceClassesDef{}.engine, PlaceEngine::KMajority);
   EXPECT_EQ(PlaceClassesDef{}.classes, 10000);
 }
-

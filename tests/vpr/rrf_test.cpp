@@ -1,5 +1,8 @@
 // vpr/rrf.h: reciprocal-rank features.
+#include "vpr/rrf.h"
+
 #include <gtest/gtest.h>
+#include <unistd.h>
 
 #include <algorithm>
 #include <bit>
@@ -9,13 +12,11 @@
 #include <map>
 #include <numeric>
 #include <string>
-#include <unistd.h>
 
 #include "core/atomic_file.h"
 #include "core/rng.h"
 #include "tests/support/vpr_data.h"
 #include "vpr/kmeans_recognizer.h"
-#include "vpr/rrf.h"
 
 using namespace amm;
 using namespace amm::test;
@@ -85,4 +86,3 @@ TEST(VprRrf, FromARecognizerAndErrors) {
   EXPECT_THROW(make_rrf({-1}), VprError);
   EXPECT_THROW(make_rrf(std::vector<std::int32_t>(41, 0)), VprError);
 }
-
