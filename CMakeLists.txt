@@ -15,6 +15,11 @@ option(AMM_NATIVE "Compile with -march=native (not portable; off by default)" OF
 option(AMM_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 option(AMM_FUZZ "Build the libFuzzer targets (needs clang)" OFF)
 option(AMM_TSAN "Build with ThreadSanitizer (.ci/run: the threaded tests)" OFF)
+# The Python module with libFuzzer's coverage instrumentation and UBSan in trap mode (no
+# runtime to load into the interpreter), for tests/fuzz/python_args_fuzz.py under atheris
+# (scripts/fuzz.sh python; docs/RELIABILITY.md). Needs clang; only the module is built.
+option(AMM_PYFUZZ "Build the Python module for fuzzing its argument conversion (needs clang)" OFF)
+option(AMM_WERROR "Treat compiler warnings as errors (.ci/run turns it on)" OFF)
 option(AMM_BUILD_TESTS "Build the GoogleTest suite" ON)
 option(AMM_BUILD_BENCHMARKS "Build the Google Benchmark programs" ON)
 
@@ -64,6 +69,11 @@ if(CCACHE_PROGRAM)
 endif()
 
 add_compile_options(-Wall -Wextra -Wpedantic)
+if(AMM_WERROR)
+  # GCC 12's -Wrestrict misfires inside libstdc++'s std::string assignment and
+  # concatenation at -O3 (GCC bug 105329, fixed in GCC 13): it stays a warning.
+  add_compile_options(-Werror -Wno-error=restrict)
+endif()
 if(AMM_NATIVE)
   add_compile_options(-march=native)
 endif()
@@ -74,6 +84,10 @@ endif()
 if(AMM_TSAN)
   add_compile_options(-fsanitize=thread -fno-omit-frame-pointer)
   add_link_options(-fsanitize=thread)
+endif()
+if(AMM_PYFUZZ)
+  add_compile_options(-fsanitize=fuzzer-no-link -fsanitize=undefined -fsanitize-trap=undefined -fno-sanitize=vptr
+                      -fno-omit-frame-pointer)
 endif()
 if(AMM_FUZZ)
   add_compile_options(-fsanitize=fuzzer-no-link,address,undefined -fno-omit-frame-pointer)

@@ -79,7 +79,17 @@ void write_fields(std::string& y, const std::string& indent, const S& s, const F
   for (const auto& f : fields) {
     auto value_of = [&](const S& of) {
       return std::visit(Overloaded{[&](const Choice<S>& c) { return c.write(of); },
-                                   [&](auto member) { return yaml_value(of.*member); }},
+                                   [&](auto member) {
+                                     // A member of a type larger than S cannot be one of S's:
+                                     // never visited, and GCC 12 warns (-Warray-bounds) on the
+                                     // read that the variant instantiates for it anyway.
+                                     using T = std::remove_cvref_t<decltype(of.*member)>;
+                                     if constexpr (sizeof(T) > sizeof(S)) {
+                                       return std::string();
+                                     } else {
+                                       return yaml_value(of.*member);
+                                     }
+                                   }},
                         f.member);
     };
     const std::string value = value_of(s);

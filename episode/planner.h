@@ -37,8 +37,8 @@ struct PlanContext {
   const RangeFinder* orf = nullptr;
   const std::vector<Pose2>* destinations = nullptr;
   const std::vector<std::uint8_t>* detected = nullptr;
-  Pose2 pose;
-  Pose2 frame;
+  Pose2 pose{};
+  Pose2 frame{};
 };
 
 // What a planner weighed for one executable action (Planner::explain): NNQL's Q(s, a)

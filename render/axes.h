@@ -63,13 +63,13 @@ struct LegendEntry {
   bool dashed = false;        // line sample: dashed
   double line_width_px = 2;   // line sample, at scale 1
   // Line sample: a shaded band of this colour behind it (alpha as given).
-  std::optional<Color> band;
+  std::optional<Color> band{};
   // Line sample: `marker` drawn on it too, at its left end (a robot and its heading) or,
   // with marker_repeat, at both ends (a trajectory's steps).
   bool marker_on_line = false;
   bool marker_repeat = false;
   // Marker sample: a second marker drawn over the first (e.g. a ring around a dot).
-  std::optional<Marker> overlay;
+  std::optional<Marker> overlay{};
   Color overlay_color = colors::black;
   double overlay_size_px = 9;  // at scale 1
   // In a LegendBlock: this entry starts a new row (a group of its own).

@@ -11,13 +11,6 @@ namespace {
 
 bool inside(const Box& b, Vec2 p) { return p.x >= b.lo.x && p.x <= b.hi.x && p.y >= b.lo.y && p.y <= b.hi.y; }
 
-std::vector<Vec2> culled(const std::vector<Vec2>& pts, const Box& b) {
-  std::vector<Vec2> out;
-  for (const Vec2& p : pts)
-    if (inside(b, p)) out.push_back(p);
-  return out;
-}
-
 AxesStyle curve_style(const ResultFigureDef& def, const std::string& y_label) {
   AxesStyle st;
   st.scale = def.scale;

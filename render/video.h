@@ -25,7 +25,7 @@ namespace amm {
 struct VideoCodec {
   std::string fourcc;     // four characters, e.g. "avc1"
   std::string extension;  // container, e.g. "mp4"
-  std::string name;       // for people, e.g. "H.264" (empty: the fourcc)
+  std::string name{};     // for people, e.g. "H.264" (empty: the fourcc)
 };
 
 std::vector<VideoCodec> default_video_codecs();  // avc1/.mp4 (H.264), VP90/.webm (VP9), MJPG/.avi

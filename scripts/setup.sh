@@ -12,7 +12,7 @@ PACKAGES=(
   libxml2-dev poppler-utils librsvg2-bin
   libfaiss-dev libopenblas0-pthread libopenblas-dev
   libgtest-dev libgmock-dev libbenchmark-dev
-  clang libclang-rt-14-dev libomp-dev
+  clang libclang-rt-14-dev libomp-dev clang-format clang-tidy
   pybind11-dev python3-dev python3-numpy python3-pytest python3-venv python3-torch python3-yaml
   libopenmpi-dev openmpi-bin
   chromium

@@ -39,7 +39,7 @@ TEST_F(Cli, ValidateChecksSweepFilesPointByPoint) {
   EXPECT_EQ(run("validate " + bad).code, 2);
   const std::string err = last_stderr();
   EXPECT_NE(err.find(bad + ":4:5: point 1: --set nnql.epochs=abc"), std::string::npos) << err;
-  for (const std::string& shipped :
+  for (const char* shipped :
        {"shift_fraction", "origin_snap", "descriptor_cell", "place_classes", "rrf_length", "train_environments"}) {
     const std::string f = std::string(AMM_SOURCE_DIR) + "/scenarios/sweeps/" + shipped + ".yaml";
     EXPECT_EQ(run("validate " + f).code, 0) << last_stderr();
@@ -286,12 +286,16 @@ TEST_F(Cli, RenderTraceShowsWhatThePlannerWeighed) {
       const int action = std::stoi(f[16]);
       if (action < 0) continue;
       ++decisions;
-      const auto q = static_cast<std::size_t>(17 + action), n = q + 24;
+      const auto q = 17 + static_cast<std::size_t>(action), n = q + 24;
       ASSERT_FALSE(f[q].empty()) << lines[i];
       ASSERT_FALSE(f[n].empty()) << lines[i];
       for (std::size_t a = 0; a < 24; ++a) {
-        if (!f[17 + a].empty()) EXPECT_LE(std::stod(f[17 + a]), std::stod(f[q])) << lines[i];
-        if (!f[41 + a].empty()) EXPECT_GE(std::stoi(f[41 + a]), 0) << lines[i];
+        if (!f[17 + a].empty()) {
+          EXPECT_LE(std::stod(f[17 + a]), std::stod(f[q])) << lines[i];
+        }
+        if (!f[41 + a].empty()) {
+          EXPECT_GE(std::stoi(f[41 + a]), 0) << lines[i];
+        }
       }
     }
     EXPECT_GT(decisions, 10) << method;

@@ -47,8 +47,12 @@ TEST(ExperimentFigures, ResultFigureNamesSeedsAndLayoutLines) {
     const ResultColumn& col = in5.columns[c];
     // Road and rectangle have their line (the rectangle closed), the circle has none.
     EXPECT_EQ(col.geometry.empty(), l.type == LayoutType::Circular) << l.name;
-    if (l.type == LayoutType::Rectangular) EXPECT_TRUE(col.geometry_closed);
-    if (!col.geometry.empty()) EXPECT_FALSE(col.geometry_label.empty());
+    if (l.type == LayoutType::Rectangular) {
+      EXPECT_TRUE(col.geometry_closed);
+    }
+    if (!col.geometry.empty()) {
+      EXPECT_FALSE(col.geometry_label.empty());
+    }
     // The rectangle's sides lie inside the window.
     if (l.type == LayoutType::Rectangular) {
       EXPECT_LT(col.view.lo.x, l.rect_min.x);

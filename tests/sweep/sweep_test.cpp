@@ -112,8 +112,11 @@ TEST_F(SweepFiles, SummaryHasTheInterquartileMeanAndTheProbabilityOfImprovement)
   }
   EXPECT_TRUE(found) << want << "\n" << csv;
   EXPECT_NE(csv.find("0,\"episode.steps=6\",random,detected,final,2,3,"), std::string::npos);
-  for (const std::string_view row : rows)
-    if (row.find(",random,") != std::string_view::npos) EXPECT_TRUE(row.ends_with(",,,")) << row;
+  for (const std::string_view row : rows) {
+    if (row.find(",random,") != std::string_view::npos) {
+      EXPECT_TRUE(row.ends_with(",,,")) << row;
+    }
+  }
 }
 
 TEST_F(SweepFiles, ErrorsNameLineAndColumn) {
