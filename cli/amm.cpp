@@ -134,19 +134,6 @@ Scenario load(const std::string& path, const Common& c) {
   return path.empty() ? builtin_scenario(c.sets) : load_scenario_file(path, c.sets);
 }
 
-// A sweep file (docs/SWEEPS.md) is told from a scenario by its top-level 'scenario' key; a
-// file that does not read as YAML is left to the scenario loader, which says why.
-bool is_sweep_file(const std::string& path) {
-  try {
-    const YamlNode root = read_yaml_file(path);
-    return root.kind == YamlNode::Kind::Map &&
-           std::any_of(root.entries.begin(), root.entries.end(),
-                       [](const YamlNode::Entry& e) { return e.key == "scenario"; });
-  } catch (const ScenarioError&) {
-    return false;
-  }
-}
-
 int cmd_validate(const std::vector<std::string>& files, const Common& c) {
   int status = 0;
   for (const std::string& f : files) {

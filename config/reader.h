@@ -1,10 +1,11 @@
-// The typed reader: one accessor layer between the YAML tree and the config structs.
+// The typed reader: one accessor layer between the YAML tree and what is read from it,
+// for scenario files (the config structs) and sweep files (sweep/sweep.cpp) alike.
 //
 // Promise: read<T>(node) returns the node as a T (double, int, uint64, bool, string,
 // point, list) range-checked against a Range, or throws the ScenarioError that names the
-// node, what was expected and what was given. A MapReader rejects unknown keys up front
-// (naming the closest known key) and reads keys by type; an absent section reads as an
-// empty map located at its parent.
+// node, what was expected and what was given; read_list() checks a list's length. A
+// MapReader rejects unknown keys up front (naming the closest known key) and reads keys
+// by type; an absent section reads as an empty map located at its parent.
 #pragma once
 
 #include <algorithm>
@@ -67,6 +68,9 @@ struct Reader {
 void check_range(const Reader& r, const Node& n, const std::string& path, double v, const Range& range);
 
 inline bool is_plain_scalar(const Node& n) { return n.kind == Node::Kind::Scalar && n.plain; }
+
+// The node as a list of between min and max items.
+const Node& read_list(const Reader& r, const Node& n, const std::string& path, std::size_t min, std::size_t max);
 
 bool integer_syntax(std::string_view s);
 
@@ -192,8 +196,13 @@ class MapReader {
     for (const auto& e : node_->entries) {
       if (std::find(keys_.begin(), keys_.end(), e.key) != keys_.end()) continue;
       if (hook) hook(e.key, e.key_loc);
+      // A scenario's key is named by its path alone (what --set takes); another
+      // document's top-level key by the document too ("in the sweep").
+      const std::string in = path_.empty() && r_.src.document() != Document::Scenario
+                                 ? std::string(" in ") + r_.src.document_name()
+                                 : std::string();
       const auto near = closest_match(e.key, keys_);
-      r_.src.fail(e.key_loc, "unknown key " + in_quotes(child(path_, e.key)) +
+      r_.src.fail(e.key_loc, "unknown key " + in_quotes(child(path_, e.key)) + in +
                                  (near ? "; did you mean '" + *near + "'?" : "; valid keys: " + join(keys_)));
     }
   }
@@ -250,14 +259,7 @@ class MapReader {
   // A list that must have between min and max items.
   const Node* list(std::string_view key, std::size_t min, std::size_t max) const {
     const Node* n = find(key);
-    if (!n) return nullptr;
-    if (n->kind != Node::Kind::List) fail_expected(r_, *n, path(key), "a list");
-    if (n->items.size() < min || n->items.size() > max)
-      r_.src.fail(n->loc, in_quotes(path(key)) + " must have " +
-                              (min == max ? std::to_string(min)
-                                          : "between " + std::to_string(min) + " and " + std::to_string(max)) +
-                              " items, got " + std::to_string(n->items.size()));
-    return n;
+    return n ? &read_list(r_, *n, path(key), min, max) : nullptr;
   }
   [[noreturn]] void fail(const Loc& loc, const std::string& msg) const { r_.src.fail(loc, msg); }
 
@@ -269,8 +271,10 @@ class MapReader {
   std::vector<std::string> keys_;
 };
 
-// Names of the scenario and its layouts end up in folder and file names.
+// Names of the scenario, its layouts and a sweep end up in folder and file names: 1 to
+// kMaxNameLength characters from [A-Za-z0-9_.-], not '.' or '..'.
 bool is_name_char(char c);
+bool is_name(std::string_view name);
 
 void check_name(const Reader& r, const Loc& loc, const std::string& path, const std::string& name);
 

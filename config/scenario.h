@@ -143,29 +143,4 @@ std::string to_yaml(const Scenario& s);
 // hashes read, so a new key at its default leaves every existing hash as it was.
 std::string hashed_yaml(const Scenario& s);
 
-// A YAML document read by the scenario loader's own parser, with its limits (size,
-// nesting, nodes; no tags, no duplicate keys) and its messages, for the other strict
-// files (sweep files, sweep/sweep.h). Every node knows its line and column.
-struct YamlNode {
-  enum class Kind { Null, Scalar, List, Map };
-  struct Entry;
-  Kind kind = Kind::Null;
-  bool plain = true;  // scalar: unquoted
-  std::string scalar;
-  std::vector<YamlNode> items;
-  std::vector<Entry> entries;  // map, in file order, keys unique
-  int line = 1, col = 1;
-};
-struct YamlNode::Entry {
-  std::string key;
-  int line = 1, col = 1;  // of the key
-  YamlNode value;
-};
-// Reads and parses a file; throws ScenarioError "FILE:LINE:COL: ..." as the loader does.
-YamlNode read_yaml_file(const std::string& path);
-// Throws ScenarioError "ORIGIN:LINE:COL: msg", the message made one printable line.
-[[noreturn]] void fail_at(const std::string& origin, int line, int col, const std::string& msg);
-// `s` in single quotes, made printable and clipped as scenario messages quote values.
-std::string yaml_quoted(std::string_view s);
-
 }  // namespace amm

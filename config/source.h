@@ -1,8 +1,9 @@
-// Locations in a scenario and the errors that name them.
+// Locations in a strict YAML file (a scenario or a sweep) and the errors that name them.
 //
-// Promise: every node of a scenario knows where it came from (a line and column of the
+// Promise: every node of a document knows where it came from (a line and column of the
 // text, or the --set override); Source::fail() throws the one-line ScenarioError
-// "ORIGIN:LINE:COL: msg" (or "--set KEY=VALUE: msg").
+// "ORIGIN:LINE:COL: msg" (or "--set KEY=VALUE: msg"). read_input_file() reads the file a
+// Source names, a regular file of at most kMaxInputBytes, or fails naming it.
 #pragma once
 
 #include <initializer_list>
@@ -20,12 +21,18 @@ struct Loc {
   int override_index = -1;  // >= 0: the node came from that --set override
 };
 
+// What a text is, for the messages about its top level (config/reader.h, MapReader).
+enum class Document { Scenario, Sweep };
+
 // Names locations in messages and throws.
 class Source {
  public:
-  Source(std::string origin, const std::vector<std::string>& overrides)
-      : origin_(std::move(origin)), overrides_(overrides) {}
+  Source(std::string origin, const std::vector<std::string>& overrides, Document document = Document::Scenario)
+      : origin_(std::move(origin)), overrides_(overrides), document_(document) {}
   const std::string& origin() const { return origin_; }
+  Document document() const { return document_; }
+  // "the scenario", "the sweep": the top level in messages.
+  const char* document_name() const { return document_ == Document::Sweep ? "the sweep" : "the scenario"; }
 
   std::string where(const Loc& loc) const {
     if (loc.override_index >= 0)
@@ -42,9 +49,12 @@ class Source {
  private:
   std::string origin_;
   const std::vector<std::string>& overrides_;
+  Document document_;
 };
 
-// Of several nodes that together break a rule, the one to blame: the latest override
+// The whole text of the file `src` names (its origin): a regular file of at most
+// kMaxInputBytes (config/limits.h); else fails "ORIGIN: cannot read: ...".
+std::string read_input_file(const Source& src);
 
 // Of several nodes that together break a rule, the one to blame: the latest override
 // among them, else the last one in the file (the value that made the set inconsistent).

@@ -174,7 +174,7 @@ class TreeBuilder final : public YAML::EventHandler {
     } else if (!f.have_key) {
       const std::string path = f.path;
       if (n.kind != Node::Kind::Scalar || !n.plain)  // docs: map keys are plain scalars
-        src_.fail(n.loc, "a key in " + (path.empty() ? std::string("the scenario") : in_quotes(path)) +
+        src_.fail(n.loc, "a key in " + (path.empty() ? std::string(src_.document_name()) : in_quotes(path)) +
                              " must be a plain name, got " + describe(n));
       if (const auto seen = f.keys.find(n.scalar); seen != f.keys.end()) {
         const Loc& first = seen->second;
@@ -235,19 +235,6 @@ Node parse_yaml(const std::string& text, const Source& src, int override_index, 
     }
     src.fail(l, (override_index < 0 ? "YAML syntax error: " : "invalid YAML value: ") + e.msg);
   }
-}
-
-YamlNode public_node(const Node& n) {
-  YamlNode out;
-  out.kind = static_cast<YamlNode::Kind>(n.kind);
-  out.plain = n.plain;
-  out.scalar = n.scalar;
-  out.line = n.loc.line;
-  out.col = n.loc.col;
-  for (const Node& i : n.items) out.items.push_back(public_node(i));
-  for (const Node::Entry& e : n.entries)
-    out.entries.push_back({e.key, e.key_loc.line, e.key_loc.col, public_node(e.value)});
-  return out;
 }
 
 }  // namespace amm::scenario_detail

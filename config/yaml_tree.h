@@ -1,4 +1,5 @@
-// The scenario's YAML tree: yaml-cpp's event parser builds our own small tree.
+// The YAML tree of a scenario or a sweep file: yaml-cpp's event parser builds our own
+// small tree (the one tree type; config/reader.h reads it).
 //
 // Promise: every node carries its location (a file line/column, or the index of the
 // --set override it came from). Building our own tree lets us reject duplicate keys,
@@ -46,8 +47,5 @@ std::string describe(const Node& n);
 // Parses one YAML document. `override_index` < 0: the scenario text; else that --set
 // value (then `base_path` is the key path it is assigned to, for messages).
 Node parse_yaml(const std::string& text, const Source& src, int override_index, const std::string& base_path);
-
-// The tree as the public YamlNode (config/scenario.h).
-YamlNode public_node(const Node& n);
 
 }  // namespace amm::scenario_detail

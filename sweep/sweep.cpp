@@ -5,6 +5,9 @@
 #include <filesystem>
 
 #include "cluster/work_split.h"
+#include "config/reader.h"
+#include "config/source.h"
+#include "config/yaml_tree.h"
 #include "core/binary_io.h"
 #include "core/run_metrics.h"
 #include "core/statistics.h"
@@ -21,115 +24,87 @@ constexpr std::size_t kMaxPoints = 1000;
 constexpr std::size_t kMaxGridKeys = 16;
 constexpr std::size_t kMaxOverrides = 256;  // in `set`, or in one point
 constexpr std::size_t kMaxOverrideLength = 4096;
-constexpr std::size_t kMaxNameLength = 64;
 
-std::string what(const YamlNode& n) {
-  switch (n.kind) {
-    case YamlNode::Kind::Null: return "null";
-    case YamlNode::Kind::List: return "a list";
-    case YamlNode::Kind::Map: return "a map";
-    case YamlNode::Kind::Scalar: break;
-  }
-  return (n.plain ? "" : "string ") + yaml_quoted(n.scalar);
+using scenario_detail::child;
+using scenario_detail::describe;
+using scenario_detail::in_quotes;
+using scenario_detail::Node;
+using scenario_detail::read;
+using scenario_detail::Reader;
+
+// One KEY.PATH=VALUE override (the scenario loader checks the rest).
+std::string read_override(const Reader& r, const Node& n, const std::string& path) {
+  const std::string text = read<std::string>(r, n, path);
+  if (text.size() > kMaxOverrideLength)
+    r.src.fail(n.loc, in_quotes(path) + " is longer than " + std::to_string(kMaxOverrideLength) + " characters");
+  const std::size_t eq = text.find('=');
+  if (eq == std::string::npos || trim(std::string_view(text).substr(0, eq)).empty())
+    r.src.fail(n.loc, "expected an override KEY.PATH=VALUE for " + in_quotes(path) + ", got " + in_quotes(text));
+  return text;
 }
 
-struct Reader {
-  std::string path;
-  [[noreturn]] void fail(const YamlNode& n, const std::string& msg) const { fail_at(path, n.line, n.col, msg); }
-  [[noreturn]] void fail(const YamlNode::Entry& e, const std::string& msg) const { fail_at(path, e.line, e.col, msg); }
-
-  const YamlNode& list(const YamlNode& n, const std::string& key, std::size_t min, std::size_t max) const {
-    if (n.kind != YamlNode::Kind::List) fail(n, "expected a list for " + yaml_quoted(key) + ", got " + what(n));
-    if (n.items.size() < min || n.items.size() > max) {
-      fail(n, yaml_quoted(key) + " must have between " + std::to_string(min) + " and " + std::to_string(max) +
-                  " items, got " + std::to_string(n.items.size()));
-    }
-    return n;
-  }
-  std::string string(const YamlNode& n, const std::string& key) const {
-    if (n.kind != YamlNode::Kind::Scalar) fail(n, "expected a string for " + yaml_quoted(key) + ", got " + what(n));
-    if (n.scalar.find('\0') != std::string::npos)
-      fail(n, "a NUL byte (\\0) in " + yaml_quoted(key) + " is not allowed");
-    return n.scalar;
-  }
-  // One KEY.PATH=VALUE override (the scenario loader checks the rest).
-  std::string override_text(const YamlNode& n, const std::string& key) const {
-    const std::string text = string(n, key);
-    if (text.size() > kMaxOverrideLength) {
-      fail(n, yaml_quoted(key) + " is longer than " + std::to_string(kMaxOverrideLength) + " characters");
-    }
-    const std::size_t eq = text.find('=');
-    if (eq == std::string::npos || trim(std::string_view(text).substr(0, eq)).empty()) {
-      fail(n, "expected an override KEY.PATH=VALUE for " + yaml_quoted(key) + ", got " + yaml_quoted(text));
-    }
-    return text;
-  }
-  std::vector<std::string> overrides(const YamlNode& n, const std::string& key) const {
-    std::vector<std::string> out;
-    if (n.kind == YamlNode::Kind::Scalar) return {override_text(n, key)};
-    list(n, key, 0, kMaxOverrides);
-    for (std::size_t i = 0; i < n.items.size(); ++i)
-      out.push_back(override_text(n.items[i], key + "." + std::to_string(i)));
-    return out;
-  }
-};
-
-bool name_ok(const std::string& name) {
-  return !name.empty() && name.size() <= kMaxNameLength && name != "." && name != ".." &&
-         std::all_of(name.begin(), name.end(), [](char c) {
-           return (c >= 'A' && c <= 'Z') || (c >= 'a' && c <= 'z') || (c >= '0' && c <= '9') || c == '_' || c == '.' ||
-                  c == '-';
-         });
+// One override, or a list of at most kMaxOverrides.
+std::vector<std::string> read_overrides(const Reader& r, const Node& n, const std::string& path) {
+  if (n.kind == Node::Kind::Scalar) return {read_override(r, n, path)};
+  scenario_detail::read_list(r, n, path, 0, kMaxOverrides);
+  std::vector<std::string> out;
+  for (std::size_t i = 0; i < n.items.size(); ++i) out.push_back(read_override(r, n.items[i], child(path, i)));
+  return out;
 }
 
 // A grid value as the right-hand side of an override (quoted strings stay strings).
-std::string value_text(const YamlNode& n) {
+std::string value_text(const Node& n) {
   if (n.plain) return n.scalar;
   std::string out = "'";
   for (const char c : n.scalar) out += c == '\'' ? std::string("''") : std::string(1, c);
   return out + "'";
 }
 
+// The parsed sweep file `src` names (the one YAML tree type, config/yaml_tree.h).
+Node parse_sweep_file(const scenario_detail::Source& src) {
+  return scenario_detail::parse_yaml(scenario_detail::read_input_file(src), src, -1, "");
+}
+
+const std::vector<std::string> kNoOverrides;
+
 }  // namespace
 
-Sweep load_sweep_file(const std::string& path, const std::vector<std::string>& extra) {
-  const Reader r{path};
-  const YamlNode root = read_yaml_file(path);
-  if (root.kind == YamlNode::Kind::Null) r.fail(root, "empty sweep file: expected 'scenario' and 'points' or 'grid'");
-  if (root.kind != YamlNode::Kind::Map)
-    r.fail(root, "expected a map of sweep keys at the top level, got " + what(root));
-  static const std::vector<std::string> keys{"name", "scenario", "set", "points", "grid"};
-  const YamlNode *name = nullptr, *scenario = nullptr, *set = nullptr, *points = nullptr, *grid = nullptr;
-  for (const YamlNode::Entry& e : root.entries) {
-    const auto k = std::find(keys.begin(), keys.end(), e.key);
-    if (k == keys.end()) {
-      const auto near = closest_match(e.key, keys);
-      r.fail(e, "unknown key " + yaml_quoted(e.key) + " in the sweep" +
-                    (near ? "; did you mean '" + *near + "'?" : "; valid keys: name, scenario, set, points, grid"));
-    }
-    const YamlNode** slot[] = {&name, &scenario, &set, &points, &grid};
-    *slot[k - keys.begin()] = &e.value;
+bool is_sweep_file(const std::string& path) {
+  try {
+    const Node root = parse_sweep_file({path, kNoOverrides, scenario_detail::Document::Sweep});
+    return root.kind == Node::Kind::Map && root.find("scenario");
+  } catch (const ScenarioError&) {
+    return false;
   }
+}
+
+Sweep load_sweep_file(const std::string& path, const std::vector<std::string>& extra) {
+  const scenario_detail::Source src(path, kNoOverrides, scenario_detail::Document::Sweep);
+  const fs::path dir = fs::path(path).parent_path();
+  const Reader r{src, dir};
+  const Node root = parse_sweep_file(src);
+  if (root.kind == Node::Kind::Null) src.fail(root.loc, "empty sweep file: expected 'scenario' and 'points' or 'grid'");
+  if (root.kind != Node::Kind::Map)
+    src.fail(root.loc, "expected a map of sweep keys at the top level, got " + describe(root));
+  const scenario_detail::MapReader top(r, &root, root.loc, "", {"name", "scenario", "set", "points", "grid"});
 
   Sweep sweep;
   sweep.name = fs::path(path).stem().string();
-  if (name) {
-    sweep.name = r.string(*name, "name");
-    if (!name_ok(sweep.name)) {
-      r.fail(*name,
-             "'name' must be 1 to 64 characters from [A-Za-z0-9_.-] (not '.' or '..'), got " + yaml_quoted(sweep.name));
-    }
-  } else if (!name_ok(sweep.name)) {
+  if (top.get("name", sweep.name)) {
+    scenario_detail::check_name(r, top.loc("name"), "name", sweep.name);
+  } else if (!scenario_detail::is_name(sweep.name)) {
     sweep.name = "sweep";
   }
-  if (!scenario) r.fail(root, "missing required key 'scenario' (the base scenario file, relative to the sweep file)");
-  fs::path base = r.string(*scenario, "scenario");
-  if (base.empty()) r.fail(*scenario, "'scenario' must not be empty");
-  if (base.is_relative()) base = fs::path(path).parent_path() / base;
-  const std::vector<std::string> common = set ? r.overrides(*set, "set") : std::vector<std::string>{};
+  const Node& scenario = top.need("scenario", " (the base scenario file, relative to the sweep file)");
+  fs::path base = read<std::string>(r, scenario, "scenario");
+  if (base.empty()) src.fail(scenario.loc, "'scenario' must not be empty");
+  if (base.is_relative()) base = dir / base;
+  const Node* set = top.find("set");
+  const std::vector<std::string> common = set ? read_overrides(r, *set, "set") : std::vector<std::string>{};
+  const Node *points = top.find("points"), *grid = top.find("grid");
   if (!points == !grid)
-    r.fail(points ? *points : root,
-           "give exactly one of 'points' (a list of override lists) and 'grid' (values per key)");
+    src.fail(points ? points->loc : root.loc,
+             "give exactly one of 'points' (a list of override lists) and 'grid' (values per key)");
 
   // The base scenario with the sweep's own overrides: its errors are its file's.
   std::vector<std::string> first = common;
@@ -137,43 +112,42 @@ Sweep load_sweep_file(const std::string& path, const std::vector<std::string>& e
   load_scenario_file(base.string(), first);
 
   // Every point's overrides, and the node blamed for a point that does not load.
-  std::vector<std::pair<std::vector<std::string>, const YamlNode*>> wanted;
-  const auto loads = [&](const std::vector<std::string>& own, const YamlNode& at, const std::string& label) {
+  std::vector<std::pair<std::vector<std::string>, const Node*>> wanted;
+  const auto loads = [&](const std::vector<std::string>& own, const Node& at, const std::string& label) {
     std::vector<std::string> all = common;
     all.insert(all.end(), own.begin(), own.end());
     all.insert(all.end(), extra.begin(), extra.end());
     try {
       return load_scenario_file(base.string(), all);
     } catch (const ScenarioError& e) {
-      r.fail(at, label + ": " + e.what());
+      src.fail(at.loc, label + ": " + e.what());
     }
   };
   if (points) {
-    r.list(*points, "points", 1, kMaxPoints);
-    for (std::size_t i = 0; i < points->items.size(); ++i) {
-      wanted.push_back({r.overrides(points->items[i], "points." + std::to_string(i)), &points->items[i]});
-    }
+    top.list("points", 1, kMaxPoints);
+    for (std::size_t i = 0; i < points->items.size(); ++i)
+      wanted.push_back({read_overrides(r, points->items[i], child("points", i)), &points->items[i]});
   } else {
-    if (grid->kind != YamlNode::Kind::Map)
-      r.fail(*grid, "expected a map KEY.PATH: [values] for 'grid', got " + what(*grid));
+    if (grid->kind != Node::Kind::Map)
+      src.fail(grid->loc, "expected a map KEY.PATH: [values] for 'grid', got " + describe(*grid));
     if (grid->entries.empty() || grid->entries.size() > kMaxGridKeys) {
-      r.fail(*grid, "'grid' must have between 1 and " + std::to_string(kMaxGridKeys) + " keys, got " +
-                        std::to_string(grid->entries.size()));
+      src.fail(grid->loc, "'grid' must have between 1 and " + std::to_string(kMaxGridKeys) + " keys, got " +
+                              std::to_string(grid->entries.size()));
     }
     std::vector<std::vector<std::string>> values;
     std::size_t total = 1;
-    for (const YamlNode::Entry& e : grid->entries) {
-      const std::string key = "grid." + e.key;
-      r.list(e.value, key, 1, kMaxPoints);
+    for (const Node::Entry& e : grid->entries) {
+      const std::string key = child("grid", e.key);
+      scenario_detail::read_list(r, e.value, key, 1, kMaxPoints);
       total *= e.value.items.size();
-      if (total > kMaxPoints) r.fail(e.value, "the grid has more than " + std::to_string(kMaxPoints) + " points");
+      if (total > kMaxPoints) src.fail(e.value.loc, "the grid has more than " + std::to_string(kMaxPoints) + " points");
       values.emplace_back();
-      for (const YamlNode& v : e.value.items) {
-        if (v.kind != YamlNode::Kind::Scalar)
-          r.fail(v, "expected a scalar value in " + yaml_quoted(key) + ", got " + what(v));
+      for (const Node& v : e.value.items) {
+        if (v.kind != Node::Kind::Scalar)
+          src.fail(v.loc, "expected a scalar value in " + in_quotes(key) + ", got " + describe(v));
         values.back().push_back(e.key + "=" + value_text(v));
-        if (values.back().back().size() > kMaxOverrideLength) r.fail(v, "the override is too long");
-        loads({values.back().back()}, v, yaml_quoted(values.back().back()));  // each value alone
+        if (values.back().back().size() > kMaxOverrideLength) src.fail(v.loc, "the override is too long");
+        loads({values.back().back()}, v, in_quotes(values.back().back()));  // each value alone
       }
     }
     // Every combination, the first key slowest.

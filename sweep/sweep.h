@@ -3,10 +3,11 @@
 //
 // Promise: load_sweep_file() either returns every point with its scenario loaded and
 // validated, or throws ScenarioError "FILE:LINE:COL: ..." naming the sweep file's node
-// (a bad override of a point names the point and the scenario loader's message). Sizes
-// are capped. run_sweep() runs the points in order, point K in OUT/pointK exactly as
-// `amm run` would (so a re-run reuses its stages and models), on every rank of the
-// cluster when there is one; sweep_csv() has one row per point, layout and method.
+// (a bad override of a point names the point and the scenario loader's message). The
+// file is read by the scenario's own YAML tree and typed reader (config/yaml_tree.h,
+// config/reader.h), with their limits and checks. Sizes are capped. run_sweep() runs the points in order, point K in
+// OUT/pointK exactly as `amm run` would (so a re-run reuses its stages and models), on every rank of the cluster when
+// there is one; sweep_csv() has one row per point, layout and method.
 #pragma once
 
 #include <string>
@@ -27,6 +28,9 @@ struct Sweep {
   std::vector<SweepPoint> points;
 };
 
+// Whether `path` is a sweep file: a YAML map with a top-level 'scenario' key (a scenario has
+// none). A file that does not read as YAML is not: the scenario loader says why.
+bool is_sweep_file(const std::string& path);
 // `extra`: overrides applied after every point's (the command line's --set).
 Sweep load_sweep_file(const std::string& path, const std::vector<std::string>& extra = {});
 // The sweep as bytes (rank 0 sends it to the others, which need no file) and back.
