@@ -127,6 +127,10 @@ struct Scenario {
 
 struct ScenarioError : InputError {
   using InputError::InputError;
+  ScenarioError(const std::string& msg, int override_index) : InputError(msg), override_index(override_index) {}
+  // >= 0: the message names that override (of those the loader was given, "--set ...");
+  // else a place in the text or the file.
+  int override_index = -1;
 };
 
 Scenario load_scenario_file(const std::string& path, const std::vector<std::string>& overrides = {});

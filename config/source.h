@@ -17,7 +17,7 @@
 namespace amm::scenario_detail {
 
 struct Loc {
-  int line = 1, col = 1;    // 1-based, in the scenario text
+  int line = 1, col = 1;    // 1-based, in the text (a scenario or a sweep file)
   int override_index = -1;  // >= 0: the node came from that --set override
 };
 
@@ -40,7 +40,7 @@ class Source {
     return printable(origin_, 400) + ":" + std::to_string(loc.line) + ":" + std::to_string(loc.col);
   }
   [[noreturn]] void fail(const Loc& loc, const std::string& msg) const {
-    throw ScenarioError(printable(where(loc) + ": " + msg, 2000));
+    throw ScenarioError(printable(where(loc) + ": " + msg, 2000), loc.override_index);
   }
   [[noreturn]] void fail_file(const std::string& msg) const {
     throw ScenarioError(printable(origin_ + ": " + msg, 2000));

@@ -43,12 +43,19 @@ std::string read_override(const Reader& r, const Node& n, const std::string& pat
   return text;
 }
 
-// One override, or a list of at most kMaxOverrides.
-std::vector<std::string> read_overrides(const Reader& r, const Node& n, const std::string& path) {
-  if (n.kind == Node::Kind::Scalar) return {read_override(r, n, path)};
+// One override, or a list of at most kMaxOverrides; `at` (if given) gets each one's node.
+std::vector<std::string> read_overrides(const Reader& r, const Node& n, const std::string& path,
+                                        std::vector<const Node*>* at = nullptr) {
+  if (n.kind == Node::Kind::Scalar) {
+    if (at) at->push_back(&n);
+    return {read_override(r, n, path)};
+  }
   scenario_detail::read_list(r, n, path, 0, kMaxOverrides);
   std::vector<std::string> out;
-  for (std::size_t i = 0; i < n.items.size(); ++i) out.push_back(read_override(r, n.items[i], child(path, i)));
+  for (std::size_t i = 0; i < n.items.size(); ++i) {
+    out.push_back(read_override(r, n.items[i], child(path, i)));
+    if (at) at->push_back(&n.items[i]);
+  }
   return out;
 }
 
@@ -100,16 +107,24 @@ Sweep load_sweep_file(const std::string& path, const std::vector<std::string>& e
   if (base.empty()) src.fail(scenario.loc, "'scenario' must not be empty");
   if (base.is_relative()) base = dir / base;
   const Node* set = top.find("set");
-  const std::vector<std::string> common = set ? read_overrides(r, *set, "set") : std::vector<std::string>{};
+  std::vector<const Node*> common_at;  // each of `set`'s overrides' node
+  const std::vector<std::string> common = set ? read_overrides(r, *set, "set", &common_at) : std::vector<std::string>{};
   const Node *points = top.find("points"), *grid = top.find("grid");
   if (!points == !grid)
     src.fail(points ? points->loc : root.loc,
              "give exactly one of 'points' (a list of override lists) and 'grid' (values per key)");
 
-  // The base scenario with the sweep's own overrides: its errors are its file's.
+  // The base scenario with the sweep's own overrides: its errors are its file's, or name
+  // the override of `set` (at its node) or of the command line.
   std::vector<std::string> first = common;
   first.insert(first.end(), extra.begin(), extra.end());
-  load_scenario_file(base.string(), first);
+  try {
+    load_scenario_file(base.string(), first);
+  } catch (const ScenarioError& e) {
+    const auto i = static_cast<std::size_t>(e.override_index);
+    if (e.override_index < 0 || i >= common.size()) throw;
+    src.fail(common_at[i]->loc, in_quotes(set->kind == Node::Kind::List ? child("set", i) : "set") + ": " + e.what());
+  }
 
   // Every point's overrides, and the node blamed for a point that does not load.
   std::vector<std::pair<std::vector<std::string>, const Node*>> wanted;

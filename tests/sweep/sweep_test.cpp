@@ -146,6 +146,75 @@ TEST_F(SweepFiles, ErrorsNameLineAndColumn) {
             std::string::npos);
 }
 
+// Sweep files are read by the scenario's YAML tree and typed reader (config/yaml_tree.h,
+// config/reader.h): its limits and checks, with messages that name the sweep.
+TEST_F(SweepFiles, TheScenarioReadersLimitsAndChecksApply) {
+  // Nesting: the 64th list opened (after the top-level map) is one level too deep.
+  const std::string deep = "scenario: base.yaml\npoints: " + std::string(70, '[') + std::string(70, ']') + "\n";
+  EXPECT_EQ(error(deep), ":2:72: YAML nesting is deeper than 64 levels");
+  EXPECT_EQ(error("scenario: base.yaml\npoints: [seed=1]\n" + std::string(2 << 20, '#') + "\n"),
+            ": cannot read: larger than 1048576 bytes");
+  // Aliases count as the nodes they stand for.
+  std::string bomb = "scenario: base.yaml\nset: &a0 [seed=1, seed=1, seed=1, seed=1, seed=1, seed=1, seed=1, seed=1]\n";
+  for (int i = 1; i < 8; ++i) {
+    bomb += "x" + std::to_string(i) + ": &a" + std::to_string(i) + " [*a" + std::to_string(i - 1);
+    for (int k = 1; k < 8; ++k) bomb += ", *a" + std::to_string(i - 1);
+    bomb += "]\n";
+  }
+  EXPECT_NE(error(bomb + "points: [seed=1]\n").find("too many YAML nodes"), std::string::npos) << error(bomb);
+  EXPECT_EQ(error("scenario: base.yaml\npoints: [seed=1]\ngrid:\n  seed: [1]\n  seed: [2]\n"),
+            ":5:3: duplicate key 'grid.seed' (first given at line 4, column 3)");
+  EXPECT_EQ(error("scenario: base.yaml\npoints: !!seq [seed=1]\n"),
+            ":2:9: YAML tags are not supported (got 'tag:yaml.org,2002:seq')");
+  EXPECT_EQ(error("scenario: base.yaml\npoints: [seed=1]\n---\nx: 1\n"),
+            ":3:1: expected a single YAML document, found another one here");
+  // The top level is the sweep's, not a scenario's.
+  EXPECT_EQ(error("scenario: base.yaml\n\"points\": [seed=1]\n"),
+            ":2:1: a key in the sweep must be a plain name, got string 'points'");
+  EXPECT_EQ(error("scenario: base.yaml\nzzz: [seed=1]\n"),
+            ":2:1: unknown key 'zzz' in the sweep; valid keys: name, scenario, set, points, grid");
+  EXPECT_EQ(error(""), ":1:1: empty sweep file: expected 'scenario' and 'points' or 'grid'");
+  EXPECT_EQ(error("[scenario]\n"), ":1:1: expected a map of sweep keys at the top level, got a list");
+  // The reader's descriptions: a plain true/yes is a boolean, a NUL is refused.
+  EXPECT_EQ(error("scenario: base.yaml\npoints: yes\n"), ":2:9: expected a list for 'points', got boolean 'yes'");
+  EXPECT_EQ(error("scenario: base.yaml\ngrid: true\n"),
+            ":2:7: expected a map KEY.PATH: [values] for 'grid', got boolean 'true'");
+  EXPECT_EQ(error("scenario: base.yaml\nname: \"a\\0b\"\npoints: [seed=1]\n"),
+            ":2:7: a NUL byte (\\0) in 'name' is not allowed");
+  EXPECT_EQ(error("scenario: base.yaml\npoints:\n  - [seed=1, [x]]\n"),
+            ":3:14: expected a string for 'points.0.1', got a list");
+  EXPECT_EQ(error("scenario: base.yaml\ngrid:\n  seed: []\n"),
+            ":3:9: 'grid.seed' must have between 1 and 1000 items, got 0");
+}
+
+// An override of `set` that the base scenario refuses is named at its node; one of the
+// command line is the command line's.
+TEST_F(SweepFiles, ASetOverrideThatDoesNotLoadNamesItsNode) {
+  EXPECT_EQ(error("scenario: base.yaml\nset: [seeds=2, episode.steps=0]\npoints: [seed=1]\n"),
+            ":2:16: 'set.1': --set episode.steps=0: 'episode.steps' must be in [1, 100000], got 0");
+  EXPECT_EQ(error("scenario: base.yaml\nset: episode.steps=0\npoints: [seed=1]\n"),
+            ":2:6: 'set': --set episode.steps=0: 'episode.steps' must be in [1, 100000], got 0");
+  const std::string path = write("s.yaml", "scenario: base.yaml\nset: [seeds=2]\npoints: [seed=1]\n");
+  try {
+    load_sweep_file(path, {"seeds=0"});
+    ADD_FAILURE() << "no error";
+  } catch (const ScenarioError& e) {
+    EXPECT_EQ(std::string(e.what()), "--set seeds=0: 'seeds' must be in [1, 1000], got 0");
+  }
+}
+
+// A sweep file is told from a scenario by its top-level 'scenario' key.
+TEST_F(SweepFiles, IsSweepFile) {
+  EXPECT_TRUE(is_sweep_file(write("a.yaml", "scenario: base.yaml\npoints: [seed=1]\n")));
+  EXPECT_TRUE(is_sweep_file(write("b.yaml", "scenario: 3\n")));  // then the loader says what is wrong
+  EXPECT_FALSE(is_sweep_file((dir / "base.yaml").string()));
+  EXPECT_FALSE(is_sweep_file(write("c.yaml", "- scenario\n")));
+  EXPECT_FALSE(is_sweep_file(write("d.yaml", "points: [seed=1\nscenario: base.yaml\n")));  // not YAML
+  EXPECT_FALSE(is_sweep_file(write("e.yaml", "")));
+  EXPECT_FALSE(is_sweep_file((dir / "missing.yaml").string()));
+  EXPECT_FALSE(is_sweep_file(dir.string()));
+}
+
 TEST(Sweeps, TheShippedExampleLoads) {
   const Sweep s = load_sweep_file(std::string(AMM_SOURCE_DIR) + "/scenarios/sweeps/example.yaml");
   EXPECT_EQ(s.name, "sweep_example");
