@@ -86,8 +86,10 @@ if(AMM_TSAN)
   add_link_options(-fsanitize=thread)
 endif()
 if(AMM_PYFUZZ)
-  add_compile_options(-fsanitize=fuzzer-no-link -fsanitize=undefined -fsanitize-trap=undefined -fno-sanitize=vptr
-                      -fno-omit-frame-pointer)
+  # No stack-depth counter: clang 14 emits a __sancov_lowest_stack that atheris's newer
+  # libFuzzer no longer defines (the module would not load).
+  add_compile_options(-fsanitize=fuzzer-no-link -fno-sanitize-coverage=stack-depth -fsanitize=undefined
+                      -fsanitize-trap=undefined -fno-sanitize=vptr -fno-omit-frame-pointer)
 endif()
 if(AMM_FUZZ)
   add_compile_options(-fsanitize=fuzzer-no-link,address,undefined -fno-omit-frame-pointer)

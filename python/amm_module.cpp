@@ -59,21 +59,30 @@ std::string show(const py::handle& v) {
 // A str argument: a Python str without NUL bytes (a C++ file name would end there).
 std::string str_arg(const py::handle& v, const std::string& what) {
   if (!py::isinstance<py::str>(v)) throw BadInput(what + ": expected a str, got " + show(v));
-  std::string s = v.cast<std::string>();
+  std::string s;
+  try {
+    s = v.cast<std::string>();
+  } catch (const py::cast_error&) {  // lone surrogates: no UTF-8 for them
+    throw BadInput(what + ": not valid text (it has no UTF-8 encoding): " + show(v));
+  }
   if (s.find('\0') != std::string::npos) throw BadInput(what + ": contains a NUL byte: " + show(v));
   return s;
 }
 
-// A path argument: a str or an os.PathLike (bytes paths are decoded as os.fsdecode does).
+// A path argument: a str, bytes or an os.PathLike, as the file system's bytes (os.fsencode:
+// a name that is not UTF-8, given as bytes or decoded with surrogateescape, stays the
+// same file name).
 std::string path_arg(const py::handle& v, const std::string& what) {
-  py::object text;
+  py::bytes raw;
   try {
     py::module_ os = py::module_::import("os");
-    text = os.attr("fsdecode")(os.attr("fspath")(v));
+    raw = os.attr("fsencode")(os.attr("fspath")(v));
   } catch (const py::error_already_set&) {
     throw BadInput(what + ": expected a path (str or os.PathLike), got " + show(v));
   }
-  return str_arg(text, what);
+  std::string s = raw;
+  if (s.find('\0') != std::string::npos) throw BadInput(what + ": contains a NUL byte: " + show(v));
+  return s;
 }
 
 // `overrides`: "key.path=value" strings, as `amm --set` takes them: a list or tuple of
@@ -891,6 +900,15 @@ py::list py_replicate_bootstrap(const py::object& values, const py::object& resa
   return out;
 }
 
+// Sets the Python error `type` with `what` as its message: a message quoting bytes that are
+// not UTF-8 (a file name) keeps them as \xNN escapes instead of losing the whole message.
+void raise_with_message(PyObject* type, const char* what) {
+  PyObject* text = PyUnicode_DecodeUTF8(what, static_cast<Py_ssize_t>(std::strlen(what)), "backslashreplace");
+  if (!text) return;  // the decode's own error is set (out of memory)
+  PyErr_SetObject(type, text);
+  Py_DECREF(text);
+}
+
 }  // namespace
 
 PYBIND11_MODULE(_amm, m) {
@@ -900,9 +918,9 @@ PYBIND11_MODULE(_amm, m) {
     try {
       if (p) std::rethrow_exception(p);
     } catch (const InputError& e) {
-      PyErr_SetString(PyExc_ValueError, e.what());
+      raise_with_message(PyExc_ValueError, e.what());
     } catch (const RenderError& e) {
-      PyErr_SetString(PyExc_RuntimeError, e.what());
+      raise_with_message(PyExc_RuntimeError, e.what());
     }
   });
 

@@ -46,6 +46,8 @@ def _option_index(options, key):
         return None
     if isinstance(value, (bool, np.bool_)) or not isinstance(value, (int, np.integer)):
         raise ValueError(f"reset: options['{key}'] must be an integer, got {value!r}")
+    if not -(2**63) <= int(value) < 2**63:  # past what the core takes; it names the range otherwise
+        raise ValueError(f'reset: options["{key}"] = {int(value)} is out of range')
     return int(value)
 
 
@@ -124,10 +126,12 @@ class Env(_Base):
         if seed is not None:
             seed = _amm._seed(seed, "reset: seed")
         env = episode = None
+        if options is not None and not isinstance(options, dict):
+            raise ValueError(f"reset: options must be a dict or None, got {options!r}")
         if options:
             unknown = set(options) - {"env", "episode"}
             if unknown:
-                raise ValueError(f"reset: unknown option(s) {sorted(unknown)} (known: 'env', 'episode')")
+                raise ValueError(f"reset: unknown option(s) {sorted(unknown, key=repr)} (known: 'env', 'episode')")
             env = _option_index(options, "env")
             episode = _option_index(options, "episode")
         if _gym is not None:  # pragma: no cover

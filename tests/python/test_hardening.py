@@ -1,6 +1,8 @@
 """Bad input to the Python module is a ValueError with a message that names it (issue
 #26); each case here passed, or raised another error, before the fix."""
 
+import os
+
 import numpy as np
 import pytest
 
@@ -112,3 +114,30 @@ def test_nul_bytes_in_paths_are_refused(tmp_path):
         amm.Env(QUICK).attach_model(str(tmp_path / "m.ammmodel") + "\0x")
     with pytest.raises(ValueError, match="overrides: contains a NUL byte"):
         amm.poles(QUICK, overrides=["episode.steps=5\0"])
+
+
+def test_what_the_argument_fuzzer_found_is_a_value_error(tmp_path):
+    # tests/fuzz/python_args_fuzz.py found these raising TypeError / RuntimeError.
+    env = amm.Env(overrides=["episode.steps=3"])
+    for options in [3, "env", [("env", 1)], amm]:
+        with pytest.raises(ValueError, match="reset: options must be a dict or None"):
+            env.reset(seed=0, options=options)
+    with pytest.raises(ValueError, match=r"reset: unknown option\(s\)"):
+        env.reset(seed=0, options={1: 2, "x": 3})  # keys of two types: listed, not sorted as values
+    for key in ["env", "episode"]:
+        for value in [2**63, -(2**63) - 1, 10**20]:
+            with pytest.raises(ValueError, match=f'options\\["{key}"\\] = {value} is out of range'):
+                env.reset(seed=0, options={key: value})
+    # A file name that is not UTF-8 (bytes, or str with surrogate escapes) is a file name.
+    for name in [b"\xea\xea.yaml", "\udcea\udcea.yaml"]:
+        with pytest.raises(ValueError, match=r"^\\xea\\xea\.yaml: cannot read: No such file"):
+            amm.layouts(name)  # the message keeps the name's bytes as escapes
+    # The same file name given as bytes is found and read.
+    raw = os.fsencode(str(tmp_path)) + b"/\xea.yaml"
+    with open(raw, "wb") as f:
+        f.write(open(QUICK, "rb").read())
+    assert amm.layouts(raw) == amm.layouts(QUICK)
+    assert amm.layouts(os.fsdecode(raw)) == amm.layouts(QUICK)
+    # Text that has no UTF-8 encoding (a lone surrogate) is refused, not a RuntimeError.
+    with pytest.raises(ValueError, match="env: not valid text"):
+        amm.poles(QUICK, env="test:\udcea")
