@@ -13,10 +13,12 @@
 #include <memory>
 #include <new>
 #include <optional>
+#include <string_view>
 
 #include "app/cli_env.h"
 #include "app/localizer_cli.h"
 #include "bench/bench.h"
+#include "cluster/executor.h"
 #include "cluster/work_split.h"
 #include "config/limits.h"
 #include "config/method.h"
@@ -229,31 +231,28 @@ int cmd_describe(const std::string& scenario, const std::string& env, const std:
 
 // Under MPI rank 0 reads the scenario and the others get its resolved text, so only
 // rank 0 needs the file (docs/SCALING.md).
-Scenario load_shared(const std::string& path, const Common& c, Cluster& cluster) {
-  std::optional<Scenario> here;
-  const std::string text = checked_broadcast(cluster, [&] {
-    here = load(path, c);
-    return cluster.size() > 1 ? to_yaml(*here) : std::string();
-  });
-  return here ? std::move(*here) : load_scenario_text(text, "<scenario from rank 0>");
+Scenario load_shared(const std::string& path, const Common& c, Executor& executor) {
+  std::optional<Scenario> s;
+  executor.on_root([&] { s = load(path, c); }, [&] { return to_yaml(*s); },
+                   [&](std::string_view text) { s = load_scenario_text(std::string(text), "<scenario from rank 0>"); });
+  return std::move(*s);
 }
 
 int cmd_run(const std::string& scenario, std::string out_dir, const std::string& models_dir, bool figures,
-            const Common& c, Cluster& cluster) {
-  const Scenario s = load_shared(scenario, c, cluster);
+            const Common& c, Executor& executor) {
+  const Scenario s = load_shared(scenario, c, executor);
   if (out_dir.empty()) out_dir = s.output.dir.empty() ? "out/" + s.name : s.output.dir;
   // Rank 0 writes every output, so it alone checks the paths; a refusal there is
   // raised on every rank (one message, no rank left waiting).
-  checked_broadcast(cluster, [&] {
+  executor.on_root([&] {
     check_out_dir(out_dir, "--out");
     check_run_outputs(out_dir, figures);
     check_models_dir(models_dir);
-    return std::string();
   });
-  RunOptions options{c.threads, out_dir, models_dir, &cluster};
+  RunOptions options{c.threads, out_dir, models_dir, &executor};
   ExperimentResult r = run_experiment(s, options);
-  if (!cluster.root()) return 0;  // rank 0 writes every output
-  options.cluster = nullptr;
+  if (!executor.root()) return 0;  // rank 0 writes every output
+  options.executor = nullptr;
   write_outputs(out_dir, s, r);
   RunFigures fig;
   if (figures) {
@@ -275,18 +274,16 @@ int cmd_run(const std::string& scenario, std::string out_dir, const std::string&
   return 0;
 }
 
-int cmd_sweep(const std::string& file, std::string out_dir, bool figures, const Common& c, Cluster& cluster) {
+int cmd_sweep(const std::string& file, std::string out_dir, bool figures, const Common& c, Executor& executor) {
   // Rank 0 reads and checks the sweep and its scenarios; the others get them as bytes.
-  std::optional<Sweep> here;
-  const std::string bytes = checked_broadcast(cluster, [&] {
-    here = load_sweep_file(file, c.sets);
-    return cluster.size() > 1 ? encode_sweep(*here) : std::string();
-  });
-  const Sweep sweep = here ? std::move(*here) : decode_sweep(bytes);
+  std::optional<Sweep> loaded;
+  executor.on_root([&] { loaded = load_sweep_file(file, c.sets); }, [&] { return encode_sweep(*loaded); },
+                   [&](std::string_view bytes) { loaded = decode_sweep(std::string(bytes)); });
+  const Sweep sweep = std::move(*loaded);
   if (out_dir.empty()) out_dir = "out/" + sweep.name;
-  const RunOptions options{c.threads, "", "", &cluster};
+  const RunOptions options{c.threads, "", "", &executor};
   const std::vector<ExperimentResult> results = run_sweep(sweep, out_dir, options, !c.quiet);
-  if (!cluster.root()) return 0;
+  if (!executor.root()) return 0;
   write_file_atomic(out_dir + "/sweep.csv", sweep_csv(sweep, results));
   write_file_atomic(out_dir + "/sweep_summary.csv", sweep_summary_csv(sweep, results));
   if (figures) {
@@ -634,6 +631,8 @@ int main(int argc, char** argv) {
   std::unique_ptr<Cluster> cluster =
       (*run || *sweep) ? make_cluster(argc, argv) : std::unique_ptr<Cluster>(std::make_unique<LocalCluster>());
   if (!cluster->root()) set_progress_mode(ProgressMode::Off);  // rank 0 speaks for the run
+  // What run and sweep hand their phases to (cluster/executor.h).
+  const std::unique_ptr<Executor> executor = make_executor(*cluster);
   // An error's kind is its exit status (core/error.h): bad usage or input 2 with the
   // message alone, anything else (our failure) 1 with "error: ". The message is one
   // line, escaped and cut (docs/RELIABILITY.md). A rank other than 0 that fails alone
@@ -653,11 +652,11 @@ int main(int argc, char** argv) {
     if (*describe) return cmd_describe(scenario, env, pose, layout, ics, common);
     if (*run) {
       if (!seeds.empty()) common.sets.push_back("seeds=" + seeds);
-      return cmd_run(scenario, out_dir, models_dir, !no_figures, common, *cluster);
+      return cmd_run(scenario, out_dir, models_dir, !no_figures, common, *executor);
     }
     if (*sweep) {
       if (!sweep_seeds.empty()) common.sets.push_back("seeds=" + sweep_seeds);
-      return cmd_sweep(sweep_file, sweep_out, !sweep_no_figures, common, *cluster);
+      return cmd_sweep(sweep_file, sweep_out, !sweep_no_figures, common, *executor);
     }
     if (*render) return cmd_render(scenario, layout, render_args, common);
     if (*train) return cmd_train(scenario, method, model_out, layout, common);

@@ -65,7 +65,8 @@ void settle(Cluster& cluster, const std::string& verdict_at_root, const Attempt&
 
 }  // namespace
 
-std::vector<std::string> checked_gather(Cluster& cluster, const std::function<std::string()>& work) {
+std::vector<std::string> checked_gather(Cluster& cluster, const std::function<std::string()>& work,
+                                        const std::function<void(const std::vector<std::string>&)>& at_root) {
   // Test hook (tests/mpi/mpi_test.sh): the rank named by AMM_FAIL_RANK fails its first
   // gathered phase, as a rank that ran out of memory would.
   const char* fail_rank = cluster.size() > 1 ? std::getenv("AMM_FAIL_RANK") : nullptr;
@@ -79,8 +80,17 @@ std::vector<std::string> checked_gather(Cluster& cluster, const std::function<st
   for (std::size_t r = 0; r < records.size() && verdict.empty(); ++r) {
     if (records[r][0] != 'o') verdict = std::to_string(r) + " " + records[r];
   }
-  settle(cluster, verdict, mine);
   for (std::string& rec : records) rec.erase(0, 1);
+  // Rank 0's own step after the gather fails as rank 0's part of the phase.
+  Attempt collected;
+  if (verdict.empty() && at_root && cluster.root()) {
+    collected = attempt([&] {
+      at_root(records);
+      return std::string();
+    });
+    if (collected.error) verdict = "0 " + collected.record;
+  }
+  settle(cluster, verdict, collected.error ? collected : mine);
   return records;
 }
 

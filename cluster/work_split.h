@@ -67,10 +67,14 @@ struct RankFailed : Error {
   bool input;  // bad input (exit 2) rather than a failure of ours (exit 1)
 };
 
-// Runs `work` here and returns every rank's result on rank 0 (empty elsewhere). If any
-// rank's work threw, every rank throws after the phase: the failing rank its own
-// exception, the others RankFailed (or Cancelled, when that rank was interrupted).
-std::vector<std::string> checked_gather(Cluster& cluster, const std::function<std::string()>& work);
+// Runs `work` here and returns every rank's result on rank 0 (empty elsewhere). If every
+// rank's work succeeded, rank 0 then runs `at_root` (when given) on the results, inside
+// the phase. If any of these threw, every rank throws after the phase, the smallest
+// failing rank's error winning: rank 0 its own exception, the others RankFailed (or
+// Cancelled, when the failing rank was interrupted; the failing rank itself leaves with
+// the same kind of error, rank 0 reports it).
+std::vector<std::string> checked_gather(Cluster& cluster, const std::function<std::string()>& work,
+                                        const std::function<void(const std::vector<std::string>&)>& at_root = {});
 // Rank 0 computes `work` and every rank gets its result; a failure there is raised on
 // every rank as in checked_gather().
 std::string checked_broadcast(Cluster& cluster, const std::function<std::string()>& work);

@@ -8,9 +8,10 @@
 #include <map>
 #include <optional>
 #include <sstream>
+#include <string_view>
 #include <thread>
 
-#include "cluster/work_split.h"
+#include "cluster/executor.h"
 #include "config/method.h"
 #include "core/atomic_file.h"
 #include "core/binary_io.h"
@@ -182,17 +183,18 @@ std::vector<ModelJob> model_jobs(std::vector<LayoutUnit>& units, const std::vect
   return jobs;
 }
 
-// Trains (or loads) the models of `jobs` (indices `which` into them) into `models`. Models
-// are independent, so with more models than threads they train side by side, one thread
-// each; otherwise one after another on all threads. Either way every byte is the same.
-void obtain_models(const std::vector<LayoutUnit>& units, const std::vector<ModelJob>& jobs,
-                   const std::vector<std::size_t>& which, std::vector<std::unique_ptr<TrainedMethod>>& models,
-                   const RunOptions& options) {
+// Trains the models of `jobs` (indices `which` into them) into `models`, saving them in
+// options' folders. Models are independent, so with more models than threads they train
+// side by side, one thread each; otherwise one after another on all threads. Either way
+// every byte is the same.
+void train_models(const std::vector<LayoutUnit>& units, const std::vector<ModelJob>& jobs,
+                  const std::vector<std::size_t>& which, std::vector<std::unique_ptr<TrainedMethod>>& models,
+                  const RunOptions& options) {
   const int threads = resolve_threads(options.threads);
   const auto run = [&](std::size_t j, const RunOptions& o, bool progress) {
     const LayoutUnit& u = units[jobs[j].unit];
     models[j] = std::make_unique<TrainedMethod>(
-        obtain_model(u.scenario, *u.layout, method_spec(jobs[j].method), *u.envs, o, progress));
+        train_model(u.scenario, *u.layout, method_spec(jobs[j].method), *u.envs, o, progress));
   };
   if (static_cast<int>(which.size()) < 2 || threads < 2) {
     for (const std::size_t j : which) run(j, options, true);
@@ -204,86 +206,6 @@ void obtain_models(const std::vector<LayoutUnit>& units, const std::vector<Model
   parallel_for(
       which.size(), threads, [&](std::size_t i) { run(which[i], one, false); }, &bar);
   bar.finish();
-}
-
-// The models of every unit on every rank of a cluster of two or more (docs/SCALING.md):
-// rank 0 loads the finished ones; the i-th model still to train is trained by rank
-// owner(i, ranks) without touching any file; rank 0 writes the new model files and sends
-// every model to every rank, which rebuilds it from its bytes.
-void obtain_models_across(Cluster& cluster, const std::vector<LayoutUnit>& units, const std::vector<ModelJob>& jobs,
-                          std::vector<std::unique_ptr<TrainedMethod>>& models, const RunOptions& options) {
-  const auto hash_of = [&](std::size_t j) {
-    return model_hash(units[jobs[j].unit].scenario, *units[jobs[j].unit].layout, jobs[j].method);
-  };
-  const std::string todo_bytes = checked_broadcast(cluster, [&] {
-    ByteWriter w;
-    for (std::size_t j = 0; j < jobs.size(); ++j) {
-      const LayoutUnit& u = units[jobs[j].unit];
-      if (auto found = find_model(u.scenario, *u.layout, method_spec(jobs[j].method), options)) {
-        models[j] = std::make_unique<TrainedMethod>(std::move(*found));
-      } else {
-        w.u32(static_cast<std::uint32_t>(j));
-      }
-    }
-    return w.data();
-  });
-  ByteReader todo_reader(todo_bytes);
-  std::vector<std::size_t> todo;  // indices into jobs
-  while (todo_reader.remaining() > 0) todo.push_back(todo_reader.u32());
-  const auto share = [&](int rank) {
-    std::vector<std::size_t> out;
-    for (std::size_t i = 0; i < todo.size(); ++i) {
-      if (owner(i, cluster.size()) == rank) out.push_back(todo[i]);
-    }
-    return out;
-  };
-
-  RunOptions bare = options;  // train only: no file is read or written here
-  bare.out_dir.clear();
-  bare.models_dir.clear();
-  const std::vector<std::string> trained = checked_gather(cluster, [&] {
-    const std::vector<std::size_t> mine = share(cluster.rank());
-    obtain_models(units, jobs, mine, models, bare);
-    ByteWriter w;
-    for (const std::size_t j : mine) encode_model(w, *models[j], serialize_model(models[j]->model, hash_of(j)));
-    return w.data();
-  });
-
-  const std::string all = checked_broadcast(cluster, [&] {
-    // The models trained on the other ranks, by job.
-    std::vector<std::unique_ptr<TrainedMethod>> remote(jobs.size());
-    std::vector<std::string> remote_bytes(jobs.size());
-    for (int r = 1; r < cluster.size(); ++r) {
-      ByteReader in(trained[static_cast<std::size_t>(r)]);
-      for (std::size_t i = 0; i < todo.size(); ++i) {
-        if (owner(i, cluster.size()) != r) continue;
-        remote[todo[i]] = std::make_unique<TrainedMethod>();
-        remote_bytes[todo[i]] = std::string(decode_model(in, *remote[todo[i]]));
-      }
-    }
-    ByteWriter w;
-    for (std::size_t j = 0; j < jobs.size(); ++j) {
-      const LayoutUnit& u = units[jobs[j].unit];
-      const TrainedMethod* here = models[j].get();  // found, or trained here
-      const std::string bytes = here ? serialize_model(here->model, hash_of(j)) : remote_bytes[j];
-      encode_model(w, here ? *here : *remote[j], bytes);
-      if (!options.out_dir.empty() && !(here && here->seconds.reused)) {
-        fs::create_directories(options.out_dir + "/models");
-        write_file_atomic(model_path(options.out_dir + "/models", *u.layout, jobs[j].method, u.scenario.seed), bytes);
-      }
-    }
-    return w.data();
-  });
-
-  ByteReader in(all);
-  for (std::size_t j = 0; j < jobs.size(); ++j) {
-    const LayoutUnit& u = units[jobs[j].unit];
-    auto t = std::make_unique<TrainedMethod>();
-    const std::string_view b = decode_model(in, *t);
-    if (models[j]) continue;  // found or trained on this rank
-    t->model = deserialize_model(b, u.layout->name + "/" + jobs[j].method, hash_of(j));
-    models[j] = std::move(t);
-  }
 }
 
 // Test hook (tests/mpi/mpi_test.sh, mode interrupt): with AMM_TEST_HOLD_AFTER_STAGE set,
@@ -345,165 +267,235 @@ void test_unit(const LayoutUnit& u, const std::vector<std::unique_ptr<TrainedMet
   bar.finish();
 }
 
-// Episodes `ks` of every method, as they travel to rank 0.
-std::string encode_episodes(const std::vector<MethodRun>& runs, const std::vector<std::size_t>& ks) {
-  ByteWriter w;
-  for (const std::size_t k : ks) {
-    for (const MethodRun& r : runs) {
-      const EpisodeOutcome& o = r.episodes[k];
-      w.i32(o.poles);
-      w.f64(o.seconds);
-      w.u32(static_cast<std::uint32_t>(o.detected.size()));
-      for (std::size_t t = 0; t < o.detected.size(); ++t) {
-        w.i32(o.detected[t]);
-        w.u8(o.localized[t]);
-        w.f64(o.position_error[t]);
-        w.f64(o.heading_error[t]);
-        w.f64(o.own_error[t]);
-      }
-    }
-  }
-  return w.data();
-}
+// ---- The run as phases (docs/DESIGN.md, "Runs, stages, figures") --------------------
+// Each phase hands its steps to the executor (cluster/executor.h), which alone knows how
+// many processes share the run: one process calls the work directly, MPI ranks split it
+// and send what the others need as bytes. Every rank runs every phase.
 
-void decode_episodes(const std::string& bytes, const std::vector<std::size_t>& ks, std::vector<MethodRun>& runs) {
-  ByteReader in(bytes);
-  for (const std::size_t k : ks) {
-    for (MethodRun& r : runs) {
-      EpisodeOutcome& o = r.episodes[k];
-      o.poles = in.i32();
-      o.seconds = in.f64();
-      const std::uint32_t n = in.u32();
-      for (std::uint32_t t = 0; t < n; ++t) {
-        o.detected.push_back(in.i32());
-        o.localized.push_back(in.u8());
-        o.position_error.push_back(static_cast<float>(in.f64()));
-        o.heading_error.push_back(static_cast<float>(in.f64()));
-        o.own_error.push_back(static_cast<float>(in.f64()));
-      }
-    }
-  }
-}
-
-}  // namespace
-
-ExperimentResult run_experiment(const Scenario& s, const RunOptions& options) {
-  const auto t_start = std::chrono::steady_clock::now();
-  s.output.validate();  // the rest is checked where it is consumed (layouts, localization, agent Defs)
-  LocalCluster local;
-  Cluster& cluster = options.cluster ? *options.cluster : local;
-  ExperimentResult result;
-  RunTiming& timing = result.timing;
-  for (const LayoutDef& layout : s.layouts) timing.layouts.push_back({layout.name});
-  std::vector<LayoutUnit> units;
+// What the phases of one run share. Every rank holds the same units, model jobs and
+// lists of what is still to do; only rank 0's finished runs are complete.
+struct RunState {
+  RunState(const Scenario& scenario, const RunOptions& run_options, Executor& ex, ExperimentResult& out)
+      : s(scenario), options(run_options), executor(ex), result(out) {}
+  const Scenario& s;
+  const RunOptions& options;
+  Executor& executor;
+  ExperimentResult& result;
+  std::vector<LayoutUnit> units;         // replicate-major, then layouts in scenario order
   std::vector<std::size_t> unit_layout;  // layout index of each unit
-  auto t0 = std::chrono::steady_clock::now();
-  for (int k = 0; k < s.seeds; ++k) {
-    result.seeds.push_back(s.seed + static_cast<std::uint64_t>(k));
-    for (std::size_t l = 0; l < s.layouts.size(); ++l) {
+  // Per unit and method, the finished run (every rank keeps the runs it tested).
+  std::vector<std::vector<std::optional<MethodRun>>> finished;
+  std::vector<std::size_t> pending;                    // the units with methods still to test, ascending
+  std::vector<ModelJob> jobs;                          // the models their methods need
+  std::vector<std::unique_ptr<TrainedMethod>> models;  // per job
+  std::vector<int> uses;                               // per job: pending units still to test with it
+};
+
+// Every (replicate, layout) unit with its environments, on every rank.
+void make_units(RunState& r) {
+  const auto t0 = std::chrono::steady_clock::now();
+  for (int k = 0; k < r.s.seeds; ++k) {
+    r.result.seeds.push_back(r.s.seed + static_cast<std::uint64_t>(k));
+    for (std::size_t l = 0; l < r.s.layouts.size(); ++l) {
       LayoutUnit u;
-      u.scenario = replicate_scenario(s, k);
-      u.layout = &s.layouts[l];
+      u.scenario = replicate_scenario(r.s, k);
+      u.layout = &r.s.layouts[l];
       u.envs.emplace(make_environment_set(u.scenario, *u.layout));
-      units.push_back(std::move(u));
-      unit_layout.push_back(l);
+      r.units.push_back(std::move(u));
+      r.unit_layout.push_back(l);
     }
   }
-  timing.environments = seconds_since(t0);
+  r.finished.assign(r.units.size(), std::vector<std::optional<MethodRun>>(r.s.methods.size()));
+  r.result.timing.environments = seconds_since(t0);
+}
 
-  // Test stages already finished are read first (on rank 0, which alone keeps files):
-  // one per (unit, method); methods with a finished stage need no model. A stage of the
-  // earlier format (every method of one unit in one file) is read when a method has no
-  // stage of its own, and its methods are kept as stages of their own. Every rank learns
-  // which methods of which units are still to test.
-  t0 = std::chrono::steady_clock::now();
+// Phase 1, find finished stages: rank 0 (which alone keeps files) reads the test stages
+// already finished, one per (unit, method); methods with a finished stage need no model.
+// A stage of the earlier format (every method of one unit in one file) is read when a
+// method has no stage of its own, and its methods are kept as stages of their own. Every
+// rank learns which methods of which units are still to test.
+void find_finished_stages(RunState& r) {
+  const auto t0 = std::chrono::steady_clock::now();
+  const RunOptions& options = r.options;
   const bool keep = !options.out_dir.empty();
-  const std::size_t methods = s.methods.size();
-  // Every rank keeps the runs it tested (only rank 0's are all of them).
-  std::vector<std::vector<std::optional<MethodRun>>> finished(units.size(),
-                                                              std::vector<std::optional<MethodRun>>(methods));
-  const std::string pending_bytes = checked_broadcast(cluster, [&] {
-    ByteWriter w;
-    for (std::size_t i = 0; i < units.size(); ++i) {
-      const LayoutUnit& u = units[i];
-      std::optional<StageExpectation> expect;
-      const auto expectation = [&]() -> const StageExpectation& {
-        if (!expect) expect = stage_expectation(u.scenario, &*u.envs);
-        return *expect;
-      };
-      std::optional<std::vector<MethodRun>> legacy;  // the unit's v3 stage, once read
-      std::vector<std::uint32_t> todo;
-      for (std::size_t m = 0; m < methods && keep; ++m) {
-        const std::string& method = u.scenario.methods[m];
-        const std::string path = stage_path(options, *u.layout, u.scenario.seed, method);
-        if (fs::exists(path)) {
-          MethodRun run = empty_run(u, m);
-          const std::string why =
-              decode_stage(read_file(path), stage_hash(u.scenario, *u.layout, method), expectation(), run);
-          if (why.empty()) {
-            run.seconds.reused = true;
-            finished[i][m] = std::move(run);
-            ++timing.layouts[unit_layout[i]].stages_reused;
-            continue;
+  const std::size_t methods = r.s.methods.size();
+  r.executor.on_root(
+      [&] {
+        for (std::size_t i = 0; i < r.units.size(); ++i) {
+          LayoutUnit& u = r.units[i];
+          std::optional<StageExpectation> expect;
+          const auto expectation = [&]() -> const StageExpectation& {
+            if (!expect) expect = stage_expectation(u.scenario, &*u.envs);
+            return *expect;
+          };
+          std::optional<std::vector<MethodRun>> legacy;  // the unit's v3 stage, once read
+          std::vector<std::optional<MethodRun>>& finished = r.finished[i];
+          RunTiming::Layout& lt = r.result.timing.layouts[r.unit_layout[i]];
+          for (std::size_t m = 0; m < methods && keep; ++m) {
+            const std::string& method = u.scenario.methods[m];
+            const std::string path = stage_path(options, *u.layout, u.scenario.seed, method);
+            if (fs::exists(path)) {
+              MethodRun run = empty_run(u, m);
+              const std::string why =
+                  decode_stage(read_file(path), stage_hash(u.scenario, *u.layout, method), expectation(), run);
+              if (why.empty()) {
+                run.seconds.reused = true;
+                finished[m] = std::move(run);
+                ++lt.stages_reused;
+                continue;
+              }
+              std::fprintf(stderr, "amm: not reusing %s: %s\n", path.c_str(), why.c_str());
+            }
+            if (!legacy) {
+              legacy.emplace();
+              const std::string old = legacy_stage_path(options, *u.layout, u.scenario.seed);
+              if (fs::exists(old)) {
+                const std::string why =
+                    read_legacy_stage(read_file(old), u.scenario, *u.layout, expectation(), *legacy);
+                if (!why.empty()) std::fprintf(stderr, "amm: not reusing %s: %s\n", old.c_str(), why.c_str());
+              }
+            }
+            for (MethodRun& run : *legacy) {
+              if (run.method != method || run.episodes.empty()) continue;
+              run.seconds.reused = true;
+              fs::create_directories(options.out_dir + "/stages");
+              write_file_atomic(path, encode_stage(stage_hash(u.scenario, *u.layout, method), run));
+              finished[m] = std::move(run);
+              ++lt.stages_reused;
+              break;
+            }
           }
-          std::fprintf(stderr, "amm: not reusing %s: %s\n", path.c_str(), why.c_str());
-        }
-        if (!legacy) {
-          legacy.emplace();
-          const std::string old = legacy_stage_path(options, *u.layout, u.scenario.seed);
-          if (fs::exists(old)) {
-            const std::string why = read_legacy_stage(read_file(old), u.scenario, *u.layout, expectation(), *legacy);
-            if (!why.empty()) std::fprintf(stderr, "amm: not reusing %s: %s\n", old.c_str(), why.c_str());
+          for (std::size_t m = 0; m < methods; ++m) {
+            if (!finished[m]) u.todo.push_back(m);
           }
+          if (!u.todo.empty()) r.pending.push_back(i);
         }
-        for (MethodRun& run : *legacy) {
-          if (run.method != method || run.episodes.empty()) continue;
-          run.seconds.reused = true;
-          fs::create_directories(options.out_dir + "/stages");
-          write_file_atomic(path, encode_stage(stage_hash(u.scenario, *u.layout, method), run));
-          finished[i][m] = std::move(run);
-          ++timing.layouts[unit_layout[i]].stages_reused;
-          break;
+      },
+      [&] {
+        ByteWriter w;
+        for (const std::size_t i : r.pending) {
+          w.u32(static_cast<std::uint32_t>(i));
+          w.u32(static_cast<std::uint32_t>(r.units[i].todo.size()));
+          for (const std::size_t m : r.units[i].todo) w.u32(static_cast<std::uint32_t>(m));
         }
-      }
-      for (std::size_t m = 0; m < methods; ++m) {
-        if (!finished[i][m]) todo.push_back(static_cast<std::uint32_t>(m));
-      }
-      if (todo.empty()) continue;
-      w.u32(static_cast<std::uint32_t>(i));
-      w.u32(static_cast<std::uint32_t>(todo.size()));
-      for (const std::uint32_t m : todo) w.u32(m);
-    }
-    return w.data();
-  });
-  timing.stages_read = seconds_since(t0);
+        return w.data();
+      },
+      [&](std::string_view bytes) {
+        ByteReader in(bytes);
+        while (in.remaining() > 0) {
+          r.pending.push_back(in.u32());
+          LayoutUnit& u = r.units[r.pending.back()];
+          const std::uint32_t n = in.u32();
+          for (std::uint32_t j = 0; j < n; ++j) u.todo.push_back(in.u32());
+        }
+      });
+  r.result.timing.stages_read = seconds_since(t0);
+}
 
-  // Models of the methods still to test (loaded when finished, trained otherwise).
-  std::vector<std::size_t> pending;  // indices into units
-  ByteReader pending_reader(pending_bytes);
-  while (pending_reader.remaining() > 0) {
-    pending.push_back(pending_reader.u32());
-    LayoutUnit& u = units[pending.back()];
-    const std::uint32_t n = pending_reader.u32();
-    for (std::uint32_t j = 0; j < n; ++j) u.todo.push_back(pending_reader.u32());
+// Phase 2, obtain models: the models of the methods still to test, on every rank. Rank 0
+// loads the finished ones; the i-th model still to train goes to the rank the executor
+// gives it: rank 0 trains and saves its own as one process does, the others train theirs
+// without touching a file and send each as its model-file bytes; rank 0 saves those, and
+// every rank gets every model it did not train (rebuilt from its bytes).
+void obtain_models(RunState& r) {
+  const auto t0 = std::chrono::steady_clock::now();
+  const RunOptions& options = r.options;
+  r.jobs = model_jobs(r.units, r.pending, r.s.layouts.size());
+  const std::vector<ModelJob>& jobs = r.jobs;
+  std::vector<std::unique_ptr<TrainedMethod>>& models = r.models;
+  models.resize(jobs.size());
+  const auto hash_of = [&](std::size_t j) {
+    return model_hash(r.units[jobs[j].unit].scenario, *r.units[jobs[j].unit].layout, jobs[j].method);
+  };
+  const auto rebuild = [&](std::size_t j, std::unique_ptr<TrainedMethod> t, std::string_view bytes) {
+    const LayoutUnit& u = r.units[jobs[j].unit];
+    t->model = deserialize_model(bytes, u.layout->name + "/" + jobs[j].method, hash_of(j));
+    models[j] = std::move(t);
+  };
+
+  std::vector<std::size_t> todo;  // indices into jobs: the models still to train
+  r.executor.on_root(
+      [&] {
+        parallel_for(jobs.size(), options.threads, [&](std::size_t j) {
+          const LayoutUnit& u = r.units[jobs[j].unit];
+          if (auto found = find_model(u.scenario, *u.layout, method_spec(jobs[j].method), options))
+            models[j] = std::make_unique<TrainedMethod>(std::move(*found));
+        });
+        for (std::size_t j = 0; j < jobs.size(); ++j) {
+          if (!models[j]) todo.push_back(j);
+        }
+      },
+      [&] {
+        ByteWriter w;
+        for (const std::size_t j : todo) w.u32(static_cast<std::uint32_t>(j));
+        return w.data();
+      },
+      [&](std::string_view bytes) {
+        ByteReader in(bytes);
+        while (in.remaining() > 0) todo.push_back(in.u32());
+      });
+
+  RunOptions here = options;  // rank 0 keeps files; elsewhere a model is trained only
+  if (!r.executor.root()) {
+    here.out_dir.clear();
+    here.models_dir.clear();
   }
-  t0 = std::chrono::steady_clock::now();
-  const std::vector<ModelJob> jobs = model_jobs(units, pending, s.layouts.size());
-  std::vector<std::unique_ptr<TrainedMethod>> models(jobs.size());
-  if (cluster.size() == 1) {
-    std::vector<std::size_t> all(jobs.size());
-    for (std::size_t j = 0; j < jobs.size(); ++j) all[j] = j;
-    obtain_models(units, jobs, all, models, options);
-  } else {
-    obtain_models_across(cluster, units, jobs, models, options);
-  }
-  timing.models = seconds_since(t0);
-  std::vector<int> uses(jobs.size(), 0);  // pending units still to test with each model
-  for (const std::size_t i : pending) {
-    for (const std::size_t j : units[i].model) {
-      if (j != kNoModel) ++uses[j];
+  std::vector<std::string> arrived(jobs.size());  // on rank 0: the bytes of the models trained elsewhere
+  r.executor.split(
+      todo.size(), 0,
+      [&](const std::vector<std::size_t>& mine) {
+        std::vector<std::size_t> which;
+        for (const std::size_t i : mine) which.push_back(todo[i]);
+        train_models(r.units, jobs, which, models, here);
+      },
+      [&](std::size_t i) {
+        const std::size_t j = todo[i];
+        ByteWriter w;
+        encode_model(w, *models[j], serialize_model(models[j]->model, hash_of(j)));
+        return w.data();
+      },
+      [&](std::size_t i, std::string_view bytes) {
+        const std::size_t j = todo[i];
+        ByteReader in(bytes);
+        auto t = std::make_unique<TrainedMethod>();
+        arrived[j] = std::string(decode_model(in, *t));
+        rebuild(j, std::move(t), arrived[j]);
+      });
+
+  r.executor.on_root(
+      [&] {
+        for (std::size_t j = 0; j < jobs.size() && !options.out_dir.empty(); ++j) {
+          if (arrived[j].empty()) continue;
+          const LayoutUnit& u = r.units[jobs[j].unit];
+          fs::create_directories(options.out_dir + "/models");
+          write_file_atomic(model_path(options.out_dir + "/models", *u.layout, jobs[j].method, u.scenario.seed),
+                            arrived[j]);
+        }
+      },
+      [&] {
+        ByteWriter w;
+        for (std::size_t j = 0; j < jobs.size(); ++j) {
+          encode_model(w, *models[j], arrived[j].empty() ? serialize_model(models[j]->model, hash_of(j)) : arrived[j]);
+        }
+        return w.data();
+      },
+      [&](std::string_view bytes) {
+        ByteReader in(bytes);
+        for (std::size_t j = 0; j < jobs.size(); ++j) {
+          auto t = std::make_unique<TrainedMethod>();
+          const std::string_view b = decode_model(in, *t);
+          if (!models[j]) rebuild(j, std::move(t), b);  // not trained on this rank
+        }
+      });
+  r.result.timing.models = seconds_since(t0);
+
+  r.uses.assign(jobs.size(), 0);
+  for (const std::size_t i : r.pending) {
+    for (const std::size_t j : r.units[i].model) {
+      if (j != kNoModel) ++r.uses[j];
     }
   }
+  RunTiming& timing = r.result.timing;
   for (std::size_t j = 0; j < jobs.size(); ++j) {
     const TrainedMethod& t = *models[j];
     if (t.seconds.reused) {
@@ -511,82 +503,121 @@ ExperimentResult run_experiment(const Scenario& s, const RunOptions& options) {
       continue;
     }
     ++timing.models_trained;
-    RunTiming::Layout& lt = timing.layouts[unit_layout[jobs[j].unit]];  // the layout it trained on
+    RunTiming::Layout& lt = timing.layouts[r.unit_layout[jobs[j].unit]];  // the layout it trained on
     lt.explore += t.seconds.explore;
     lt.cluster += t.seconds.cluster;
     lt.train += t.seconds.train;
   }
+}
 
-  // Test episodes: episode k of the p-th pending unit is the (n_0 + ... + n_{p-1} + k)-th
-  // of the run, done by its owner(); rank 0 collects each unit's and writes its stages.
-  std::size_t first_episode = 0;
-  for (const std::size_t i : pending) {
-    LayoutUnit& u = units[i];
-    t0 = std::chrono::steady_clock::now();
-    const std::size_t n = static_cast<std::size_t>(u.scenario.domain_shift.test_environments);
-    const auto share = [&](int rank) {
-      std::vector<std::size_t> ks;
-      for (std::size_t k = 0; k < n; ++k) {
-        if (owner(first_episode + k, cluster.size()) == rank) ks.push_back(k);
-      }
-      return ks;
-    };
-    first_episode += n;
-    std::vector<MethodRun> runs = unit_runs(u);
-    const std::vector<std::string> shards = checked_gather(cluster, [&] {
-      const std::vector<std::size_t> mine = share(cluster.rank());
-      test_unit(u, models, mine, options, runs);
-      return cluster.root() ? std::string() : encode_episodes(runs, mine);
-    });
-    for (int r = 1; r < static_cast<int>(shards.size()); ++r) {
-      decode_episodes(shards[static_cast<std::size_t>(r)], share(r), runs);
-    }
-    const double test_seconds = seconds_since(t0);
-    RunTiming::Layout& lt = timing.layouts[unit_layout[i]];
-    lt.test += test_seconds;
-    lt.stages_run += static_cast<int>(runs.size());
-    for (std::size_t j = 0; j < runs.size(); ++j) {
-      const std::size_t m = u.todo[j];
-      runs[j].seconds.test_layout = test_seconds;
-      for (const EpisodeOutcome& o : runs[j].episodes) runs[j].seconds.test += o.seconds;
-      if (u.model[m] != kNoModel) {
-        const TrainedMethod& t = *models[u.model[m]];
-        runs[j].seconds.explore = t.seconds.explore;
-        runs[j].seconds.cluster = t.seconds.cluster;
-        runs[j].seconds.train = t.seconds.train;
-        runs[j].seconds.reused = t.seconds.reused;
-        runs[j].model_items = t.items;
-        runs[j].model_bytes = t.bytes;
-        runs[j].train_steps = t.train_steps;
-      }
-    }
-    checked_broadcast(cluster, [&] {
-      if (keep) {
-        fs::create_directories(options.out_dir + "/stages");
+// Phase 3, test a unit: the test episodes of pending unit i, split over the ranks: its
+// test environment k is the run's (first + k)-th episode, played with every method still
+// to test by the rank the executor gives it, on that rank's threads. An episode played
+// elsewhere reaches rank 0 as its stage lines (experiment/stages.h) and wall seconds.
+// Returns the unit's runs (in todo order; complete on rank 0).
+std::vector<MethodRun> test_unit_episodes(RunState& r, std::size_t i, std::size_t first) {
+  const auto t0 = std::chrono::steady_clock::now();
+  const LayoutUnit& u = r.units[i];
+  const std::size_t n = static_cast<std::size_t>(u.scenario.domain_shift.test_environments);
+  std::vector<MethodRun> runs = unit_runs(u);
+  r.executor.split(
+      n, first, [&](const std::vector<std::size_t>& mine) { test_unit(u, r.models, mine, r.options, runs); },
+      [&](std::size_t k) {
+        ByteWriter w;
         for (const MethodRun& run : runs) {
-          write_file_atomic(stage_path(options, *u.layout, u.scenario.seed, run.method),
-                            encode_stage(stage_hash(u.scenario, *u.layout, run.method), run));
+          const std::string line = episode_line(run.method, k, run.episodes[k]);
+          w.u64(line.size());
+          w.bytes(line);
+          w.f64(run.episodes[k].seconds);
         }
-        hold_after_stage_for_tests();
-      }
-      return std::string();
-    });
-    for (std::size_t j = 0; j < runs.size(); ++j) finished[i][u.todo[j]] = std::move(runs[j]);
-    for (const std::size_t j : u.model) {
-      if (j != kNoModel && --uses[j] == 0) models[j].reset();  // free the memory after its last unit
+        return w.data();
+      },
+      [&](std::size_t k, std::string_view bytes) {
+        ByteReader in(bytes);
+        for (MethodRun& run : runs) {
+          EpisodeOutcome& o = run.episodes[k];
+          const std::string why = read_episode_line(in.bytes(in.u64()), run.method, k, u.scenario.episode.steps, -1, o);
+          if (!why.empty()) throw Error("test episode " + std::to_string(k) + " of " + run.method + ": " + why);
+          o.seconds = in.f64();
+        }
+      });
+  const double test_seconds = seconds_since(t0);
+  RunTiming::Layout& lt = r.result.timing.layouts[r.unit_layout[i]];
+  lt.test += test_seconds;
+  lt.stages_run += static_cast<int>(runs.size());
+  for (std::size_t j = 0; j < runs.size(); ++j) {
+    const std::size_t m = u.todo[j];
+    runs[j].seconds.test_layout = test_seconds;
+    for (const EpisodeOutcome& o : runs[j].episodes) runs[j].seconds.test += o.seconds;
+    if (u.model[m] != kNoModel) {
+      const TrainedMethod& t = *r.models[u.model[m]];
+      runs[j].seconds.explore = t.seconds.explore;
+      runs[j].seconds.cluster = t.seconds.cluster;
+      runs[j].seconds.train = t.seconds.train;
+      runs[j].seconds.reused = t.seconds.reused;
+      runs[j].model_items = t.items;
+      runs[j].model_bytes = t.bytes;
+      runs[j].train_steps = t.train_steps;
     }
-    u.envs.reset();
   }
+  return runs;
+}
 
-  // Only rank 0 has every episode: the others return the replicate seeds alone.
-  if (!cluster.root()) return result;
-  for (std::size_t i = 0; i < finished.size(); ++i) {
-    for (std::optional<MethodRun>& r : finished[i]) result.runs.push_back(std::move(*r));
+// Phase 4, write stages: rank 0 writes the stage of every method just tested on unit i,
+// so an interrupted run keeps every finished unit. Then the unit's runs are finished,
+// each model is freed after its last unit, and the unit's environments too.
+void write_stages(RunState& r, std::size_t i, std::vector<MethodRun>& runs) {
+  LayoutUnit& u = r.units[i];
+  r.executor.on_root([&] {
+    if (r.options.out_dir.empty()) return;
+    fs::create_directories(r.options.out_dir + "/stages");
+    for (const MethodRun& run : runs) {
+      write_file_atomic(stage_path(r.options, *u.layout, u.scenario.seed, run.method),
+                        encode_stage(stage_hash(u.scenario, *u.layout, run.method), run));
+    }
+    hold_after_stage_for_tests();
+  });
+  for (std::size_t j = 0; j < runs.size(); ++j) r.finished[i][u.todo[j]] = std::move(runs[j]);
+  for (const std::size_t j : u.model) {
+    if (j != kNoModel && --r.uses[j] == 0) r.models[j].reset();  // free the memory after its last unit
   }
-  t0 = std::chrono::steady_clock::now();
-  aggregate(s, result, options.threads);
-  timing.aggregate = seconds_since(t0);
-  result.total_seconds = seconds_since(t_start);
+  u.envs.reset();
+}
+
+// Phase 5, aggregate: on rank 0, which alone has every episode, the runs in order, their
+// curves and comparisons (the others return the replicate seeds alone).
+void aggregate_runs(RunState& r, std::chrono::steady_clock::time_point t_start) {
+  r.executor.on_root([&] {
+    for (std::vector<std::optional<MethodRun>>& unit : r.finished) {
+      for (std::optional<MethodRun>& run : unit) r.result.runs.push_back(std::move(*run));
+    }
+    const auto t0 = std::chrono::steady_clock::now();
+    aggregate(r.s, r.result, r.options.threads);
+    r.result.timing.aggregate = seconds_since(t0);
+    r.result.total_seconds = seconds_since(t_start);
+  });
+}
+
+}  // namespace
+
+ExperimentResult run_experiment(const Scenario& s, const RunOptions& options) {
+  const auto t_start = std::chrono::steady_clock::now();
+  s.output.validate();  // the rest is checked where it is consumed (layouts, localization, agent Defs)
+  LocalExecutor local;
+  ExperimentResult result;
+  for (const LayoutDef& layout : s.layouts) result.timing.layouts.push_back({layout.name});
+  RunState r(s, options, options.executor ? *options.executor : local, result);
+  make_units(r);
+  find_finished_stages(r);
+  obtain_models(r);
+  // Episode k of the p-th pending unit is the (n_0 + ... + n_{p-1} + k)-th of the run.
+  std::size_t first_episode = 0;
+  for (const std::size_t i : r.pending) {
+    std::vector<MethodRun> runs = test_unit_episodes(r, i, first_episode);
+    first_episode += static_cast<std::size_t>(r.units[i].scenario.domain_shift.test_environments);
+    write_stages(r, i, runs);
+  }
+  aggregate_runs(r, t_start);
   return result;
 }
 

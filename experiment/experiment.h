@@ -28,17 +28,17 @@
 
 namespace amm {
 
-class Cluster;
+class Executor;
 
 struct RunOptions {
   int threads = 0;         // 0: all hardware threads
   std::string out_dir;     // where stages and models are kept (empty: nothing kept)
   std::string models_dir;  // reuse models from here first (empty: out_dir/models)
-  // The processes that share the run (cluster/work_split.h; null: this one alone). Every
-  // rank calls run_experiment() with the same scenario; rank 0 alone reads and writes
-  // files and returns the whole result (the others: the seeds only). Same bytes for
-  // any rank count (docs/SCALING.md).
-  Cluster* cluster = nullptr;
+  // The processes that share the run: the executor its phases are handed to
+  // (cluster/executor.h; null: this one alone). Every rank calls run_experiment() with
+  // the same scenario; rank 0 alone reads and writes files and returns the whole result
+  // (the others: the seeds only). Same bytes for any rank count (docs/SCALING.md).
+  Executor* executor = nullptr;
   // A model trained because none was found is also kept in models_dir, as
   // <layout>__<method>__seed<S>.ammmodel (`amm render --models DIR`): that path must be a
   // regular file or new and the folder writable, checked before training (IoError).

@@ -13,7 +13,6 @@
 #include <optional>
 #include <sstream>
 
-#include "cluster/work_split.h"
 #include "config/method.h"
 #include "core/atomic_file.h"
 #include "core/binary_io.h"
@@ -90,6 +89,11 @@ std::optional<TrainedMethod> find_model(const Scenario& s, const LayoutDef& layo
 TrainedMethod obtain_model(const Scenario& s, const LayoutDef& layout, const MethodSpec& spec,
                            const EnvironmentSet& envs, const RunOptions& options, bool show_progress) {
   if (std::optional<TrainedMethod> found = find_model(s, layout, spec, options)) return std::move(*found);
+  return train_model(s, layout, spec, envs, options, show_progress);
+}
+
+TrainedMethod train_model(const Scenario& s, const LayoutDef& layout, const MethodSpec& spec,
+                          const EnvironmentSet& envs, const RunOptions& options, bool show_progress) {
   const std::uint64_t hash = model_hash(s, layout, spec.name);
   const std::string keep = options.keep_in_models_dir && !options.models_dir.empty()
                                ? model_path(options.models_dir, layout, spec.name, s.seed)

@@ -39,9 +39,14 @@ void check_model_output(const std::string& dir, const std::string& path);
 // matches the scenario.
 std::optional<TrainedMethod> find_model(const Scenario& s, const LayoutDef& layout, const MethodSpec& spec,
                                         const RunOptions& options);
-// `show_progress` false: no bars (models trained side by side share one outer bar).
+// find_model(), else train_model(). `show_progress` false: no bars (models trained side
+// by side share one outer bar).
 TrainedMethod obtain_model(const Scenario& s, const LayoutDef& layout, const MethodSpec& spec,
                            const EnvironmentSet& envs, const RunOptions& options, bool show_progress = true);
+// Trains the model without looking for a finished one, and saves it in options' folders
+// (out_dir/models; models_dir with keep_in_models_dir, checked before training).
+TrainedMethod train_model(const Scenario& s, const LayoutDef& layout, const MethodSpec& spec,
+                          const EnvironmentSet& envs, const RunOptions& options, bool show_progress = true);
 // A model as it travels between ranks: what the stage reports of it, then its bytes.
 void encode_model(ByteWriter& w, const TrainedMethod& t, const std::string& bytes);
 // Reads one model written by encode_model(); returns its bytes, fills the rest of `t`.

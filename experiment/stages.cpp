@@ -91,6 +91,58 @@ bool parse_errors(std::string_view text, std::size_t want, double limit, std::ve
 }
 }  // namespace
 
+std::string episode_line(const std::string& method, std::size_t k, const EpisodeOutcome& o) {
+  std::string line = method + ',' + std::to_string(k) + ',' + std::to_string(o.poles) + ',';
+  for (std::size_t t = 0; t < o.detected.size(); ++t) {
+    if (t) line += ' ';
+    line += std::to_string(o.detected[t]);
+  }
+  line += ',';
+  for (const std::uint8_t l : o.localized) line += l ? '1' : '0';
+  for (const std::vector<float>* errors : {&o.position_error, &o.heading_error, &o.own_error}) {
+    line += ',';
+    for (std::size_t t = 0; t < errors->size(); ++t) {
+      if (t) line += ' ';
+      line += error_text((*errors)[t]);
+    }
+  }
+  return line;
+}
+
+std::string read_episode_line(std::string_view line, const std::string& method, std::size_t k, int steps,
+                              int poles_expected, EpisodeOutcome& o) {
+  const auto f = split(line, ',');
+  if (f.size() != 8 || f[0] != method || parse_int(f[1]) != static_cast<long long>(k))
+    return "expected " + method + "," + std::to_string(k);
+  const auto poles = parse_int(f[2]);
+  if (!poles || *poles < 0 || *poles > 100'000'000) return "bad pole count";
+  if (poles_expected >= 0 && *poles != poles_expected)
+    return std::to_string(*poles) + " poles, test environment " + std::to_string(k) + " has " +
+           std::to_string(poles_expected);
+  o = EpisodeOutcome{};
+  o.poles = static_cast<int>(*poles);
+  const auto counts = split(f[3], ' ');
+  if (counts.size() != static_cast<std::size_t>(steps) + 1 || f[4].size() != counts.size()) {
+    return "expected " + std::to_string(steps + 1) + " steps";
+  }
+  int last = 0;
+  for (const auto c : counts) {
+    const auto v = parse_int(c);
+    if (!v || *v < last || *v > *poles) return "bad detected count";
+    last = static_cast<int>(*v);
+    o.detected.push_back(last);
+  }
+  for (const char ch : f[4]) {
+    if (ch != '0' && ch != '1') return "bad localized flags";
+    o.localized.push_back(ch == '1');
+  }
+  // Errors: positions within the coordinate range, headings within [0, 180] degrees.
+  if (!parse_errors(f[5], counts.size(), 1e9, o.position_error)) return "bad position errors";
+  if (!parse_errors(f[6], counts.size(), 180, o.heading_error)) return "bad heading errors";
+  if (!parse_errors(f[7], counts.size(), 1e9, o.own_error)) return "bad own pose errors";
+  return "";
+}
+
 namespace {
 std::string encode_with(const char* magic, std::uint64_t hash, const std::vector<const MethodRun*>& runs) {
   std::string body;
@@ -100,24 +152,7 @@ std::string encode_with(const char* magic, std::uint64_t hash, const std::vector
     // one did without loading the models.
     body += "model," + r.method + ',' + std::to_string(r.model_items) + ',' + std::to_string(r.model_bytes) + ',' +
             std::to_string(r.train_steps) + '\n';
-    for (std::size_t e = 0; e < r.episodes.size(); ++e) {
-      const EpisodeOutcome& o = r.episodes[e];
-      body += r.method + ',' + std::to_string(e) + ',' + std::to_string(o.poles) + ',';
-      for (std::size_t t = 0; t < o.detected.size(); ++t) {
-        if (t) body += ' ';
-        body += std::to_string(o.detected[t]);
-      }
-      body += ',';
-      for (const std::uint8_t l : o.localized) body += l ? '1' : '0';
-      for (const std::vector<float>* errors : {&o.position_error, &o.heading_error, &o.own_error}) {
-        body += ',';
-        for (std::size_t t = 0; t < errors->size(); ++t) {
-          if (t) body += ' ';
-          body += error_text((*errors)[t]);
-        }
-      }
-      body += '\n';
-    }
+    for (std::size_t e = 0; e < r.episodes.size(); ++e) body += episode_line(r.method, e, r.episodes[e]) + '\n';
   }
   return std::string(magic) + " hash=" + hex(hash) + " body=" + hex(fnv1a64(body)) + "\n" + body;
 }
@@ -199,36 +234,10 @@ std::string decode_with(const char* magic, const char* format, const std::string
     }
     r.episodes.assign(static_cast<std::size_t>(episodes), EpisodeOutcome{});
     for (int e = 0; e < episodes; ++e, ++line) {
-      const auto f = split(lines[line], ',');
-      const std::string where = "line " + std::to_string(line + 2) + ": ";
-      if (f.size() != 8 || f[0] != r.method || parse_int(f[1]) != e)
-        return where + "expected " + r.method + "," + std::to_string(e);
-      const auto poles = parse_int(f[2]);
-      if (!poles || *poles < 0 || *poles > 100'000'000) return where + "bad pole count";
-      if (!expect.poles.empty() && *poles != expect.poles[static_cast<std::size_t>(e)])
-        return where + std::to_string(*poles) + " poles, test environment " + std::to_string(e) + " has " +
-               std::to_string(expect.poles[static_cast<std::size_t>(e)]);
-      EpisodeOutcome& o = r.episodes[static_cast<std::size_t>(e)];
-      o.poles = static_cast<int>(*poles);
-      const auto counts = split(f[3], ' ');
-      if (counts.size() != static_cast<std::size_t>(steps) + 1 || f[4].size() != counts.size()) {
-        return where + "expected " + std::to_string(steps + 1) + " steps";
-      }
-      int last = 0;
-      for (const auto c : counts) {
-        const auto v = parse_int(c);
-        if (!v || *v < last || *v > *poles) return where + "bad detected count";
-        last = static_cast<int>(*v);
-        o.detected.push_back(last);
-      }
-      for (const char ch : f[4]) {
-        if (ch != '0' && ch != '1') return where + "bad localized flags";
-        o.localized.push_back(ch == '1');
-      }
-      // Errors: positions within the coordinate range, headings within [0, 180] degrees.
-      if (!parse_errors(f[5], counts.size(), 1e9, o.position_error)) return where + "bad position errors";
-      if (!parse_errors(f[6], counts.size(), 180, o.heading_error)) return where + "bad heading errors";
-      if (!parse_errors(f[7], counts.size(), 1e9, o.own_error)) return where + "bad own pose errors";
+      const std::size_t k = static_cast<std::size_t>(e);
+      const std::string why = read_episode_line(lines[line], r.method, k, steps,
+                                                expect.poles.empty() ? -1 : expect.poles[k], r.episodes[k]);
+      if (!why.empty()) return "line " + std::to_string(line + 2) + ": " + why;
     }
   }
   return "";

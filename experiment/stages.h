@@ -16,6 +16,7 @@
 #include <cstdint>
 #include <initializer_list>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include "config/scenario.h"
@@ -35,6 +36,16 @@ std::uint64_t stage_hash(const Scenario& s, const LayoutDef& layout, const std::
 std::string stage_path(const RunOptions& o, const LayoutDef& layout, std::uint64_t seed, const std::string& method);
 // One method's stage (v4).
 std::string encode_stage(std::uint64_t hash, const MethodRun& run);
+// One test episode as a stage holds it, a line without its newline:
+// METHOD,K,POLES,DETECTED...,LOCALIZED,POSITION_ERRORS,HEADING_ERRORS,OWN_ERRORS (every
+// error the float's exact text, "-" for none). Episodes travel between ranks in this form
+// too, so a stage file and a message have one codec.
+std::string episode_line(const std::string& method, std::size_t k, const EpisodeOutcome& o);
+// Reads an episode_line() of `method`'s episode k with steps + 1 steps into `o` (all but
+// its wall seconds); `poles` >= 0 is the pole count it must report. Returns an empty
+// string on success, else what was wrong.
+std::string read_episode_line(std::string_view line, const std::string& method, std::size_t k, int steps, int poles,
+                              EpisodeOutcome& o);
 // The earlier format (v3): one stage per layout and seed over `s.methods`, hashed with
 // all of them. Written only by tests (old runs made them); read by read_legacy_stage().
 std::uint64_t legacy_stage_hash(const Scenario& s, const LayoutDef& layout);

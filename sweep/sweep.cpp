@@ -4,7 +4,7 @@
 #include <cstdio>
 #include <filesystem>
 
-#include "cluster/work_split.h"
+#include "cluster/executor.h"
 #include "core/binary_io.h"
 #include "core/run_metrics.h"
 #include "core/statistics.h"
@@ -229,12 +229,12 @@ std::string point_dir(const std::string& out_dir, std::size_t point) {
 
 std::vector<ExperimentResult> run_sweep(const Sweep& sweep, const std::string& out_dir, const RunOptions& options,
                                         bool progress) {
-  LocalCluster local;
-  Cluster& cluster = options.cluster ? *options.cluster : local;
+  LocalExecutor local;
+  Executor& executor = options.executor ? *options.executor : local;
   std::vector<ExperimentResult> results;
   for (std::size_t i = 0; i < sweep.points.size(); ++i) {
     const SweepPoint& p = sweep.points[i];
-    if (progress && cluster.root()) {
+    if (progress && executor.root()) {
       std::string what;
       for (const std::string& o : p.overrides) what += (what.empty() ? "" : " ") + o;
       std::fprintf(stderr, "sweep %s: point %zu of %zu: %s\n", sweep.name.c_str(), i + 1, sweep.points.size(),
@@ -243,11 +243,8 @@ std::vector<ExperimentResult> run_sweep(const Sweep& sweep, const std::string& o
     RunOptions o = options;
     o.out_dir = point_dir(out_dir, i);
     ExperimentResult r = run_experiment(p.scenario, o);
-    // Inside a checked phase: a failure to write stops every rank, not rank 0 alone.
-    checked_broadcast(cluster, [&] {
-      write_outputs(o.out_dir, p.scenario, r);
-      return std::string();
-    });
+    // A step of rank 0: a failure to write stops every rank, not rank 0 alone.
+    executor.on_root([&] { write_outputs(o.out_dir, p.scenario, r); });
     results.push_back(std::move(r));
   }
   return results;

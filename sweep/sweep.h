@@ -6,7 +6,7 @@
 // (a bad override of a point names the point and the scenario loader's message). Sizes
 // are capped. run_sweep() runs the points in order, point K in OUT/pointK exactly as
 // `amm run` would (so a re-run reuses its stages and models), on every rank of the
-// cluster when there is one; sweep_csv() has one row per point, layout and method.
+// executor when there is one; sweep_csv() has one row per point, layout and method.
 #pragma once
 
 #include <string>

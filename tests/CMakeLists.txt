@@ -22,7 +22,7 @@ function(amm_test name)
 endfunction()
 
 # tests/<module>/ mirrors the sources: one test program per module, one file per concept.
-foreach(module IN ITEMS core sim vpr perception episode learning matching config experiment
+foreach(module IN ITEMS core sim vpr perception episode learning matching config cluster experiment
                         sweep render figures app cli)
   add_subdirectory(${module})
 endforeach()

@@ -1,4 +1,4 @@
-// Sweep files (sweep/sweep.h) and the work split's one-process cluster (cluster/work_split.h).
+// Sweep files (sweep/sweep.h).
 #include "sweep/sweep.h"
 
 #include <gtest/gtest.h>
@@ -6,8 +6,6 @@
 #include <filesystem>
 #include <fstream>
 
-#include "cluster/work_split.h"
-#include "core/cancel.h"
 #include "core/run_metrics.h"
 #include "core/text.h"
 
@@ -152,21 +150,6 @@ TEST(Sweeps, TheShippedExampleLoads) {
   ASSERT_EQ(s.points.size(), 4u);
   EXPECT_EQ(s.points[3].overrides, (std::vector<std::string>{"nnql.epochs=3", "localization.dummy_maps=2"}));
   EXPECT_EQ(s.points[3].scenario.seeds, 2);
-}
-
-TEST(WorkSplit, OwnerIsRoundRobin) {
-  EXPECT_EQ(owner(0, 1), 0);
-  EXPECT_EQ(owner(5, 1), 0);
-  EXPECT_EQ(owner(4, 3), 1);
-  EXPECT_EQ(owner(8, 3), 2);
-}
-
-TEST(WorkSplit, OneProcessClusterRethrowsTheOriginalError) {
-  LocalCluster one;
-  EXPECT_EQ(checked_gather(one, [] { return std::string("x"); }), std::vector<std::string>{"x"});
-  EXPECT_EQ(checked_broadcast(one, [] { return std::string("y"); }), "y");
-  EXPECT_THROW(checked_gather(one, []() -> std::string { throw ScenarioError("bad"); }), ScenarioError);
-  EXPECT_THROW(checked_broadcast(one, []() -> std::string { throw Cancelled(); }), Cancelled);
 }
 
 }  // namespace

@@ -1,0 +1,2 @@
+amm_test(cluster_test SOURCES executor_test.cpp work_split_test.cpp
+  LIBS amm::cluster)
