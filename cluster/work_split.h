@@ -1,4 +1,6 @@
-// Splitting a run's independent units over the processes of a cluster (docs/SCALING.md).
+// Splitting a run's independent units over the processes of a cluster (docs/SCALING.md):
+// the transport, the split rule and the failure protocol under the MpiExecutor
+// (cluster/executor.h), which is what a run's phases use.
 //
 // Promise: a Cluster is a set of `size()` processes that each run the same program; only
 // rank 0 touches the file system for results. owner(i, n) is the one place that decides
