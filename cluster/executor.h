@@ -16,8 +16,10 @@
 // failure anywhere in a step (an exception in work, run, encode or rank 0's decode, or
 // Ctrl-C) is raised on every rank at the end of that step, the smallest failing rank's
 // winning: rank 0 rethrows its own exception, every other rank throws RankFailed (or
-// Cancelled), so no rank waits forever for another. Every rank must ask for the same
-// steps in the same order with the same n and offset.
+// Cancelled), so no rank waits forever for another. (The other ranks' decode after a root
+// step runs once the step is over: a failure there is that rank's alone, and `amm` ends
+// every rank then, cli/amm.cpp.) Every rank must ask for the same steps in the same order
+// with the same n and offset.
 #pragma once
 
 #include <cstddef>
