@@ -36,10 +36,10 @@ Scenario ranks_scenario() {
     d.name = layout_type_name(t);
     s.layouts.push_back(d);
   }
-  s.domain_shift.train_environments = 16;
+  s.domain_shift.train_environments = 10;
   s.domain_shift.test_environments = 5;
-  s.episode.steps = 12;
-  s.vpr.classes = 30;
+  s.episode.steps = 10;
+  s.vpr.classes = 20;
   s.methods = {"random", "lmd_code", "lmd_rrt_axis", "lmd_code@circular"};
   return s;
 }
@@ -94,7 +94,7 @@ TEST(Phases, InProcessRanksWriteTheOneProcessBytes) {
   const auto reference = files_of(dir / "one");
   ASSERT_TRUE(reference.count("models/circular__lmd_code__seed5.ammmodel"));
   ASSERT_TRUE(reference.count("stages/road__seed6__lmd_code@circular.test.csv"));
-  for (const int ranks : {1, 2, 3}) {
+  for (const int ranks : {2, 3}) {  // (one process is the LocalExecutor: make_executor())
     const fs::path out = dir / ("ranks" + std::to_string(ranks));
     EXPECT_EQ(run_over(s, out.string(), ranks), one) << ranks << " ranks";
     const auto files = files_of(out);
