@@ -5,9 +5,10 @@
 // validated, or throws ScenarioError "FILE:LINE:COL: ..." naming the sweep file's node
 // (a bad override of a point names the point and the scenario loader's message). The
 // file is read by the scenario's own YAML tree and typed reader (config/yaml_tree.h,
-// config/reader.h), with their limits and checks. Sizes are capped. run_sweep() runs the points in order, point K in
-// OUT/pointK exactly as `amm run` would (so a re-run reuses its stages and models), on every rank of the cluster when
-// there is one; sweep_csv() has one row per point, layout and method.
+// config/reader.h), with their limits and checks. Sizes are capped. run_sweep() runs the
+// points in order, point K in OUT/pointK exactly as `amm run` would (so a re-run reuses
+// its stages and models), on every rank of the executor when there is one; sweep_csv()
+// has one row per point, layout and method.
 #pragma once
 
 #include <string>
