@@ -133,7 +133,9 @@ TEST(MpiExecutor, SplitGivesRankZeroEveryItemInItemOrder) {
           // Rank 0 keeps its results in their slots; every other rank encodes each of its
           // items once, and only rank 0 decodes.
           EXPECT_EQ(s.encoded, r == 0 ? std::vector<std::size_t>{} : own) << where << ", rank " << r;
-          if (r != 0) EXPECT_TRUE(s.decoded.empty()) << where;
+          if (r != 0) {
+            EXPECT_TRUE(s.decoded.empty()) << where;
+          }
         }
         std::vector<std::size_t> elsewhere;
         for (std::size_t i = 0; i < n; ++i) {
