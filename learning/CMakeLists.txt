@@ -3,7 +3,6 @@
 amm_module(learning
   state_index.cpp
   action_memory.cpp
-  distinct_state_index.cpp
   neighbour_cache.cpp
   nnql.cpp
   training.cpp

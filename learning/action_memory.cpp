@@ -6,9 +6,11 @@
 
 namespace amm {
 
+namespace {
 std::int64_t rrf_radius_units(double radius) {
   return static_cast<std::int64_t>(std::floor(radius * static_cast<double>(kRrfUnit) + 0.5));
 }
+}  // namespace
 
 ActionMemory::ActionMemory(StateKind kind, bool fast) : kind_(kind) {
   if (kind == StateKind::Code) {
@@ -47,12 +49,8 @@ void ActionMemory::neighbours_from(const NnqlState& s, double radius, std::int32
 
 std::uint64_t state_hash(StateKind kind, const NnqlState& s) {
   if (kind == StateKind::Code) return s.code * 0x9e3779b97f4a7c15ULL;
-  return rrf_hash(s.rrf);
-}
-
-std::uint64_t rrf_hash(const Rrf& rrf) {
   std::uint64_t h = 1469598103934665603ULL;  // FNV-1a over the entries
-  for (const RrfEntry& e : rrf.entries) {
+  for (const RrfEntry& e : s.rrf.entries) {
     h = (h ^ static_cast<std::uint32_t>(e.cls)) * 1099511628211ULL;
     h = (h ^ static_cast<std::uint32_t>(e.rank)) * 1099511628211ULL;
   }
@@ -79,7 +77,7 @@ std::size_t ActionMemory::bytes() const {
   return q.capacity() * sizeof(double) + (codes_ ? codes_->bytes() : rrfs_->bytes());
 }
 
-QMemory::QMemory(StateKind kind, int actions, bool fast) : kind_(kind), fast_(fast) {
+QMemory::QMemory(StateKind kind, int actions, bool fast) : kind_(kind) {
   memories_.reserve(static_cast<std::size_t>(actions));
   for (int a = 0; a < actions; ++a) memories_.emplace_back(kind, fast);
 }

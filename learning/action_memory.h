@@ -29,10 +29,6 @@ struct NnqlState {
 // A hash of what identifies a state of this kind: the code, or the RRF's entries (codes
 // with the same RRF are one RRF state).
 std::uint64_t state_hash(StateKind kind, const NnqlState& s);
-// state_hash of an RRF state: a hash of its entries.
-std::uint64_t rrf_hash(const Rrf& rrf);
-// An L1 radius in RRF units (kRrfUnit, vpr/rrf.h), as every RRF radius query rounds it.
-std::int64_t rrf_radius_units(double radius);
 
 // The Q memory of one action.
 class ActionMemory {
@@ -65,7 +61,6 @@ class QMemory {
  public:
   QMemory(StateKind kind, int actions, bool fast);
   StateKind kind() const { return kind_; }
-  bool fast() const { return fast_; }  // the fast engines (false: brute force)
   int actions() const { return static_cast<int>(memories_.size()); }
   ActionMemory& action(int a) { return memories_[static_cast<std::size_t>(a)]; }
   const ActionMemory& action(int a) const { return memories_[static_cast<std::size_t>(a)]; }
@@ -74,7 +69,6 @@ class QMemory {
 
  private:
   StateKind kind_;
-  bool fast_;
   std::vector<ActionMemory> memories_;
 };
 

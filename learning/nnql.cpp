@@ -139,11 +139,6 @@ bool NnqlPlanner::explain(const PlanContext& ctx, std::vector<ActionScore>& out)
 int NnqlPlanner::choose(const PlanContext& ctx, Rng& rng) {
   const NnqlState s = state_of(ctx.code);
   const auto& exec = *ctx.executable;
-  // While training, the lists of s that the cache lacks come for every executable action
-  // from one distinct-state query (learning/neighbour_cache.h). A test copy (one per test
-  // episode, its memory no longer growing) asks each action's own index: a distinct-state
-  // index built per copy would cost more than it saves.
-  if (training_) neighbours_.prepare(*memory_, s, exec);
   // Q of every executable action: for the TD target of the pending step and the choice.
   double best = -std::numeric_limits<double>::infinity();
   top_.clear();

@@ -3,9 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
-#include <bit>
 #include <cmath>
-#include <numeric>
 
 #include "core/error.h"
 #include "core/rng.h"
@@ -321,91 +319,6 @@ TEST(Nnql, TrainingWithTheNeighbourCacheEqualsWithout) {
     EXPECT_EQ(a.memory().action(k).q, b.memory().action(k).q) << "action " << k;  // bit for bit
   }
   EXPECT_GT(a.memory().items(), 20u);
-}
-
-// A place recognizer over 14 classes: the classes ranked by the Hamming distance of the
-// code to each class's centre, ties by class index (k-means over binary codes in small).
-class CentreRecognizer final : public PlaceRecognizer {
- public:
-  explicit CentreRecognizer(Rng& rng) {
-    for (auto& c : centres_) c = rng.next_u64();
-  }
-  int num_classes() const override { return 14; }
-  void rank(std::uint64_t query, std::vector<std::int32_t>& ranking) const override {
-    ranking.resize(14);
-    std::iota(ranking.begin(), ranking.end(), 0);
-    std::stable_sort(ranking.begin(), ranking.end(), [&](std::int32_t a, std::int32_t b) {
-      return std::popcount(query ^ centres_[a]) < std::popcount(query ^ centres_[b]);
-    });
-  }
-
- private:
-  std::uint64_t centres_[14];
-};
-
-// Training on RRF states changes no byte with the distinct-state index: the same
-// choices and the same memories, q values bit for bit, as with each action's own index
-// (cached or not). Codes are a random walk over 16 bits (states recur, within and across
-// actions); a random half of the 8 actions is executable at each step.
-TEST(Nnql, RrfTrainingWithTheDistinctStateIndexEqualsWithout) {
-  Rng centres(21);
-  const CentreRecognizer recognizer(centres);
-  NnqlDef def;
-  def.rho = 2;
-  auto train = [&](const NeighbourCacheDef& cache, std::vector<int>& choices) {
-    NnqlPlanner p("rrf", def, StateKind::Rrf, 8, &recognizer);
-    p.set_neighbour_cache(cache);
-    Rng rng(12), world(13);
-    std::vector<std::uint8_t> exec(8);
-    for (int e = 0; e < 150; ++e) {
-      p.set_training(true, e);
-      p.begin_episode();
-      std::uint64_t code = 0x0123456789abcdefULL;
-      for (int t = 1; t <= 30; ++t) {
-        int count = 0;
-        for (auto& x : exec) count += x = world.bernoulli(0.5) ? 1 : 0;
-        if (count == 0) exec[world.below(8)] = 1, count = 1;
-        PlanContext ctx;
-        ctx.step = t;
-        ctx.executable = &exec;
-        ctx.executable_count = count;
-        ctx.code = code;
-        const int a = p.choose(ctx, rng);
-        choices.push_back(a);
-        code ^= 1ULL << ((static_cast<std::uint64_t>(a) * 5 + world.below(4)) % 16);
-        p.observe(a, static_cast<double>((code >> a) & 1));
-      }
-      p.end_episode();
-    }
-    if (cache.enabled && cache.shared_index) {
-      EXPECT_GT(p.neighbour_cache().shared_queries(), 100);
-      EXPECT_GT(p.neighbour_cache().hits(), 1000);
-    } else {
-      EXPECT_EQ(p.neighbour_cache().shared_queries(), 0);
-    }
-    p.set_training(false);  // the lists and the distinct-state index are dropped
-    EXPECT_EQ(p.neighbour_cache().bytes(), 0u);
-    return p;
-  };
-  NeighbourCacheDef own, uncached;
-  own.shared_index = false;
-  uncached.enabled = false;
-  std::vector<int> shared_choices, own_choices, uncached_choices;
-  const NnqlPlanner shared = train({}, shared_choices);
-  const NnqlPlanner reference = train(own, own_choices);
-  const NnqlPlanner plain = train(uncached, uncached_choices);
-  EXPECT_EQ(shared_choices, own_choices);
-  EXPECT_EQ(shared_choices, uncached_choices);
-  for (int k = 0; k < 8; ++k) {
-    ASSERT_EQ(shared.memory().action(k).size(), reference.memory().action(k).size()) << "action " << k;
-    EXPECT_EQ(shared.memory().action(k).q, reference.memory().action(k).q) << "action " << k;  // bit for bit
-    EXPECT_EQ(shared.memory().action(k).q, plain.memory().action(k).q) << "action " << k;
-  }
-  EXPECT_GT(shared.memory().items(), 300u);
-  // Neighbourhoods are wide and states are shared across actions: the index had work.
-  long neighbours = 0;
-  for (int k = 0; k < 8; ++k) neighbours += shared.neighbour_count(shared.state_of(0x0123456789abcdefULL), k);
-  EXPECT_GT(neighbours, 20);
 }
 
 // explain(): per executable action, Q(s, a) and the neighbours of s in engine a, the
