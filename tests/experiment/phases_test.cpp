@@ -113,7 +113,9 @@ TEST(Phases, InProcessRanksWriteTheOneProcessBytes) {
   EXPECT_EQ(run_over(s, part.string(), 3), one);
   const auto resumed = files_of(part);
   for (const auto& [name, bytes] : reference) {
-    if (name != "summary.json") EXPECT_TRUE(resumed.count(name) && resumed.at(name) == bytes) << name << " (resumed)";
+    if (name != "summary.json") {
+      EXPECT_TRUE(resumed.count(name) && resumed.at(name) == bytes) << name << " (resumed)";
+    }
   }
   fs::remove_all(dir);
 }
