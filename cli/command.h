@@ -26,6 +26,12 @@ struct Common {
   bool quiet = false;
 };
 
+// What the query commands (poles, scan, describe) read: a scenario, an environment, a
+// pose, a layout and (describe) an ICS mode.
+struct EnvArgs {
+  std::string scenario, env = "prototype", pose, layout, ics = "axis+origin";
+};
+
 struct Command {
   CLI::App* app = nullptr;                // the parsed subcommand (*app is true when given)
   std::function<void()> prepare = [] {};  // argument checks after parsing (UsageError)

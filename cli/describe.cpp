@@ -22,11 +22,6 @@ namespace {
 
 namespace fs = std::filesystem;
 
-// The scenario, environment, pose and layout a query command reads.
-struct EnvArgs {
-  std::string scenario, env = "prototype", pose, layout, ics = "axis+origin";
-};
-
 IcsMode parse_ics_mode(const std::string& text) {
   for (IcsMode m : {IcsMode::None, IcsMode::Axis, IcsMode::AxisOrigin}) {
     if (text == ics_mode_name(m)) return m;

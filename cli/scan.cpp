@@ -18,11 +18,6 @@ namespace {
 
 namespace fs = std::filesystem;
 
-// The scenario, environment, pose and layout a query command reads.
-struct EnvArgs {
-  std::string scenario, env = "prototype", pose, layout, ics = "axis+origin";
-};
-
 int cmd_scan(const std::string& scenario, const std::string& env, const std::string& pose_text,
              const std::string& layout, const Common& c) {
   const Scenario s = load(scenario, c);
