@@ -150,6 +150,11 @@ const Fields<NnqlDef>& nnql_fields() {
       {"epsilon_offset", &NnqlDef::epsilon_offset, Range{0, 1e9, true, false}},
       {"epochs", &NnqlDef::epochs, Range::closed(1, 1000)},
       {"target", choice(&NnqlDef::target, {NnqlTarget::Td, NnqlTarget::MonteCarlo}, nnql_target_name)},
+      // Added after the pins: at their defaults (the paper's reward) not in the hashed text.
+      {"reward",
+       choice(&NnqlDef::reward, {NnqlReward::Detected, NnqlReward::Localization, NnqlReward::Mixed}, nnql_reward_name),
+       Range::any(), false},
+      {"localization_weight", &NnqlDef::localization_weight, Range::closed(0, 1e6), false},
       {"fast_index", &NnqlDef::fast_index},
       {"unseen",
        choice(&NnqlDef::unseen, {NnqlUnseen::Q0, NnqlUnseen::ActionMean, NnqlUnseen::KnownFirst}, nnql_unseen_name)},

@@ -203,7 +203,7 @@ const EpisodeStep& Episode::advance(int action, int executable_count) {
 }
 
 EpisodeTrace run_episode(const PoleMap& map, const EpisodeSetup& setup, Planner& planner, Rng& start_rng, Rng& rng,
-                         EpisodeObserver* observer) {
+                         EpisodeObserver* observer, StepReward* reward) {
   Episode episode(map, setup, rng);
   episode.reset(start_rng);
   if (observer) observer->on_step(0, episode.world(), episode.scan(), episode.perception(), episode.last());
@@ -220,8 +220,8 @@ EpisodeTrace run_episode(const PoleMap& map, const EpisodeSetup& setup, Planner&
       }
     }
     const EpisodeStep& step = episode.step(chosen);
-    if (chosen >= 0) planner.observe(chosen, step.reward);
     if (observer) observer->on_step(t, episode.world(), episode.scan(), episode.perception(), step);
+    if (chosen >= 0) planner.observe(chosen, reward ? reward->reward(t, step) : step.reward);
   }
   planner.end_episode();
   return episode.trace();

@@ -90,6 +90,15 @@ class EpisodeObserver {
                        const EpisodeStep& step) = 0;
 };
 
+// The reward the planner observes for a step, asked after the observer has seen the step
+// (training with nnql.reward other than `detected`: experiment/training_reward.h). Without
+// one, a step's reward is EpisodeStep::reward, the poles detected for the first time.
+class StepReward {
+ public:
+  virtual ~StepReward() = default;
+  virtual double reward(int t, const EpisodeStep& step) = 0;
+};
+
 struct EpisodeError : InputError {
   using InputError::InputError;
 };
@@ -101,7 +110,8 @@ Pose2 sample_start_pose(const World& world, const RangeFinder& orf, const Episod
 // The start pose is drawn from `start_rng` alone, so methods compared on the same
 // environment and start stream start from the same pose; everything else (planner,
 // noise) draws from `rng`.
+// Each step goes to `observer` (when given) before the planner observes its reward.
 EpisodeTrace run_episode(const PoleMap& map, const EpisodeSetup& setup, Planner& planner, Rng& start_rng, Rng& rng,
-                         EpisodeObserver* observer = nullptr);
+                         EpisodeObserver* observer = nullptr, StepReward* reward = nullptr);
 
 }  // namespace amm

@@ -121,7 +121,10 @@ std::uint64_t model_hash(const Scenario& s, const LayoutDef& layout, const std::
   r.domain_shift.test_environments = DomainShiftDef{}.test_environments;  // test-only
   r.nnql.unseen = NnqlDef{}.unseen;                                       // test-only
   // The localization, reference and output sections are test-only: left out of the
-  // text, so a new key (or value) there never makes a trained model stale.
+  // text, so a new key (or value) there never makes a trained model stale. A reward that
+  // localizes (nnql.reward other than detected) trains with the localization section:
+  // then it is part of the model.
+  if (s.nnql.reward != NnqlReward::Detected) return fnv1a64(yaml_without(r, {"reference", "output"}));
   return fnv1a64(yaml_without(r, {"localization", "reference", "output"}));
 }
 

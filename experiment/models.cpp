@@ -22,6 +22,7 @@
 #include "core/text.h"
 #include "episode/episode_record.h"
 #include "experiment/step_localizer.h"
+#include "experiment/training_reward.h"
 #include "learning/model.h"
 #include "learning/training.h"
 #include "matching/ransac_localizer.h"
@@ -135,7 +136,10 @@ TrainedMethod train_model(const Scenario& s, const LayoutDef& layout, const Meth
       bar.emplace(label + " Q-learning",
                   static_cast<std::size_t>(envs.def().train_environments) * static_cast<std::size_t>(s.nnql.epochs));
     }
-    const TrainingStats stats = train_q(*out.model.planner, envs, setup, seed, s.nnql.epochs, bar ? &*bar : nullptr);
+    std::optional<LocalizationReward> reward;
+    if (s.nnql.reward != NnqlReward::Detected) reward.emplace(s, envs, seed);
+    const TrainingStats stats = train_q(*out.model.planner, envs, setup, seed, s.nnql.epochs, bar ? &*bar : nullptr,
+                                        reward ? &*reward : nullptr);
     if (bar) bar->finish();
     out.train_steps = stats.steps;
   }

@@ -17,6 +17,17 @@ void NnqlDef::validate() const {
   check_positive(epsilon_offset, "nnql.epsilon_offset");
   check_closed(epochs, 1, 1e9, "nnql.epochs");
   if (target != NnqlTarget::Td && target != NnqlTarget::MonteCarlo) fail_def("nnql.target", "is not a target");
+  if (reward != NnqlReward::Detected && reward != NnqlReward::Localization && reward != NnqlReward::Mixed)
+    fail_def("nnql.reward", "is not a reward");
+  check_closed(localization_weight, 0, 1e6, "nnql.localization_weight");
+}
+
+const char* nnql_reward_name(NnqlReward r) {
+  switch (r) {
+    case NnqlReward::Localization: return "localization";
+    case NnqlReward::Mixed: return "mixed";
+    default: return "detected";
+  }
 }
 
 const char* nnql_target_name(NnqlTarget t) { return t == NnqlTarget::MonteCarlo ? "monte_carlo" : "td"; }

@@ -40,6 +40,15 @@ const char* nnql_unseen_name(NnqlUnseen u);  // "q0", "action_mean", "known_firs
 enum class NnqlTarget : std::uint32_t { Td = 0, MonteCarlo = 1 };
 const char* nnql_target_name(NnqlTarget t);  // "td", "monte_carlo"
 
+// What a training step's reward counts (docs/DESIGN.md, "Rewards"): `detected`, the
+// paper's, the poles detected for the first time; `localization`, 1 when the step is
+// localized (the test metric's rule: docs/DESIGN.md, "Localization and metrics") and 0
+// otherwise; `mixed`, the new poles plus localization_weight times that 1 or 0. Training
+// only: not stored in model files; anything but `detected` runs the localizer at every
+// training step (experiment/training_reward.h).
+enum class NnqlReward : std::uint32_t { Detected = 0, Localization = 1, Mixed = 2 };
+const char* nnql_reward_name(NnqlReward r);  // "detected", "localization", "mixed"
+
 struct NnqlDef {
   double alpha = 0.1;
   double gamma = 0.9;
@@ -50,12 +59,14 @@ struct NnqlDef {
   // Exploration: epsilon = 1 / (epsilon_slope * (episode + 1) + epsilon_offset).
   double epsilon_slope = 0.1;
   double epsilon_offset = 1.0;
-  int epochs = 1;                      // passes over the training environments
-  NnqlTarget target = NnqlTarget::Td;  // training only: not stored in model files
-  bool fast_index = true;              // multi-index hash / inverted lists (false: brute force)
+  int epochs = 1;                            // passes over the training environments
+  NnqlTarget target = NnqlTarget::Td;        // training only: not stored in model files
+  NnqlReward reward = NnqlReward::Detected;  // training only: not stored in model files
+  double localization_weight = 1.0;          // reward = mixed: the weight of a localized step
+  bool fast_index = true;                    // multi-index hash / inverted lists (false: brute force)
   // What the planner relies on: alpha, gamma in [0, 1]; radii in [0, 64]; q0 finite;
   // epsilon_slope >= 0 and epsilon_offset > 0 (epsilon's divisor is never 0); epochs >= 1;
-  // target a target.
+  // target a target; reward a reward; localization_weight in [0, 1e6].
   void validate() const;
 };
 

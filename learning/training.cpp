@@ -42,7 +42,7 @@ std::vector<std::uint64_t> collect_descriptors(const EnvironmentSet& envs, const
 }
 
 TrainingStats train_q(NnqlPlanner& planner, const EnvironmentSet& envs, const EpisodeSetup& setup, std::uint64_t seed,
-                      int epochs, ProgressBar* progress) {
+                      int epochs, ProgressBar* progress, TrainingReward* reward) {
   const auto t0 = std::chrono::steady_clock::now();
   const int n = envs.def().train_environments;
   TrainingStats stats;
@@ -55,7 +55,8 @@ TrainingStats train_q(NnqlPlanner& planner, const EnvironmentSet& envs, const Ep
       planner.set_training(true, static_cast<int>(index));
       Rng start = Rng::stream(seed, "train-start", index);
       Rng rng = Rng::stream(seed, "train", index);
-      const EpisodeTrace trace = run_episode(env.map, setup, planner, start, rng);
+      const TrainingReward::ForEpisode hook = reward ? reward->begin(k, index) : TrainingReward::ForEpisode{};
+      const EpisodeTrace trace = run_episode(env.map, setup, planner, start, rng, hook.observer, hook.reward);
       ++stats.episodes;
       stats.steps += static_cast<long>(trace.steps.size()) - 1;
       if (progress) progress->advance();

@@ -24,13 +24,28 @@ class ProgressBar;
 std::vector<std::uint64_t> collect_descriptors(const EnvironmentSet& envs, const EpisodeSetup& setup,
                                                std::uint64_t seed, int threads, ProgressBar* progress = nullptr);
 
+// The reward training learns from when it is not the episode's own (the new poles):
+// begin() is called before every training episode (environment k, episode `index`) and
+// returns that episode's observer (sees every step first) and reward; both stay valid
+// until the next begin(). experiment/training_reward.h has the localizing one.
+class TrainingReward {
+ public:
+  struct ForEpisode {
+    EpisodeObserver* observer = nullptr;
+    StepReward* reward = nullptr;
+  };
+  virtual ~TrainingReward() = default;
+  virtual ForEpisode begin(int k, std::uint64_t index) = 0;
+};
+
 struct TrainingStats {
   long episodes = 0;
   long steps = 0;
   double seconds = 0;
 };
 
+// `reward`: null for the episodes' own reward (the paper's).
 TrainingStats train_q(NnqlPlanner& planner, const EnvironmentSet& envs, const EpisodeSetup& setup, std::uint64_t seed,
-                      int epochs, ProgressBar* progress = nullptr);
+                      int epochs, ProgressBar* progress = nullptr, TrainingReward* reward = nullptr);
 
 }  // namespace amm

@@ -30,13 +30,15 @@ thread on the CPU. docs/PYTHON.md, "The deep-RL baseline", has the measured numb
 """
 import argparse
 import csv
-import glob
 import json
 import os
 import sys
 import time
 
 import numpy as np
+
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+from run_stages import read_stages, stage_files  # noqa: E402  (stage_files: tests import it from here)
 
 METHOD = "maskable_ppo"
 # MaskablePPO's settings unless --ppo changes them: SB3's defaults except n_steps and
@@ -152,7 +154,7 @@ def test(amm, scenario, layout, overrides, frame, model):
 
 
 def pct(episode):
-    poles, detected = episode
+    poles, detected = episode[0], episode[1]
     return [100.0 * d / poles if poles else 0.0 for d in detected]
 
 
@@ -181,38 +183,6 @@ def window_value(episode, window, early_steps):
         return v[-1]
     last = min(len(v), early_steps + 1) if window == "early" else len(v)
     return mean_of(v[:last])
-
-
-def stage_files(run_dir, layout, seed):
-    """The stage files of one layout and replicate of an amm run (experiment/stages.cpp):
-    one for every method (stages/<layout>__seed<S>.test.csv, v3) or one per method
-    (stages/<layout>__seed<S>__<method>.test.csv, v4)."""
-    folder = os.path.join(run_dir, "stages")
-    both = os.path.join(folder, f"{layout}__seed{seed}.test.csv")
-    each = sorted(glob.glob(os.path.join(glob.escape(folder), glob.escape(f"{layout}__seed{seed}__") + "*.test.csv")))
-    return ([both] if os.path.exists(both) else []) + each
-
-
-def read_stages(run_dir, layout, seed):
-    """{method: [(poles, detected per step), ...]} of one layout and replicate of an amm run."""
-    out = {}
-    paths = stage_files(run_dir, layout, seed)
-    if not paths:
-        raise SystemExit(f"--compare {run_dir}: no stage file of layout {layout}, seed {seed} in {run_dir}/stages")
-    for path in paths:
-        with open(path) as f:
-            if not f.readline().startswith("# amm test stage"):
-                raise SystemExit(f"{path}: not an amm stage file")
-            for line in f:
-                parts = line.rstrip("\n").split(",")
-                if parts[0] == "model":
-                    continue
-                method, e, poles, detected = parts[0], int(parts[1]), int(parts[2]), parts[3]
-                episodes = out.setdefault(method, [])
-                if e != len(episodes):
-                    raise SystemExit(f"{path}: episodes of {method} out of order")
-                episodes.append((poles, [int(x) for x in detected.split()]))
-    return out
 
 
 def fmt(v):
@@ -309,7 +279,7 @@ def main(argv):
                     if baseline not in stages[s]:
                         raise SystemExit(f"--compare {a.compare}: no test stage of {baseline}, layout {layout}, seed {s}")
                     theirs, ours = stages[s][baseline], runs[(s, layout)]
-                    if [p for p, _ in theirs] != [p for p, _ in ours] or len(theirs[0][1]) != len(ours[0][1]):
+                    if [e[0] for e in theirs] != [e[0] for e in ours] or len(theirs[0][1]) != len(ours[0][1]):
                         raise SystemExit(f"--compare {a.compare}: seed {s}, layout {layout}: its test episodes "
                                          "are not this scenario's (pole counts or steps differ)")
                 for window in windows:

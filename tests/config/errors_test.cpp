@@ -127,6 +127,13 @@ const BadCase kBadCases[] = {
     {"layouts: [road]\nnnql: {target: montecarlo}\n", 2, "montecarlo",
      "unknown value 'montecarlo' for 'nnql.target'; did you mean 'monte_carlo'?"},
     {"layouts: [road]\nnnql: {unseen: known}\n", 2, "known", "unknown value 'known' for 'nnql.unseen'"},
+    // nnql.reward (docs/DESIGN.md, "Rewards")
+    {"layouts: [road]\nnnql: {reward: localisation}\n", 2, "localisation",
+     "unknown value 'localisation' for 'nnql.reward'; did you mean 'localization'?"},
+    {"layouts: [road]\nnnql:\n  reward: poles\n", 3, "poles",
+     "unknown value 'poles' for 'nnql.reward'; valid values: detected, localization, mixed"},
+    {"layouts: [road]\nnnql: {localization_weight: -1}\n", 2, "-1}",
+     "'nnql.localization_weight' must be in [0, 1000000], got -1"},
     // the reference policies (docs/SCENARIOS.md, `reference`)
     {"layouts: [road]\nreference: {horizon: 0}\n", 2, "0}", "'reference.horizon' must be in [1, 5], got 0"},
     {"layouts: [road]\nreference: {horizon: 6}\n", 2, "6}", "'reference.horizon' must be in [1, 5], got 6"},
