@@ -73,7 +73,10 @@ TEST(ScenarioToYaml, HashedTextLeavesOutNewKeysAtTheirDefault) {
   EXPECT_NE(full.find("\n  axis_rule: entropy\n"), std::string::npos);
   EXPECT_EQ(hashed.find("axis_rule"), std::string::npos);
   std::string without = full;
-  without.erase(without.find("  axis_rule: entropy\n"), std::string("  axis_rule: entropy\n").size());
+  for (const std::string line : {"  axis_rule: entropy\n", "  reward: detected\n", "  localization_weight: 1\n"}) {
+    ASSERT_NE(full.find(line), std::string::npos) << line;
+    without.erase(without.find(line), line.size());
+  }
   EXPECT_EQ(hashed, without);  // nothing else left out
   const Scenario r = load_scenario_text("layouts: [road]\n", "t.yaml", {"ics.axis_rule=robust"});
   EXPECT_EQ(r.perception.ics.axis_rule, IcsAxisRule::Robust);
@@ -94,7 +97,7 @@ TEST(ScenarioToYaml, WritesEveryKey) {
       "bin_size origin_snap entropy_tolerance bin_phases refine_axis axis_rule descriptor grid cell projection_rows "
       "fold vpr "
       "classes iterations engine init max_descriptors rrf top nnql alpha gamma rho rho_insert q0 epsilon_slope "
-      "epsilon_offset epochs fast_index localization success_radius ransac inlier_radius max_pair_length "
+      "epsilon_offset epochs reward localization_weight fast_index localization success_radius ransac inlier_radius max_pair_length "
       "min_pair_length pair_tolerance max_pairs max_iterations stop_score confidence score_slack "
       "refine_iterations max_hypotheses min_score relative_score merge_distance merge_angle_deg methods output dir "
       "episodes";
@@ -106,7 +109,7 @@ TEST(ScenarioToYaml, WritesEveryKey) {
     const bool found = y.find("\n" + key + ":") != std::string::npos || y.find(" " + key + ":") != std::string::npos;
     EXPECT_TRUE(found) << key << " missing in\n" << y;
   }
-  EXPECT_EQ(n, 89);
+  EXPECT_EQ(n, 91);
   // Only the layout type's own keys.
   EXPECT_EQ(y.find("center:"), std::string::npos) << y;
   EXPECT_EQ(y.find("count:"), std::string::npos) << y;
