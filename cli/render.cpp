@@ -77,12 +77,12 @@ int cmd_render(const std::string& scenario, const std::string& layout, const Ren
   // A registered method, or a transfer NAME@LAYOUT of this scenario (config/method.h).
   const MethodName name = split_method(a.method);
   const MethodSpec* base = find_method_spec(name.base);
-  const bool transfer_ok =
-      base && base->learned &&
-      std::any_of(s.layouts.begin(), s.layouts.end(), [&](const LayoutDef& x) { return x.name == name.trained_on; });
-  if (!base || (a.method.find('@') != std::string::npos && !transfer_ok))
+  std::vector<std::string> layout_names;
+  for (const LayoutDef& x : s.layouts) layout_names.push_back(x.name);
+  if (!base || (a.method.find('@') != std::string::npos && !transfer_error(a.method, layout_names).empty()))
     throw UsageError("--method: unknown method '" + a.method +
-                     "' (a registered method, or NAME@LAYOUT: a learned method and a layout of the scenario)");
+                     "' (a registered method, or NAME@LAYOUT: a learned method and a layout of the scenario, or "
+                     "several joined by '+')");
   const auto figure = figure_output(a);
   if (!figure && a.video.empty() && a.trace.empty() && a.html.empty())
     throw UsageError(

@@ -58,8 +58,37 @@ const MethodSpec* find_method_spec(const std::string& name) {
 
 MethodName split_method(const std::string& name) {
   const std::size_t at = name.find('@');
-  if (at == std::string::npos) return {name, {}};
-  return {name.substr(0, at), name.substr(at + 1)};
+  if (at == std::string::npos) return {name, {}, {}};
+  MethodName out{name.substr(0, at), name.substr(at + 1), {}};
+  for (std::size_t from = 0;;) {
+    const std::size_t plus = out.trained_on.find('+', from);
+    out.sources.push_back(out.trained_on.substr(from, plus == std::string::npos ? std::string::npos : plus - from));
+    if (plus == std::string::npos) break;
+    from = plus + 1;
+  }
+  return out;
+}
+
+std::string transfer_error(const std::string& name, const std::vector<std::string>& layouts) {
+  const MethodName n = split_method(name);
+  const auto& learned = learned_method_names();
+  const auto quoted = [](const std::string& v) { return "'" + v + "'"; };
+  const auto join = [](const std::vector<std::string>& v) {
+    std::string out;
+    for (const std::string& x : v) out += (out.empty() ? "" : ", ") + x;
+    return out;
+  };
+  if (std::find(learned.begin(), learned.end(), n.base) == learned.end())
+    return "NAME@LAYOUT needs a learned method before the '@' (one of " + join(learned) + "), got " + quoted(n.base);
+  for (std::size_t i = 0; i < n.sources.size(); ++i) {
+    if (std::find(layouts.begin(), layouts.end(), n.sources[i]) == layouts.end())
+      return "NAME@LAYOUT needs one of the scenario's layout names after the '@' (" + join(layouts) +
+             "; several joined by '+'), got " + quoted(n.sources[i]);
+    if (std::find(n.sources.begin(), n.sources.begin() + static_cast<std::ptrdiff_t>(i), n.sources[i]) !=
+        n.sources.begin() + static_cast<std::ptrdiff_t>(i))
+      return "NAME@A+B names layout " + quoted(n.sources[i]) + " twice";
+  }
+  return {};
 }
 
 const MethodSpec& method_spec(const std::string& name) {

@@ -45,12 +45,20 @@ const MethodSpec& method_spec(const std::string& name);
 // A scenario's method is a registered name, or a transfer NAME@LAYOUT: the learned method
 // NAME with the model that the scenario's layout LAYOUT trains (its environments, its
 // replicate seed), tested on every layout beside NAME (docs/SCENARIOS.md, "methods").
-// Layout names have no '@', so the split is unique. `trained_on` is empty for a
+// Layout names have no '@' or '+', so the split is unique. `trained_on` is empty for a
 // registered name.
 struct MethodName {
   std::string base, trained_on;
+  // The layouts after the '@', split at '+': a cross-layout transfer NAME@A+B trains one
+  // model on the training environments of A and B together (docs/SCENARIOS.md,
+  // "Transfers"). Empty for a registered name; one for NAME@LAYOUT.
+  std::vector<std::string> sources;
 };
 MethodName split_method(const std::string& name);
+// What is wrong with a transfer name (one with an '@') in a scenario whose layouts are
+// `layouts`; empty when nothing is: a learned method before the '@', after it one or more
+// distinct layout names of the scenario joined by '+'.
+std::string transfer_error(const std::string& name, const std::vector<std::string>& layouts);
 // What figures call a method: the spec's display name, "(trained on LAYOUT)" after a transfer's.
 std::string method_display(const std::string& name);
 

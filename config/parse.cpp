@@ -95,23 +95,13 @@ Scenario parse_scenario(const Node& root, const Reader& r, const std::string& de
     const auto& known = method_names();
     for (std::size_t i = 0; i < s.methods.size(); ++i) {
       const MethodName name = split_method(s.methods[i]);
-      if (s.methods[i].find('@') != std::string::npos) {  // a transfer: NAME@LAYOUT
-        const auto& learned = learned_method_names();
-        if (std::find(learned.begin(), learned.end(), name.base) == learned.end())
-          r.src.fail(methods->items[i].loc, "transfer " + in_quotes(s.methods[i]) + " in " +
-                                                in_quotes(child("methods", i)) +
-                                                ": NAME@LAYOUT needs a learned method before the '@' (one of " +
-                                                join(learned) + "), got " + in_quotes(name.base));
-        const bool layout_known = std::any_of(read_layouts.begin(), read_layouts.end(),
-                                              [&](const LayoutRead& l) { return l.def.name == name.trained_on; });
-        if (!layout_known) {
-          std::vector<std::string> names;
-          for (const LayoutRead& l : read_layouts) names.push_back(l.def.name);
+      if (s.methods[i].find('@') != std::string::npos) {  // a transfer: NAME@LAYOUT or NAME@A+B
+        std::vector<std::string> names;
+        for (const LayoutRead& l : read_layouts) names.push_back(l.def.name);
+        const std::string error = transfer_error(s.methods[i], names);
+        if (!error.empty())
           r.src.fail(methods->items[i].loc,
-                     "transfer " + in_quotes(s.methods[i]) + " in " + in_quotes(child("methods", i)) +
-                         ": NAME@LAYOUT needs one of the scenario's layout names after the '@' (" + join(names) +
-                         "), got " + in_quotes(name.trained_on));
-        }
+                     "transfer " + in_quotes(s.methods[i]) + " in " + in_quotes(child("methods", i)) + ": " + error);
         continue;
       }
       if (std::find(known.begin(), known.end(), s.methods[i]) == known.end()) {

@@ -106,17 +106,24 @@ EpisodeSetup method_setup(const Scenario& s, const LayoutDef& layout, const std:
   return s.episode_setup(layout, method_spec(method).ics);
 }
 
-const LayoutDef& training_layout(const Scenario& s, const LayoutDef& layout, const std::string& method) {
-  const std::string& source = split_method(method).trained_on;
-  if (source.empty()) return layout;
-  for (const LayoutDef& l : s.layouts) {
-    if (l.name == source) return l;
+std::vector<const LayoutDef*> training_layouts(const Scenario& s, const LayoutDef& layout, const std::string& method) {
+  const MethodName name = split_method(method);
+  if (name.sources.empty()) return {&layout};
+  std::vector<const LayoutDef*> out;
+  for (const std::string& source : name.sources) {
+    const auto found =
+        std::find_if(s.layouts.begin(), s.layouts.end(), [&](const LayoutDef& l) { return l.name == source; });
+    if (found == s.layouts.end()) throw Error("method '" + method + "' names a layout the scenario does not have");
+    out.push_back(&*found);
   }
-  throw Error("method '" + method + "' names a layout the scenario does not have");
+  return out;
 }
 
-std::uint64_t model_hash(const Scenario& s, const LayoutDef& layout, const std::string& method) {
-  Scenario r = reduced(s, layout);
+std::uint64_t model_hash(const Scenario& s, const std::vector<const LayoutDef*>& layouts, const std::string& method) {
+  if (layouts.empty()) throw Error("model_hash: no layout");
+  Scenario r = reduced(s, *layouts[0]);
+  r.layouts.clear();
+  for (const LayoutDef* l : layouts) r.layouts.push_back(*l);
   r.methods = {method};
   r.domain_shift.test_environments = DomainShiftDef{}.test_environments;  // test-only
   r.nnql.unseen = NnqlDef{}.unseen;                                       // test-only
@@ -126,6 +133,10 @@ std::uint64_t model_hash(const Scenario& s, const LayoutDef& layout, const std::
   // then it is part of the model.
   if (s.nnql.reward != NnqlReward::Detected) return fnv1a64(yaml_without(r, {"reference", "output"}));
   return fnv1a64(yaml_without(r, {"localization", "reference", "output"}));
+}
+
+std::uint64_t model_hash(const Scenario& s, const LayoutDef& layout, const std::string& method) {
+  return model_hash(s, std::vector<const LayoutDef*>{&layout}, method);
 }
 
 Scenario replicate_scenario(const Scenario& s, int k) {
@@ -154,13 +165,24 @@ struct LayoutUnit {
 };
 constexpr std::size_t kNoModel = static_cast<std::size_t>(-1);
 
-// A learned model: the registered method `method` trained on the environments of unit
-// `unit` (a transfer's is its source layout's unit of the same replicate, so a method and
-// its transfers share one model).
+// A learned model: the registered method `method` trained on the environments of the
+// units `units` (one: a transfer's is its source layout's unit of the same replicate, so
+// a method and its transfers share one model; several: a cross-layout transfer's source
+// layouts' units, in its order).
 struct ModelJob {
-  std::size_t unit;
+  std::vector<std::size_t> units;
   std::string method;
 };
+
+// What trains job j's model: its units' layouts and environments.
+ModelSource job_source(const std::vector<LayoutUnit>& units, const ModelJob& job) {
+  ModelSource source;
+  for (const std::size_t i : job.units) {
+    source.layouts.push_back(units[i].layout);
+    source.envs.push_back(&*units[i].envs);
+  }
+  return source;
+}
 
 // The models the methods still to test of `pending` (indices into units) need, each once;
 // fills every pending unit's `model`. Units are replicate-major, `layouts` per replicate.
@@ -173,11 +195,13 @@ std::vector<ModelJob> model_jobs(std::vector<LayoutUnit>& units, const std::vect
     for (const std::size_t m : u.todo) {
       const std::string& method = u.scenario.methods[m];
       if (!method_spec(method).learned) continue;
-      const std::string& source = training_layout(u.scenario, *u.layout, method).name;
-      std::size_t l = 0;
-      while (u.scenario.layouts[l].name != source) ++l;
-      const ModelJob job{i / layouts * layouts + l, split_method(method).base};
-      const auto same = [&](const ModelJob& j) { return j.unit == job.unit && j.method == job.method; };
+      ModelJob job{{}, split_method(method).base};
+      for (const LayoutDef* source : training_layouts(u.scenario, *u.layout, method)) {
+        std::size_t l = 0;
+        while (u.scenario.layouts[l].name != source->name) ++l;
+        job.units.push_back(i / layouts * layouts + l);
+      }
+      const auto same = [&](const ModelJob& j) { return j.units == job.units && j.method == job.method; };
       auto found = std::find_if(jobs.begin(), jobs.end(), same);
       if (found == jobs.end()) found = jobs.insert(jobs.end(), job);
       u.model[m] = static_cast<std::size_t>(found - jobs.begin());
@@ -195,9 +219,9 @@ void train_models(const std::vector<LayoutUnit>& units, const std::vector<ModelJ
                   const RunOptions& options) {
   const int threads = resolve_threads(options.threads);
   const auto run = [&](std::size_t j, const RunOptions& o, bool progress) {
-    const LayoutUnit& u = units[jobs[j].unit];
+    const LayoutUnit& u = units[jobs[j].units[0]];
     models[j] = std::make_unique<TrainedMethod>(
-        train_model(u.scenario, *u.layout, method_spec(jobs[j].method), *u.envs, o, progress));
+        train_model(u.scenario, job_source(units, jobs[j]), method_spec(jobs[j].method), o, progress));
   };
   if (static_cast<int>(which.size()) < 2 || threads < 2) {
     for (const std::size_t j : which) run(j, options, true);
@@ -408,11 +432,10 @@ void obtain_models(RunState& r) {
   std::vector<std::unique_ptr<TrainedMethod>>& models = r.models;
   models.resize(jobs.size());
   const auto hash_of = [&](std::size_t j) {
-    return model_hash(r.units[jobs[j].unit].scenario, *r.units[jobs[j].unit].layout, jobs[j].method);
+    return model_hash(r.units[jobs[j].units[0]].scenario, job_source(r.units, jobs[j]).layouts, jobs[j].method);
   };
   const auto rebuild = [&](std::size_t j, std::unique_ptr<TrainedMethod> t, std::string_view bytes) {
-    const LayoutUnit& u = r.units[jobs[j].unit];
-    t->model = deserialize_model(bytes, u.layout->name + "/" + jobs[j].method, hash_of(j));
+    t->model = deserialize_model(bytes, job_source(r.units, jobs[j]).name() + "/" + jobs[j].method, hash_of(j));
     models[j] = std::move(t);
   };
 
@@ -420,8 +443,8 @@ void obtain_models(RunState& r) {
   r.executor.on_root(
       [&] {
         parallel_for(jobs.size(), options.threads, [&](std::size_t j) {
-          const LayoutUnit& u = r.units[jobs[j].unit];
-          if (auto found = find_model(u.scenario, *u.layout, method_spec(jobs[j].method), options))
+          const LayoutUnit& u = r.units[jobs[j].units[0]];
+          if (auto found = find_model(u.scenario, job_source(r.units, jobs[j]), method_spec(jobs[j].method), options))
             models[j] = std::make_unique<TrainedMethod>(std::move(*found));
         });
         for (std::size_t j = 0; j < jobs.size(); ++j) {
@@ -469,9 +492,10 @@ void obtain_models(RunState& r) {
       [&] {
         for (std::size_t j = 0; j < jobs.size() && !options.out_dir.empty(); ++j) {
           if (arrived[j].empty()) continue;
-          const LayoutUnit& u = r.units[jobs[j].unit];
+          const LayoutUnit& u = r.units[jobs[j].units[0]];
           fs::create_directories(options.out_dir + "/models");
-          write_file_atomic(model_path(options.out_dir + "/models", *u.layout, jobs[j].method, u.scenario.seed),
+          write_file_atomic(model_path(options.out_dir + "/models", job_source(r.units, jobs[j]).name(), jobs[j].method,
+                                       u.scenario.seed),
                             arrived[j]);
         }
       },
@@ -506,7 +530,8 @@ void obtain_models(RunState& r) {
       continue;
     }
     ++timing.models_trained;
-    RunTiming::Layout& lt = timing.layouts[r.unit_layout[jobs[j].unit]];  // the layout it trained on
+    // The layout it trained on (a cross-layout model's time goes to its first layout).
+    RunTiming::Layout& lt = timing.layouts[r.unit_layout[jobs[j].units[0]]];
     lt.explore += t.seconds.explore;
     lt.cluster += t.seconds.cluster;
     lt.train += t.seconds.train;
@@ -631,10 +656,18 @@ EpisodeRecord record_test_episode(const Scenario& s, const LayoutDef& layout, co
   const MethodSpec& spec = method_spec(method);
   std::unique_ptr<TrainedMethod> trained;
   if (spec.learned) {
-    const LayoutDef& source = training_layout(s, layout, method);
-    std::optional<EnvironmentSet> other;  // a transfer's source layout's environments
-    if (&source != &layout) other.emplace(make_environment_set(s, source));
-    trained = std::make_unique<TrainedMethod>(obtain_model(s, source, spec, other ? *other : envs, options));
+    ModelSource source;
+    std::vector<std::unique_ptr<EnvironmentSet>> others;  // a transfer's source layouts' environments
+    for (const LayoutDef* l : training_layouts(s, layout, method)) {
+      source.layouts.push_back(l);
+      if (l == &layout) {
+        source.envs.push_back(&envs);
+      } else {
+        others.push_back(std::make_unique<EnvironmentSet>(make_environment_set(s, *l)));
+        source.envs.push_back(others.back().get());
+      }
+    }
+    trained = std::make_unique<TrainedMethod>(obtain_model(s, source, spec, options));
   }
   const std::unique_ptr<Planner> planner = test_planner(s, spec, trained.get());
   EpisodeRecord record;
@@ -662,7 +695,7 @@ TrainedModelInfo train_and_save(const Scenario& s, const LayoutDef& layout, cons
   RunOptions fresh = options;
   fresh.out_dir.clear();
   fresh.models_dir.clear();
-  const TrainedMethod trained = obtain_model(s, layout, method_spec(method), envs, fresh);
+  const TrainedMethod trained = obtain_model(s, ModelSource(layout, envs), method_spec(method), fresh);
   save_model(path, trained.model, model_hash(s, layout, method));
   return {trained.model.planner->memory().items(), trained.model.planner->memory().bytes(), trained.train_steps,
           seconds_since(t0)};

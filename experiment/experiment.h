@@ -170,12 +170,16 @@ EnvironmentSet make_environment_set(const Scenario& s, const LayoutDef& layout);
 std::vector<int> candidate_maps(const Scenario& s, const EnvironmentSet& envs, std::uint64_t seed, int k);
 // The episode setup of a method on a layout (its ICS mode set).
 EpisodeSetup method_setup(const Scenario& s, const LayoutDef& layout, const std::string& method);
-// The layout whose environments train `method`'s model when it is tested on `layout`:
-// `layout` itself, or a transfer NAME@SOURCE's layout SOURCE of `s` (config/method.h).
-const LayoutDef& training_layout(const Scenario& s, const LayoutDef& layout, const std::string& method);
+// The layouts whose environments train `method`'s model when it is tested on `layout`:
+// `layout` itself, a transfer NAME@SOURCE's layout SOURCE of `s`, or a cross-layout
+// transfer NAME@A+B's layouts A, B, in that order (config/method.h).
+std::vector<const LayoutDef*> training_layouts(const Scenario& s, const LayoutDef& layout, const std::string& method);
 // Hash of everything a (layout, method) model depends on (not the test-only settings:
-// test environments, localization, nnql.unseen).
+// test environments, localization unless nnql.reward localizes, nnql.unseen).
 std::uint64_t model_hash(const Scenario& s, const LayoutDef& layout, const std::string& method);
+// The same for a model trained on several layouts at once (a cross-layout transfer's),
+// in their order; it differs from every one-layout model's hash.
+std::uint64_t model_hash(const Scenario& s, const std::vector<const LayoutDef*>& layouts, const std::string& method);
 
 ExperimentResult run_experiment(const Scenario& s, const RunOptions& options);
 

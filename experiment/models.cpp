@@ -31,13 +31,26 @@ namespace amm::runner_detail {
 
 namespace fs = std::filesystem;
 
-std::string model_path(const std::string& dir, const LayoutDef& layout, const std::string& method, std::uint64_t seed) {
-  return dir + "/" + layout.name + "__" + method + "__seed" + std::to_string(seed) + ".ammmodel";
+std::string ModelSource::name() const {
+  std::string out;
+  for (const LayoutDef* l : layouts) out += (out.empty() ? "" : "+") + l->name;
+  return out;
+}
+
+std::string model_path(const std::string& dir, const std::string& layout, const std::string& method,
+                       std::uint64_t seed) {
+  return dir + "/" + layout + "__" + method + "__seed" + std::to_string(seed) + ".ammmodel";
 }
 
 long planned_train_steps(const Scenario& s) {
   return static_cast<long>(s.domain_shift.train_environments) * s.nnql.epochs * s.episode.steps;
 }
+
+namespace {
+std::uint64_t source_hash(const Scenario& s, const ModelSource& source, const std::string& method) {
+  return source.layouts.size() == 1 ? model_hash(s, *source.layouts[0], method) : model_hash(s, source.layouts, method);
+}
+}  // namespace
 
 void check_model_output(const std::string& dir, const std::string& path) {
   std::error_code ec;
@@ -57,23 +70,24 @@ void note_sizes(TrainedMethod& t) {
 
 }  // namespace
 
-std::optional<TrainedMethod> find_model(const Scenario& s, const LayoutDef& layout, const MethodSpec& spec,
+std::optional<TrainedMethod> find_model(const Scenario& s, const ModelSource& source, const MethodSpec& spec,
                                         const RunOptions& options) {
-  const std::uint64_t hash = model_hash(s, layout, spec.name);
+  const std::uint64_t hash = source_hash(s, source, spec.name);
+  const std::string name = source.name();
   std::vector<std::string> candidates;
   if (!options.models_dir.empty()) {
-    candidates.push_back(model_path(options.models_dir, layout, spec.name, s.seed));
+    candidates.push_back(model_path(options.models_dir, name, spec.name, s.seed));
     // A model written by `amm train --out DIR/<layout>__<method>.ammmodel`.
-    candidates.push_back(options.models_dir + "/" + layout.name + "__" + spec.name + ".ammmodel");
+    candidates.push_back(options.models_dir + "/" + name + "__" + spec.name + ".ammmodel");
   }
-  if (!options.out_dir.empty())
-    candidates.push_back(model_path(options.out_dir + "/models", layout, spec.name, s.seed));
+  if (!options.out_dir.empty()) candidates.push_back(model_path(options.out_dir + "/models", name, spec.name, s.seed));
   for (const std::string& path : candidates) {
     if (!fs::exists(path)) continue;
     try {
       TrainedMethod out;
-      out.train_steps = planned_train_steps(s);
-      const ModelExpectation expect = model_expectation(s, spec.name);
+      out.train_steps = planned_train_steps(s) * static_cast<long>(source.layouts.size());
+      ModelExpectation expect = model_expectation(s, spec.name);
+      expect.max_items *= source.layouts.size();  // each layout's training steps
       out.model = load_model(path, hash, &expect);
       out.seconds.reused = true;
       note_sizes(out);
@@ -87,24 +101,37 @@ std::optional<TrainedMethod> find_model(const Scenario& s, const LayoutDef& layo
   return std::nullopt;
 }
 
-TrainedMethod obtain_model(const Scenario& s, const LayoutDef& layout, const MethodSpec& spec,
-                           const EnvironmentSet& envs, const RunOptions& options, bool show_progress) {
-  if (std::optional<TrainedMethod> found = find_model(s, layout, spec, options)) return std::move(*found);
-  return train_model(s, layout, spec, envs, options, show_progress);
+TrainedMethod obtain_model(const Scenario& s, const ModelSource& source, const MethodSpec& spec,
+                           const RunOptions& options, bool show_progress) {
+  if (std::optional<TrainedMethod> found = find_model(s, source, spec, options)) return std::move(*found);
+  return train_model(s, source, spec, options, show_progress);
 }
 
-TrainedMethod train_model(const Scenario& s, const LayoutDef& layout, const MethodSpec& spec,
-                          const EnvironmentSet& envs, const RunOptions& options, bool show_progress) {
-  const std::uint64_t hash = model_hash(s, layout, spec.name);
+TrainedMethod train_model(const Scenario& s, const ModelSource& source, const MethodSpec& spec,
+                          const RunOptions& options, bool show_progress) {
+  const std::uint64_t hash = source_hash(s, source, spec.name);
+  const std::string name = source.name();
   const std::string keep = options.keep_in_models_dir && !options.models_dir.empty()
-                               ? model_path(options.models_dir, layout, spec.name, s.seed)
+                               ? model_path(options.models_dir, name, spec.name, s.seed)
                                : std::string();
   if (!keep.empty()) check_model_output(options.models_dir, keep);  // before training, not after
   TrainedMethod out;
 
-  const std::uint64_t seed = layout_seed(s, layout) ^ hash_name(spec.name);
-  const EpisodeSetup setup = method_setup(s, layout, spec.name);
-  const std::string label = layout.name + "/" + spec.name;
+  // Per layout: its streams' seed, episode setup and reward.
+  std::vector<TrainingSource> sources;
+  std::vector<std::unique_ptr<LocalizationReward>> rewards;
+  for (std::size_t l = 0; l < source.layouts.size(); ++l) {
+    const LayoutDef& layout = *source.layouts[l];
+    TrainingSource src{source.envs[l], method_setup(s, layout, spec.name),
+                       layout_seed(s, layout) ^ hash_name(spec.name), nullptr};
+    if (s.nnql.reward != NnqlReward::Detected) {
+      rewards.push_back(std::make_unique<LocalizationReward>(s, *source.envs[l], src.seed));
+      src.reward = rewards.back().get();
+    }
+    sources.push_back(src);
+  }
+  const std::string label = name + "/" + spec.name;
+  const int n = s.domain_shift.train_environments;
   auto t0 = std::chrono::steady_clock::now();
   out.model.method = spec.name;
   out.model.ics = spec.ics;
@@ -112,34 +139,36 @@ TrainedMethod train_model(const Scenario& s, const LayoutDef& layout, const Meth
     std::vector<std::uint64_t> codes;
     {
       std::optional<ProgressBar> bar;
-      if (show_progress) bar.emplace(label + " explore", static_cast<std::size_t>(envs.def().train_environments));
-      codes = collect_descriptors(envs, setup, seed, options.threads, bar ? &*bar : nullptr);
+      if (show_progress) bar.emplace(label + " explore", static_cast<std::size_t>(n) * sources.size());
+      for (const TrainingSource& src : sources) {
+        const std::vector<std::uint64_t> more =
+            collect_descriptors(*src.envs, src.setup, src.seed, options.threads, bar ? &*bar : nullptr);
+        codes.insert(codes.end(), more.begin(), more.end());
+      }
       if (bar) bar->finish();
     }
     out.seconds.explore = seconds_since(t0);
     t0 = std::chrono::steady_clock::now();
     std::optional<ProgressBar> bar;
     if (show_progress) bar.emplace(label + " place classes", static_cast<std::size_t>(s.vpr.iterations));
-    Rng rng = Rng::stream(seed, "place-classes", 0);
+    Rng rng = sources.size() == 1 ? Rng::stream(sources[0].seed, "place-classes", 0)
+                                  : Rng::stream(sources[0].seed, "place-classes/" + name, 0);
     PlaceClasses classes = build_place_classes(codes, s.vpr, rng, options.threads, nullptr, bar ? &*bar : nullptr);
     if (bar) bar->finish();
     out.model.recognizer = std::make_unique<KMeansPlaceRecognizer>(std::move(classes));
     out.seconds.cluster = seconds_since(t0);
   }
   t0 = std::chrono::steady_clock::now();
-  const ActionSet actions(setup.actions);
+  const ActionSet actions(sources[0].setup.actions);
   out.model.planner =
       std::make_unique<NnqlPlanner>(spec.name, s.nnql, spec.state, actions.size(), out.model.recognizer.get(), s.rrf);
   {
     std::optional<ProgressBar> bar;
     if (show_progress) {
       bar.emplace(label + " Q-learning",
-                  static_cast<std::size_t>(envs.def().train_environments) * static_cast<std::size_t>(s.nnql.epochs));
+                  static_cast<std::size_t>(n) * static_cast<std::size_t>(s.nnql.epochs) * sources.size());
     }
-    std::optional<LocalizationReward> reward;
-    if (s.nnql.reward != NnqlReward::Detected) reward.emplace(s, envs, seed);
-    const TrainingStats stats = train_q(*out.model.planner, envs, setup, seed, s.nnql.epochs, bar ? &*bar : nullptr,
-                                        reward ? &*reward : nullptr);
+    const TrainingStats stats = train_q(*out.model.planner, sources, s.nnql.epochs, bar ? &*bar : nullptr);
     if (bar) bar->finish();
     out.train_steps = stats.steps;
   }
@@ -147,7 +176,7 @@ TrainedMethod train_model(const Scenario& s, const LayoutDef& layout, const Meth
   note_sizes(out);
   if (!options.out_dir.empty()) {
     fs::create_directories(options.out_dir + "/models");
-    save_model(model_path(options.out_dir + "/models", layout, spec.name, s.seed), out.model, hash);
+    save_model(model_path(options.out_dir + "/models", name, spec.name, s.seed), out.model, hash);
   }
   if (!keep.empty()) save_model(keep, out.model, hash);
   return out;

@@ -42,10 +42,12 @@ std::string yaml_without(const Scenario& s, std::initializer_list<const char*> s
 std::uint64_t stage_hash(const Scenario& s, const LayoutDef& layout, const std::string& method) {
   Scenario r = reduced(s, layout);
   r.methods = {method};
-  // A transfer NAME@LAYOUT's episodes depend on the layout its model trains on too.
-  const std::string& source = split_method(method).trained_on;
-  for (const LayoutDef& l : s.layouts) {
-    if (!source.empty() && l.name == source && l.name != layout.name) r.layouts.push_back(l);
+  // A transfer NAME@LAYOUT's episodes depend on the layout its model trains on too (a
+  // cross-layout NAME@A+B's on each of A and B).
+  for (const std::string& source : split_method(method).sources) {
+    for (const LayoutDef& l : s.layouts) {
+      if (l.name == source && l.name != layout.name) r.layouts.push_back(l);
+    }
   }
   return fnv1a64(yaml_without(r, {"output"}));
 }
@@ -174,7 +176,11 @@ StageExpectation stage_expectation(const Scenario& s, const EnvironmentSet* envs
     e.poles.reserve(static_cast<std::size_t>(e.episodes));
     for (int k = 0; k < e.episodes; ++k) e.poles.push_back(static_cast<int>(envs->test(k).map.size()));
   }
-  e.max_train_steps = static_cast<long>(s.domain_shift.train_environments) * s.nnql.epochs * s.episode.steps;
+  // A cross-layout transfer's model trains on each of its layouts (the most of any method).
+  std::size_t layouts = 1;
+  for (const std::string& m : s.methods) layouts = std::max(layouts, split_method(m).sources.size());
+  e.max_train_steps = static_cast<long>(s.domain_shift.train_environments) * s.nnql.epochs * s.episode.steps *
+                      static_cast<long>(layouts);
   // An item: its state (a code, or an RRF of rrf.top entries with the vector's spare
   // capacity), its q value, and its place in the index tables, all generously (measured:
   // 160-190 bytes for a code, 510-1,010 for an RRF of 10 entries).

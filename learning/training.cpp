@@ -1,6 +1,7 @@
 #include "learning/training.h"
 
 #include <chrono>
+#include <stdexcept>
 
 #include "core/cancel.h"
 #include "core/parallel.h"
@@ -41,30 +42,44 @@ std::vector<std::uint64_t> collect_descriptors(const EnvironmentSet& envs, const
   return codes;
 }
 
-TrainingStats train_q(NnqlPlanner& planner, const EnvironmentSet& envs, const EpisodeSetup& setup, std::uint64_t seed,
-                      int epochs, ProgressBar* progress, TrainingReward* reward) {
+TrainingStats train_q(NnqlPlanner& planner, const std::vector<TrainingSource>& sources, int epochs,
+                      ProgressBar* progress) {
   const auto t0 = std::chrono::steady_clock::now();
-  const int n = envs.def().train_environments;
+  if (sources.empty()) throw std::invalid_argument("train_q: no training source");
+  const int n = sources.front().envs->def().train_environments;
+  for (const TrainingSource& src : sources) {
+    if (src.envs->def().train_environments != n)
+      throw std::invalid_argument("train_q: the sources have different numbers of training environments");
+  }
+  const auto layers = static_cast<std::uint64_t>(sources.size());
   TrainingStats stats;
   for (int epoch = 0; epoch < epochs; ++epoch) {
     for (int k = 0; k < n; ++k) {
-      throw_if_cancelled();
       const auto index =
           static_cast<std::uint64_t>(epoch) * static_cast<std::uint64_t>(n) + static_cast<std::uint64_t>(k);
-      const Environment env = envs.train(k);
-      planner.set_training(true, static_cast<int>(index));
-      Rng start = Rng::stream(seed, "train-start", index);
-      Rng rng = Rng::stream(seed, "train", index);
-      const TrainingReward::ForEpisode hook = reward ? reward->begin(k, index) : TrainingReward::ForEpisode{};
-      const EpisodeTrace trace = run_episode(env.map, setup, planner, start, rng, hook.observer, hook.reward);
-      ++stats.episodes;
-      stats.steps += static_cast<long>(trace.steps.size()) - 1;
-      if (progress) progress->advance();
+      for (std::uint64_t l = 0; l < layers; ++l) {
+        throw_if_cancelled();
+        const TrainingSource& src = sources[static_cast<std::size_t>(l)];
+        const Environment env = src.envs->train(k);
+        planner.set_training(true, static_cast<int>(index * layers + l));
+        Rng start = Rng::stream(src.seed, "train-start", index);
+        Rng rng = Rng::stream(src.seed, "train", index);
+        const TrainingReward::ForEpisode hook = src.reward ? src.reward->begin(k, index) : TrainingReward::ForEpisode{};
+        const EpisodeTrace trace = run_episode(env.map, src.setup, planner, start, rng, hook.observer, hook.reward);
+        ++stats.episodes;
+        stats.steps += static_cast<long>(trace.steps.size()) - 1;
+        if (progress) progress->advance();
+      }
     }
   }
   planner.set_training(false);
   stats.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   return stats;
+}
+
+TrainingStats train_q(NnqlPlanner& planner, const EnvironmentSet& envs, const EpisodeSetup& setup, std::uint64_t seed,
+                      int epochs, ProgressBar* progress, TrainingReward* reward) {
+  return train_q(planner, {TrainingSource{&envs, setup, seed, reward}}, epochs, progress);
 }
 
 }  // namespace amm

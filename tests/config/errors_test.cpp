@@ -176,9 +176,17 @@ const BadCase kBadCases[] = {
      "transfer 'random@road' in 'methods.0': NAME@LAYOUT needs a learned method before the '@'"},
     {"layouts: [circular, road]\nmethods: [lmd_code@rectangular]\n", 2, "lmd_code@",
      "transfer 'lmd_code@rectangular' in 'methods.0': NAME@LAYOUT needs one of the scenario's layout names after "
-     "the '@' (circular, road), got 'rectangular'"},
+     "the '@' (circular, road; several joined by '+'), got 'rectangular'"},
     {"layouts: [circular]\nmethods: [\"lmd_code@\"]\n", 2, "\"lmd_code@",
-     "needs one of the scenario's layout names after the '@' (circular), got ''"},
+     "needs one of the scenario's layout names after the '@' (circular; several joined by '+'), got ''"},
+    // cross-layout transfers NAME@A+B
+    {"layouts: [circular, road]\nmethods: [lmd_code@road+park]\n", 2, "lmd_code@",
+     "transfer 'lmd_code@road+park' in 'methods.0': NAME@LAYOUT needs one of the scenario's layout names after "
+     "the '@' (circular, road; several joined by '+'), got 'park'"},
+    {"layouts: [circular, road]\nmethods: [\"lmd_code@road+\"]\n", 2, "\"lmd_code@",
+     "layout names after the '@' (circular, road; several joined by '+'), got ''"},
+    {"layouts: [circular, road]\nmethods: [lmd_code@road+road]\n", 2, "lmd_code@",
+     "transfer 'lmd_code@road+road' in 'methods.0': NAME@A+B names layout 'road' twice"},
     {"layouts: [circular, road]\nmethods: [lmd_code@road, lmd_code@road]\n", 2, "lmd_code@road]",
      "'methods.1' repeats 'methods.0'"},
     {"layouts: [circular]\nmethods: []\n", 2, "[]", "'methods' must have between 1 and 64 items, got 0"},

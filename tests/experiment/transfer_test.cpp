@@ -133,3 +133,74 @@ TEST(Transfer, ItsStageIsStaleWhenItsSourceLayoutChanges) {
   const ExperimentResult fresh = run_experiment(s, RunOptions{1, "", ""});
   expect_same_episodes(run_at(s, changed, 0, 1, 2), run_at(s, fresh, 0, 1, 2));
 }
+
+// ---------------------------------------------------------------------------------
+// Cross-layout transfers NAME@A+B: one model trained on the training environments of A
+// and B together, tested on every layout.
+
+TEST(Transfer, CrossLayoutNamesSplitAtThePlus) {
+  const MethodName n = split_method("lmd_code@small+big");
+  EXPECT_EQ(n.base, "lmd_code");
+  EXPECT_EQ(n.trained_on, "small+big");
+  EXPECT_EQ(n.sources, (std::vector<std::string>{"small", "big"}));
+  EXPECT_EQ(split_method("lmd_code@small").sources, std::vector<std::string>{"small"});
+  EXPECT_TRUE(split_method("lmd_code").sources.empty());
+  EXPECT_EQ(method_display("lmd_code@small+big"), method_spec("lmd_code").display + " (trained on small+big)");
+  const std::vector<std::string> layouts{"small", "big", "mid"};
+  EXPECT_EQ(transfer_error("lmd_code@small+big", layouts), "");
+  EXPECT_EQ(transfer_error("lmd_code@big+small+mid", layouts), "");
+  EXPECT_NE(transfer_error("lmd_code@small+small", layouts).find("twice"), std::string::npos);
+  EXPECT_NE(transfer_error("lmd_code@small+", layouts).find("got ''"), std::string::npos);
+  EXPECT_NE(transfer_error("lmd_code@small+park", layouts).find("got 'park'"), std::string::npos);
+  EXPECT_NE(transfer_error("random@small+big", layouts).find("learned method"), std::string::npos);
+}
+
+namespace {
+// Three circular layouts: train on two, test on the third.
+Scenario cross_scenario() {
+  Scenario s = transfer_scenario();
+  LayoutDef mid = s.layouts[0];
+  mid.name = "mid";
+  mid.radius *= 1.3;
+  mid.count = static_cast<int>(mid.count * 1.3);
+  s.layouts.push_back(mid);
+  s.methods = {"random", "lmd_code", "lmd_code@small+big"};
+  return s;
+}
+}  // namespace
+
+TEST(Transfer, ACrossLayoutModelTrainsOnceOnBothLayoutsAndIsTestedEverywhere) {
+  const Scenario s = cross_scenario();
+  const TempDir dir;
+  const std::string out = dir.path.string();
+  const ExperimentResult r = run_experiment(s, RunOptions{2, out, ""});
+  EXPECT_EQ(r.timing.models_trained, 4);  // lmd_code on each of the 3 layouts, and the cross-layout model
+  EXPECT_TRUE(std::filesystem::exists(dir.path / "models" / "small+big__lmd_code__seed5.ammmodel"));
+  const std::size_t code = method_index(s, "lmd_code"), cross = method_index(s, "lmd_code@small+big");
+  for (std::size_t l = 0; l < 3; ++l) {
+    const MethodRun& c = run_at(s, r, 0, l, cross);
+    EXPECT_EQ(c.train_steps, 2 * run_at(s, r, 0, l, code).train_steps) << "both layouts' training episodes";
+    EXPECT_EQ(c.model_items, run_at(s, r, 0, 0, cross).model_items) << "one model for every layout";
+    for (std::size_t k = 0; k < c.episodes.size(); ++k)
+      EXPECT_EQ(c.episodes[k].poles, run_at(s, r, 0, l, code).episodes[k].poles) << "the same test episodes";
+  }
+  // Not the model of either layout alone.
+  EXPECT_NE(model_hash(s, {&s.layouts[0], &s.layouts[1]}, "lmd_code"), model_hash(s, s.layouts[0], "lmd_code"));
+  EXPECT_NE(model_hash(s, {&s.layouts[0], &s.layouts[1]}, "lmd_code"),
+            model_hash(s, {&s.layouts[1], &s.layouts[0]}, "lmd_code"));
+  int paired = 0;
+  for (const Comparison& c : r.comparisons) paired += c.method == "lmd_code@small+big" && c.baseline == "lmd_code";
+  EXPECT_EQ(paired, 3 * 2 * 2);  // 3 layouts x 2 metrics x (final, mean)
+  // Any thread count, and a second run loads the model and reuses every stage.
+  const ExperimentResult one = run_experiment(s, RunOptions{1, "", ""});
+  for (std::size_t l = 0; l < 3; ++l) expect_same_episodes(run_at(s, one, 0, l, cross), run_at(s, r, 0, l, cross));
+  const ExperimentResult again = run_experiment(s, RunOptions{2, out, ""});
+  EXPECT_EQ(again.timing.models_trained, 0);
+  EXPECT_EQ(again.timing.layouts[2].stages_reused, 3);
+  // A change of a source layout makes the cross-layout stages stale, on the third layout too.
+  Scenario changed = s;
+  changed.layouts[1].count += 5;  // big
+  const ExperimentResult after = run_experiment(changed, RunOptions{2, out, ""});
+  EXPECT_EQ(after.timing.layouts[2].stages_run, 1);  // mid: the cross-layout method's alone
+  EXPECT_EQ(after.timing.layouts[0].stages_run, 1);  // small: likewise (lmd_code on small is unchanged)
+}
