@@ -11,6 +11,7 @@
 #include "core/text.h"
 #include "experiment/stages.h"
 #include "learning/model.h"
+#include "support/scenario_support.h"
 
 using namespace amm;
 
@@ -506,12 +507,7 @@ namespace {
 Scenario drift_scenario() {
   Scenario s = learned_scenario();
   s.layouts = small_scenario().layouts;
-  s.robot.odometry.translation_noise = 0.02;
-  s.robot.odometry.rotation_noise_deg = 1.0;
-  s.robot.orf.range_noise = 0.02;
-  s.robot.orf.dropout = 0.05;
-  s.perception.local_map.registration = Registration::ScanToMap;
-  s.localization.mode = LocalizationMode::Track;
+  test::add_drift(s);
   s.methods = {"random", "lmd_rrt_axis_origin", "forward"};
   return s;
 }

@@ -14,25 +14,12 @@
 #include "core/parallel.h"
 #include "episode/planner.h"
 #include "experiment/experiment.h"
+#include "support/episodes.h"
 #include "tests/support/errors.h"
 
 using namespace amm;
 
 namespace {
-
-// Feeds one episode to two step localizers.
-class Both final : public EpisodeObserver {
- public:
-  Both(EpisodeObserver& a, EpisodeObserver& b) : a_(a), b_(b) {}
-  void on_step(int t, const World& w, const Scan& s, const Perception& p, const EpisodeStep& e) override {
-    a_.on_step(t, w, s, p, e);
-    b_.on_step(t, w, s, p, e);
-  }
-
- private:
-  EpisodeObserver& a_;
-  EpisodeObserver& b_;
-};
 
 Scenario road_scenario(int steps, double local_radius) {
   Scenario s;
@@ -81,7 +68,7 @@ Pair play(const Scenario& s, const EnvironmentSet& envs, int k, const Localizati
   const Rng stream = Rng::stream(seed, "localize/random", static_cast<std::uint64_t>(k));
   StepLocalizer full(maps, full_def, stream, out.full_ok, &out.full_record);
   StepLocalizer fast(maps, fast_def, stream, out.fast_ok, &out.fast_record);
-  Both both(full, fast);
+  test::TwoObservers both(full, fast);
   RandomPlanner planner;
   Rng start = Rng::stream(seed, "test-start", static_cast<std::uint64_t>(k));
   Rng rng = Rng::stream(seed, "test/random", static_cast<std::uint64_t>(k));

@@ -17,6 +17,8 @@
 #include "episode/planner.h"
 #include "experiment/experiment.h"
 #include "learning/model.h"
+#include "support/episodes.h"
+#include "support/scenario_support.h"
 
 using namespace amm;
 
@@ -36,12 +38,7 @@ Scenario reward_scenario(NnqlReward reward) {
   s.domain_shift.test_environments = 6;
   s.episode.steps = 25;
   s.vpr.classes = 40;
-  s.robot.odometry.translation_noise = 0.02;
-  s.robot.odometry.rotation_noise_deg = 1.0;
-  s.robot.orf.range_noise = 0.02;
-  s.robot.orf.dropout = 0.05;
-  s.perception.local_map.registration = Registration::ScanToMap;
-  s.localization.mode = LocalizationMode::Track;
+  test::add_drift(s);
   s.localization.dummy_maps = 3;
   s.nnql.reward = reward;
   s.methods = {"random", "lmd_rrt_axis_origin"};
@@ -58,20 +55,6 @@ class Recording final : public Planner {
 
  private:
   RandomPlanner random_;
-};
-
-// Sees every step with two observers, in order.
-class Both final : public EpisodeObserver {
- public:
-  Both(EpisodeObserver& a, EpisodeObserver& b) : a_(a), b_(b) {}
-  void on_step(int t, const World& w, const Scan& s, const Perception& p, const EpisodeStep& e) override {
-    a_.on_step(t, w, s, p, e);
-    b_.on_step(t, w, s, p, e);
-  }
-
- private:
-  EpisodeObserver& a_;
-  EpisodeObserver& b_;
 };
 
 // The reward's observer sees the episode first; its StepReward is asked afterwards.
@@ -107,7 +90,7 @@ TEST(TrainingReward, EachStepsRewardIsWhatAPlainLocalizerSaysOfIt) {
       std::vector<std::uint8_t> ok;
       StepLocalizer plain(maps, s.localization, Rng::stream(seed, "train-localize", index), ok, nullptr);
       plain.set_motion_noise(s.robot.odometry);
-      Both both(*hook.observer, plain);
+      test::TwoObservers both(*hook.observer, plain);
       Forward forward(*hook.reward);
       Recording planner;
       Rng start = Rng::stream(3, "start", index), rng = Rng::stream(3, "rng", index);

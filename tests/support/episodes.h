@@ -10,6 +10,20 @@
 
 namespace amm::test {
 
+// Feeds every step of one episode to two observers, in order.
+class TwoObservers final : public EpisodeObserver {
+ public:
+  TwoObservers(EpisodeObserver& a, EpisodeObserver& b) : a_(a), b_(b) {}
+  void on_step(int t, const World& w, const Scan& s, const Perception& p, const EpisodeStep& e) override {
+    a_.on_step(t, w, s, p, e);
+    b_.on_step(t, w, s, p, e);
+  }
+
+ private:
+  EpisodeObserver& a_;
+  EpisodeObserver& b_;
+};
+
 // The default episode setup with `steps` steps and the ICS in `mode`.
 inline EpisodeSetup episode_setup(int steps, IcsMode mode) {
   EpisodeSetup setup;

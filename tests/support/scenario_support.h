@@ -21,6 +21,17 @@ namespace fs = std::filesystem;
 
 inline const fs::path kSource = AMM_SOURCE_DIR;
 
+// The drift of fig5_drift.yaml: odometry 2 %/m and 1 degree per move, range noise 0.02 m,
+// ray dropout 0.05, the local map registered scan to map, the drift localizer.
+inline void add_drift(Scenario& s) {
+  s.robot.odometry.translation_noise = 0.02;
+  s.robot.odometry.rotation_noise_deg = 1.0;
+  s.robot.orf.range_noise = 0.02;
+  s.robot.orf.dropout = 0.05;
+  s.perception.local_map.registration = Registration::ScanToMap;
+  s.localization.mode = LocalizationMode::Track;
+}
+
 inline std::string slurp(const fs::path& p) {
   std::ifstream in(p, std::ios::binary);
   std::stringstream ss;
