@@ -97,7 +97,8 @@ TEST(ScenarioToYaml, WritesEveryKey) {
       "bin_size origin_snap entropy_tolerance bin_phases refine_axis axis_rule descriptor grid cell projection_rows "
       "fold vpr "
       "classes iterations engine init max_descriptors rrf top nnql alpha gamma rho rho_insert q0 epsilon_slope "
-      "epsilon_offset epochs reward localization_weight fast_index localization success_radius ransac inlier_radius max_pair_length "
+      "epsilon_offset epochs reward localization_weight fast_index localization success_radius ransac inlier_radius "
+      "max_pair_length "
       "min_pair_length pair_tolerance max_pairs max_iterations stop_score confidence score_slack "
       "refine_iterations max_hypotheses min_score relative_score merge_distance merge_angle_deg methods output dir "
       "episodes";
