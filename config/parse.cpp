@@ -97,6 +97,7 @@ Scenario parse_scenario(const Node& root, const Reader& r, const std::string& de
       const MethodName name = split_method(s.methods[i]);
       if (s.methods[i].find('@') != std::string::npos) {  // a transfer: NAME@LAYOUT or NAME@A+B
         std::vector<std::string> names;
+        names.reserve(read_layouts.size());
         for (const LayoutRead& l : read_layouts) names.push_back(l.def.name);
         const std::string error = transfer_error(s.methods[i], names);
         if (!error.empty())

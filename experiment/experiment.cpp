@@ -471,6 +471,7 @@ void obtain_models(RunState& r) {
       todo.size(), 0,
       [&](const std::vector<std::size_t>& mine) {
         std::vector<std::size_t> which;
+        which.reserve(mine.size());
         for (const std::size_t i : mine) which.push_back(todo[i]);
         train_models(r.units, jobs, which, models, here);
       },

@@ -164,6 +164,7 @@ std::string encode_stage(std::uint64_t hash, const MethodRun& run) { return enco
 
 std::string encode_legacy_stage(std::uint64_t hash, const std::vector<MethodRun>& runs) {
   std::vector<const MethodRun*> all;
+  all.reserve(runs.size());
   for (const MethodRun& r : runs) all.push_back(&r);
   return encode_with(kLegacyStageMagic, hash, all);
 }
@@ -282,7 +283,7 @@ std::string read_legacy_stage(const std::string& text, const Scenario& s, const 
     runs[m].method = named.methods[m];
     slots.push_back(&runs[m]);
   }
-  const std::string why = decode_with(kLegacyStageMagic, "v3", text, legacy_stage_hash(named, layout), expect, slots);
+  std::string why = decode_with(kLegacyStageMagic, "v3", text, legacy_stage_hash(named, layout), expect, slots);
   if (!why.empty()) runs.clear();
   return why;
 }

@@ -61,6 +61,7 @@ Pair play(const Scenario& s, const EnvironmentSet& envs, int k, const Localizati
   std::vector<std::unique_ptr<RansacLocalizer>> maps;
   std::vector<int> ids = candidate_maps(s, envs, seed, k);
   if (twin) ids.at(1) = ids.at(0);
+  maps.reserve(ids.size());
   for (const int id : ids) maps.push_back(std::make_unique<RansacLocalizer>(envs.train(id).map, s.localization.ransac));
   const LocalizationDef full_def = fast_paths(s, false, false);
   const LocalizationDef fast_def = fast_def_in ? *fast_def_in : fast_paths(s, true, false);
