@@ -177,7 +177,9 @@ TEST(TrainingReward, ModelsAreByteIdenticalForAnyThreadCountAndDifferFromThePape
   const std::string m = "lmd_rrt_axis_origin";
   std::vector<std::string> models;
   for (const NnqlReward kind : {NnqlReward::Detected, NnqlReward::Localization, NnqlReward::Mixed}) {
-    const Scenario s = reward_scenario(kind);
+    Scenario s = reward_scenario(kind);
+    s.domain_shift.train_environments = 12;  // small: the suite also runs it under TSan
+    s.episode.steps = 15;
     const std::string a = (dir / (std::string(nnql_reward_name(kind)) + "_1")).string();
     const std::string b = (dir / (std::string(nnql_reward_name(kind)) + "_2")).string();
     train_and_save(s, s.layouts[0], m, a, RunOptions{1, "", ""});
