@@ -89,54 +89,29 @@ EnvironmentSet make_environment_set(const Scenario& s, const LayoutDef& layout) 
   return EnvironmentSet(make_prototype(layout, rng), s.domain_shift, seed, s.robot.orf.max_range);
 }
 
-std::vector<int> candidate_maps(const Scenario& s, const EnvironmentSet& envs, std::uint64_t seed, int k) {
-  const int source = envs.test_source(k);
-  std::vector<int> ids{source};
-  const int available = envs.def().train_environments - 1;
-  const int want = std::min(s.localization.dummy_maps, available);
-  Rng rng = Rng::stream(seed, "dummy-maps", static_cast<std::uint64_t>(k));
+std::vector<int> dummy_environments(const Scenario& s, const EnvironmentSet& envs, int own, Rng& rng) {
+  const int n = envs.def().train_environments;
+  const int want = std::min(s.localization.dummy_maps, n - 1);
+  std::vector<int> ids{own};
   while (static_cast<int>(ids.size()) < 1 + want) {
-    const int id = static_cast<int>(rng.below(static_cast<std::uint64_t>(envs.def().train_environments)));
+    const int id = static_cast<int>(rng.below(static_cast<std::uint64_t>(n)));
     if (std::find(ids.begin(), ids.end(), id) == ids.end()) ids.push_back(id);
   }
+  ids.erase(ids.begin());
+  return ids;
+}
+
+std::vector<int> candidate_maps(const Scenario& s, const EnvironmentSet& envs, std::uint64_t seed, int k) {
+  const int source = envs.test_source(k);
+  Rng rng = Rng::stream(seed, "dummy-maps", static_cast<std::uint64_t>(k));
+  std::vector<int> ids{source};
+  const std::vector<int> dummies = dummy_environments(s, envs, source, rng);
+  ids.insert(ids.end(), dummies.begin(), dummies.end());
   return ids;
 }
 
 EpisodeSetup method_setup(const Scenario& s, const LayoutDef& layout, const std::string& method) {
   return s.episode_setup(layout, method_spec(method).ics);
-}
-
-std::vector<const LayoutDef*> training_layouts(const Scenario& s, const LayoutDef& layout, const std::string& method) {
-  const MethodName name = split_method(method);
-  if (name.sources.empty()) return {&layout};
-  std::vector<const LayoutDef*> out;
-  for (const std::string& source : name.sources) {
-    const auto found =
-        std::find_if(s.layouts.begin(), s.layouts.end(), [&](const LayoutDef& l) { return l.name == source; });
-    if (found == s.layouts.end()) throw Error("method '" + method + "' names a layout the scenario does not have");
-    out.push_back(&*found);
-  }
-  return out;
-}
-
-std::uint64_t model_hash(const Scenario& s, const std::vector<const LayoutDef*>& layouts, const std::string& method) {
-  if (layouts.empty()) throw Error("model_hash: no layout");
-  Scenario r = reduced(s, *layouts[0]);
-  r.layouts.clear();
-  for (const LayoutDef* l : layouts) r.layouts.push_back(*l);
-  r.methods = {method};
-  r.domain_shift.test_environments = DomainShiftDef{}.test_environments;  // test-only
-  r.nnql.unseen = NnqlDef{}.unseen;                                       // test-only
-  // The localization, reference and output sections are test-only: left out of the
-  // text, so a new key (or value) there never makes a trained model stale. A reward that
-  // localizes (nnql.reward other than detected) trains with the localization section:
-  // then it is part of the model.
-  if (s.nnql.reward != NnqlReward::Detected) return fnv1a64(yaml_without(r, {"reference", "output"}));
-  return fnv1a64(yaml_without(r, {"localization", "reference", "output"}));
-}
-
-std::uint64_t model_hash(const Scenario& s, const LayoutDef& layout, const std::string& method) {
-  return model_hash(s, std::vector<const LayoutDef*>{&layout}, method);
 }
 
 Scenario replicate_scenario(const Scenario& s, int k) {

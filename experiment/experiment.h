@@ -168,6 +168,10 @@ EnvironmentSet make_environment_set(const Scenario& s, const LayoutDef& layout);
 // localization.dummy_maps other training environments (distinct, from stream
 // "dummy-maps"). The result figure draws the same ones.
 std::vector<int> candidate_maps(const Scenario& s, const EnvironmentSet& envs, std::uint64_t seed, int k);
+// min(localization.dummy_maps, N - 1) distinct training environments other than `own`,
+// drawn from `rng` (the dummy maps of a test episode, own = its source, and of a training
+// episode under a localizing reward, own = its environment).
+std::vector<int> dummy_environments(const Scenario& s, const EnvironmentSet& envs, int own, Rng& rng);
 // The episode setup of a method on a layout (its ICS mode set).
 EpisodeSetup method_setup(const Scenario& s, const LayoutDef& layout, const std::string& method);
 // The layouts whose environments train `method`'s model when it is tested on `layout`:

@@ -21,11 +21,55 @@
 #include "core/statistics.h"
 #include "core/text.h"
 #include "episode/episode_record.h"
+#include "experiment/stages.h"
 #include "experiment/step_localizer.h"
 #include "experiment/training_reward.h"
 #include "learning/model.h"
 #include "learning/training.h"
 #include "matching/ransac_localizer.h"
+
+namespace amm {
+
+// What identifies a model: the layouts it trains on and the hash of what it depends on
+// (declared in experiment/experiment.h).
+
+using runner_detail::reduced;
+using runner_detail::yaml_without;
+
+std::vector<const LayoutDef*> training_layouts(const Scenario& s, const LayoutDef& layout, const std::string& method) {
+  const MethodName name = split_method(method);
+  if (name.sources.empty()) return {&layout};
+  std::vector<const LayoutDef*> out;
+  for (const std::string& source : name.sources) {
+    const auto found =
+        std::find_if(s.layouts.begin(), s.layouts.end(), [&](const LayoutDef& l) { return l.name == source; });
+    if (found == s.layouts.end()) throw Error("method '" + method + "' names a layout the scenario does not have");
+    out.push_back(&*found);
+  }
+  return out;
+}
+
+std::uint64_t model_hash(const Scenario& s, const std::vector<const LayoutDef*>& layouts, const std::string& method) {
+  if (layouts.empty()) throw Error("model_hash: no layout");
+  Scenario r = reduced(s, *layouts[0]);
+  r.layouts.clear();
+  for (const LayoutDef* l : layouts) r.layouts.push_back(*l);
+  r.methods = {method};
+  r.domain_shift.test_environments = DomainShiftDef{}.test_environments;  // test-only
+  r.nnql.unseen = NnqlDef{}.unseen;                                       // test-only
+  // The localization, reference and output sections are test-only: left out of the
+  // text, so a new key (or value) there never makes a trained model stale. A reward that
+  // localizes (nnql.reward other than detected) trains with the localization section:
+  // then it is part of the model.
+  if (s.nnql.reward != NnqlReward::Detected) return fnv1a64(yaml_without(r, {"reference", "output"}));
+  return fnv1a64(yaml_without(r, {"localization", "reference", "output"}));
+}
+
+std::uint64_t model_hash(const Scenario& s, const LayoutDef& layout, const std::string& method) {
+  return model_hash(s, std::vector<const LayoutDef*>{&layout}, method);
+}
+
+}  // namespace amm
 
 namespace amm::runner_detail {
 
@@ -45,12 +89,6 @@ std::string model_path(const std::string& dir, const std::string& layout, const 
 long planned_train_steps(const Scenario& s) {
   return static_cast<long>(s.domain_shift.train_environments) * s.nnql.epochs * s.episode.steps;
 }
-
-namespace {
-std::uint64_t source_hash(const Scenario& s, const ModelSource& source, const std::string& method) {
-  return source.layouts.size() == 1 ? model_hash(s, *source.layouts[0], method) : model_hash(s, source.layouts, method);
-}
-}  // namespace
 
 void check_model_output(const std::string& dir, const std::string& path) {
   std::error_code ec;
@@ -72,7 +110,7 @@ void note_sizes(TrainedMethod& t) {
 
 std::optional<TrainedMethod> find_model(const Scenario& s, const ModelSource& source, const MethodSpec& spec,
                                         const RunOptions& options) {
-  const std::uint64_t hash = source_hash(s, source, spec.name);
+  const std::uint64_t hash = model_hash(s, source.layouts, spec.name);
   const std::string name = source.name();
   std::vector<std::string> candidates;
   if (!options.models_dir.empty()) {
@@ -109,7 +147,7 @@ TrainedMethod obtain_model(const Scenario& s, const ModelSource& source, const M
 
 TrainedMethod train_model(const Scenario& s, const ModelSource& source, const MethodSpec& spec,
                           const RunOptions& options, bool show_progress) {
-  const std::uint64_t hash = source_hash(s, source, spec.name);
+  const std::uint64_t hash = model_hash(s, source.layouts, spec.name);
   const std::string name = source.name();
   const std::string keep = options.keep_in_models_dir && !options.models_dir.empty()
                                ? model_path(options.models_dir, name, spec.name, s.seed)

@@ -1,7 +1,8 @@
 #include "experiment/training_reward.h"
 
-#include <algorithm>
 #include <stdexcept>
+
+#include "experiment/experiment.h"
 
 namespace amm {
 
@@ -14,16 +15,9 @@ LocalizationReward::LocalizationReward(const Scenario& s, const EnvironmentSet& 
 TrainingReward::ForEpisode LocalizationReward::begin(int k, std::uint64_t index) {
   localizer_.reset();
   maps_.resize(1);
-  const int n = envs_.def().train_environments;
-  const int want = std::min(s_.localization.dummy_maps, n - 1);
-  std::vector<int>& ids = ids_;
-  ids.clear();
   Rng rng = Rng::stream(seed_, "train-dummy-maps", index);
-  while (static_cast<int>(ids.size()) < want) {
-    const int id = static_cast<int>(rng.below(static_cast<std::uint64_t>(n)));
-    if (id != k && std::find(ids.begin(), ids.end(), id) == ids.end()) ids.push_back(id);
-  }
-  for (const int id : ids)
+  ids_ = dummy_environments(s_, envs_, k, rng);
+  for (const int id : ids_)
     maps_.push_back(std::make_unique<RansacLocalizer>(envs_.train(id).map, s_.localization.ransac));
   success_.clear();
   localizer_.emplace(maps_, s_.localization, Rng::stream(seed_, "train-localize", index), success_, nullptr);

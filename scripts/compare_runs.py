@@ -29,7 +29,7 @@ import re
 import sys
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
-from run_stages import read_stages  # noqa: E402
+from run_stages import detected_pct, mean_of, read_stages  # noqa: E402
 
 
 def fail(message):
@@ -57,16 +57,6 @@ def resamples_of(run):
         fail(f"{path}: no output.bootstrap_resamples")
     return int(m.group(1))
 
-
-def mean_of(v):
-    total = 0.0
-    for x in v:
-        total += x
-    return total / len(v)
-
-
-def detected_pct(e):
-    return [100.0 * d / e.poles if e.poles else 0.0 for d in e.detected]
 
 
 def first_localized(e):

@@ -38,7 +38,7 @@ import time
 import numpy as np
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
-from run_stages import read_stages, stage_files  # noqa: E402  (stage_files: tests import it from here)
+from run_stages import detected_pct as pct, mean_of, read_stages, stage_files  # noqa: E402  (stage_files: tests import it from here)
 
 METHOD = "maskable_ppo"
 # MaskablePPO's settings unless --ppo changes them: SB3's defaults except n_steps and
@@ -153,10 +153,6 @@ def test(amm, scenario, layout, overrides, frame, model):
     return episodes, time.perf_counter() - t0
 
 
-def pct(episode):
-    poles, detected = episode[0], episode[1]
-    return [100.0 * d / poles if poles else 0.0 for d in detected]
-
 
 def mean_over_episodes(curves):
     """Per step, the mean over episodes summed in episode order (as MethodRun::detected_pct(),
@@ -167,13 +163,6 @@ def mean_over_episodes(curves):
             out[t] += v
     return [v / len(curves) for v in out]
 
-
-def mean_of(v):
-    """The mean summed in order (core/statistics.h, mean_of)."""
-    total = 0.0
-    for x in v:
-        total += x
-    return total / len(v)
 
 
 def window_value(episode, window, early_steps):

@@ -11,6 +11,20 @@ import os
 Episode = collections.namedtuple("Episode", "poles detected localized")
 
 
+def mean_of(v):
+    """The mean summed in order (core/statistics.h, mean_of), so printed digits agree with amm's."""
+    total = 0.0
+    for x in v:
+        total += x
+    return total / len(v)
+
+
+def detected_pct(episode):
+    """An episode's detected % per step (an Episode, or any (poles, detected, ...) tuple)."""
+    poles, detected = episode[0], episode[1]
+    return [100.0 * d / poles if poles else 0.0 for d in detected]
+
+
 def stage_files(run_dir, layout, seed):
     """The stage files of one layout and replicate of an amm run (experiment/stages.cpp):
     one for every method (stages/<layout>__seed<S>.test.csv, v3) or one per method
