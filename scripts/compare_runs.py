@@ -37,6 +37,13 @@ def fail(message):
     sys.exit(2)
 
 
+def stages(run, layout, seed):
+    try:
+        return read_stages(run, layout, seed)
+    except SystemExit as e:  # a missing or malformed stage file: bad input, exit 2
+        fail(str(e))
+
+
 def summary(run):
     path = os.path.join(run, "summary.json")
     try:
@@ -98,8 +105,8 @@ def main(argv):
     print("|---|---|---:|---:|---:|---:|---:|---:|")
     compared = 0
     for layout in layouts:
-        stages_a = {s: read_stages(a.run_a, layout, s) for s in sa["seeds"]}
-        stages_b = {s: read_stages(a.run_b, layout, s) for s in sa["seeds"]}
+        stages_a = {s: stages(a.run_a, layout, s) for s in sa["seeds"]}
+        stages_b = {s: stages(a.run_b, layout, s) for s in sa["seeds"]}
         first = sa["seeds"][0]
         methods = [m for m in stages_a[first] if m in stages_b[first]]
         if a.method:

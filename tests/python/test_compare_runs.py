@@ -84,3 +84,16 @@ def test_runs_of_other_seeds_are_refused(runs):
     assert p.returncode == 2 and "differ in seeds" in p.stderr, p.stderr
     p = compare(runs["a"], runs["a"].parent / "missing")
     assert p.returncode == 2 and "summary.json" in p.stderr
+
+
+def test_a_malformed_stage_line_is_named_with_its_file_and_line(runs, tmp_path):
+    import shutil
+    broken = tmp_path / "broken"
+    shutil.copytree(runs["a"], broken)
+    stage = broken / "stages" / "road__seed2__random.test.csv"
+    lines = stage.read_text().splitlines(keepends=True)
+    lines[3] = "random,2,notanumber\n"
+    stage.write_text("".join(lines))
+    p = compare(broken, runs["a"])
+    assert p.returncode == 2, (p.returncode, p.stderr)
+    assert f"{stage}:4: not a stage line" in p.stderr
