@@ -10,47 +10,17 @@
 
 namespace amm {
 
-namespace {
-std::int64_t cell_key(std::int64_t x, std::int64_t y) { return (x << 32) ^ (y & 0xffffffff); }
-}  // namespace
-
 FrontierPlanner::FrontierPlanner(double cell, double search_radius) : cell_(cell), search_radius_(search_radius) {
   if (!(cell > 0) || !std::isfinite(cell) || !(search_radius >= 0) || !std::isfinite(search_radius))
     throw std::invalid_argument("FrontierPlanner: cell must be positive and search_radius non-negative, both finite");
 }
 
-// 1 unknown, 2 swept free space, 3 a landmark (known, not free); memoised for one decision.
-int FrontierPlanner::state(std::int64_t x, std::int64_t y) {
-  std::uint8_t& s = known_[cell_key(x, y)];
-  if (s) return s;
-  if (landmark_cells_.count(cell_key(x, y))) return s = 3;
-  FreeGrid::Reader free_space(*free_);
-  for (int a = 0; a < 3; ++a) {
-    for (int b = 0; b < 3; ++b) {
-      const Vec2 p{(static_cast<double>(x) + (1 + 2 * a) / 6.0) * cell_,
-                   (static_cast<double>(y) + (1 + 2 * b) / 6.0) * cell_};
-      if (free_space.is_free(p)) return s = 2;
-    }
-  }
-  return s = 1;
-}
-
-bool FrontierPlanner::frontier(std::int64_t x, std::int64_t y) {
-  return state(x, y) == 2 &&
-         (state(x + 1, y) == 1 || state(x - 1, y) == 1 || state(x, y + 1) == 1 || state(x, y - 1) == 1);
-}
-
-std::int64_t FrontierPlanner::cell_of(double v) const { return static_cast<std::int64_t>(std::floor(v / cell_)); }
-
 void FrontierPlanner::score(const PlanContext& ctx) {
   if (!ctx.perception || !ctx.actions || !ctx.executable)
     throw std::logic_error("FrontierPlanner needs the perception, the action set and the executable flags");
   const Perception& perception = *ctx.perception;
-  const LocalMap& map = perception.local_map();
-  free_ = &map.free_space();
-  known_.clear();
-  landmark_cells_.clear();
-  for (const Landmark& l : map.landmarks()) landmark_cells_.insert(cell_key(cell_of(l.pos.x), cell_of(l.pos.y)));
+  ground_.emplace(perception.local_map(), cell_);
+  KnownGround& ground = *ground_;
   const double range = perception.def().ics.range;  // the ORF range (make_episode_setup)
   const Pose2& own = perception.robot();
   const auto& exec = *ctx.executable;
@@ -63,13 +33,12 @@ void FrontierPlanner::score(const PlanContext& ctx) {
     dest_[a] = d;
     int unknown = 0;
     bool reaches = false;
-    for (std::int64_t y = cell_of(d.y - range); y <= cell_of(d.y + range); ++y) {
-      for (std::int64_t x = cell_of(d.x - range); x <= cell_of(d.x + range); ++x) {
-        const Vec2 centre{(static_cast<double>(x) + 0.5) * cell_, (static_cast<double>(y) + 0.5) * cell_};
-        if ((centre - d).norm2() > range * range) continue;
-        if (state(x, y) == 1)
+    for (std::int64_t y = ground.cell_of(d.y - range); y <= ground.cell_of(d.y + range); ++y) {
+      for (std::int64_t x = ground.cell_of(d.x - range); x <= ground.cell_of(d.x + range); ++x) {
+        if ((ground.centre(x, y) - d).norm2() > range * range) continue;
+        if (ground.state(x, y) == GroundCell::Unknown)
           ++unknown;
-        else if (!reaches && frontier(x, y))
+        else if (!reaches && ground.frontier(x, y))
           reaches = true;
       }
     }
@@ -95,7 +64,8 @@ int FrontierPlanner::choose(const PlanContext& ctx, Rng&) {
   // No destination sees a frontier: head for the frontier cell nearest the robot,
   // searched ring by ring (Chebyshev radius r in cells) until no nearer one can follow.
   const Vec2 own = ctx.perception->robot().p;
-  const std::int64_t ox = cell_of(own.x), oy = cell_of(own.y);
+  KnownGround& ground = *ground_;
+  const std::int64_t ox = ground.cell_of(own.x), oy = ground.cell_of(own.y);
   const auto rings = static_cast<std::int64_t>(std::ceil(search_radius_ / cell_));
   double nearest = std::numeric_limits<double>::infinity();
   Vec2 target{};
@@ -103,8 +73,8 @@ int FrontierPlanner::choose(const PlanContext& ctx, Rng&) {
     for (std::int64_t y = oy - r; y <= oy + r; ++y) {
       const bool edge_row = y == oy - r || y == oy + r;
       for (std::int64_t x = ox - r; x <= ox + r; x += edge_row || r == 0 ? 1 : 2 * r) {
-        if (!frontier(x, y)) continue;
-        const Vec2 centre{(static_cast<double>(x) + 0.5) * cell_, (static_cast<double>(y) + 0.5) * cell_};
+        if (!ground.frontier(x, y)) continue;
+        const Vec2 centre = ground.centre(x, y);
         const double dist = (centre - own).norm();
         if (dist < nearest) {  // ties: the first in ring order (rows up, then x ascending)
           nearest = dist;

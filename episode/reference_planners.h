@@ -11,12 +11,14 @@
 #pragma once
 
 #include <cstdint>
+#include <optional>
 #include <unordered_map>
 #include <unordered_set>
 #include <vector>
 
 #include "episode/executability.h"
 #include "episode/planner.h"
+#include "perception/known_ground.h"
 #include "perception/local_map.h"
 #include "sim/range_finder.h"
 
@@ -63,9 +65,9 @@ class GreedyOraclePlanner final : public Planner {
 
 // Frontier exploration (Yamauchi 1997) on the agent's own local map (docs/DESIGN.md,
 // "Reference policies"). The local map's free space is read on a lattice of `cell`-metre
-// cells in the local-map frame: a cell is known when one of a 3 x 3 lattice of points in
-// it is swept free space or a landmark lies in it, else unknown; a frontier cell is a
-// known free cell with an unknown 4-neighbour. Each executable action's destination is
+// cells in the local-map frame (perception/known_ground.h): a cell is known when one of a
+// 3 x 3 lattice of points in it is swept free space or a landmark lies in it, else
+// unknown; a frontier cell is a known free cell with an unknown 4-neighbour. Each executable action's destination is
 // taken in the robot's own frame (ActionSet::destination from Perception::robot() in
 // Perception::frame()); its gain is the unknown area (cells x cell^2) within the ORF
 // range of it, and it reaches a frontier when a frontier cell lies within that range.
@@ -83,15 +85,10 @@ class FrontierPlanner final : public Planner {
   bool explain(const PlanContext& ctx, std::vector<ActionScore>& out) override;
 
  private:
-  void score(const PlanContext& ctx);         // gain_, reaches_, dest_ of every action
-  int state(std::int64_t x, std::int64_t y);  // 1 unknown, 2 free, 3 landmark
-  bool frontier(std::int64_t x, std::int64_t y);
-  std::int64_t cell_of(double v) const;
+  void score(const PlanContext& ctx);  // gain_, reaches_, dest_ of every action
   double cell_, search_radius_;
-  const FreeGrid* free_ = nullptr;
-  std::unordered_map<std::int64_t, std::uint8_t> known_;  // cell states, for one decision
-  std::unordered_set<std::int64_t> landmark_cells_;
-  std::vector<int> gain_;  // unknown cells within range of each destination (-1: not executable)
+  std::optional<KnownGround> ground_;  // the cell states, for one decision
+  std::vector<int> gain_;              // unknown cells within range of each destination (-1: not executable)
   std::vector<std::uint8_t> reaches_;
   std::vector<Vec2> dest_;
 };

@@ -5,6 +5,7 @@ amm_module(learning
   action_memory.cpp
   neighbour_cache.cpp
   nnql.cpp
+  ground_feature.cpp
   training.cpp
   model.cpp)
 target_link_libraries(amm_learning PUBLIC amm::episode amm::perception amm::vpr amm::sim amm::core)

@@ -24,6 +24,7 @@ enum class StateKind : std::uint32_t { Rrf = 0, Code = 1 };
 struct NnqlState {
   std::uint64_t code = 0;
   Rrf rrf;
+  int ground = 0;  // the new-ground feature's value (learning/nnql.h, NnqlGround); 0 without one
 };
 
 // A hash of what identifies a state of this kind: the code, or the RRF's entries (codes

@@ -68,8 +68,8 @@ void check_head(std::string_view bytes, std::uint64_t scenario_hash,
   if (!envelope_magic_ok(bytes, kMagic)) throw fail("not an amm model (bad magic; expected \"AMMMODEL\")");
   if (bytes.size() < kHeadBytes) throw fail("truncated");
   const std::uint32_t version = envelope_version(bytes);
-  if (version != kModelFormatVersion)
-    throw fail("format version " + std::to_string(version) + ", this amm reads version " +
+  if (version < 1 || version > kModelFormatVersion)
+    throw fail("format version " + std::to_string(version) + ", this amm reads versions 1 to " +
                std::to_string(kModelFormatVersion));
   std::uint64_t hash = 0;
   for (int i = 7; i >= 0; --i) hash = (hash << 8) | static_cast<unsigned char>(bytes[12 + static_cast<std::size_t>(i)]);
@@ -83,7 +83,8 @@ std::uint64_t rrf_item_bytes(int top) { return 1 + 5 * static_cast<std::uint64_t
 bool same(const NnqlDef& a, const NnqlDef& b) {
   return a.alpha == b.alpha && a.gamma == b.gamma && a.rho == b.rho && a.rho_insert == b.rho_insert && a.q0 == b.q0 &&
          a.epsilon_slope == b.epsilon_slope && a.epsilon_offset == b.epsilon_offset && a.epochs == b.epochs &&
-         a.fast_index == b.fast_index;
+         a.fast_index == b.fast_index && a.ground == b.ground &&
+         (a.ground == NnqlGround::None || a.ground_range == b.ground_range);
 }
 }  // namespace
 
@@ -93,18 +94,24 @@ std::uint64_t max_model_bytes(const ModelExpectation& e) {
   const std::uint64_t classes =
       e.kind == StateKind::Rrf ? 64 + k * (e.vpr.engine == PlaceEngine::KMajority ? 8 : 64 * 4) : 0;
   const std::uint64_t item = (e.kind == StateKind::Code ? 8 : rrf_item_bytes(e.rrf.top)) + 8;
-  // header, method (<= 256), kind, ICS, NNQL, top, classes, actions, memories, checksum
-  return 1024 + classes + 8 * static_cast<std::uint64_t>(std::max(e.actions, 0)) + item * e.max_items;
+  // header, method (<= 256), kind, ICS, NNQL, ground, top, classes, engines, memories, checksum
+  const std::uint64_t engines = static_cast<std::uint64_t>(std::max(e.actions, 0)) * ground_values(e.nnql.ground);
+  return 1024 + classes + 8 * engines + item * e.max_items;
 }
 
 std::string serialize_model(const NnqlModel& model, std::uint64_t scenario_hash) {
   const NnqlPlanner& p = *model.planner;
-  ByteWriter w = begin_envelope(kMagic, kModelFormatVersion);  // core/binary_io.h
+  const bool ground = p.def().ground != NnqlGround::None;
+  ByteWriter w = begin_envelope(kMagic, ground ? 2 : 1);  // core/binary_io.h
   w.u64(scenario_hash);
   w.str(model.method);
   w.u32(static_cast<std::uint32_t>(p.kind()));
   w.u32(static_cast<std::uint32_t>(model.ics));
   write_def(w, p.def());
+  if (ground) {
+    w.u32(static_cast<std::uint32_t>(p.def().ground));
+    w.f64(p.def().ground_range);
+  }
   w.u32(static_cast<std::uint32_t>(p.rrf_def().top));
   const std::string classes = model.recognizer ? serialize_place_classes(model.recognizer->classes()) : std::string();
   w.u64(classes.size());
@@ -140,7 +147,7 @@ NnqlModel deserialize_model(std::string_view bytes, const std::string& name, std
   check_head(bytes.substr(0, std::min(bytes.size(), kHeadBytes)), scenario_hash, fail);
   try {
     ByteReader r(bytes.substr(kMagic.size()));
-    r.u32();  // the version, checked
+    const std::uint32_t version = r.u32();  // checked
     if (bytes.size() < kMagic.size() + 12 + 8) throw fail("truncated");
     if (envelope_stored_checksum(bytes) != envelope_computed_checksum(bytes))
       throw fail("checksum mismatch (the file is damaged or truncated)");
@@ -155,7 +162,15 @@ NnqlModel deserialize_model(std::string_view bytes, const std::string& name, std
     const std::uint32_t ics = r.u32();
     if (ics > 2) throw fail("unknown ICS mode " + std::to_string(ics));
     model.ics = static_cast<IcsMode>(ics);
-    const NnqlDef def = read_def(r);
+    NnqlDef def = read_def(r);
+    if (version >= 2) {
+      const std::uint32_t ground = r.u32();
+      if (ground < 1 || ground > 2) throw fail("unknown ground feature " + std::to_string(ground));
+      def.ground = static_cast<NnqlGround>(ground);
+      def.ground_range = r.f64();
+      if (!(def.ground_range >= 1 && def.ground_range <= 1000))
+        throw fail("ground range " + format_number(def.ground_range) + " outside [1, 1000]");
+    }
     const std::uint32_t top = r.u32();
     if (top < 1 || top > static_cast<std::uint32_t>(kMaxRrfRank)) throw fail("bad RRF top " + std::to_string(top));
     RrfDef rrf;
@@ -196,8 +211,12 @@ NnqlModel deserialize_model(std::string_view bytes, const std::string& name, std
                      std::to_string(expect->vpr.classes) + ")");
       }
     }
-    const std::uint32_t actions = r.u32();
-    if (actions == 0 || actions > 100000) throw fail("bad action count " + std::to_string(actions));
+    const std::uint32_t engines = r.u32();
+    const auto values = static_cast<std::uint32_t>(ground_values(def.ground));
+    if (engines == 0 || engines > 100000 || engines % values != 0)
+      throw fail("bad memory count " + std::to_string(engines) + " (" + std::to_string(values) +
+                 " per action with ground feature " + nnql_ground_name(def.ground) + ")");
+    const std::uint32_t actions = engines / values;
     if (expect && static_cast<int>(actions) != expect->actions)
       throw fail("has " + std::to_string(actions) + " action memories, the scenario's action set has " +
                  std::to_string(expect->actions));
@@ -208,7 +227,7 @@ NnqlModel deserialize_model(std::string_view bytes, const std::string& name, std
     const int max_entries = std::min(rrf.top, classes);
     std::uint64_t total_items = 0;
     std::vector<std::uint8_t> rank_seen;
-    for (std::uint32_t a = 0; a < actions; ++a) {
+    for (std::uint32_t a = 0; a < engines; ++a) {
       ActionMemory& m = model.planner->memory().action(static_cast<int>(a));
       const std::uint64_t items = r.u64();
       if (items > r.remaining()) throw fail("truncated action memory");

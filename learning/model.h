@@ -2,14 +2,13 @@
 //
 // Promise: save_model() writes, atomically (temporary file + rename), a little-endian
 // file: "AMMMODEL" | u32 version | u64 scenario hash | method | state kind | ICS mode |
-// NNQL and RRF parameters | place classes (vpr's own checksummed bytes, or none) |
-// per action: item count, then (state, q) per item in id order | u64 FNV-1a of every
-// byte before it. load_model() checks magic, version, checksum and the scenario hash
-// before it builds anything, and reports any defect as one ModelError naming the file;
-// a loaded model equals the saved one (same bytes when saved again). A model is data
-// from outside: every parameter is range-checked (the scenario loader's ranges), every
-// q value must be finite, and with a ModelExpectation the method, state kind, ICS mode,
-// action count, NNQL parameters and RRF top must be the ones the scenario asks for.
+// NNQL and RRF parameters [| version 2: u32 ground feature, f64 ground range] | place classes (vpr's own checksummed
+// bytes, or none) | per memory engine (actions x the ground feature's values, learning/nnql.h): item count, then
+// (state, q) per item in id order | u64 FNV-1a of every byte before it. load_model() checks magic, version, checksum
+// and the scenario hash before it builds anything, and reports any defect as one ModelError naming the file; a loaded
+// model equals the saved one (same bytes when saved again). A model is data from outside: every parameter is
+// range-checked (the scenario loader's ranges), every q value must be finite, and with a ModelExpectation the method,
+// state kind, ICS mode, action count, NNQL parameters and RRF top must be the ones the scenario asks for.
 #pragma once
 
 #include <cstdint>
@@ -30,7 +29,9 @@ struct ModelError : InputError {
   using InputError::InputError;
 };
 
-inline constexpr std::uint32_t kModelFormatVersion = 1;
+// Version 2 adds the NNQL ground feature (written only when it is not none; a version 1
+// file is a model without one, and a model without one is still written as version 1).
+inline constexpr std::uint32_t kModelFormatVersion = 2;
 
 struct NnqlModel {
   std::string method;

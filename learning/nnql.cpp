@@ -4,6 +4,7 @@
 #include <limits>
 
 #include "core/def_check.h"
+#include "learning/ground_feature.h"
 
 namespace amm {
 
@@ -20,6 +21,25 @@ void NnqlDef::validate() const {
   if (reward != NnqlReward::Detected && reward != NnqlReward::Localization && reward != NnqlReward::Mixed)
     fail_def("nnql.reward", "is not a reward");
   check_closed(localization_weight, 0, 1e6, "nnql.localization_weight");
+  if (ground != NnqlGround::None && ground != NnqlGround::Ahead && ground != NnqlGround::AheadBehind)
+    fail_def("nnql.ground", "is not a ground feature");
+  check_closed(ground_range, 1, 1000, "nnql.ground_range");
+}
+
+const char* nnql_ground_name(NnqlGround g) {
+  switch (g) {
+    case NnqlGround::Ahead: return "ahead";
+    case NnqlGround::AheadBehind: return "ahead_behind";
+    default: return "none";
+  }
+}
+
+int ground_values(NnqlGround g) {
+  switch (g) {
+    case NnqlGround::Ahead: return 3;
+    case NnqlGround::AheadBehind: return 9;
+    default: return 1;
+  }
 }
 
 const char* nnql_reward_name(NnqlReward r) {
@@ -37,12 +57,14 @@ NnqlPlanner::NnqlPlanner(std::string name, const NnqlDef& def, StateKind kind, i
     : name_(std::move(name)),
       def_(validated(def)),
       kind_(kind),
+      actions_(actions),
       recognizer_(recognizer),
       rrf_def_(rrf),
-      memory_(std::make_shared<QMemory>(kind, actions, def.fast_index)),
+      memory_(std::make_shared<QMemory>(kind, actions * ground_values(def_.ground), def.fast_index)),
       neighbours_(kind, def.rho) {
   if (kind == StateKind::Rrf && !recognizer_)
     throw std::invalid_argument("NNQL on RRF states needs a place recognizer");
+  if (actions < 1) throw std::invalid_argument("NNQL needs at least one action");
 }
 
 const char* nnql_unseen_name(NnqlUnseen u) {
@@ -86,13 +108,23 @@ NnqlState NnqlPlanner::state_of(std::uint64_t code) const {
   return s;
 }
 
+NnqlState NnqlPlanner::state_of(const PlanContext& ctx) const {
+  NnqlState s = state_of(ctx.code);
+  if (def_.ground != NnqlGround::None) {
+    if (!ctx.perception) throw std::logic_error("NNQL's ground feature needs the context's perception");
+    s.ground = ground_feature(def_, *ctx.perception);
+  }
+  return s;
+}
+
 double NnqlPlanner::q_value(const NnqlState& s, int action, bool* seen) const {
-  const ActionMemory& m = memory_->action(action);
-  const std::vector<std::int32_t>& ids = neighbours_.neighbours(m, action, s);
+  const int e = engine(action, s);
+  const ActionMemory& m = memory_->action(e);
+  const std::vector<std::int32_t>& ids = neighbours_.neighbours(m, e, s);
   if (seen) *seen = !ids.empty();
   if (ids.empty()) {
     if (!training_ && def_.unseen != NnqlUnseen::Q0 && !action_mean_.empty()) {
-      return action_mean_[static_cast<std::size_t>(action)];
+      return action_mean_[static_cast<std::size_t>(e)];
     }
     return def_.q0;
   }
@@ -107,8 +139,9 @@ void NnqlPlanner::begin_episode() {
 }
 
 void NnqlPlanner::update(const NnqlState& s, int action, double target) {
-  ActionMemory& m = memory_->action(action);
-  const std::vector<std::int32_t>& ids = neighbours_.neighbours(m, action, s);
+  const int e = engine(action, s);
+  ActionMemory& m = memory_->action(e);
+  const std::vector<std::int32_t>& ids = neighbours_.neighbours(m, e, s);
   for (const std::int32_t id : ids) {
     double& q = m.q[static_cast<std::size_t>(id)];
     q += def_.alpha * (target - q);
@@ -132,11 +165,12 @@ void NnqlPlanner::update(const NnqlState& s, int action, double target) {
 }
 
 int NnqlPlanner::neighbour_count(const NnqlState& s, int action) const {
-  return static_cast<int>(neighbours_.neighbours(memory_->action(action), action, s).size());
+  const int e = engine(action, s);
+  return static_cast<int>(neighbours_.neighbours(memory_->action(e), e, s).size());
 }
 
 bool NnqlPlanner::explain(const PlanContext& ctx, std::vector<ActionScore>& out) {
-  const NnqlState s = state_of(ctx.code);
+  const NnqlState s = state_of(ctx);
   out.clear();
   const auto& exec = *ctx.executable;
   for (std::size_t a = 0; a < exec.size(); ++a) {
@@ -148,7 +182,7 @@ bool NnqlPlanner::explain(const PlanContext& ctx, std::vector<ActionScore>& out)
 }
 
 int NnqlPlanner::choose(const PlanContext& ctx, Rng& rng) {
-  const NnqlState s = state_of(ctx.code);
+  const NnqlState s = state_of(ctx);
   const auto& exec = *ctx.executable;
   // Q of every executable action: for the TD target of the pending step and the choice.
   double best = -std::numeric_limits<double>::infinity();

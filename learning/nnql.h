@@ -49,6 +49,18 @@ const char* nnql_target_name(NnqlTarget t);  // "td", "monte_carlo"
 enum class NnqlReward : std::uint32_t { Detected = 0, Localization = 1, Mixed = 2 };
 const char* nnql_reward_name(NnqlReward r);  // "detected", "localization", "mixed"
 
+// What NNQL's state shows of new ground besides the place (docs/DESIGN.md, "NNQL: a
+// state that shows new ground"; learning/ground_feature.h): `none`, the paper's state;
+// `ahead`, 3 values from the agent's own local map: unknown ground within ground_range
+// straight ahead (0), else the nearest unknown ground straight ahead is no farther than
+// straight behind (1), or it is farther (2); `ahead_behind`, 9 values: the distances
+// straight ahead and straight behind each binned at ground_range and 3 ground_range. The
+// feature splits each action's memory: Q(s, a) averages only the items of a stored with
+// the same value.
+enum class NnqlGround : std::uint32_t { None = 0, Ahead = 1, AheadBehind = 2 };
+const char* nnql_ground_name(NnqlGround g);  // "none", "ahead", "ahead_behind"
+int ground_values(NnqlGround g);             // 1, 3, 9
+
 struct NnqlDef {
   double alpha = 0.1;
   double gamma = 0.9;
@@ -63,10 +75,13 @@ struct NnqlDef {
   NnqlTarget target = NnqlTarget::Td;        // training only: not stored in model files
   NnqlReward reward = NnqlReward::Detected;  // training only: not stored in model files
   double localization_weight = 1.0;          // reward = mixed: the weight of a localized step
+  NnqlGround ground = NnqlGround::None;      // stored in model files (format version 2)
+  double ground_range = 20.0;                // m, ground != none
   bool fast_index = true;                    // multi-index hash / inverted lists (false: brute force)
   // What the planner relies on: alpha, gamma in [0, 1]; radii in [0, 64]; q0 finite;
   // epsilon_slope >= 0 and epsilon_offset > 0 (epsilon's divisor is never 0); epochs >= 1;
-  // target a target; reward a reward; localization_weight in [0, 1e6].
+  // target a target; reward a reward; localization_weight in [0, 1e6]; ground a ground
+  // feature and ground_range in [1, 1000].
   void validate() const;
 };
 
@@ -97,6 +112,12 @@ class NnqlPlanner final : public Planner {
   // The items of engine a within rho of s: the ones Q(s, a) averages.
   int neighbour_count(const NnqlState& s, int action) const;
   NnqlState state_of(std::uint64_t code) const;
+  // The state of a decision: state_of(ctx.code) and, with a ground feature, its value
+  // from ctx.perception (which must then be set).
+  NnqlState state_of(const PlanContext& ctx) const;
+  int actions() const { return actions_; }
+  // The memory engine of (s, action): action + actions() * s.ground.
+  int engine(int action, const NnqlState& s) const { return action + actions_ * s.ground; }
 
   QMemory& memory() { return *memory_; }
   const QMemory& memory() const { return *memory_; }
@@ -114,6 +135,7 @@ class NnqlPlanner final : public Planner {
   std::string name_;
   NnqlDef def_;
   StateKind kind_;
+  int actions_;
   const PlaceRecognizer* recognizer_;
   RrfDef rrf_def_;
   std::shared_ptr<QMemory> memory_;
@@ -127,7 +149,7 @@ class NnqlPlanner final : public Planner {
   long updates_ = 0;
   mutable NeighbourCache neighbours_;  // radius rho; exact (learning/neighbour_cache.h)
   std::vector<std::int32_t> top_;
-  std::vector<double> action_mean_;  // per action, for unseen = action_mean (test copies)
+  std::vector<double> action_mean_;  // per engine, for unseen = action_mean (test copies)
   // target = monte_carlo: the episode's steps so far, updated when it ends.
   struct Step {
     NnqlState s;

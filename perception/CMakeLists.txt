@@ -4,5 +4,6 @@ amm_module(perception
   local_map.cpp
   ics.cpp
   descriptor.cpp
-  perception.cpp)
+  perception.cpp
+  known_ground.cpp)
 target_link_libraries(amm_perception PUBLIC amm::matching amm::sim amm::core)

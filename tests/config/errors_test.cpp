@@ -134,6 +134,12 @@ const BadCase kBadCases[] = {
      "unknown value 'poles' for 'nnql.reward'; valid values: detected, localization, mixed"},
     {"layouts: [road]\nnnql: {localization_weight: -1}\n", 2, "-1}",
      "'nnql.localization_weight' must be in [0, 1000000], got -1"},
+    // nnql.ground (docs/DESIGN.md, "NNQL: a state that shows new ground")
+    {"layouts: [road]\nnnql: {ground: ahaed}\n", 2, "ahaed",
+     "unknown value 'ahaed' for 'nnql.ground'; did you mean 'ahead'?"},
+    {"layouts: [road]\nnnql:\n  ground: frontier\n", 3, "frontier",
+     "unknown value 'frontier' for 'nnql.ground'; valid values: none, ahead, ahead_behind"},
+    {"layouts: [road]\nnnql: {ground_range: 0.5}\n", 2, "0.5}", "'nnql.ground_range' must be in [1, 1000], got 0.5"},
     // the reference policies (docs/SCENARIOS.md, `reference`)
     {"layouts: [road]\nreference: {horizon: 0}\n", 2, "0}", "'reference.horizon' must be in [1, 5], got 0"},
     {"layouts: [road]\nreference: {horizon: 6}\n", 2, "6}", "'reference.horizon' must be in [1, 5], got 6"},

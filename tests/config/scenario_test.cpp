@@ -122,7 +122,7 @@ TEST(Scenario, ReferenceHorizon) {
 
 TEST(Scenario, ConfigStructsAreAllCovered) {
   const char* hint = " changed: update config/schema.cpp (its field table), docs/SCENARIOS.md and this size";
-  EXPECT_EQ(sizeof(Scenario), 784u) << "Scenario" << hint;
+  EXPECT_EQ(sizeof(Scenario), 800u) << "Scenario" << hint;
   EXPECT_EQ(sizeof(ReferenceDef), 4u) << "ReferenceDef" << hint;
   EXPECT_EQ(sizeof(LayoutDef), 176u) << "LayoutDef" << hint;
   EXPECT_EQ(sizeof(DomainShiftDef), 32u) << "DomainShiftDef" << hint;
@@ -137,7 +137,7 @@ TEST(Scenario, ConfigStructsAreAllCovered) {
   EXPECT_EQ(sizeof(DescriptorDef), 32u) << "DescriptorDef" << hint;
   EXPECT_EQ(sizeof(PlaceClassesDef), 20u) << "PlaceClassesDef" << hint;
   EXPECT_EQ(sizeof(RrfDef), 4u) << "RrfDef" << hint;
-  EXPECT_EQ(sizeof(NnqlDef), 96u) << "NnqlDef" << hint;
+  EXPECT_EQ(sizeof(NnqlDef), 112u) << "NnqlDef" << hint;
   EXPECT_EQ(sizeof(LocalizationDef), 168u) << "LocalizationDef" << hint;
   EXPECT_EQ(sizeof(RansacDef), 112u) << "RansacDef" << hint;
   EXPECT_EQ(sizeof(OutputDef), 72u) << "OutputDef" << hint;

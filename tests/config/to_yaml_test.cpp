@@ -73,7 +73,8 @@ TEST(ScenarioToYaml, HashedTextLeavesOutNewKeysAtTheirDefault) {
   EXPECT_NE(full.find("\n  axis_rule: entropy\n"), std::string::npos);
   EXPECT_EQ(hashed.find("axis_rule"), std::string::npos);
   std::string without = full;
-  for (const std::string line : {"  axis_rule: entropy\n", "  reward: detected\n", "  localization_weight: 1\n"}) {
+  for (const std::string line : {"  axis_rule: entropy\n", "  reward: detected\n", "  localization_weight: 1\n",
+                                 "  ground: none\n", "  ground_range: 20\n"}) {
     ASSERT_NE(full.find(line), std::string::npos) << line;
     without.erase(without.find(line), line.size());
   }
@@ -97,7 +98,8 @@ TEST(ScenarioToYaml, WritesEveryKey) {
       "bin_size origin_snap entropy_tolerance bin_phases refine_axis axis_rule descriptor grid cell projection_rows "
       "fold vpr "
       "classes iterations engine init max_descriptors rrf top nnql alpha gamma rho rho_insert q0 epsilon_slope "
-      "epsilon_offset epochs reward localization_weight fast_index localization success_radius ransac inlier_radius "
+      "epsilon_offset epochs reward localization_weight ground ground_range fast_index localization success_radius "
+      "ransac inlier_radius "
       "max_pair_length "
       "min_pair_length pair_tolerance max_pairs max_iterations stop_score confidence score_slack "
       "refine_iterations max_hypotheses min_score relative_score merge_distance merge_angle_deg methods output dir "
@@ -110,7 +112,7 @@ TEST(ScenarioToYaml, WritesEveryKey) {
     const bool found = y.find("\n" + key + ":") != std::string::npos || y.find(" " + key + ":") != std::string::npos;
     EXPECT_TRUE(found) << key << " missing in\n" << y;
   }
-  EXPECT_EQ(n, 91);
+  EXPECT_EQ(n, 93);
   // Only the layout type's own keys.
   EXPECT_EQ(y.find("center:"), std::string::npos) << y;
   EXPECT_EQ(y.find("count:"), std::string::npos) << y;

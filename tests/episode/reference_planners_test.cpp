@@ -31,25 +31,6 @@ int action_of(const ActionSet& actions, Vec2 t) {
   return -1;
 }
 
-// Wraps a planner and checks each of its choices against a rule.
-class Checked final : public Planner {
- public:
-  using Rule = std::function<void(const PlanContext&, int)>;
-  Checked(Planner& inner, Rule rule) : inner_(inner), rule_(std::move(rule)) {}
-  std::string name() const override { return inner_.name(); }
-  int choose(const PlanContext& ctx, Rng& rng) override {
-    const int a = inner_.choose(ctx, rng);
-    rule_(ctx, a);
-    ++decisions;
-    return a;
-  }
-  int decisions = 0;
-
- private:
-  Planner& inner_;
-  Rule rule_;
-};
-
 }  // namespace
 
 TEST(ForwardPlanner, TakesPlusTwentyAlongXOrTheClosestExecutable) {

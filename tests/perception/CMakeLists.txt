@@ -1,4 +1,5 @@
 amm_test(perception_test SOURCES perception_test.cpp registration_test.cpp ics_shift.cpp ics_shift_test.cpp
+  known_ground_test.cpp
   LIBS amm::perception)
 
 # The ICS axis error under a local domain shift, both axis rules (docs/EXPERIMENTS.md).

@@ -2,9 +2,13 @@
 #pragma once
 
 #include <cstdint>
+#include <functional>
+#include <string>
+#include <utility>
 #include <vector>
 
 #include "episode/episode.h"
+#include "episode/planner.h"
 #include "perception/ics.h"
 #include "tests/support/scenes.h"
 
@@ -22,6 +26,26 @@ class TwoObservers final : public EpisodeObserver {
  private:
   EpisodeObserver& a_;
   EpisodeObserver& b_;
+};
+
+// A planner that hands every choice it makes, with its context, to a rule (the rule
+// checks it against a reference) and counts the decisions.
+class Checked final : public Planner {
+ public:
+  using Rule = std::function<void(const PlanContext&, int)>;
+  Checked(Planner& inner, Rule rule) : inner_(inner), rule_(std::move(rule)) {}
+  std::string name() const override { return inner_.name(); }
+  int choose(const PlanContext& ctx, Rng& rng) override {
+    const int a = inner_.choose(ctx, rng);
+    rule_(ctx, a);
+    ++decisions;
+    return a;
+  }
+  int decisions = 0;
+
+ private:
+  Planner& inner_;
+  Rule rule_;
 };
 
 // The default episode setup with `steps` steps and the ICS in `mode`.

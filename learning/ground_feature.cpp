@@ -1,0 +1,32 @@
+#include "learning/ground_feature.h"
+
+#include <cmath>
+
+#include "perception/known_ground.h"
+#include "perception/perception.h"
+
+namespace amm {
+
+namespace {
+int bin(double d, double range) { return d <= range ? 0 : d <= 3 * range ? 1 : 2; }
+}  // namespace
+
+int ground_feature(const NnqlDef& def, const LocalMap& map, const Pose2& robot) {
+  if (def.ground == NnqlGround::None) return 0;
+  KnownGround ground(map, kGroundCell);
+  const Vec2 dir{std::cos(robot.theta), std::sin(robot.theta)};
+  const double ahead = ground.unknown_along(robot.p, dir, kGroundSearch);
+  if (def.ground == NnqlGround::Ahead) {
+    if (ahead <= def.ground_range) return 0;
+    const double behind = ground.unknown_along(robot.p, dir * -1.0, kGroundSearch);
+    return ahead <= behind ? 1 : 2;  // both +infinity: 1
+  }
+  const double behind = ground.unknown_along(robot.p, dir * -1.0, kGroundSearch);
+  return 3 * bin(ahead, def.ground_range) + bin(behind, def.ground_range);
+}
+
+int ground_feature(const NnqlDef& def, const Perception& perception) {
+  return ground_feature(def, perception.local_map(), perception.robot());
+}
+
+}  // namespace amm

@@ -1,0 +1,32 @@
+// NNQL's new-ground feature (learning/nnql.h, NnqlGround; docs/DESIGN.md, "NNQL: a state
+// that shows new ground"): what the agent's own local map says about unexplored ground
+// straight ahead of and behind the robot. A learned planner's input: it reads only the
+// perception (the local map and the robot's pose in it), never the world.
+//
+// Promise: with d_ahead and d_behind the distances from the robot's position, along its
+// heading and against it, to the first unknown cell of the local map's 1 m lattice
+// (perception/known_ground.h, KnownGround::unknown_along, out to kGroundSearch metres;
+// +infinity when none), ground_feature() is, for `ahead`: 0 when d_ahead <= ground_range,
+// else 1 when d_ahead <= d_behind (also when neither is found), else 2; for
+// `ahead_behind`: 3 bin(d_ahead) + bin(d_behind) with bin(d) = 0 for d <= ground_range,
+// 1 for d <= 3 ground_range, else 2; for `none`: 0. A pure function of the local map and
+// the robot's pose.
+#pragma once
+
+#include "learning/nnql.h"
+
+namespace amm {
+
+class Perception;
+struct Pose2;
+class LocalMap;
+
+inline constexpr double kGroundCell = 1.0;      // m, the lattice (the frontier policy's cell)
+inline constexpr double kGroundSearch = 200.0;  // m, how far along each ray unknown ground is sought
+
+// The feature of a robot at `robot` (local-map frame) in `map`.
+int ground_feature(const NnqlDef& def, const LocalMap& map, const Pose2& robot);
+// The same for the perception's local map and robot pose.
+int ground_feature(const NnqlDef& def, const Perception& perception);
+
+}  // namespace amm

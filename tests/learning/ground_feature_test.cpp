@@ -1,0 +1,163 @@
+#include "learning/ground_feature.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <numbers>
+#include <set>
+#include <stdexcept>
+
+#include "core/rng.h"
+#include "episode/episode.h"
+#include "learning/model.h"
+#include "perception/perception.h"
+#include "tests/support/episodes.h"
+#include "tests/support/ground.h"
+#include "tests/support/scenes.h"
+
+using namespace amm;
+using namespace amm::test;
+
+namespace {
+
+// The feature from its words (learning/ground_feature.h), on the brute-force ray.
+int brute_feature(const NnqlDef& def, const LocalMap& map, const Pose2& robot) {
+  if (def.ground == NnqlGround::None) return 0;
+  const Vec2 dir{std::cos(robot.theta), std::sin(robot.theta)};
+  const double ahead = brute_unknown_along(map, kGroundCell, robot.p, dir, kGroundSearch);
+  const double behind = brute_unknown_along(map, kGroundCell, robot.p, dir * -1.0, kGroundSearch);
+  const double r = def.ground_range;
+  if (def.ground == NnqlGround::Ahead) return ahead <= r ? 0 : ahead <= behind ? 1 : 2;
+  const auto bin = [r](double d) { return d <= r ? 0 : d <= 3 * r ? 1 : 2; };
+  return 3 * bin(ahead) + bin(behind);
+}
+
+NnqlDef ground_def(NnqlGround g, double range = 20) {
+  NnqlDef def;
+  def.ground = g;
+  def.ground_range = range;
+  return def;
+}
+
+// Scans every 10 m along a row of poles on the x axis, heading +x (odometry = truth).
+LocalMap walked_row(double to) {
+  PoleMap poles;
+  for (int i = -20; i <= 80; ++i) poles.poles.push_back({static_cast<float>(i * 2.0), 3.0f});
+  LocalMap map;
+  for (double x = 0; x <= to; x += 10) map.add_scan(scan_at(poles, {{x, 0}, 0}), {{x, 0}, 0});
+  return map;
+}
+
+}  // namespace
+
+// On a walked row, where the robot faces and where it stands decide the values.
+TEST(GroundFeature, ValuesOnAWalkedRow) {
+  const LocalMap map = walked_row(30);  // swept from about -10 to 40 m
+  const NnqlDef ahead = ground_def(NnqlGround::Ahead), both = ground_def(NnqlGround::AheadBehind);
+  const double pi = std::numbers::pi;
+  const Pose2 at_end{{30, 0}, 0}, turned{{30, 0}, pi}, middle_back{{22, 0}, pi}, middle_on{{18, 0}, 0};
+  EXPECT_EQ(ground_feature(ahead, map, at_end), 0);       // new ground 10 m ahead
+  EXPECT_EQ(ground_feature(ahead, map, turned), 2);       // 40 m of seen ground ahead, new ground 10 m behind
+  EXPECT_EQ(ground_feature(ahead, map, middle_back), 2);  // 32 m ahead, 18 m behind
+  EXPECT_EQ(ground_feature(ahead, map, middle_on), 1);    // 22 m ahead, 28 m behind
+  EXPECT_EQ(ground_feature(both, map, at_end), 3 * 0 + 1);
+  EXPECT_EQ(ground_feature(both, map, middle_on), 3 * 1 + 1);
+  EXPECT_EQ(ground_feature(both, map, middle_back), 3 * 1 + 0);
+  EXPECT_EQ(ground_feature(ground_def(NnqlGround::None), map, at_end), 0);
+  for (const Pose2& p : {at_end, turned, middle_back, middle_on}) {
+    EXPECT_EQ(ground_feature(ahead, map, p), brute_feature(ahead, map, p));
+    EXPECT_EQ(ground_feature(both, map, p), brute_feature(both, map, p));
+  }
+  // A wider range turns "seen ground ahead" into "new ground within range".
+  EXPECT_EQ(ground_feature(ground_def(NnqlGround::Ahead, 30), map, middle_on), 0);
+}
+
+// Over whole episodes of every layout, the planner's state carries the feature of the
+// context's own perception, by brute force, and the feature takes several values.
+TEST(GroundFeature, NnqlStatesCarryTheFeatureOfTheirPerception) {
+  for (NnqlGround g : {NnqlGround::Ahead, NnqlGround::AheadBehind}) {
+    for (LayoutType t : kGeneratedLayouts) {
+      const PoleMap map = prototype_map(t, 9);
+      const EpisodeSetup setup = episode_setup(25, IcsMode::AxisOrigin);
+      const NnqlDef def = ground_def(g);
+      NnqlPlanner nnql("lmd_code", def, StateKind::Code, 24, nullptr);
+      nnql.set_training(true, 0);
+      std::set<int> values;
+      Checked checked(nnql, [&](const PlanContext& ctx, int) {
+        ASSERT_NE(ctx.perception, nullptr);
+        const int v = nnql.state_of(ctx).ground;
+        EXPECT_EQ(v, brute_feature(def, ctx.perception->local_map(), ctx.perception->robot()))
+            << layout_type_name(t) << " step " << ctx.step;
+        EXPECT_GE(v, 0);
+        EXPECT_LT(v, ground_values(g));
+        values.insert(v);
+      });
+      Rng start(11), rng(12);
+      run_episode(map, setup, checked, start, rng);
+      EXPECT_GT(checked.decisions, 10);
+      EXPECT_GE(values.size(), 2u) << layout_type_name(t) << " " << nnql_ground_name(g);
+      // Training stored each state in the engine of its value: every item of engine
+      // a + 24 v was met with value v (the engines partition the memory).
+      std::size_t items = 0;
+      for (int e = 0; e < nnql.memory().actions(); ++e) items += nnql.memory().action(e).size();
+      EXPECT_EQ(items, nnql.memory().items());
+      EXPECT_EQ(nnql.memory().actions(), 24 * ground_values(g));
+    }
+  }
+}
+
+// Q(s, a) averages only the items stored with s's value.
+TEST(GroundFeature, ValuesSplitTheMemory) {
+  NnqlPlanner p("lmd_code", ground_def(NnqlGround::Ahead), StateKind::Code, 2, nullptr);
+  ASSERT_EQ(p.memory().actions(), 6);
+  NnqlState s = p.state_of(0x1234);
+  s.ground = 2;
+  p.memory().action(p.engine(1, s)).insert(s, 5.0);
+  EXPECT_EQ(p.engine(1, s), 1 + 2 * 2);
+  EXPECT_EQ(p.q_value(s, 1), 5.0);
+  EXPECT_EQ(p.neighbour_count(s, 1), 1);
+  NnqlState other = s;
+  for (int v : {0, 1}) {
+    other.ground = v;
+    EXPECT_EQ(p.q_value(other, 1), 0.0);  // q0: nothing stored with this value
+    EXPECT_EQ(p.neighbour_count(other, 1), 0);
+  }
+  // A context without perception cannot give the feature.
+  PlanContext ctx;
+  EXPECT_THROW(p.state_of(ctx), std::logic_error);
+}
+
+// A ground model is written as format version 2 and reads back the same; a model
+// without one is still version 1; the expectation's ground feature must match.
+TEST(GroundFeature, ModelsKeepTheFeature) {
+  for (NnqlGround g : {NnqlGround::None, NnqlGround::Ahead, NnqlGround::AheadBehind}) {
+    NnqlModel m;
+    m.method = "lmd_code";
+    m.ics = IcsMode::AxisOrigin;
+    m.planner = std::make_unique<NnqlPlanner>(m.method, ground_def(g, 25), StateKind::Code, 3, nullptr);
+    Rng rng(5);
+    for (int e = 0; e < m.planner->memory().actions(); ++e)
+      for (int i = 0; i < 4; ++i) m.planner->memory().action(e).insert(m.planner->state_of(rng.next_u64()), e + i);
+    const std::string bytes = serialize_model(m, 7);
+    EXPECT_EQ(static_cast<int>(bytes[8]), g == NnqlGround::None ? 1 : 2);
+    ModelExpectation expect;
+    expect.method = "lmd_code";
+    expect.kind = StateKind::Code;
+    expect.actions = 3;
+    expect.nnql = ground_def(g, 25);
+    expect.max_items = 1000;
+    const NnqlModel back = deserialize_model(bytes, "g.ammmodel", 7, &expect);
+    EXPECT_EQ(back.planner->def().ground, g);
+    EXPECT_EQ(back.planner->actions(), 3);
+    EXPECT_EQ(serialize_model(back, 7), bytes);
+    EXPECT_LE(bytes.size(), max_model_bytes(expect));
+    // Another feature (or range) than the scenario's is refused.
+    ModelExpectation other = expect;
+    other.nnql = ground_def(g == NnqlGround::None ? NnqlGround::Ahead : NnqlGround::None, 25);
+    EXPECT_THROW(deserialize_model(bytes, "g.ammmodel", 7, &other), ModelError);
+    if (g != NnqlGround::None) {
+      other.nnql = ground_def(g, 30);
+      EXPECT_THROW(deserialize_model(bytes, "g.ammmodel", 7, &other), ModelError);
+    }
+  }
+}
