@@ -11,12 +11,13 @@ namespace {
 int bin(double d, double range) { return d <= range ? 0 : d <= 3 * range ? 1 : 2; }
 }  // namespace
 
-int ground_feature(const NnqlDef& def, const LocalMap& map, const Pose2& robot) {
+int ground_feature(const NnqlDef& def, const LocalMap& map, const Pose2& robot, const Pose2& frame) {
   if (def.ground == NnqlGround::None) return 0;
   KnownGround ground(map, kGroundCell);
-  const Vec2 dir{std::cos(robot.theta), std::sin(robot.theta)};
+  const double theta = def.ground == NnqlGround::Axis ? frame.theta : robot.theta;
+  const Vec2 dir{std::cos(theta), std::sin(theta)};
   const double ahead = ground.unknown_along(robot.p, dir, kGroundSearch);
-  if (def.ground == NnqlGround::Ahead) {
+  if (def.ground == NnqlGround::Ahead || def.ground == NnqlGround::Axis) {
     if (ahead <= def.ground_range) return 0;
     const double behind = ground.unknown_along(robot.p, dir * -1.0, kGroundSearch);
     return ahead <= behind ? 1 : 2;  // both +infinity: 1
@@ -26,7 +27,7 @@ int ground_feature(const NnqlDef& def, const LocalMap& map, const Pose2& robot) 
 }
 
 int ground_feature(const NnqlDef& def, const Perception& perception) {
-  return ground_feature(def, perception.local_map(), perception.robot());
+  return ground_feature(def, perception.local_map(), perception.robot(), perception.frame());
 }
 
 }  // namespace amm

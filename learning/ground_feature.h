@@ -9,8 +9,9 @@
 // +infinity when none), ground_feature() is, for `ahead`: 0 when d_ahead <= ground_range,
 // else 1 when d_ahead <= d_behind (also when neither is found), else 2; for
 // `ahead_behind`: 3 bin(d_ahead) + bin(d_behind) with bin(d) = 0 for d <= ground_range,
-// 1 for d <= 3 ground_range, else 2; for `none`: 0. A pure function of the local map and
-// the robot's pose.
+// 1 for d <= 3 ground_range, else 2; for `axis`: as `ahead` with the distances along the
+// action frame's +x axis and against it (`frame`'s heading) in place of the robot's
+// heading; for `none`: 0. A pure function of the local map and the two poses.
 #pragma once
 
 #include "learning/nnql.h"
@@ -24,9 +25,10 @@ class LocalMap;
 inline constexpr double kGroundCell = 1.0;      // m, the lattice (the frontier policy's cell)
 inline constexpr double kGroundSearch = 200.0;  // m, how far along each ray unknown ground is sought
 
-// The feature of a robot at `robot` (local-map frame) in `map`.
-int ground_feature(const NnqlDef& def, const LocalMap& map, const Pose2& robot);
-// The same for the perception's local map and robot pose.
+// The feature of a robot at `robot` with the action frame `frame` (both in the
+// local-map frame; only frame's heading is read) in `map`.
+int ground_feature(const NnqlDef& def, const LocalMap& map, const Pose2& robot, const Pose2& frame);
+// The same for the perception's local map, robot pose and frame.
 int ground_feature(const NnqlDef& def, const Perception& perception);
 
 }  // namespace amm

@@ -165,7 +165,7 @@ NnqlModel deserialize_model(std::string_view bytes, const std::string& name, std
     NnqlDef def = read_def(r);
     if (version >= 2) {
       const std::uint32_t ground = r.u32();
-      if (ground < 1 || ground > 2) throw fail("unknown ground feature " + std::to_string(ground));
+      if (ground < 1 || ground > 3) throw fail("unknown ground feature " + std::to_string(ground));
       def.ground = static_cast<NnqlGround>(ground);
       def.ground_range = r.f64();
       if (!(def.ground_range >= 1 && def.ground_range <= 1000))

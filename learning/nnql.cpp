@@ -21,7 +21,8 @@ void NnqlDef::validate() const {
   if (reward != NnqlReward::Detected && reward != NnqlReward::Localization && reward != NnqlReward::Mixed)
     fail_def("nnql.reward", "is not a reward");
   check_closed(localization_weight, 0, 1e6, "nnql.localization_weight");
-  if (ground != NnqlGround::None && ground != NnqlGround::Ahead && ground != NnqlGround::AheadBehind)
+  if (ground != NnqlGround::None && ground != NnqlGround::Ahead && ground != NnqlGround::AheadBehind &&
+      ground != NnqlGround::Axis)
     fail_def("nnql.ground", "is not a ground feature");
   check_closed(ground_range, 1, 1000, "nnql.ground_range");
 }
@@ -30,13 +31,15 @@ const char* nnql_ground_name(NnqlGround g) {
   switch (g) {
     case NnqlGround::Ahead: return "ahead";
     case NnqlGround::AheadBehind: return "ahead_behind";
+    case NnqlGround::Axis: return "axis";
     default: return "none";
   }
 }
 
 int ground_values(NnqlGround g) {
   switch (g) {
-    case NnqlGround::Ahead: return 3;
+    case NnqlGround::Ahead:
+    case NnqlGround::Axis: return 3;
     case NnqlGround::AheadBehind: return 9;
     default: return 1;
   }

@@ -56,10 +56,12 @@ const char* nnql_reward_name(NnqlReward r);  // "detected", "localization", "mix
 // straight behind (1), or it is farther (2); `ahead_behind`, 9 values: the distances
 // straight ahead and straight behind each binned at ground_range and 3 ground_range. The
 // feature splits each action's memory: Q(s, a) averages only the items of a stored with
-// the same value.
-enum class NnqlGround : std::uint32_t { None = 0, Ahead = 1, AheadBehind = 2 };
-const char* nnql_ground_name(NnqlGround g);  // "none", "ahead", "ahead_behind"
-int ground_values(NnqlGround g);             // 1, 3, 9
+// the same value. `axis`: as `ahead`, along the action frame's +x axis and against it
+// (the ICS axis with its sign: the direction the actions' +x moves take) instead of the
+// heading.
+enum class NnqlGround : std::uint32_t { None = 0, Ahead = 1, AheadBehind = 2, Axis = 3 };
+const char* nnql_ground_name(NnqlGround g);  // "none", "ahead", "ahead_behind", "axis"
+int ground_values(NnqlGround g);             // 1, 3, 9, 3
 
 struct NnqlDef {
   double alpha = 0.1;

@@ -138,7 +138,7 @@ const BadCase kBadCases[] = {
     {"layouts: [road]\nnnql: {ground: ahaed}\n", 2, "ahaed",
      "unknown value 'ahaed' for 'nnql.ground'; did you mean 'ahead'?"},
     {"layouts: [road]\nnnql:\n  ground: frontier\n", 3, "frontier",
-     "unknown value 'frontier' for 'nnql.ground'; valid values: none, ahead, ahead_behind"},
+     "unknown value 'frontier' for 'nnql.ground'; valid values: none, ahead, ahead_behind, axis"},
     {"layouts: [road]\nnnql: {ground_range: 0.5}\n", 2, "0.5}", "'nnql.ground_range' must be in [1, 1000], got 0.5"},
     // the reference policies (docs/SCENARIOS.md, `reference`)
     {"layouts: [road]\nreference: {horizon: 0}\n", 2, "0}", "'reference.horizon' must be in [1, 5], got 0"},

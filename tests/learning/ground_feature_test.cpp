@@ -21,13 +21,14 @@ using namespace amm::test;
 namespace {
 
 // The feature from its words (learning/ground_feature.h), on the brute-force ray.
-int brute_feature(const NnqlDef& def, const LocalMap& map, const Pose2& robot) {
+int brute_feature(const NnqlDef& def, const LocalMap& map, const Pose2& robot, const Pose2& frame) {
   if (def.ground == NnqlGround::None) return 0;
-  const Vec2 dir{std::cos(robot.theta), std::sin(robot.theta)};
+  const double theta = def.ground == NnqlGround::Axis ? frame.theta : robot.theta;
+  const Vec2 dir{std::cos(theta), std::sin(theta)};
   const double ahead = brute_unknown_along(map, kGroundCell, robot.p, dir, kGroundSearch);
   const double behind = brute_unknown_along(map, kGroundCell, robot.p, dir * -1.0, kGroundSearch);
   const double r = def.ground_range;
-  if (def.ground == NnqlGround::Ahead) return ahead <= r ? 0 : ahead <= behind ? 1 : 2;
+  if (def.ground != NnqlGround::AheadBehind) return ahead <= r ? 0 : ahead <= behind ? 1 : 2;
   const auto bin = [r](double d) { return d <= r ? 0 : d <= 3 * r ? 1 : 2; };
   return 3 * bin(ahead) + bin(behind);
 }
@@ -56,26 +57,34 @@ TEST(GroundFeature, ValuesOnAWalkedRow) {
   const NnqlDef ahead = ground_def(NnqlGround::Ahead), both = ground_def(NnqlGround::AheadBehind);
   const double pi = std::numbers::pi;
   const Pose2 at_end{{30, 0}, 0}, turned{{30, 0}, pi}, middle_back{{22, 0}, pi}, middle_on{{18, 0}, 0};
-  EXPECT_EQ(ground_feature(ahead, map, at_end), 0);       // new ground 10 m ahead
-  EXPECT_EQ(ground_feature(ahead, map, turned), 2);       // 40 m of seen ground ahead, new ground 10 m behind
-  EXPECT_EQ(ground_feature(ahead, map, middle_back), 2);  // 32 m ahead, 18 m behind
-  EXPECT_EQ(ground_feature(ahead, map, middle_on), 1);    // 22 m ahead, 28 m behind
-  EXPECT_EQ(ground_feature(both, map, at_end), 3 * 0 + 1);
-  EXPECT_EQ(ground_feature(both, map, middle_on), 3 * 1 + 1);
-  EXPECT_EQ(ground_feature(both, map, middle_back), 3 * 1 + 0);
-  EXPECT_EQ(ground_feature(ground_def(NnqlGround::None), map, at_end), 0);
+  EXPECT_EQ(ground_feature(ahead, map, at_end, at_end), 0);  // new ground 10 m ahead
+  EXPECT_EQ(ground_feature(ahead, map, turned, turned), 2);  // 40 m of seen ground ahead, new ground 10 m behind
+  EXPECT_EQ(ground_feature(ahead, map, middle_back, middle_back), 2);  // 32 m ahead, 18 m behind
+  EXPECT_EQ(ground_feature(ahead, map, middle_on, middle_on), 1);      // 22 m ahead, 28 m behind
+  EXPECT_EQ(ground_feature(both, map, at_end, at_end), 3 * 0 + 1);
+  EXPECT_EQ(ground_feature(both, map, middle_on, middle_on), 3 * 1 + 1);
+  EXPECT_EQ(ground_feature(both, map, middle_back, middle_back), 3 * 1 + 0);
+  EXPECT_EQ(ground_feature(ground_def(NnqlGround::None), map, at_end, at_end), 0);
   for (const Pose2& p : {at_end, turned, middle_back, middle_on}) {
-    EXPECT_EQ(ground_feature(ahead, map, p), brute_feature(ahead, map, p));
-    EXPECT_EQ(ground_feature(both, map, p), brute_feature(both, map, p));
+    EXPECT_EQ(ground_feature(ahead, map, p, p), brute_feature(ahead, map, p, p));
+    EXPECT_EQ(ground_feature(both, map, p, p), brute_feature(both, map, p, p));
   }
+  // `axis` reads the frame's heading, not the robot's: a robot that just moved diagonally
+  // off the row (heading 45 degrees, unknown ground 14 m ahead) with the frame along it.
+  const NnqlDef axis = ground_def(NnqlGround::Axis);
+  const Pose2 diagonal{{18, 0}, pi / 4}, along{{0, 0}, 0};
+  EXPECT_EQ(ground_feature(ahead, map, diagonal, along), 0);
+  EXPECT_EQ(ground_feature(axis, map, diagonal, along), 1);
+  EXPECT_EQ(ground_feature(axis, map, diagonal, Pose2{{0, 0}, pi}), 2);
+  EXPECT_EQ(ground_feature(axis, map, diagonal, along), brute_feature(axis, map, diagonal, along));
   // A wider range turns "seen ground ahead" into "new ground within range".
-  EXPECT_EQ(ground_feature(ground_def(NnqlGround::Ahead, 30), map, middle_on), 0);
+  EXPECT_EQ(ground_feature(ground_def(NnqlGround::Ahead, 30), map, middle_on, middle_on), 0);
 }
 
 // Over whole episodes of every layout, the planner's state carries the feature of the
 // context's own perception, by brute force, and the feature takes several values.
 TEST(GroundFeature, NnqlStatesCarryTheFeatureOfTheirPerception) {
-  for (NnqlGround g : {NnqlGround::Ahead, NnqlGround::AheadBehind}) {
+  for (NnqlGround g : {NnqlGround::Ahead, NnqlGround::AheadBehind, NnqlGround::Axis}) {
     for (LayoutType t : kGeneratedLayouts) {
       const PoleMap map = prototype_map(t, 9);
       const EpisodeSetup setup = episode_setup(25, IcsMode::AxisOrigin);
@@ -86,7 +95,7 @@ TEST(GroundFeature, NnqlStatesCarryTheFeatureOfTheirPerception) {
       Checked checked(nnql, [&](const PlanContext& ctx, int) {
         ASSERT_NE(ctx.perception, nullptr);
         const int v = nnql.state_of(ctx).ground;
-        EXPECT_EQ(v, brute_feature(def, ctx.perception->local_map(), ctx.perception->robot()))
+        EXPECT_EQ(v, brute_feature(def, ctx.perception->local_map(), ctx.perception->robot(), ctx.perception->frame()))
             << layout_type_name(t) << " step " << ctx.step;
         EXPECT_GE(v, 0);
         EXPECT_LT(v, ground_values(g));
@@ -130,7 +139,7 @@ TEST(GroundFeature, ValuesSplitTheMemory) {
 // A ground model is written as format version 2 and reads back the same; a model
 // without one is still version 1; the expectation's ground feature must match.
 TEST(GroundFeature, ModelsKeepTheFeature) {
-  for (NnqlGround g : {NnqlGround::None, NnqlGround::Ahead, NnqlGround::AheadBehind}) {
+  for (NnqlGround g : {NnqlGround::None, NnqlGround::Ahead, NnqlGround::AheadBehind, NnqlGround::Axis}) {
     NnqlModel m;
     m.method = "lmd_code";
     m.ics = IcsMode::AxisOrigin;
