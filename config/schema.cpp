@@ -149,7 +149,8 @@ const Fields<NnqlDef>& nnql_fields() {
       {"epsilon_slope", &NnqlDef::epsilon_slope, Range::closed(0, 1e9)},
       {"epsilon_offset", &NnqlDef::epsilon_offset, Range{0, 1e9, true, false}},
       {"epochs", &NnqlDef::epochs, Range::closed(1, 1000)},
-      {"target", choice(&NnqlDef::target, {NnqlTarget::Td, NnqlTarget::MonteCarlo}, nnql_target_name)},
+      {"target",
+       choice(&NnqlDef::target, {NnqlTarget::Td, NnqlTarget::MonteCarlo, NnqlTarget::NStep}, nnql_target_name)},
       // Added after the pins: at their defaults (the paper's reward) not in the hashed text.
       {"reward",
        choice(&NnqlDef::reward, {NnqlReward::Detected, NnqlReward::Localization, NnqlReward::Mixed}, nnql_reward_name),
@@ -160,6 +161,7 @@ const Fields<NnqlDef>& nnql_fields() {
               nnql_ground_name),
        Range::any(), false},
       {"ground_range", &NnqlDef::ground_range, Range::closed(1, 1000), false},
+      {"n_steps", &NnqlDef::n_steps, Range::closed(1, 1000), false},
       {"fast_index", &NnqlDef::fast_index},
       {"unseen",
        choice(&NnqlDef::unseen, {NnqlUnseen::Q0, NnqlUnseen::ActionMean, NnqlUnseen::KnownFirst}, nnql_unseen_name)},

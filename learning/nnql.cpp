@@ -17,7 +17,9 @@ void NnqlDef::validate() const {
   check_at_least(epsilon_slope, 0, "nnql.epsilon_slope");
   check_positive(epsilon_offset, "nnql.epsilon_offset");
   check_closed(epochs, 1, 1e9, "nnql.epochs");
-  if (target != NnqlTarget::Td && target != NnqlTarget::MonteCarlo) fail_def("nnql.target", "is not a target");
+  if (target != NnqlTarget::Td && target != NnqlTarget::MonteCarlo && target != NnqlTarget::NStep)
+    fail_def("nnql.target", "is not a target");
+  check_closed(n_steps, 1, 1000, "nnql.n_steps");
   if (reward != NnqlReward::Detected && reward != NnqlReward::Localization && reward != NnqlReward::Mixed)
     fail_def("nnql.reward", "is not a reward");
   check_closed(localization_weight, 0, 1e6, "nnql.localization_weight");
@@ -53,7 +55,13 @@ const char* nnql_reward_name(NnqlReward r) {
   }
 }
 
-const char* nnql_target_name(NnqlTarget t) { return t == NnqlTarget::MonteCarlo ? "monte_carlo" : "td"; }
+const char* nnql_target_name(NnqlTarget t) {
+  switch (t) {
+    case NnqlTarget::MonteCarlo: return "monte_carlo";
+    case NnqlTarget::NStep: return "n_step";
+    default: return "td";
+  }
+}
 
 NnqlPlanner::NnqlPlanner(std::string name, const NnqlDef& def, StateKind kind, int actions,
                          const PlaceRecognizer* recognizer, const RrfDef& rrf)
@@ -215,6 +223,13 @@ int NnqlPlanner::choose(const PlanContext& ctx, Rng& rng) {
     update(s_, a_, r_ + def_.gamma * best);
     pending_ = false;
   }
+  if (training_ && def_.target == NnqlTarget::NStep && episode_.size() == static_cast<std::size_t>(def_.n_steps)) {
+    // The oldest step's n-step return is complete: its n rewards, then gamma^n max Q(s').
+    double g = best;
+    for (auto it = episode_.rbegin(); it != episode_.rend(); ++it) g = it->reward + def_.gamma * g;
+    update(episode_.front().s, episode_.front().action, g);
+    episode_.erase(episode_.begin());
+  }
 
   int chosen;
   if (training_ && rng.bernoulli(epsilon_)) {
@@ -238,8 +253,8 @@ int NnqlPlanner::choose(const PlanContext& ctx, Rng& rng) {
 
 void NnqlPlanner::observe(int action, double reward) {
   if (!training_ || action != a_) return;
-  if (def_.target == NnqlTarget::MonteCarlo) {
-    episode_.push_back({s_, a_, reward});  // its target is known when the episode ends
+  if (def_.target != NnqlTarget::Td) {
+    episode_.push_back({s_, a_, reward});  // its target is known n steps on, or at the end
     return;
   }
   r_ = reward;
@@ -252,8 +267,8 @@ void NnqlPlanner::end_episode() {
     update(s_, a_, r_);
     pending_ = false;
   }
-  // Monte Carlo: each step's reward becomes its return G_t = r_t + gamma * G_{t+1}, then
-  // the steps are updated in order.
+  // Monte Carlo (and the steps an n-step return did not complete): each step's reward
+  // becomes its return G_t = r_t + gamma * G_{t+1}, then the steps are updated in order.
   double g = 0;
   for (auto it = episode_.rbegin(); it != episode_.rend(); ++it) it->reward = g = it->reward + def_.gamma * g;
   for (const Step& step : episode_) update(step.s, step.action, step.reward);

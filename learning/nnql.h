@@ -36,9 +36,13 @@ const char* nnql_unseen_name(NnqlUnseen u);  // "q0", "action_mean", "known_firs
 // The target a training step moves Q(s, a) toward (docs/DESIGN.md, "NNQL"): `td`, the
 // paper's one-step target r + gamma * max Q(s', a'), applied at the next decision; or
 // `monte_carlo`, the discounted return the episode actually collected from s on,
-// applied to every step in order when the episode ends (no bootstrap from Q).
-enum class NnqlTarget : std::uint32_t { Td = 0, MonteCarlo = 1 };
-const char* nnql_target_name(NnqlTarget t);  // "td", "monte_carlo"
+// applied to every step in order when the episode ends (no bootstrap from Q); or
+// `n_step`, the n = n_steps-step return r_t + gamma r_t+1 + ... + gamma^(n-1) r_t+n-1 +
+// gamma^n max Q(s_t+n, a'), applied at the decision in s_t+n, and the steps left when
+// the episode ends get their return without a bootstrap (n = 1 is `td`; n at least the
+// episode's steps is `monte_carlo`, update for update).
+enum class NnqlTarget : std::uint32_t { Td = 0, MonteCarlo = 1, NStep = 2 };
+const char* nnql_target_name(NnqlTarget t);  // "td", "monte_carlo", "n_step"
 
 // What a training step's reward counts (docs/DESIGN.md, "Rewards"): `detected`, the
 // paper's, the poles detected for the first time; `localization`, 1 when the step is
@@ -75,6 +79,7 @@ struct NnqlDef {
   double epsilon_offset = 1.0;
   int epochs = 1;                            // passes over the training environments
   NnqlTarget target = NnqlTarget::Td;        // training only: not stored in model files
+  int n_steps = 1;                           // target = n_step: n (training only)
   NnqlReward reward = NnqlReward::Detected;  // training only: not stored in model files
   double localization_weight = 1.0;          // reward = mixed: the weight of a localized step
   NnqlGround ground = NnqlGround::None;      // stored in model files (format version 2)
@@ -82,7 +87,7 @@ struct NnqlDef {
   bool fast_index = true;                    // multi-index hash / inverted lists (false: brute force)
   // What the planner relies on: alpha, gamma in [0, 1]; radii in [0, 64]; q0 finite;
   // epsilon_slope >= 0 and epsilon_offset > 0 (epsilon's divisor is never 0); epochs >= 1;
-  // target a target; reward a reward; localization_weight in [0, 1e6]; ground a ground
+  // target a target; n_steps in [1, 1000]; reward a reward; localization_weight in [0, 1e6]; ground a ground
   // feature and ground_range in [1, 1000].
   void validate() const;
 };
@@ -152,7 +157,8 @@ class NnqlPlanner final : public Planner {
   mutable NeighbourCache neighbours_;  // radius rho; exact (learning/neighbour_cache.h)
   std::vector<std::int32_t> top_;
   std::vector<double> action_mean_;  // per engine, for unseen = action_mean (test copies)
-  // target = monte_carlo: the episode's steps so far, updated when it ends.
+  // target = monte_carlo: the episode's steps so far, updated when it ends; n_step: the
+  // steps whose n-step return is not complete yet (at most n_steps).
   struct Step {
     NnqlState s;
     int action;

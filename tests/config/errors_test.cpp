@@ -134,6 +134,7 @@ const BadCase kBadCases[] = {
      "unknown value 'poles' for 'nnql.reward'; valid values: detected, localization, mixed"},
     {"layouts: [road]\nnnql: {localization_weight: -1}\n", 2, "-1}",
      "'nnql.localization_weight' must be in [0, 1000000], got -1"},
+    {"layouts: [road]\nnnql: {n_steps: 0}\n", 2, "0}", "'nnql.n_steps' must be in [1, 1000], got 0"},
     // nnql.ground (docs/DESIGN.md, "NNQL: a state that shows new ground")
     {"layouts: [road]\nnnql: {ground: ahaed}\n", 2, "ahaed",
      "unknown value 'ahaed' for 'nnql.ground'; did you mean 'ahead'?"},

@@ -74,7 +74,7 @@ TEST(ScenarioToYaml, HashedTextLeavesOutNewKeysAtTheirDefault) {
   EXPECT_EQ(hashed.find("axis_rule"), std::string::npos);
   std::string without = full;
   for (const std::string line : {"  axis_rule: entropy\n", "  reward: detected\n", "  localization_weight: 1\n",
-                                 "  ground: none\n", "  ground_range: 20\n"}) {
+                                 "  ground: none\n", "  ground_range: 20\n", "  n_steps: 1\n"}) {
     ASSERT_NE(full.find(line), std::string::npos) << line;
     without.erase(without.find(line), line.size());
   }
@@ -98,7 +98,8 @@ TEST(ScenarioToYaml, WritesEveryKey) {
       "bin_size origin_snap entropy_tolerance bin_phases refine_axis axis_rule descriptor grid cell projection_rows "
       "fold vpr "
       "classes iterations engine init max_descriptors rrf top nnql alpha gamma rho rho_insert q0 epsilon_slope "
-      "epsilon_offset epochs reward localization_weight ground ground_range fast_index localization success_radius "
+      "epsilon_offset epochs reward localization_weight ground ground_range n_steps fast_index localization "
+      "success_radius "
       "ransac inlier_radius "
       "max_pair_length "
       "min_pair_length pair_tolerance max_pairs max_iterations stop_score confidence score_slack "
@@ -112,7 +113,7 @@ TEST(ScenarioToYaml, WritesEveryKey) {
     const bool found = y.find("\n" + key + ":") != std::string::npos || y.find(" " + key + ":") != std::string::npos;
     EXPECT_TRUE(found) << key << " missing in\n" << y;
   }
-  EXPECT_EQ(n, 93);
+  EXPECT_EQ(n, 94);
   // Only the layout type's own keys.
   EXPECT_EQ(y.find("center:"), std::string::npos) << y;
   EXPECT_EQ(y.find("count:"), std::string::npos) << y;

@@ -271,6 +271,103 @@ TEST(Nnql, MonteCarloTargetIsTheDiscountedReturn) {
   EXPECT_THROW(bad.validate(), InputError);
 }
 
+// n_step by hand (n = 2, gamma = 0.5, rewards 1, 2, 4, every s' new so max Q = 0): at the
+// decision in s2, s0 gets 1 + 0.5 * 2 + 0.25 * 0 = 2; at the end s1 gets 2 + 0.5 * 4 = 4 and
+// s2 gets 4 (no bootstrap).
+TEST(Nnql, NStepTargetByHand) {
+  NnqlDef def;
+  def.rho = 2;
+  def.gamma = 0.5;
+  def.target = NnqlTarget::NStep;
+  def.n_steps = 2;
+  NnqlPlanner p("t", def, StateKind::Code, 2, nullptr);
+  p.set_training(true, 1000000);
+  const std::vector<std::uint8_t> only0{1, 0};
+  const std::uint64_t codes[3] = {0, ~0ULL, 0x00000000ffffffffULL};
+  const double rewards[3] = {1, 2, 4};
+  const std::size_t items_before[3] = {0, 0, 1};  // s0's update waits for s2
+  Rng rng(1);
+  p.begin_episode();
+  for (int t = 0; t < 3; ++t) {
+    PlanContext ctx = decision_at(codes[t], only0);
+    EXPECT_EQ(p.choose(ctx, rng), 0);
+    EXPECT_EQ(p.memory().action(0).q.size(), items_before[t]) << "step " << t;
+    p.observe(0, rewards[t]);
+  }
+  p.end_episode();
+  EXPECT_EQ(p.memory().action(0).q, (std::vector<double>{2, 4, 4}));
+  EXPECT_STREQ(nnql_target_name(NnqlTarget::NStep), "n_step");
+  NnqlDef bad = def;
+  bad.n_steps = 0;
+  EXPECT_THROW(bad.validate(), InputError);
+}
+
+namespace {
+
+// Trains on a random walk over codes a few bits apart (Hamming rho = 2: many neighbours,
+// many repeats); returns the choices and leaves the planner trained.
+std::vector<int> train_walk(NnqlPlanner& p, int episodes, int steps) {
+  std::vector<int> choices;
+  Rng rng(11);
+  std::vector<std::uint8_t> exec{1, 1, 1, 1};
+  for (int e = 0; e < episodes; ++e) {
+    p.set_training(true, e);
+    p.begin_episode();
+    std::uint64_t code = 0xf0f0f0f0f0f0f0f0ULL;
+    for (int t = 1; t <= steps; ++t) {
+      PlanContext ctx;
+      ctx.step = t;
+      ctx.executable = &exec;
+      ctx.executable_count = 4;
+      ctx.code = code;
+      const int a = p.choose(ctx, rng);
+      choices.push_back(a);
+      code ^= 1ULL << ((static_cast<std::uint64_t>(a) * 7 + rng.below(3)) % 12);  // 12 bits in play
+      p.observe(a, static_cast<double>((code >> a) & 1));
+    }
+    p.end_episode();
+  }
+  return choices;
+}
+
+void expect_same_memory(const NnqlPlanner& a, const NnqlPlanner& b, const char* what) {
+  ASSERT_EQ(a.memory().actions(), b.memory().actions());
+  for (int k = 0; k < a.memory().actions(); ++k) {
+    ASSERT_EQ(a.memory().action(k).size(), b.memory().action(k).size()) << what << " action " << k;
+    EXPECT_EQ(a.memory().action(k).q, b.memory().action(k).q) << what << " action " << k;  // bit for bit
+  }
+}
+
+}  // namespace
+
+// n_step with n = 1 is td, and with n at least the episode's steps it is monte_carlo:
+// the same choices and the same memory, bit for bit; other n differ from both.
+TEST(Nnql, NStepEqualsTdAtOneAndMonteCarloPastTheEpisode) {
+  const auto trained = [](NnqlTarget target, int n, std::vector<int>& choices) {
+    NnqlDef def;
+    def.rho = 2;
+    def.target = target;
+    def.n_steps = n;
+    NnqlPlanner p("walk", def, StateKind::Code, 4, nullptr);
+    choices = train_walk(p, 150, 30);
+    return p;
+  };
+  std::vector<int> td, n1, mc, n30, n40, n5;
+  const NnqlPlanner p_td = trained(NnqlTarget::Td, 1, td), p_n1 = trained(NnqlTarget::NStep, 1, n1);
+  EXPECT_EQ(td, n1);
+  expect_same_memory(p_td, p_n1, "n = 1");
+  const NnqlPlanner p_mc = trained(NnqlTarget::MonteCarlo, 1, mc), p_n30 = trained(NnqlTarget::NStep, 30, n30),
+                    p_n40 = trained(NnqlTarget::NStep, 40, n40);
+  EXPECT_EQ(mc, n30);
+  EXPECT_EQ(mc, n40);
+  expect_same_memory(p_mc, p_n30, "n = 30");
+  expect_same_memory(p_mc, p_n40, "n = 40");
+  const NnqlPlanner p_n5 = trained(NnqlTarget::NStep, 5, n5);
+  EXPECT_NE(n5, td);
+  EXPECT_NE(n5, mc);
+  EXPECT_GT(p_n5.memory().items(), 20u);
+}
+
 // The neighbour-list cache changes no byte of training: the same choices, the same
 // memory and the same q values as asking the index every time. States are a random walk
 // over codes a few bits apart (Hamming rho = 2: many neighbours, many repeats).
