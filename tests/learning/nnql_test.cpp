@@ -125,6 +125,7 @@ TEST(Nnql, UpdateMovesNeighboursAndInsertsNewStates) {
 TEST(Nnql, BruteForceAndFastMemoriesTrainTheSame) {
   Rng data(9);
   std::vector<std::uint64_t> bases;
+  bases.reserve(30);
   for (int i = 0; i < 30; ++i) bases.push_back(data.next_u64());
   auto train = [&](bool fast) {
     NnqlDef def;
