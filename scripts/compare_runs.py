@@ -1,7 +1,8 @@
 #!/usr/bin/env python3
 """Paired comparison of the same methods between two `amm run` output folders.
 
-Usage: scripts/compare_runs.py RUN_B RUN_A [--method NAME ...] [--resamples N]
+Usage: scripts/compare_runs.py RUN_B RUN_A [--method NAME ...] [--pair B_NAME:A_NAME ...]
+                              [--resamples N]
 
 RUN_A and RUN_B are runs of one scenario that differ in a setting (say `--set
 nnql.reward=mixed` against the default): the same seeds, so the same test environments,
@@ -16,6 +17,11 @@ base seed, stream compare/<layout>/<method>/<metric>/<window>) for:
 - localized % at t = T and its mean over steps 0..T;
 - the first localized step (an episode never localized counts as T + 1), mean of A, of B,
   and B - A.
+
+`--pair B_NAME:A_NAME` (repeatable) compares method B_NAME of RUN_B with method A_NAME of
+RUN_A on the same episodes instead (say a learned method run with a new setting against
+a reference policy that only RUN_A ran); the table's method column then reads
+"B_NAME - A_NAME".
 
 Reads only the runs' stage files and summary.json; a pair of runs whose seeds, steps or
 episodes' pole counts differ is refused (exit 2). Needs the amm Python module (PYTHONPATH=
@@ -87,6 +93,7 @@ def main(argv):
     p.add_argument("run_b")
     p.add_argument("run_a")
     p.add_argument("--method", action="append", default=[])
+    p.add_argument("--pair", action="append", default=[], metavar="B_NAME:A_NAME")
     p.add_argument("--resamples", type=int)
     a = p.parse_args(argv[1:])
     import amm
@@ -108,15 +115,25 @@ def main(argv):
         stages_a = {s: stages(a.run_a, layout, s) for s in sa["seeds"]}
         stages_b = {s: stages(a.run_b, layout, s) for s in sa["seeds"]}
         first = sa["seeds"][0]
-        methods = [m for m in stages_a[first] if m in stages_b[first]]
+        methods = [(m, m) for m in stages_a[first] if m in stages_b[first]]
         if a.method:
-            methods = [m for m in a.method if m in methods]
-        for method in methods:
+            methods = [(m, m) for m in a.method if (m, m) in methods]
+        if a.pair:
+            methods = []
+            for pair in a.pair:
+                mb, sep, ma = pair.partition(":")
+                if not sep or not mb or not ma:
+                    fail(f"--pair {pair}: expected B_NAME:A_NAME")
+                if mb not in stages_b[first] or ma not in stages_a[first]:
+                    fail(f"--pair {pair}: no test stage of {mb} in {a.run_b} or of {ma} in {a.run_a} ({layout})")
+                methods.append((mb, ma))
+        for method_b, method_a in methods:
+            method = method_b if method_b == method_a else f"{method_b} - {method_a}"
             cells, means = [], None
             for metric, window, value in METRICS:
                 d, va, vb = [], [], []
                 for s in sa["seeds"]:
-                    ea, eb = stages_a[s].get(method), stages_b[s].get(method)
+                    ea, eb = stages_a[s].get(method_a), stages_b[s].get(method_b)
                     if ea is None or eb is None:
                         fail(f"no test stage of {method}, layout {layout}, seed {s} in both runs")
                     if [e.poles for e in ea] != [e.poles for e in eb] or \

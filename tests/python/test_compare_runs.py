@@ -79,6 +79,19 @@ def test_the_differences_are_episode_by_episode(runs):
     assert set(rows(only.stdout)) == {("road", "random")}
 
 
+def test_a_pair_compares_two_methods_on_the_same_episodes(runs):
+    p = compare(runs["b"], runs["a"], "--pair", "lmd_rrt_axis_origin:random")
+    assert p.returncode == 0, p.stderr
+    table = rows(p.stdout)
+    assert set(table) == {("road", "lmd_rrt_axis_origin - random")}
+    d = final_detected(runs["b"], "lmd_rrt_axis_origin") - final_detected(runs["a"], "random")
+    printed = float(table[("road", "lmd_rrt_axis_origin - random")][0].split()[0])
+    assert printed == pytest.approx(d.mean(), abs=0.051)
+    for bad in ("lmd_rrt_axis_origin", "forward:random", ":random"):
+        q = compare(runs["b"], runs["a"], "--pair", bad)
+        assert q.returncode == 2 and "--pair" in q.stderr, (bad, q.stderr)
+
+
 def test_runs_of_other_seeds_are_refused(runs):
     p = compare(runs["other_seeds"], runs["a"])
     assert p.returncode == 2 and "differ in seeds" in p.stderr, p.stderr
