@@ -381,25 +381,7 @@ TEST(Nnql, TrainingWithTheNeighbourCacheEqualsWithout) {
     cache.enabled = cached;
     cache.rescan_after = 16;
     p.set_neighbour_cache(cache);
-    Rng rng(11);
-    std::vector<std::uint8_t> exec{1, 1, 1, 1};
-    for (int e = 0; e < 200; ++e) {
-      p.set_training(true, e);
-      p.begin_episode();
-      std::uint64_t code = 0xf0f0f0f0f0f0f0f0ULL;
-      for (int t = 1; t <= 30; ++t) {
-        PlanContext ctx;
-        ctx.step = t;
-        ctx.executable = &exec;
-        ctx.executable_count = 4;
-        ctx.code = code;
-        const int a = p.choose(ctx, rng);
-        choices.push_back(a);
-        code ^= 1ULL << ((static_cast<std::uint64_t>(a) * 7 + rng.below(3)) % 12);  // 12 bits in play
-        p.observe(a, static_cast<double>((code >> a) & 1));
-      }
-      p.end_episode();
-    }
+    choices = train_walk(p, 200, 30);
     if (cached) {
       EXPECT_GT(p.neighbour_cache().hits(), 1000);
       EXPECT_GT(p.neighbour_cache().bytes(), 0u);
@@ -412,10 +394,7 @@ TEST(Nnql, TrainingWithTheNeighbourCacheEqualsWithout) {
   NnqlPlanner a = train(true, with);
   NnqlPlanner b = train(false, without);
   EXPECT_EQ(with, without);
-  for (int k = 0; k < 4; ++k) {
-    ASSERT_EQ(a.memory().action(k).size(), b.memory().action(k).size()) << "action " << k;
-    EXPECT_EQ(a.memory().action(k).q, b.memory().action(k).q) << "action " << k;  // bit for bit
-  }
+  expect_same_memory(a, b, "cache");
   EXPECT_GT(a.memory().items(), 20u);
 }
 
