@@ -7,6 +7,7 @@
 #include <set>
 #include <stdexcept>
 
+#include "core/binary_io.h"
 #include "core/rng.h"
 #include "episode/episode.h"
 #include "learning/model.h"
@@ -169,4 +170,41 @@ TEST(GroundFeature, ModelsKeepTheFeature) {
       EXPECT_THROW(deserialize_model(bytes, "g.ammmodel", 7, &other), ModelError);
     }
   }
+}
+
+// A model file is data from outside: a ground block or memory count that a writer would
+// never produce, under a valid checksum, is a ModelError naming what is wrong.
+TEST(GroundFeature, ADamagedGroundBlockIsRefused) {
+  NnqlModel m;
+  m.method = "lmd_code";  // 8 bytes: the ground block starts at byte 101
+  m.planner = std::make_unique<NnqlPlanner>(m.method, ground_def(NnqlGround::Ahead), StateKind::Code, 2, nullptr);
+  const std::string good = serialize_model(m, 7);
+  const auto reseal = [](std::string bytes) {
+    const std::uint64_t sum = envelope_computed_checksum(bytes);
+    for (int i = 0; i < 8; ++i)
+      bytes[bytes.size() - 8 + static_cast<std::size_t>(i)] = static_cast<char>(sum >> (8 * i));
+    return bytes;
+  };
+  const auto put_u32 = [](std::string& bytes, std::size_t at, std::uint32_t v) {
+    for (int i = 0; i < 4; ++i) bytes[at + static_cast<std::size_t>(i)] = static_cast<char>(v >> (8 * i));
+  };
+  const auto message = [&](const std::string& bytes) {
+    try {
+      deserialize_model(bytes, "g.ammmodel", 7);
+    } catch (const ModelError& e) {
+      return std::string(e.what());
+    }
+    return std::string("no error");
+  };
+  ASSERT_EQ(message(reseal(good)), "no error");
+  std::string feature = good;
+  put_u32(feature, 101, 7);
+  EXPECT_NE(message(reseal(feature)).find("unknown ground feature 7"), std::string::npos);
+  std::string range = good;
+  range[105 + 7] = 0;  // the f64's high byte: 20 m becomes a tiny positive number
+  range[105 + 6] = 0;
+  EXPECT_NE(message(reseal(range)).find("ground range"), std::string::npos);
+  std::string engines = good;
+  put_u32(engines, 125, 5);  // not a multiple of the feature's 3 values
+  EXPECT_NE(message(reseal(engines)).find("bad memory count 5"), std::string::npos);
 }
