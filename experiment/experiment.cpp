@@ -338,8 +338,7 @@ void find_finished_stages(RunState& r) {
             const std::string path = stage_path(options, *u.layout, u.scenario.seed, method);
             if (fs::exists(path)) {
               MethodRun run = empty_run(u, m);
-              const std::string why =
-                  decode_stage(read_file(path), stage_hash(u.scenario, *u.layout, method), expectation(), run);
+              const std::string why = read_stage(read_file(path), u.scenario, *u.layout, method, expectation(), run);
               if (why.empty()) {
                 run.seconds.reused = true;
                 finished[m] = std::move(run);
@@ -365,6 +364,22 @@ void find_finished_stages(RunState& r) {
               finished[m] = std::move(run);
               ++lt.stages_reused;
               break;
+            }
+            // Another run's stage of this method (a sweep's earlier points): taken when it
+            // reads under this scenario's hash, else passed over without a word (another
+            // scenario's stage is what such a folder mostly holds).
+            for (std::size_t d = 0; d < options.stage_sources.size() && !finished[m]; ++d) {
+              RunOptions there = options;
+              there.out_dir = options.stage_sources[d];
+              const std::string other = stage_path(there, *u.layout, u.scenario.seed, method);
+              if (!fs::exists(other)) continue;
+              MethodRun run = empty_run(u, m);
+              if (!read_stage(read_file(other), u.scenario, *u.layout, method, expectation(), run).empty()) continue;
+              run.seconds.reused = true;
+              fs::create_directories(options.out_dir + "/stages");
+              write_file_atomic(path, encode_stage(stage_hash(u.scenario, *u.layout, method), run));
+              finished[m] = std::move(run);
+              ++lt.stages_reused;
             }
           }
           for (std::size_t m = 0; m < methods; ++m) {

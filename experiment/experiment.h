@@ -43,6 +43,12 @@ struct RunOptions {
   // <layout>__<method>__seed<S>.ammmodel (`amm render --models DIR`): that path must be a
   // regular file or new and the folder writable, checked before training (IoError).
   bool keep_in_models_dir = false;
+  // Other runs' output folders: a method's stage missing from out_dir is taken from the
+  // first of these whose stage of it reads under this scenario's hash (and written into
+  // out_dir); `amm sweep` gives each point its earlier points, so a method a point's
+  // overrides do not touch (random and the reference policies in a sweep over a learning
+  // setting: experiment/stages.h, stage_hash()) is tested once.
+  std::vector<std::string> stage_sources = {};
 };
 
 struct StageSeconds {

@@ -39,7 +39,10 @@ std::string yaml_without(const Scenario& s, std::initializer_list<const char*> s
   return out;
 }
 
-std::uint64_t stage_hash(const Scenario& s, const LayoutDef& layout, const std::string& method) {
+namespace {
+// The scenario one method's stage reads: reduced to the layout (and a transfer's sources)
+// and to that method.
+Scenario stage_scenario(const Scenario& s, const LayoutDef& layout, const std::string& method) {
   Scenario r = reduced(s, layout);
   r.methods = {method};
   // A transfer NAME@LAYOUT's episodes depend on the layout its model trains on too (a
@@ -49,7 +52,25 @@ std::uint64_t stage_hash(const Scenario& s, const LayoutDef& layout, const std::
       if (l.name == source && l.name != layout.name) r.layouts.push_back(l);
     }
   }
-  return fnv1a64(yaml_without(r, {"output"}));
+  return r;
+}
+}  // namespace
+
+std::uint64_t stage_hash(const Scenario& s, const LayoutDef& layout, const std::string& method) {
+  const Scenario r = stage_scenario(s, layout, method);
+  const MethodSpec& spec = method_spec(method);
+  if (spec.learned) return fnv1a64(yaml_without(r, {"output"}));
+  // A method without a model reads no place recognition or learning setting, and only
+  // lookahead_oracle reads the reference section (tested: its episodes are the same
+  // bytes when those change).
+  if (spec.planner == PlannerKind::LookaheadOracle) {
+    return fnv1a64(yaml_without(r, {"output", "descriptor", "vpr", "rrf", "nnql"}));
+  }
+  return fnv1a64(yaml_without(r, {"output", "descriptor", "vpr", "rrf", "nnql", "reference"}));
+}
+
+std::uint64_t full_stage_hash(const Scenario& s, const LayoutDef& layout, const std::string& method) {
+  return fnv1a64(yaml_without(stage_scenario(s, layout, method), {"output"}));
 }
 
 std::string stage_path(const RunOptions& o, const LayoutDef& layout, std::uint64_t seed, const std::string& method) {
@@ -254,6 +275,19 @@ std::string decode_with(const char* magic, const char* format, const std::string
 std::string decode_stage(const std::string& text, std::uint64_t hash, const StageExpectation& expect, MethodRun& run) {
   std::vector<MethodRun*> runs{&run};
   return decode_with(kStageMagic, "v4", text, hash, expect, runs);
+}
+
+std::string read_stage(const std::string& text, const Scenario& s, const LayoutDef& layout, const std::string& method,
+                       const StageExpectation& e, MethodRun& run) {
+  const MethodRun empty = run;
+  const std::uint64_t hash = stage_hash(s, layout, method), full = full_stage_hash(s, layout, method);
+  std::string why = decode_stage(text, hash, e, run);
+  if (why.empty() || full == hash) return why;
+  run = empty;
+  const std::string as_before = decode_stage(text, full, e, run);
+  if (as_before.empty()) return as_before;
+  run = empty;
+  return why;
 }
 
 std::string read_legacy_stage(const std::string& text, const Scenario& s, const LayoutDef& layout,

@@ -6,7 +6,8 @@
 // finished run, or re-running a subset, reuses every other method's stage.
 //
 // Promise: a per-method stage (v4, `stages/<layout>__seed<S>__<method>.test.csv`) is read
-// only under the hash of the scenario reduced to that layout and that method; a stage of
+// only under the hash of the scenario reduced to that layout, that method and the
+// sections the method reads (or under the full hash earlier runs wrote); a stage of
 // the earlier format (v3, one file per layout and seed holding every method of the run
 // that wrote it) is read only under the hash of the scenario with the methods that file
 // names, in its order, so an old run's stages are reused as they are or re-run, never
@@ -31,8 +32,15 @@ Scenario reduced(const Scenario& s, const LayoutDef& layout);
 std::string yaml_without(const Scenario& s, std::initializer_list<const char*> sections);
 // Hash of what one method's test stage depends on: everything but the output section
 // (figures, baselines, the bootstrap and its windows only read finished stages) and the
-// other methods.
+// other methods; for a method without a model (random and the reference policies) also
+// without the descriptor, vpr, rrf and nnql sections, and but for lookahead_oracle
+// without the reference section, so a sweep over a learning setting tests those once.
 std::uint64_t stage_hash(const Scenario& s, const LayoutDef& layout, const std::string& method);
+// The hash every v4 stage was written under before stage_hash() dropped the sections a
+// method without a model does not read: everything but the output section and the other
+// methods. A stage is read under either (the full hash implies the reduced one), so a
+// stage written before is reused by the same scenario.
+std::uint64_t full_stage_hash(const Scenario& s, const LayoutDef& layout, const std::string& method);
 std::string stage_path(const RunOptions& o, const LayoutDef& layout, std::uint64_t seed, const std::string& method);
 // One method's stage (v4).
 std::string encode_stage(std::uint64_t hash, const MethodRun& run);
@@ -65,6 +73,10 @@ StageExpectation stage_expectation(const Scenario& s, const EnvironmentSet* envs
 // Fills run.episodes from a v4 stage text (run.method names the method it must hold);
 // returns an empty string on success, else what was wrong.
 std::string decode_stage(const std::string& text, std::uint64_t hash, const StageExpectation& e, MethodRun& run);
+// read_stage(): decode_stage() of a stage of method `method` on `layout` in replicate
+// scenario `s`, under stage_hash() and, failing that, full_stage_hash().
+std::string read_stage(const std::string& text, const Scenario& s, const LayoutDef& layout, const std::string& method,
+                       const StageExpectation& e, MethodRun& run);
 // A v3 stage of replicate scenario `s` (its seed, layouts and every other value; its
 // methods are ignored): the methods the file names are checked against the hash of `s`
 // with those methods, then read. On success `runs` holds one run per method of the file

@@ -231,6 +231,7 @@ std::vector<ExperimentResult> run_sweep(const Sweep& sweep, const std::string& o
     }
     RunOptions o = options;
     o.out_dir = point_dir(out_dir, i);
+    for (std::size_t j = 0; j < i; ++j) o.stage_sources.push_back(point_dir(out_dir, j));
     ExperimentResult r = run_experiment(p.scenario, o);
     // A step of rank 0: a failure to write stops every rank, not rank 0 alone.
     executor.on_root([&] { write_outputs(o.out_dir, p.scenario, r); });

@@ -142,6 +142,113 @@ TEST(Experiment, ModelHashIgnoresTestOnlySettings) {
   EXPECT_NE(runner_detail::stage_hash(o, o.layouts[0], "random"), st);
 }
 
+namespace {
+// Every episode of every run, as its stage line.
+std::vector<std::string> episode_lines(const ExperimentResult& r) {
+  std::vector<std::string> lines;
+  for (const MethodRun& run : r.runs) {
+    for (std::size_t k = 0; k < run.episodes.size(); ++k) {
+      lines.push_back(run.layout + " " + runner_detail::episode_line(run.method, k, run.episodes[k]));
+    }
+  }
+  return lines;
+}
+}  // namespace
+
+// The stage hash of a method without a model leaves out the learning sections: this holds
+// it to the code, episode for episode, on both layouts.
+TEST(Experiment, AMethodWithoutAModelReadsNoLearningSetting) {
+  Scenario s = small_scenario();
+  s.episode.steps = 12;
+  s.domain_shift.test_environments = 4;
+  s.localization.dummy_maps = 1;
+  s.methods = {"random", "forward", "greedy_oracle", "frontier", "lookahead_oracle"};
+  Scenario t = s;
+  t.perception.descriptor.cell = 3.0;
+  t.perception.descriptor.seed = 7;
+  t.perception.descriptor.grid = 4;
+  t.vpr.classes = 5;
+  t.rrf.top = 3;
+  t.nnql.alpha = 0.5;
+  t.nnql.rho = 7;
+  t.nnql.ground = NnqlGround::Axis;
+  const ExperimentResult a = run_experiment(s, RunOptions{2, "", ""});
+  EXPECT_EQ(episode_lines(run_experiment(t, RunOptions{2, "", ""})), episode_lines(a));
+  for (const LayoutDef& layout : s.layouts) {
+    for (const std::string& m : s.methods) {
+      EXPECT_EQ(runner_detail::stage_hash(t, layout, m), runner_detail::stage_hash(s, layout, m)) << m;
+      EXPECT_NE(runner_detail::full_stage_hash(t, layout, m), runner_detail::full_stage_hash(s, layout, m)) << m;
+    }
+    // A learned method reads all of it.
+    EXPECT_NE(runner_detail::stage_hash(t, layout, "lmd_rrt_axis"),
+              runner_detail::stage_hash(s, layout, "lmd_rrt_axis"));
+    EXPECT_EQ(runner_detail::stage_hash(s, layout, "lmd_rrt_axis"),
+              runner_detail::full_stage_hash(s, layout, "lmd_rrt_axis"));
+  }
+  // The horizon: only lookahead_oracle reads it (and its episodes do change with it).
+  Scenario h = s;
+  h.reference.horizon = 1;
+  const ExperimentResult b = run_experiment(h, RunOptions{2, "", ""});
+  for (std::size_t i = 0; i < a.runs.size(); ++i) {
+    const std::string& m = a.runs[i].method;
+    const LayoutDef& layout = s.layouts[(i / s.methods.size()) % s.layouts.size()];
+    const bool reads = m == "lookahead_oracle";
+    EXPECT_EQ(runner_detail::stage_hash(h, layout, m) != runner_detail::stage_hash(s, layout, m), reads) << m;
+    if (reads) continue;
+    for (std::size_t k = 0; k < a.runs[i].episodes.size(); ++k) {
+      EXPECT_EQ(runner_detail::episode_line(m, k, b.runs[i].episodes[k]),
+                runner_detail::episode_line(m, k, a.runs[i].episodes[k]));
+    }
+  }
+  EXPECT_NE(episode_lines(b), episode_lines(a));
+  // Something a reference policy does read still changes its hash.
+  Scenario o = s;
+  o.perception.ics.origin_snap = 3.0;
+  EXPECT_NE(runner_detail::stage_hash(o, o.layouts[0], "forward"),
+            runner_detail::stage_hash(s, s.layouts[0], "forward"));
+}
+
+// A sweep over a learning setting tests random and the reference policies once, and a
+// stage written under the full hash (as every run before the reduced hash) is still read.
+TEST(Experiment, StagesOfMethodsWithoutAModelAreReusedAcrossLearningSettings) {
+  Scenario s = learned_scenario();
+  s.methods = {"random", "forward", "lmd_rrt_axis_origin"};
+  const auto dir = std::filesystem::temp_directory_path() / ("amm_exp_reduced_" + std::to_string(::getpid()));
+  std::filesystem::remove_all(dir);
+  const std::string out = (dir / "run").string();
+  const ExperimentResult first = run_experiment(s, RunOptions{2, out, ""});
+  Scenario t = s;
+  t.nnql.alpha = 0.3;
+  const ExperimentResult second = run_experiment(t, RunOptions{2, out, ""});
+  EXPECT_EQ(second.timing.layouts[0].stages_reused, 2);  // random and forward
+  EXPECT_EQ(second.timing.layouts[0].stages_run, 1);     // the learned method
+  for (std::size_t m = 0; m < 2; ++m) {
+    const MethodRun &x = first.runs[m], &y = second.runs[m];
+    for (std::size_t k = 0; k < x.episodes.size(); ++k) {
+      EXPECT_EQ(runner_detail::episode_line(y.method, k, y.episodes[k]),
+                runner_detail::episode_line(x.method, k, x.episodes[k]));
+    }
+  }
+  // random's stage rewritten under the full hash, as an earlier binary wrote it: read.
+  const LayoutDef& layout = s.layouts[0];
+  const std::string path = runner_detail::stage_path(RunOptions{2, out, ""}, layout, s.seed, "random");
+  write_file_atomic(path,
+                    runner_detail::encode_stage(runner_detail::full_stage_hash(t, layout, "random"), first.runs[0]));
+  const runner_detail::StageExpectation e = runner_detail::stage_expectation(t, nullptr);
+  MethodRun run;
+  run.method = "random";
+  EXPECT_EQ(runner_detail::read_stage(read_file(path), t, layout, "random", e, run), "");
+  EXPECT_EQ(run.episodes.size(), first.runs[0].episodes.size());
+  // ... but not by another scenario.
+  Scenario other = t;
+  other.nnql.alpha = 0.7;
+  MethodRun none;
+  none.method = "random";
+  EXPECT_NE(runner_detail::read_stage(read_file(path), other, layout, "random", e, none), "");
+  EXPECT_TRUE(none.episodes.empty());
+  std::filesystem::remove_all(dir);
+}
+
 TEST(Experiment, InterruptedRunResumesToTheSameBytes) {
   Scenario s = learned_scenario();
   s.layouts = small_scenario().layouts;  // two layouts: the second can be "unfinished"

@@ -117,6 +117,32 @@ TEST_F(SweepFiles, SummaryHasTheInterquartileMeanAndTheProbabilityOfImprovement)
   }
 }
 
+// A point tests only the methods its overrides touch: over a learning setting, random and
+// forward come from point 0's stages, and every point's curves are a fresh run's.
+TEST_F(SweepFiles, APointReusesTheStagesItsOverridesDoNotTouch) {
+  write("learn.yaml",
+        "name: learn\nlayouts: [circular]\nmethods: [random, forward, lmd_rrt_axis_origin]\nseeds: 2\n"
+        "episode: {steps: 8}\ndomain_shift: {train_environments: 12, test_environments: 3}\nvpr: {classes: 20}\n");
+  const Sweep sw = load_sweep_file(write("a.yaml", "scenario: learn.yaml\ngrid:\n  nnql.alpha: [0.1, 0.4, 0.1]\n"));
+  const std::string out = (dir / "out").string();
+  const std::vector<ExperimentResult> results = run_sweep(sw, out, RunOptions{2, "", ""}, false);
+  ASSERT_EQ(results.size(), 3u);
+  EXPECT_EQ(results[0].timing.layouts[0].stages_run, 6);  // 2 replicates x 3 methods
+  EXPECT_EQ(results[0].timing.layouts[0].stages_reused, 0);
+  EXPECT_EQ(results[1].timing.layouts[0].stages_run, 2);  // the learned method
+  EXPECT_EQ(results[1].timing.layouts[0].stages_reused, 4);
+  EXPECT_EQ(results[2].timing.layouts[0].stages_run, 0);  // point 0's scenario again
+  EXPECT_EQ(results[2].timing.layouts[0].stages_reused, 6);
+  for (std::size_t i = 0; i < results.size(); ++i) {
+    EXPECT_EQ(curves_csv(results[i]), curves_csv(run_experiment(sw.points[i].scenario, RunOptions{2, "", ""}))) << i;
+    // A point's folder holds every stage of its run.
+    EXPECT_EQ(
+        std::distance(fs::directory_iterator(out + "/point" + std::to_string(i) + "/stages"), fs::directory_iterator()),
+        6);
+  }
+  EXPECT_NE(curves_csv(results[1]), curves_csv(results[0]));
+}
+
 TEST_F(SweepFiles, ErrorsNameLineAndColumn) {
   EXPECT_EQ(error("scenario: base.yaml\npoint:\n  - seed=2\n"),
             ":2:1: unknown key 'point' in the sweep; did you mean 'points'?");
