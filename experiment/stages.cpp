@@ -284,8 +284,7 @@ std::string read_stage(const std::string& text, const Scenario& s, const LayoutD
   std::string why = decode_stage(text, hash, e, run);
   if (why.empty() || full == hash) return why;
   run = empty;
-  const std::string as_before = decode_stage(text, full, e, run);
-  if (as_before.empty()) return as_before;
+  if (decode_stage(text, full, e, run).empty()) return {};
   run = empty;
   return why;
 }

@@ -34,7 +34,7 @@ using scenario_detail::Reader;
 
 // One KEY.PATH=VALUE override (the scenario loader checks the rest).
 std::string read_override(const Reader& r, const Node& n, const std::string& path) {
-  const std::string text = read<std::string>(r, n, path);
+  std::string text = read<std::string>(r, n, path);
   if (text.size() > kMaxOverrideLength)
     r.src.fail(n.loc, in_quotes(path) + " is longer than " + std::to_string(kMaxOverrideLength) + " characters");
   const std::size_t eq = text.find('=');
