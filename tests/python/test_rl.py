@@ -249,6 +249,31 @@ def test_nnql_policy_from_a_model_file(tmp_path):
         amm.policies.nnql(env, tmp_path / "missing.ammmodel")
 
 
+@pytest.mark.parametrize("ground", ["none", "axis"])
+def test_nnql_policy_plays_amm_runs_test_episodes(tmp_path, ground):
+    # A trained model through amm.policies.nnql on amm run's own test episodes gives the
+    # run's detections step for step, with a state that shows new ground (nnql.ground:
+    # the planner reads it from the episode's local map) as without one.
+    overrides = ["domain_shift.train_environments=20", "domain_shift.test_environments=3", "episode.steps=15",
+                 "vpr.classes=50", f"nnql.ground={ground}", "layouts=[road]", "methods=[lmd_rrt_axis_origin]"]
+    out = tmp_path / "run"
+    run_cli("run", QUICK, "--out", out, "--no-figures", "--quiet", "--threads", "1",
+            *sum((["--set", o] for o in overrides), []))
+    stage = out / "stages" / "road__seed1__lmd_rrt_axis_origin.test.csv"
+    want = [line.split(",")[3].split() for line in stage.read_text().splitlines()[1:] if not line.startswith("model,")]
+    assert len(want) == 3
+    env = amm.Env(QUICK, layout="road", split="test", method="lmd_rrt_axis_origin", overrides=overrides[:-2])
+    policy = amm.policies.nnql(env, out / "models" / "road__lmd_rrt_axis_origin__seed1.ammmodel")
+    for k, detected in enumerate(want):
+        obs, info = env.reset(options={"episode": k})
+        got = [int(info["detected"])]
+        truncated = False
+        while not truncated:
+            obs, _, _, truncated, info = env.step(policy(obs, info))
+            got.append(int(info["detected"]))
+        assert got == [int(d) for d in detected], (ground, k)
+
+
 def test_maskable_ppo_runs_2000_steps_on_cpu():
     need("torch")
     need("stable_baselines3")
