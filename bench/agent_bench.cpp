@@ -9,6 +9,7 @@
 #include <map>
 
 #include "episode/episode.h"
+#include "learning/ground_feature.h"
 #include "perception/perception.h"
 #include "sim/environment.h"
 #include "sim/layout.h"
@@ -258,6 +259,44 @@ void BM_IcsAndCode(benchmark::State& state) {
   state.SetLabel(layout_type_name(t));
 }
 
+// NNQL's new-ground feature (nnql.ground: ahead, ahead_behind, axis) on the local maps of
+// the recorded episodes: the per-decision cost a ground-feature method adds (its
+// KnownGround lattice is built afresh at every decision) against the per-step cost of
+// the perception update on the same episodes, in alternating passes in the same run
+// (thread CPU time), so the ratio holds on a loaded machine.
+void BM_GroundFeatureVsPerception(benchmark::State& state) {
+  const auto t = static_cast<LayoutType>(state.range(0));
+  const Recording& rec = recording(t);
+  const StepMaps& sm = step_maps(t);
+  NnqlDef def;
+  def.ground = static_cast<NnqlGround>(state.range(1));
+  const IcsDef ics;
+  std::vector<Pose2> frames;
+  for (std::size_t i = 0; i < sm.maps.size(); ++i) frames.push_back(compute_ics(sm.maps[i], sm.poses[i], ics));
+  Perception perception(PerceptionDef{});
+  double t_feature = 0, t_perception = 0;
+  std::size_t steps = 0;
+  int sum = 0;
+  for (auto _ : state) {
+    double t0 = thread_cpu_us();
+    for (const auto& ep : rec.episodes) {
+      perception.clear();
+      for (const auto& [scan, odo] : ep) perception.update(scan, odo);
+      benchmark::DoNotOptimize(perception.code());
+    }
+    t_perception += thread_cpu_us() - t0;
+    t0 = thread_cpu_us();
+    for (std::size_t i = 0; i < sm.maps.size(); ++i) sum += ground_feature(def, sm.maps[i], sm.poses[i], frames[i]);
+    t_feature += thread_cpu_us() - t0;
+    steps += sm.maps.size();
+  }
+  benchmark::DoNotOptimize(sum);
+  state.counters["perception_us"] = t_perception / static_cast<double>(steps);
+  state.counters["feature_us"] = t_feature / static_cast<double>(steps);
+  state.counters["feature_per_perception"] = t_feature / t_perception;
+  state.SetLabel(std::string(layout_type_name(t)) + " " + nnql_ground_name(def.ground));
+}
+
 }  // namespace
 
 BENCHMARK(BM_Perception<0>)->Name("PerceptionUpdate")->DenseRange(0, 2)->Unit(benchmark::kMicrosecond);
@@ -267,5 +306,10 @@ BENCHMARK(BM_IcsAndCodeVsBaseline)
     ->Name("IcsAndCodeVsBaseline")
     ->DenseRange(0, 2)
     ->Iterations(20)
+    ->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_GroundFeatureVsPerception)
+    ->Name("GroundFeatureVsPerception")
+    ->ArgsProduct({{0, 1, 2}, {1, 2, 3}})
+    ->Iterations(10)
     ->Unit(benchmark::kMillisecond);
 BENCHMARK_MAIN();
