@@ -1,12 +1,13 @@
 # Cross-layout transfer (docs/RESULTS.md, "Transfer"): trained on two layouts, tested on
 # the third. `amm run scenarios/transfer_cross.yaml --seeds 3`. transfer.yaml's
 # configuration on the three Fig. 5 layouts; the proposed method trained in-domain on
-# each, and as the cross-layout transfer lmd_rrt_axis_origin@circular+rectangular
-# (docs/SCENARIOS.md, "Cross-layout transfers"): one model trained on the park's and the
-# lot's training environments together, tested on the road it never saw (and on its two
-# source layouts), compared, paired, with the method trained in-domain. One split, fixed
-# before the run: the road is held out because it is where the learned planner is
-# weakest against `forward` and where each one-layout transfer lost (transfer.yaml).
+# each, and as the three cross-layout transfers lmd_rrt_axis_origin@A+B
+# (docs/SCENARIOS.md, "Cross-layout transfers"): one model trained on the training
+# environments of layouts A and B together, tested on the third layout it never saw (and
+# on its two source layouts), compared, paired, with the method trained in-domain. The
+# road split (circular+rectangular) was fixed and run first: the road is where the
+# learned planner is weakest against `forward` and where each one-layout transfer lost
+# (transfer.yaml); the other two splits were added afterwards.
 name: transfer_cross
 seed: 1
 layouts:
@@ -79,9 +80,9 @@ localization:
   local_radius: 0        # the whole local map ("the latest ego-centric local map")
   tracking: true         # verify the previous step's hypotheses first (docs/LOCALIZATION.md)
 # RANDOM, the reference policy forward, the proposed method trained in-domain, and the
-# proposed method with the model of each Fig. 5 layout (on that layout itself a transfer
-# equals the in-domain method, episode for episode: a check).
-methods: [random, forward, lmd_rrt_axis_origin, lmd_rrt_axis_origin@circular+rectangular]
+# proposed method with a model trained on each pair of the Fig. 5 layouts.
+methods: [random, forward, lmd_rrt_axis_origin, lmd_rrt_axis_origin@circular+rectangular,
+          lmd_rrt_axis_origin@circular+road, lmd_rrt_axis_origin@road+rectangular]
 output:
   dir: ""                # "" means out/<name>
   episodes: 0            # no episode figures/videos
