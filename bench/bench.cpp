@@ -8,6 +8,7 @@
 #include <memory>
 #include <vector>
 
+#include "config/method.h"
 #include "core/parallel.h"
 #include "episode/episode.h"
 #include "experiment/experiment.h"
@@ -51,6 +52,18 @@ std::vector<NamedLayout> bench_layouts(const BenchOptions& o) {
 
 // A volatile sink so the compiler keeps the measured work.
 volatile float g_sink = 0;
+
+// Counts the decisions (steps 1..T) whose ICS origin is not the robot's position: the
+// origin snap moved it to a landmark within Td (perception/ics.h).
+class SnapCounter final : public EpisodeObserver {
+ public:
+  void on_step(int t, const World&, const Scan&, const Perception& perception, const EpisodeStep&) override {
+    if (t == 0) return;
+    ++steps;
+    if ((perception.frame().p - perception.robot().p).norm2() > 0) ++snapped;
+  }
+  long steps = 0, snapped = 0;
+};
 
 }  // namespace
 
@@ -174,6 +187,33 @@ int run_bench(const BenchOptions& o) {
       const std::size_t distinct = static_cast<std::size_t>(std::unique(codes.begin(), codes.end()) - codes.begin());
       std::printf("| %s | %s | %zu | %zu | %.3f |\n", nl.name.c_str(), ics_mode_name(mode), total, distinct,
                   static_cast<double>(distinct) / static_cast<double>(total));
+    }
+  }
+  // How often the origin adjustment acts: one episode per environment (the same
+  // environments as above) under random and forward, each at Td = 1 (the paper), 3, 5 m.
+  std::printf("\n| layout | policy | Td (m) | decisions | origin snapped (%% of decisions) |\n");
+  std::printf("|---|---|---:|---:|---:|\n");
+  for (const NamedLayout& nl : bench_layouts(o)) {
+    Rng rng(17);
+    DomainShiftDef few = shift;
+    few.train_environments = std::max(1, std::min(o.episodes, shift.train_environments));
+    const EnvironmentSet envs(make_prototype(nl.def, rng), few, 17, robot.orf.max_range);
+    for (const char* policy : {"random", "forward"}) {
+      for (const double td : {1.0, 3.0, 5.0}) {
+        PerceptionDef perception;
+        perception.ics.origin_snap = td;
+        const EpisodeSetup setup =
+            make_episode_setup(nl.def.pole_radius, robot, {}, {}, perception, IcsMode::AxisOrigin);
+        SnapCounter counter;
+        for (int e = 0; e < few.train_environments; ++e) {
+          const std::unique_ptr<Planner> planner = make_unlearned_planner(method_spec(policy));
+          Rng start = Rng::stream(19, "bench-snap-start", static_cast<std::uint64_t>(e));
+          Rng act = Rng::stream(19, "bench-snap", static_cast<std::uint64_t>(e));
+          run_episode(envs.train(e).map, setup, *planner, start, act, &counter);
+        }
+        std::printf("| %s | %s | %.0f | %ld | %.1f |\n", nl.name.c_str(), policy, td, counter.steps,
+                    100.0 * static_cast<double>(counter.snapped) / static_cast<double>(std::max(1L, counter.steps)));
+      }
     }
   }
   return 0;
