@@ -84,6 +84,7 @@ int run_bench(const BenchOptions& o) {
     const Environment env = envs.train(0);
     World world(env.map, defaults.world_def(nl.def));
     std::vector<Pose2> poses;
+    poses.reserve(static_cast<std::size_t>(o.scans));
     EpisodeDef ed;
     for (int i = 0; i < o.scans; ++i) poses.push_back(sample_start_pose(world, orf, ed, rng));
     // Timed as an episode uses it: one Scan reused (no allocation in the loop).
@@ -124,6 +125,7 @@ int run_bench(const BenchOptions& o) {
     Rng rng(11);
     const EnvironmentSet envs(make_prototype(nl.def, rng), shift, 11, robot.orf.max_range);
     std::vector<Environment> train;
+    train.reserve(16);
     for (int k = 0; k < 16; ++k) train.push_back(envs.train(k));
     auto steps_per_second = [&](bool perceive) {
       EpisodeSetup setup = make_episode_setup(nl.def.pole_radius, robot, {}, {}, {}, IcsDef{}.mode);
