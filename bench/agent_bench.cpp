@@ -158,7 +158,7 @@ std::uint64_t encode(const DescriptorEncoder& enc, const LocalMap& map, const Po
   }
   for (int row = 0; row < g; ++row) {
     for (int col = 0; col < g; ++col) {
-      const auto i = static_cast<std::size_t>(row * g + col);
+      const std::size_t i = static_cast<std::size_t>(row) * static_cast<std::size_t>(g) + static_cast<std::size_t>(col);
       if (positive[i]) continue;
       bool free = false;
       for (int a = 0; a < 3 && !free; ++a) {
