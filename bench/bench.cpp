@@ -176,11 +176,17 @@ int run_bench(const BenchOptions& o) {
       "\n| layout | ICS mode | descriptors (one random episode per environment, every step) | distinct codes | "
       "distinct / descriptors |\n");
   std::printf("|---|---|---:|---:|---:|\n");
-  for (const NamedLayout& nl : bench_layouts(o)) {
+  // The environments of the behaviour tables below: --episodes of them (at most the
+  // training set), one episode each.
+  const int few = std::max(1, std::min(o.episodes, shift.train_environments));
+  const auto few_environments = [&](const NamedLayout& nl) {
     Rng rng(17);
-    DomainShiftDef few = shift;
-    few.train_environments = std::max(1, std::min(o.episodes, shift.train_environments));
-    const EnvironmentSet envs(make_prototype(nl.def, rng), few, 17, robot.orf.max_range);
+    DomainShiftDef def = shift;
+    def.train_environments = few;
+    return EnvironmentSet(make_prototype(nl.def, rng), def, 17, robot.orf.max_range);
+  };
+  for (const NamedLayout& nl : bench_layouts(o)) {
+    const EnvironmentSet envs = few_environments(nl);
     for (IcsMode mode : {IcsMode::None, IcsMode::Axis, IcsMode::AxisOrigin}) {
       const EpisodeSetup setup = make_episode_setup(nl.def.pole_radius, robot, {}, {}, {}, mode);
       std::vector<std::uint64_t> codes = collect_descriptors(envs, setup, 17, 0);
@@ -196,10 +202,7 @@ int run_bench(const BenchOptions& o) {
   std::printf("\n| layout | policy | Td (m) | decisions | origin snapped (%% of decisions) |\n");
   std::printf("|---|---|---:|---:|---:|\n");
   for (const NamedLayout& nl : bench_layouts(o)) {
-    Rng rng(17);
-    DomainShiftDef few = shift;
-    few.train_environments = std::max(1, std::min(o.episodes, shift.train_environments));
-    const EnvironmentSet envs(make_prototype(nl.def, rng), few, 17, robot.orf.max_range);
+    const EnvironmentSet envs = few_environments(nl);
     for (const char* policy : {"random", "forward"}) {
       for (const double td : {1.0, 3.0, 5.0}) {
         PerceptionDef perception;
@@ -207,7 +210,7 @@ int run_bench(const BenchOptions& o) {
         const EpisodeSetup setup =
             make_episode_setup(nl.def.pole_radius, robot, {}, {}, perception, IcsMode::AxisOrigin);
         SnapCounter counter;
-        for (int e = 0; e < few.train_environments; ++e) {
+        for (int e = 0; e < few; ++e) {
           const std::unique_ptr<Planner> planner = make_unlearned_planner(method_spec(policy));
           Rng start = Rng::stream(19, "bench-snap-start", static_cast<std::uint64_t>(e));
           Rng act = Rng::stream(19, "bench-snap", static_cast<std::uint64_t>(e));
