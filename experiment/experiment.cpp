@@ -333,6 +333,15 @@ void find_finished_stages(RunState& r) {
           std::optional<std::vector<MethodRun>> legacy;  // the unit's v3 stage, once read
           std::vector<std::optional<MethodRun>>& finished = r.finished[i];
           RunTiming::Layout& lt = r.result.timing.layouts[r.unit_layout[i]];
+          // A stage found elsewhere (a v3 stage's part, another run's folder): reused and
+          // written into this run's folder as a v4 stage of its own.
+          const auto adopt = [&](std::size_t m, const std::string& path, MethodRun& run) {
+            run.seconds.reused = true;
+            fs::create_directories(options.out_dir + "/stages");
+            write_file_atomic(path, encode_stage(stage_hash(u.scenario, *u.layout, u.scenario.methods[m]), run));
+            finished[m] = std::move(run);
+            ++lt.stages_reused;
+          };
           for (std::size_t m = 0; m < methods && keep; ++m) {
             const std::string& method = u.scenario.methods[m];
             const std::string path = stage_path(options, *u.layout, u.scenario.seed, method);
@@ -358,11 +367,7 @@ void find_finished_stages(RunState& r) {
             }
             for (MethodRun& run : *legacy) {
               if (run.method != method || run.episodes.empty()) continue;
-              run.seconds.reused = true;
-              fs::create_directories(options.out_dir + "/stages");
-              write_file_atomic(path, encode_stage(stage_hash(u.scenario, *u.layout, method), run));
-              finished[m] = std::move(run);
-              ++lt.stages_reused;
+              adopt(m, path, run);
               break;
             }
             // Another run's stage of this method (a sweep's earlier points): taken when it
@@ -374,12 +379,9 @@ void find_finished_stages(RunState& r) {
               const std::string other = stage_path(there, *u.layout, u.scenario.seed, method);
               if (!fs::exists(other)) continue;
               MethodRun run = empty_run(u, m);
-              if (!read_stage(read_file(other), u.scenario, *u.layout, method, expectation(), run).empty()) continue;
-              run.seconds.reused = true;
-              fs::create_directories(options.out_dir + "/stages");
-              write_file_atomic(path, encode_stage(stage_hash(u.scenario, *u.layout, method), run));
-              finished[m] = std::move(run);
-              ++lt.stages_reused;
+              if (read_stage(read_file(other), u.scenario, *u.layout, method, expectation(), run).empty()) {
+                adopt(m, path, run);
+              }
             }
           }
           for (std::size_t m = 0; m < methods; ++m) {

@@ -280,11 +280,10 @@ std::string decode_stage(const std::string& text, std::uint64_t hash, const Stag
 std::string read_stage(const std::string& text, const Scenario& s, const LayoutDef& layout, const std::string& method,
                        const StageExpectation& e, MethodRun& run) {
   const MethodRun empty = run;
-  const std::uint64_t hash = stage_hash(s, layout, method), full = full_stage_hash(s, layout, method);
-  std::string why = decode_stage(text, hash, e, run);
-  if (why.empty() || full == hash) return why;
+  std::string why = decode_stage(text, stage_hash(s, layout, method), e, run);
+  if (why.empty() || method_spec(method).learned) return why;  // a learned method's two hashes are one
   run = empty;
-  if (decode_stage(text, full, e, run).empty()) return {};
+  if (decode_stage(text, full_stage_hash(s, layout, method), e, run).empty()) return {};
   run = empty;
   return why;
 }
