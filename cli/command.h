@@ -51,6 +51,10 @@ void check_models_dir(const std::string& dir);
 // Output folders are checked before any work: an existing folder we may write into, or
 // a new path whose nearest existing ancestor is one.
 void check_out_dir(const std::string& dir, const std::string& flag);
+// `--reuse DIR` (run, sweep): each DIR must be a folder (UsageError otherwise); returns
+// the folders whose stages a run may adopt (RunOptions::stage_sources): each DIR, then
+// its sweep points DIR/point0, DIR/point1, ... as far as they exist, in that order.
+std::vector<std::string> reuse_sources(const std::vector<std::string>& dirs);
 // --seeds N of run and sweep as "N" (it is --set seeds=N, but its errors name --seeds).
 std::string checked_seeds(const std::string& text);
 

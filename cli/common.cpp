@@ -36,6 +36,19 @@ void check_models_dir(const std::string& dir) {
   if (!fs::is_directory(dir, ec)) throw UsageError("--models " + dir + ": not a folder");
 }
 
+std::vector<std::string> reuse_sources(const std::vector<std::string>& dirs) {
+  std::vector<std::string> sources;
+  std::error_code ec;
+  for (const std::string& dir : dirs) {
+    if (!fs::exists(dir, ec)) throw UsageError("--reuse " + dir + ": no such folder");
+    if (!fs::is_directory(dir, ec)) throw UsageError("--reuse " + dir + ": not a folder");
+    sources.push_back(dir);
+    for (std::size_t k = 0; fs::is_directory(dir + "/point" + std::to_string(k), ec); ++k)
+      sources.push_back(dir + "/point" + std::to_string(k));
+  }
+  return sources;
+}
+
 void check_out_dir(const std::string& dir, const std::string& flag) {
   std::error_code ec;
   const fs::path p = fs::absolute(fs::path(dir), ec);

@@ -27,6 +27,7 @@ namespace fs = std::filesystem;
 
 struct RunArgs {
   std::string scenario, out_dir, models_dir, seeds;
+  std::vector<std::string> reuse;
   bool no_figures = false;
 };
 
@@ -74,8 +75,11 @@ Scenario load_shared(const std::string& path, const Common& c, Executor& executo
   return std::move(*s);
 }
 
-int cmd_run(const std::string& scenario, std::string out_dir, const std::string& models_dir, bool figures,
-            const Common& c, Executor& executor) {
+int cmd_run(const RunArgs& a, const Common& c, Executor& executor) {
+  const std::string& models_dir = a.models_dir;
+  const bool figures = !a.no_figures;
+  std::string out_dir = a.out_dir;
+  const std::string& scenario = a.scenario;
   const Scenario s = load_shared(scenario, c, executor);
   if (out_dir.empty()) out_dir = s.output.dir.empty() ? "out/" + s.name : s.output.dir;
   // Rank 0 writes every output, so it alone checks the paths; a refusal there is
@@ -86,6 +90,7 @@ int cmd_run(const std::string& scenario, std::string out_dir, const std::string&
     check_models_dir(models_dir);
   });
   RunOptions options{c.threads, out_dir, models_dir, &executor};
+  executor.on_root([&] { options.stage_sources = reuse_sources(a.reuse); });
   ExperimentResult r = run_experiment(s, options);
   if (!executor.root()) return 0;  // rank 0 writes every output
   options.executor = nullptr;
@@ -120,6 +125,9 @@ Command add_run(CLI::App& app, Common& c) {
   cmd.app->add_option("--out", a->out_dir, "Output folder (default: output.dir, else out/<scenario name>)");
   cmd.app->add_option("--models", a->models_dir,
                       "Reuse trained models from this folder (else OUT/models; trained when missing)");
+  cmd.app->add_option("--reuse", a->reuse,
+                      "Another run's or sweep's folder: a stage missing from OUT is taken from it when it was "
+                      "played under this scenario's settings (repeatable; docs/SWEEPS.md)");
   add_common(cmd.app, c);
   cmd.app->add_option("--seeds", a->seeds, "Replicates: replicate k uses seed + k (the same as --set seeds=N)");
 
@@ -127,9 +135,7 @@ Command add_run(CLI::App& app, Common& c) {
   cmd.prepare = [a, &c] {
     if (!a->seeds.empty()) c.sets.push_back("seeds=" + checked_seeds(a->seeds));
   };
-  cmd.run = [a, &c](Executor& executor) {
-    return cmd_run(a->scenario, a->out_dir, a->models_dir, !a->no_figures, c, executor);
-  };
+  cmd.run = [a, &c](Executor& executor) { return cmd_run(*a, c, executor); };
   cmd.splits_work = true;
   return cmd;
 }

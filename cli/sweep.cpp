@@ -22,17 +22,22 @@ namespace fs = std::filesystem;
 
 struct SweepArgs {
   std::string file, out_dir, seeds;
+  std::vector<std::string> reuse;
   bool no_figures = false;
 };
 
-int cmd_sweep(const std::string& file, std::string out_dir, bool figures, const Common& c, Executor& executor) {
+int cmd_sweep(const SweepArgs& a, const Common& c, Executor& executor) {
+  const std::string& file = a.file;
+  std::string out_dir = a.out_dir;
+  const bool figures = !a.no_figures;
   // Rank 0 reads and checks the sweep and its scenarios; the others get them as bytes.
   std::optional<Sweep> loaded;
   executor.on_root([&] { loaded = load_sweep_file(file, c.sets); }, [&] { return encode_sweep(*loaded); },
                    [&](std::string_view bytes) { loaded = decode_sweep(std::string(bytes)); });
   const Sweep sweep = std::move(*loaded);
   if (out_dir.empty()) out_dir = "out/" + sweep.name;
-  const RunOptions options{c.threads, "", "", &executor};
+  RunOptions options{c.threads, "", "", &executor};
+  executor.on_root([&] { options.stage_sources = reuse_sources(a.reuse); });
   const std::vector<ExperimentResult> results = run_sweep(sweep, out_dir, options, !c.quiet);
   if (!executor.root()) return 0;
   write_file_atomic(out_dir + "/sweep.csv", sweep_csv(sweep, results));
@@ -61,11 +66,14 @@ Command add_sweep(CLI::App& app, Common& c) {
   cmd.app->add_option("--out", a->out_dir, "Output folder (default: out/<sweep name>); point K runs in OUT/pointK");
   cmd.app->add_option("--seeds", a->seeds, "Replicates of every point (the same as --set seeds=N)");
   cmd.app->add_flag("--no-figures", a->no_figures, "Skip sweep.png and sweep.svg");
+  cmd.app->add_option("--reuse", a->reuse,
+                      "Another run's or sweep's folder: a point's stage missing from its folder is taken from it "
+                      "when it was played under that point's settings (repeatable; docs/SWEEPS.md)");
   add_common(cmd.app, c);
   cmd.prepare = [a, &c] {
     if (!a->seeds.empty()) c.sets.push_back("seeds=" + checked_seeds(a->seeds));
   };
-  cmd.run = [a, &c](Executor& executor) { return cmd_sweep(a->file, a->out_dir, !a->no_figures, c, executor); };
+  cmd.run = [a, &c](Executor& executor) { return cmd_sweep(*a, c, executor); };
   cmd.splits_work = true;
   return cmd;
 }

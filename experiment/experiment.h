@@ -47,7 +47,9 @@ struct RunOptions {
   // first of these whose stage of it reads under this scenario's hash (and written into
   // out_dir); `amm sweep` gives each point its earlier points, so a method a point's
   // overrides do not touch (random and the reference policies in a sweep over a learning
-  // setting: experiment/stages.h, stage_hash()) is tested once.
+  // setting: experiment/stages.h, stage_hash()) is tested once. A model missing from
+  // models_dir and out_dir/models is looked for in their models/ last, taken when it loads
+  // under this scenario's model hash (the figures replay episodes with models).
   std::vector<std::string> stage_sources = {};
 };
 

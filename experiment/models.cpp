@@ -119,7 +119,13 @@ std::optional<TrainedMethod> find_model(const Scenario& s, const ModelSource& so
     candidates.push_back(options.models_dir + "/" + name + "__" + spec.name + ".ammmodel");
   }
   if (!options.out_dir.empty()) candidates.push_back(model_path(options.out_dir + "/models", name, spec.name, s.seed));
-  for (const std::string& path : candidates) {
+  // Other runs' folders (--reuse) come last; their models of other scenarios are what
+  // such folders mostly hold, so those are passed over without a word.
+  const std::size_t own = candidates.size();
+  for (const std::string& dir : options.stage_sources)
+    candidates.push_back(model_path(dir + "/models", name, spec.name, s.seed));
+  for (std::size_t c = 0; c < candidates.size(); ++c) {
+    const std::string& path = candidates[c];
     if (!fs::exists(path)) continue;
     try {
       TrainedMethod out;
@@ -133,7 +139,7 @@ std::optional<TrainedMethod> find_model(const Scenario& s, const ModelSource& so
     } catch (const InputError& e) {
       // A stale model (another scenario) is retrained; a damaged or unreadable one too,
       // said aloud (ModelError, IoError).
-      std::fprintf(stderr, "amm: not reusing %s: %s\n", path.c_str(), e.what());
+      if (c < own) std::fprintf(stderr, "amm: not reusing %s: %s\n", path.c_str(), e.what());
     }
   }
   return std::nullopt;

@@ -49,8 +49,9 @@ long planned_train_steps(const Scenario& s);
 // as `amm run` checks its models/ folder: dir a writable folder (its stale temporary
 // files removed), path a regular file or new. Throws IoError (an input error) otherwise.
 void check_model_output(const std::string& dir, const std::string& path);
-// A finished model from options' folders (models_dir first, then out_dir/models), if one
-// matches the scenario.
+// A finished model from options' folders (models_dir first, then out_dir/models, then
+// each stage source's models/, those silently when they do not match), if one matches
+// the scenario.
 std::optional<TrainedMethod> find_model(const Scenario& s, const ModelSource& source, const MethodSpec& spec,
                                         const RunOptions& options);
 // find_model(), else train_model(). `show_progress` false: no bars (models trained side

@@ -301,3 +301,48 @@ TEST_F(Cli, RenderTraceShowsWhatThePlannerWeighed) {
     EXPECT_GT(decisions, 10) << method;
   }
 }
+
+// --reuse: a run or a sweep takes the stages another folder played under its settings
+// (random's, when only a learning setting changed), and gets a fresh run's curves.
+TEST_F(Cli, RunAndSweepReuseTheStagesOfAnotherFolder) {
+  const std::string set = " --set methods=[random,lmd_code] --set layouts=[circular] --no-figures -q";
+  const std::string a = (dir_ / "a").string(), b = (dir_ / "b").string(), fresh = (dir_ / "fresh").string();
+  ASSERT_EQ(run("run " + scenario_ + set + " --out " + a).code, 0) << last_stderr();
+  const std::string other = set + " --set nnql.alpha=0.4";
+  ASSERT_EQ(run("run " + scenario_ + other + " --reuse " + a + " --out " + b).code, 0) << last_stderr();
+  ASSERT_EQ(run("run " + scenario_ + other + " --out " + fresh).code, 0) << last_stderr();
+  EXPECT_EQ(amm::read_file(b + "/curves.csv"), amm::read_file(fresh + "/curves.csv"));
+  EXPECT_NE(amm::read_file(b + "/curves.csv"), amm::read_file(a + "/curves.csv"));
+  EXPECT_NE(amm::read_file(b + "/summary.json").find("\"stages_run\": 1, \"stages_reused\": 1"), std::string::npos)
+      << amm::read_file(b + "/summary.json");
+  EXPECT_NE(amm::read_file(fresh + "/summary.json").find("\"stages_run\": 2, \"stages_reused\": 0"), std::string::npos);
+  // A stage to play whose model is in a --reuse folder: loaded, not trained.
+  const std::string m = (dir_ / "m").string();
+  ASSERT_EQ(run("run " + scenario_ + set + " --set domain_shift.test_environments=4 --reuse " + a + " --out " + m).code,
+            0)
+      << last_stderr();
+  EXPECT_NE(amm::read_file(m + "/summary.json").find("\"models_trained\": 0, \"models_loaded\": 1"), std::string::npos)
+      << amm::read_file(m + "/summary.json");
+  // A sweep given a run folder and a sweep folder: its points' stages are found in both.
+  const std::string sweep = (dir_ / "s.yaml").string(), s1 = (dir_ / "s1").string(), s2 = (dir_ / "s2").string();
+  std::ofstream(sweep) << "scenario: " << scenario_ << "\ngrid:\n  nnql.alpha: [0.1, 0.4]\n";
+  ASSERT_EQ(run("sweep " + sweep + set + " --reuse " + b + " --out " + s1).code, 0) << last_stderr();
+  EXPECT_NE(amm::read_file(s1 + "/point0/summary.json").find("\"stages_run\": 1, \"stages_reused\": 1"),
+            std::string::npos);  // random from b, the learned method at alpha 0.1 played here
+  EXPECT_NE(amm::read_file(s1 + "/point1/summary.json").find("\"stages_run\": 0, \"stages_reused\": 2"),
+            std::string::npos);  // both from b
+  ASSERT_EQ(run("sweep " + sweep + set + " --reuse " + s1 + " --out " + s2).code, 0) << last_stderr();
+  for (const char* p : {"/point0", "/point1"}) {
+    EXPECT_NE(amm::read_file(s2 + p + "/summary.json").find("\"stages_run\": 0, \"stages_reused\": 2"),
+              std::string::npos)
+        << p;
+    EXPECT_EQ(amm::read_file(s2 + p + "/curves.csv"), amm::read_file(s1 + p + "/curves.csv")) << p;
+  }
+  EXPECT_EQ(amm::read_file(s1 + "/point1/curves.csv"), amm::read_file(fresh + "/curves.csv"));
+  // A folder that is not there is a usage error, before any work.
+  for (const std::string& cmd : {"run " + scenario_ + set + " --reuse " + (dir_ / "none").string() + " --out " + b,
+                                 "sweep " + sweep + set + " --reuse " + sweep + " --out " + s2}) {
+    EXPECT_EQ(run(cmd).code, 2) << cmd;
+    EXPECT_NE(last_stderr().find("--reuse "), std::string::npos) << last_stderr();
+  }
+}
