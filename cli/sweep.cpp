@@ -42,14 +42,16 @@ int cmd_sweep(const SweepArgs& a, const Common& c, Executor& executor) {
   if (!executor.root()) return 0;
   write_file_atomic(out_dir + "/sweep.csv", sweep_csv(sweep, results));
   write_file_atomic(out_dir + "/sweep_summary.csv", sweep_summary_csv(sweep, results));
+  if (sweep.paired_with >= 0) write_file_atomic(out_dir + "/sweep_pairs.csv", sweep_pairs_csv(sweep, results));
   if (figures) {
     std::vector<std::vector<std::string>> overrides;
     for (const SweepPoint& p : sweep.points) overrides.push_back(p.overrides);
     write_sweep_figures(out_dir, sweep.name, overrides, results);
   }
   if (!c.quiet)
-    std::fprintf(stderr, "wrote %s/sweep.csv, sweep_summary.csv%s (%zu points)\n", out_dir.c_str(),
-                 figures ? ", sweep.png and sweep.svg" : "", sweep.points.size());
+    std::fprintf(stderr, "wrote %s/sweep.csv, sweep_summary.csv%s%s (%zu points)\n", out_dir.c_str(),
+                 sweep.paired_with >= 0 ? ", sweep_pairs.csv" : "", figures ? ", sweep.png and sweep.svg" : "",
+                 sweep.points.size());
   return 0;
 }
 

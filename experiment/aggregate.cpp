@@ -156,8 +156,8 @@ void curve_intervals(const Scenario& s, const std::vector<std::vector<double>>& 
   c.localization_mean = iv[j + 1];
 }
 
-// An episode's value of a metric over a window (docs/DESIGN.md, "Statistics"): `final`
-// (t = T), `mean` (over 0..T) or `early` (over 0..min(early_steps, T)).
+}  // namespace
+
 double episode_value(const EpisodeOutcome& o, const std::string& metric, const std::string& window, int early_steps) {
   const std::size_t n = o.detected.size();
   const auto at = [&](std::size_t t) { return metric == "detected" ? o.detected_pct(t) : 100.0 * o.localized[t]; };
@@ -167,8 +167,6 @@ double episode_value(const EpisodeOutcome& o, const std::string& metric, const s
   for (std::size_t t = 0; t < last; ++t) sum += at(t);
   return sum / static_cast<double>(last);
 }
-
-}  // namespace
 
 void aggregate(const Scenario& s, ExperimentResult& r, int threads) {
   const std::size_t seeds = r.seeds.size(), layouts = s.layouts.size(), methods = s.methods.size();

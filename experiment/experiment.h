@@ -160,6 +160,11 @@ struct ExperimentResult {
   RunTiming timing;
 };
 
+// An episode's value of a metric ("detected" or "localization", %) over a window
+// (docs/DESIGN.md, "Statistics"): "final" (t = T), "mean" (over 0..T) or "early" (over
+// 0..min(early_steps, T)). What the paired comparisons difference, episode by episode.
+double episode_value(const EpisodeOutcome& o, const std::string& metric, const std::string& window, int early_steps);
+
 LocalizationQuality localization_quality(const Scenario& s, const ExperimentResult& r, std::size_t l, std::size_t m);
 
 // Replicate k's run of layout l and method m.

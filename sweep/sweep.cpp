@@ -9,6 +9,7 @@
 #include "config/source.h"
 #include "config/yaml_tree.h"
 #include "core/binary_io.h"
+#include "core/error.h"
 #include "core/run_metrics.h"
 #include "core/statistics.h"
 #include "core/text.h"
@@ -85,6 +86,30 @@ bool is_sweep_file(const std::string& path) {
   }
 }
 
+namespace {
+
+// The first of the sections that fix a run's test episodes (environments, start poses,
+// step count) in which a and b differ, by key ("" when none does).
+std::string test_episodes_differ(const Scenario& a, const Scenario& b) {
+  const auto only = [](const Scenario& s, int part) {
+    Scenario t;
+    if (part == 0) t.seed = s.seed;
+    if (part == 1) t.seeds = s.seeds;
+    if (part == 2) t.layouts = s.layouts;
+    if (part == 3) t.domain_shift = s.domain_shift;
+    if (part == 4) t.robot = s.robot;
+    if (part == 5) t.episode = s.episode;
+    return to_yaml(t);
+  };
+  const char* names[] = {"seed", "seeds", "layouts", "domain_shift", "robot", "episode"};
+  for (int part = 0; part < 6; ++part) {
+    if (only(a, part) != only(b, part)) return std::string("'") + names[part] + "'";
+  }
+  return "";
+}
+
+}  // namespace
+
 Sweep load_sweep_file(const std::string& path, const std::vector<std::string>& extra) {
   const scenario_detail::Source src(path, kNoOverrides, scenario_detail::Document::Sweep);
   const fs::path dir = fs::path(path).parent_path();
@@ -93,7 +118,8 @@ Sweep load_sweep_file(const std::string& path, const std::vector<std::string>& e
   if (root.kind == Node::Kind::Null) src.fail(root.loc, "empty sweep file: expected 'scenario' and 'points' or 'grid'");
   if (root.kind != Node::Kind::Map)
     src.fail(root.loc, "expected a map of sweep keys at the top level, got " + describe(root));
-  const scenario_detail::MapReader top(r, &root, root.loc, "", {"name", "scenario", "set", "points", "grid"});
+  const scenario_detail::MapReader top(r, &root, root.loc, "",
+                                       {"name", "scenario", "set", "points", "grid", "paired_with"});
 
   Sweep sweep;
   sweep.name = fs::path(path).stem().string();
@@ -179,12 +205,24 @@ Sweep load_sweep_file(const std::string& path, const std::vector<std::string>& e
   for (std::size_t i = 0; i < wanted.size(); ++i) {
     sweep.points.push_back({wanted[i].first, loads(wanted[i].first, *wanted[i].second, "point " + std::to_string(i))});
   }
+  if (top.get("paired_with", sweep.paired_with,
+              scenario_detail::Range::closed(0, static_cast<double>(wanted.size() - 1)))) {
+    const Scenario& k = sweep.points[static_cast<std::size_t>(sweep.paired_with)].scenario;
+    for (std::size_t i = 0; i < wanted.size(); ++i) {
+      const std::string differs = test_episodes_differ(sweep.points[i].scenario, k);
+      if (!differs.empty())
+        src.fail(wanted[i].second->loc, "point " + std::to_string(i) + " cannot be paired with point " +
+                                            std::to_string(sweep.paired_with) + " ('paired_with'): its " + differs +
+                                            " differs, so its test episodes are others");
+    }
+  }
   return sweep;
 }
 
 std::string encode_sweep(const Sweep& sweep) {
   ByteWriter w;
   w.str(sweep.name);
+  w.u32(static_cast<std::uint32_t>(sweep.paired_with + 1));
   w.u32(static_cast<std::uint32_t>(sweep.points.size()));
   for (const SweepPoint& p : sweep.points) {
     w.u32(static_cast<std::uint32_t>(p.overrides.size()));
@@ -200,6 +238,7 @@ Sweep decode_sweep(const std::string& bytes) {
   ByteReader r(bytes);
   Sweep sweep;
   sweep.name = r.str();
+  sweep.paired_with = static_cast<int>(r.u32()) - 1;
   const std::uint32_t n = r.u32();
   for (std::uint32_t i = 0; i < n; ++i) {
     SweepPoint p;
@@ -335,6 +374,54 @@ std::string sweep_summary_csv(const Sweep& sweep, const std::vector<ExperimentRe
                  std::to_string(s.layouts.size()) + ',' + std::to_string(r.seeds.size()) + ',' +
                  format_fixed(iqm.mean) + ',' + format_fixed(iqm.lo) + ',' + format_fixed(iqm.hi) + ',' + improvement +
                  '\n';
+        }
+      }
+    }
+  }
+  return out;
+}
+
+std::string sweep_pairs_csv(const Sweep& sweep, const std::vector<ExperimentResult>& results) {
+  if (sweep.paired_with < 0) return "";
+  const auto kp = static_cast<std::size_t>(sweep.paired_with);
+  std::string out = "point,overrides,layout,method,metric,window,seeds,diff,lo,hi\n";
+  if (kp >= results.size() || results[kp].runs.empty()) return out;
+  const Scenario& ks = sweep.points[kp].scenario;
+  const ExperimentResult& kr = results[kp];
+  for (std::size_t i = 0; i < results.size(); ++i) {
+    const Scenario& s = sweep.points[i].scenario;
+    const ExperimentResult& r = results[i];
+    if (i == kp || r.runs.empty()) continue;
+    if (r.seeds != kr.seeds)
+      throw Error("sweep_pairs_csv: point " + std::to_string(i) + "'s replicates are not point K's");
+    const std::string field = overrides_field(sweep.points[i]);
+    for (std::size_t l = 0; l < s.layouts.size(); ++l) {
+      for (std::size_t m = 0; m < s.methods.size(); ++m) {
+        const auto km = std::find(ks.methods.begin(), ks.methods.end(), s.methods[m]);
+        if (km == ks.methods.end()) continue;
+        for (const char* metric : {"detected", "localization"}) {
+          for (const char* window : {"final", "mean"}) {
+            std::vector<std::vector<double>> d(r.seeds.size());
+            for (std::size_t k = 0; k < r.seeds.size(); ++k) {
+              const MethodRun& a = run_at(s, r, k, l, m);
+              const MethodRun& z = run_at(ks, kr, k, l, static_cast<std::size_t>(km - ks.methods.begin()));
+              if (a.episodes.size() != z.episodes.size())
+                throw Error("sweep_pairs_csv: point " + std::to_string(i) + "'s test episodes are not point K's");
+              for (std::size_t e = 0; e < a.episodes.size(); ++e) {
+                if (a.episodes[e].poles != z.episodes[e].poles)
+                  throw Error("sweep_pairs_csv: point " + std::to_string(i) + "'s test environments are not point K's");
+                d[k].push_back(episode_value(a.episodes[e], metric, window, 0) -
+                               episode_value(z.episodes[e], metric, window, 0));
+              }
+            }
+            if (d.empty() || d.front().empty()) continue;
+            Rng rng = Rng::stream(
+                s.seed, "sweep-paired/" + s.layouts[l].name + "/" + s.methods[m] + "/" + metric + "/" + window, i);
+            const Interval iv = paired_bootstrap(d, s.output.bootstrap_resamples, rng);
+            out += std::to_string(i) + ',' + field + ',' + s.layouts[l].name + ',' + s.methods[m] + ',' + metric + ',' +
+                   window + ',' + std::to_string(r.seeds.size()) + ',' + format_fixed(iv.mean) + ',' +
+                   format_fixed(iv.lo) + ',' + format_fixed(iv.hi) + '\n';
+          }
         }
       }
     }

@@ -27,6 +27,11 @@ struct SweepPoint {
 struct Sweep {
   std::string name;
   std::vector<SweepPoint> points;
+  // `paired_with: K`: every other point's methods are compared, episode by episode, with
+  // the same method at point K (sweep_pairs_csv); -1: not given. Every point then has point
+  // K's test episodes: the same seed, seeds, layouts, domain_shift, robot and episode
+  // sections (checked by load_sweep_file).
+  int paired_with = -1;
 };
 
 // Whether `path` is a sweep file: a YAML map with a top-level 'scenario' key (a scenario has
@@ -54,5 +59,12 @@ std::string sweep_csv(const Sweep& sweep, const std::vector<ExperimentResult>& r
 // improves on random, P(method > random), with its interval (empty for random, or when the
 // point has no random). Each statistic draws from its own stream (seed, name, point).
 std::string sweep_summary_csv(const Sweep& sweep, const std::vector<ExperimentResult>& results);
+// sweep_pairs.csv (sweep.paired_with given; empty otherwise): per point other than K,
+// layout, method that point K also runs, metric (detected, localization) and window
+// (final, mean), the mean paired difference point - point K in points with its 95 %
+// two-level paired bootstrap interval over replicates and episodes (core/statistics.h,
+// as comparisons.csv; stream (seed, "sweep-paired/LAYOUT/METHOD/METRIC/WINDOW", point)):
+// point,overrides,layout,method,metric,window,seeds,diff,lo,hi
+std::string sweep_pairs_csv(const Sweep& sweep, const std::vector<ExperimentResult>& results);
 
 }  // namespace amm

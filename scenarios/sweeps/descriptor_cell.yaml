@@ -8,3 +8,5 @@ set:
   - seeds=10
 grid:
   descriptor.cell: [1.0, 2.5, 5.0, 10.0]
+# every point's methods paired, episode by episode, with point 2 (5 m): sweep_pairs.csv
+paired_with: 2

@@ -11,3 +11,5 @@ set:
   - seeds=10
 grid:
   ics.origin_snap: [1.0, 3.0, 5.0]
+# every point's methods paired, episode by episode, with point 0 (Td = 1 m): sweep_pairs.csv
+paired_with: 0

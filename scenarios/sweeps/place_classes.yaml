@@ -8,3 +8,5 @@ set:
   - seeds=10
 grid:
   vpr.classes: [10, 50, 200, 1000]
+# every point's methods paired, episode by episode, with point 1 (K = 50): sweep_pairs.csv
+paired_with: 1

@@ -8,3 +8,5 @@ set:
   - seeds=10
 grid:
   rrf.top: [3, 5, 10, 20]
+# every point's methods paired, episode by episode, with point 2 (T = 10): sweep_pairs.csv
+paired_with: 2

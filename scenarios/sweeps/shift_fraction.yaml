@@ -13,3 +13,4 @@ points:
   - [domain_shift.train_change_fraction=0.1, domain_shift.test_change_fraction=0.1]
   - [domain_shift.train_change_fraction=0.3, domain_shift.test_change_fraction=0.3]
   - [domain_shift.train_change_fraction=0.5, domain_shift.test_change_fraction=0.5]
+# No paired_with: each shift fraction has its own test environments (docs/SWEEPS.md).

@@ -9,3 +9,4 @@ set:
   - seeds=10
 grid:
   domain_shift.train_environments: [250, 500, 1000, 2000]
+# No paired_with: a test environment's source map is drawn among the training environments, so each value has its own test environments (docs/SWEEPS.md).

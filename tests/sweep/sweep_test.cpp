@@ -143,6 +143,70 @@ TEST_F(SweepFiles, APointReusesTheStagesItsOverridesDoNotTouch) {
   EXPECT_NE(curves_csv(results[1]), curves_csv(results[0]));
 }
 
+// sweep_pairs.csv: every other point's methods against the same method at point K,
+// episode by episode; the mean paired difference is the difference of the two curves'
+// means at t = T, a point that is point K's scenario again differs by exactly 0.
+TEST_F(SweepFiles, PairedWithComparesEveryPointWithPointK) {
+  write("learn.yaml",
+        "name: learn\nlayouts: [circular, road]\nmethods: [random, lmd_rrt_axis_origin]\nseeds: 2\n"
+        "episode: {steps: 8}\ndomain_shift: {train_environments: 12, test_environments: 3}\nvpr: {classes: 20}\n");
+  const Sweep sw =
+      load_sweep_file(write("a.yaml", "scenario: learn.yaml\npaired_with: 1\ngrid:\n  nnql.alpha: [0.4, 0.1, 0.1]\n"));
+  EXPECT_EQ(sw.paired_with, 1);
+  EXPECT_EQ(decode_sweep(encode_sweep(sw)).paired_with, 1);
+  const std::vector<ExperimentResult> results = run_sweep(sw, (dir / "out").string(), RunOptions{2, "", ""}, false);
+  const std::string csv = sweep_pairs_csv(sw, results);
+  const std::vector<std::string_view> rows = split(csv, '\n');
+  // points 0 and 2 x layouts x methods x metrics x windows, and the final empty line
+  ASSERT_EQ(rows.size(), 1u + 2 * 2 * 2 * 2 * 2 + 1);
+  EXPECT_EQ(rows.back(), "");
+  EXPECT_EQ(rows[0], "point,overrides,layout,method,metric,window,seeds,diff,lo,hi");
+  const auto curve = [&](std::size_t point, const std::string& layout, const std::string& method) {
+    for (const MethodCurve& c : results[point].curves)
+      if (c.layout == layout && c.method == method) return c.detected_pct.back();
+    return -1.0;
+  };
+  int learned_differs = 0;
+  for (std::size_t j = 1; j + 1 < rows.size(); ++j) {
+    const std::string_view row = rows[j];
+    const std::vector<std::string_view> f = split(row, ',');
+    ASSERT_EQ(f.size(), 10u) << row;
+    EXPECT_NE(f[0], "1") << "point K itself has no row";
+    EXPECT_EQ(f[6], "2");
+    const double diff = *parse_double(f[7]), lo = *parse_double(f[8]), hi = *parse_double(f[9]);
+    EXPECT_LE(lo, diff);
+    EXPECT_GE(hi, diff);
+    if (f[0] == "2" || f[3] == "random") {  // the same episodes: random's never change
+      EXPECT_EQ(diff, 0.0) << row;
+      EXPECT_EQ(lo, 0.0) << row;
+      EXPECT_EQ(hi, 0.0) << row;
+    }
+    if (f[4] == "detected" && f[5] == "final") {
+      EXPECT_NEAR(diff,
+                  curve(std::stoul(std::string(f[0])), std::string(f[2]), std::string(f[3])) -
+                      curve(1, std::string(f[2]), std::string(f[3])),
+                  1e-5)
+          << row;
+      if (f[0] == "0" && f[3] == "lmd_rrt_axis_origin" && diff != 0.0) ++learned_differs;
+    }
+  }
+  EXPECT_GT(learned_differs, 0) << csv;  // alpha 0.4 plays other episodes somewhere
+  // Without paired_with: no pairs.
+  EXPECT_EQ(sweep_pairs_csv(load_sweep_file(write("b.yaml", "scenario: learn.yaml\npoints: [seed=1]\n")), {}), "");
+}
+
+TEST_F(SweepFiles, PairedWithNeedsThePointsTestEpisodes) {
+  EXPECT_EQ(error("scenario: base.yaml\npaired_with: 2\npoints: [nnql.alpha=0.2, nnql.alpha=0.3]\n"),
+            ":2:14: 'paired_with' must be in [0, 1], got 2");
+  EXPECT_EQ(error("scenario: base.yaml\npaired_with: 0\npoints:\n  - nnql.alpha=0.2\n  - "
+                  "domain_shift.test_environments=4\n"),
+            ":5:5: point 1 cannot be paired with point 0 ('paired_with'): its 'domain_shift' differs, so its test "
+            "episodes are others");
+  EXPECT_EQ(error("scenario: base.yaml\npaired_with: 1\ngrid:\n  seed: [1, 2]\n"),
+            ":4:3: point 0 cannot be paired with point 1 ('paired_with'): its 'seed' differs, so its test episodes "
+            "are others");
+}
+
 TEST_F(SweepFiles, ErrorsNameLineAndColumn) {
   EXPECT_EQ(error("scenario: base.yaml\npoint:\n  - seed=2\n"),
             ":2:1: unknown key 'point' in the sweep; did you mean 'points'?");
@@ -199,7 +263,7 @@ TEST_F(SweepFiles, TheScenarioReadersLimitsAndChecksApply) {
   EXPECT_EQ(error("scenario: base.yaml\n\"points\": [seed=1]\n"),
             ":2:1: a key in the sweep must be a plain name, got string 'points'");
   EXPECT_EQ(error("scenario: base.yaml\nzzz: [seed=1]\n"),
-            ":2:1: unknown key 'zzz' in the sweep; valid keys: name, scenario, set, points, grid");
+            ":2:1: unknown key 'zzz' in the sweep; valid keys: name, scenario, set, points, grid, paired_with");
   EXPECT_EQ(error(""), ":1:1: empty sweep file: expected 'scenario' and 'points' or 'grid'");
   EXPECT_EQ(error("[scenario]\n"), ":1:1: expected a map of sweep keys at the top level, got a list");
   // The reader's descriptions: a plain true/yes is a boolean, a NUL is refused.
