@@ -19,6 +19,8 @@ struct Axis {
   std::string name;
 };
 
+constexpr double kLogAxisGap = 0.05;  // of the span: closer neighbours make the axis logarithmic
+
 // The x axis the overrides imply (the header's rule).
 Axis sweep_axis(const std::vector<std::vector<std::string>>& overrides) {
   Axis a;
@@ -52,6 +54,14 @@ Axis sweep_axis(const std::vector<std::vector<std::string>>& overrides) {
   }
   if (numeric) {
     for (std::size_t k = 0; k < keys.size(); ++k) a.name += (k ? " = " : "") + keys[k];
+    // Values crowded at one end (10, 50, 200, 1000): a logarithmic axis, so no two tick
+    // labels run into each other.
+    double gap = INFINITY;
+    for (std::size_t i = 1; i < a.x.size(); ++i) gap = std::min(gap, a.x[i] - a.x[i - 1]);
+    if (a.x.size() > 2 && a.x.front() > 0 && gap < kLogAxisGap * (a.x.back() - a.x.front())) {
+      for (double& x : a.x) x = std::log10(x);
+      a.name += " (log scale)";
+    }
     return a;
   }
   // The points in order, each labelled by its overrides' values (a grid point: "1, 0")

@@ -5,6 +5,8 @@
 
 #include <cmath>
 
+#include "core/text.h"
+
 using namespace amm;
 
 namespace {
@@ -32,6 +34,26 @@ TEST(SweepFigures, OneNumberPerPointPlacesThePointsAtTheirValues) {
   EXPECT_EQ(in.x, (std::vector<double>{0.1, 0.3, 0.5}));
   EXPECT_EQ(in.x_labels, (std::vector<std::string>{"0.1", "0.3", "0.5"}));
   EXPECT_EQ(sweep_figure_def("s", o, {}).x_label, "a = b");
+}
+
+// Values crowded at one end stand at their logarithms, labelled by the values.
+TEST(SweepFigures, CrowdedPositiveValuesMakeTheAxisLogarithmic) {
+  const Overrides o{{"vpr.classes=10"}, {"vpr.classes=50"}, {"vpr.classes=200"}, {"vpr.classes=1000"}};
+  const SweepFigureInput in = sweep_figure_input(o, {});
+  ASSERT_EQ(in.x.size(), 4u);
+  EXPECT_DOUBLE_EQ(in.x[0], 1.0);
+  EXPECT_DOUBLE_EQ(in.x[3], 3.0);
+  EXPECT_NEAR(in.x[1], std::log10(50.0), 1e-12);
+  EXPECT_EQ(in.x_labels, (std::vector<std::string>{"10", "50", "200", "1000"}));
+  EXPECT_EQ(sweep_figure_def("s", o, {}).x_label, "vpr.classes (log scale)");
+  // Spread values stay linear (the smallest gap 1.5 of a span of 9), as do two points
+  // and values at or below 0.
+  for (const Overrides& linear : {Overrides{{"c=1"}, {"c=2.5"}, {"c=5"}, {"c=10"}}, Overrides{{"c=1"}, {"c=1000"}},
+                                  Overrides{{"c=0"}, {"c=1"}, {"c=100"}}}) {
+    const SweepFigureInput l = sweep_figure_input(linear, {});
+    EXPECT_EQ(l.x.back(), *parse_double(linear.back()[0].substr(2)));
+    EXPECT_EQ(sweep_figure_def("s", linear, {}).x_label, "c");
+  }
 }
 
 TEST(SweepFigures, OtherwiseThePointsStandInOrder) {
