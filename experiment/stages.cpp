@@ -57,8 +57,11 @@ Scenario stage_scenario(const Scenario& s, const LayoutDef& layout, const std::s
 }  // namespace
 
 std::uint64_t stage_hash(const Scenario& s, const LayoutDef& layout, const std::string& method) {
-  const Scenario r = stage_scenario(s, layout, method);
+  Scenario r = stage_scenario(s, layout, method);
   const MethodSpec& spec = method_spec(method);
+  // The origin snap Td acts in ICS mode axis+origin only (perception/ics.h): a method in
+  // another mode never reads it (tested: its episodes are the same bytes when it changes).
+  if (spec.ics != IcsMode::AxisOrigin) r.perception.ics.origin_snap = IcsDef{}.origin_snap;
   if (spec.learned) return fnv1a64(yaml_without(r, {"output"}));
   // A method without a model reads no place recognition or learning setting, and only
   // lookahead_oracle reads the reference section (tested: its episodes are the same
@@ -280,10 +283,13 @@ std::string decode_stage(const std::string& text, std::uint64_t hash, const Stag
 std::string read_stage(const std::string& text, const Scenario& s, const LayoutDef& layout, const std::string& method,
                        const StageExpectation& e, MethodRun& run) {
   const MethodRun empty = run;
-  std::string why = decode_stage(text, stage_hash(s, layout, method), e, run);
-  if (why.empty() || method_spec(method).learned) return why;  // a learned method's two hashes are one
+  const std::uint64_t hash = stage_hash(s, layout, method);
+  std::string why = decode_stage(text, hash, e, run);
+  if (why.empty()) return why;
+  const std::uint64_t full = full_stage_hash(s, layout, method);
+  if (full == hash) return why;  // the same text: a learned method's at fig5's Td, say
   run = empty;
-  if (decode_stage(text, full_stage_hash(s, layout, method), e, run).empty()) return {};
+  if (decode_stage(text, full, e, run).empty()) return {};
   run = empty;
   return why;
 }

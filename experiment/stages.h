@@ -34,12 +34,13 @@ std::string yaml_without(const Scenario& s, std::initializer_list<const char*> s
 // (figures, baselines, the bootstrap and its windows only read finished stages) and the
 // other methods; for a method without a model (random and the reference policies) also
 // without the descriptor, vpr, rrf and nnql sections, and but for lookahead_oracle
-// without the reference section, so a sweep over a learning setting tests those once.
+// without the reference section, so a sweep over a learning setting tests those once;
+// for a method whose ICS mode is not axis+origin with ics.origin_snap at its default (only
+// that mode reads Td), so a sweep over Td tests those once.
 std::uint64_t stage_hash(const Scenario& s, const LayoutDef& layout, const std::string& method);
-// The hash every v4 stage was written under before stage_hash() dropped the sections a
-// method without a model does not read: everything but the output section and the other
-// methods. A stage is read under either (the full hash implies the reduced one), so a
-// stage written before is reused by the same scenario.
+// The hash every v4 stage was written under before stage_hash() dropped what a method
+// does not read: everything but the output section and the other methods. A stage is read under either (the full hash
+// implies the reduced one), so a stage written before is reused by the same scenario.
 std::uint64_t full_stage_hash(const Scenario& s, const LayoutDef& layout, const std::string& method);
 std::string stage_path(const RunOptions& o, const LayoutDef& layout, std::uint64_t seed, const std::string& method);
 // One method's stage (v4).

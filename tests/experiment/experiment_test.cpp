@@ -208,6 +208,41 @@ TEST(Experiment, AMethodWithoutAModelReadsNoLearningSetting) {
             runner_detail::stage_hash(s, s.layouts[0], "forward"));
 }
 
+// Td (ics.origin_snap) acts in ICS mode axis+origin only: the methods in another mode play
+// the same episodes at any Td and hash their stages and models without it; the mode's
+// own methods do read it.
+TEST(Experiment, OnlyAxisOriginMethodsReadTheOriginSnap) {
+  Scenario s = small_scenario();
+  s.episode.steps = 12;
+  s.domain_shift.test_environments = 4;
+  s.localization.dummy_maps = 1;
+  s.methods = {"random", "lmd_rrt_none", "lmd_rrt_axis", "lmd_rrt_axis_origin"};
+  Scenario t = s;
+  t.perception.ics.origin_snap = 5.0;
+  const ExperimentResult a = run_experiment(s, RunOptions{2, "", ""});
+  const ExperimentResult b = run_experiment(t, RunOptions{2, "", ""});
+  bool snap_changed_episodes = false;
+  for (std::size_t i = 0; i < a.runs.size(); ++i) {
+    const std::string& m = a.runs[i].method;
+    const LayoutDef& layout = s.layouts[(i / s.methods.size()) % s.layouts.size()];
+    const bool reads = m == "lmd_rrt_axis_origin";
+    EXPECT_EQ(runner_detail::stage_hash(t, layout, m) != runner_detail::stage_hash(s, layout, m), reads) << m;
+    EXPECT_NE(runner_detail::full_stage_hash(t, layout, m), runner_detail::full_stage_hash(s, layout, m)) << m;
+    if (m != "random") {
+      EXPECT_EQ(model_hash(t, layout, m) != model_hash(s, layout, m), reads) << m;
+    }
+    for (std::size_t k = 0; k < a.runs[i].episodes.size(); ++k) {
+      const bool same = runner_detail::episode_line(m, k, b.runs[i].episodes[k]) ==
+                        runner_detail::episode_line(m, k, a.runs[i].episodes[k]);
+      if (!reads) {
+        EXPECT_TRUE(same) << m << " episode " << k;
+      }
+      if (reads && !same) snap_changed_episodes = true;
+    }
+  }
+  EXPECT_TRUE(snap_changed_episodes) << "Td 5 m should move some axis+origin episode";
+}
+
 // A sweep over a learning setting tests random and the reference policies once, and a
 // stage written under the full hash (as every run before the reduced hash) is still read.
 TEST(Experiment, StagesOfMethodsWithoutAModelAreReusedAcrossLearningSettings) {
