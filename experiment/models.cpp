@@ -57,8 +57,7 @@ std::uint64_t model_hash(const Scenario& s, const std::vector<const LayoutDef*>&
   r.methods = {method};
   r.domain_shift.test_environments = DomainShiftDef{}.test_environments;  // test-only
   r.nnql.unseen = NnqlDef{}.unseen;                                       // test-only
-  // Td acts in ICS mode axis+origin only (as stage_hash()).
-  if (method_spec(method).ics != IcsMode::AxisOrigin) r.perception.ics.origin_snap = IcsDef{}.origin_snap;
+  runner_detail::drop_unread_ics(r, method);
   // The localization, reference and output sections are test-only: left out of the
   // text, so a new key (or value) there never makes a trained model stale. A reward that
   // localizes (nnql.reward other than detected) trains with the localization section:

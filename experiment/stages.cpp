@@ -56,12 +56,14 @@ Scenario stage_scenario(const Scenario& s, const LayoutDef& layout, const std::s
 }
 }  // namespace
 
+void drop_unread_ics(Scenario& r, const std::string& method) {
+  if (method_spec(method).ics != IcsMode::AxisOrigin) r.perception.ics.origin_snap = IcsDef{}.origin_snap;
+}
+
 std::uint64_t stage_hash(const Scenario& s, const LayoutDef& layout, const std::string& method) {
   Scenario r = stage_scenario(s, layout, method);
   const MethodSpec& spec = method_spec(method);
-  // The origin snap Td acts in ICS mode axis+origin only (perception/ics.h): a method in
-  // another mode never reads it (tested: its episodes are the same bytes when it changes).
-  if (spec.ics != IcsMode::AxisOrigin) r.perception.ics.origin_snap = IcsDef{}.origin_snap;
+  drop_unread_ics(r, method);  // tested: those methods' episodes are the same bytes at any Td
   if (spec.learned) return fnv1a64(yaml_without(r, {"output"}));
   // A method without a model reads no place recognition or learning setting, and only
   // lookahead_oracle reads the reference section (tested: its episodes are the same

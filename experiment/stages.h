@@ -27,6 +27,9 @@ namespace amm::runner_detail {
 
 // The scenario reduced to what one layout's results depend on.
 Scenario reduced(const Scenario& s, const LayoutDef& layout);
+// `r` with the ICS keys `method` does not read at their defaults: the origin snap Td acts
+// in ICS mode axis+origin only (perception/ics.h). What stage_hash() and model_hash() hash.
+void drop_unread_ics(Scenario& r, const std::string& method);
 // hashed_yaml(s) without the named top-level sections (each from its "name:" line to the next
 // line that starts a top-level key): what a stage or model hash reads.
 std::string yaml_without(const Scenario& s, std::initializer_list<const char*> sections);
@@ -39,8 +42,9 @@ std::string yaml_without(const Scenario& s, std::initializer_list<const char*> s
 // that mode reads Td), so a sweep over Td tests those once.
 std::uint64_t stage_hash(const Scenario& s, const LayoutDef& layout, const std::string& method);
 // The hash every v4 stage was written under before stage_hash() dropped what a method
-// does not read: everything but the output section and the other methods. A stage is read under either (the full hash
-// implies the reduced one), so a stage written before is reused by the same scenario.
+// does not read: everything but the output section and the other methods. A stage is
+// read under either (the full hash implies the reduced one), so a stage written before
+// is reused by the same scenario.
 std::uint64_t full_stage_hash(const Scenario& s, const LayoutDef& layout, const std::string& method);
 std::string stage_path(const RunOptions& o, const LayoutDef& layout, std::uint64_t seed, const std::string& method);
 // One method's stage (v4).

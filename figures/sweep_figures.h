@@ -7,11 +7,12 @@
 // numbers increase; its tick label is then that number and the axis is named by the
 // overrides' keys (joined by " = "). When those numbers are positive, more than two, and
 // two neighbours are closer than 5 % of their span (10, 50, 200, 1000), the positions are
-// their base-10 logarithms instead and the name ends in " (log scale)". Otherwise the points stand at 0, 1, ...: when
-// every point sets the same keys, labelled by their values (", " between) on an axis named by the keys; else labelled
-// "point K" on an axis named "sweep point". Columns are the layouts and series the methods in the order they first
-// appear in the points' results; a (layout, method) a point did not run has no value there. With one replicate there
-// are no bars.
+// their base-10 logarithms instead and the name ends in " (log scale)". Otherwise the
+// points stand at 0, 1, ...: when every point sets the same keys, labelled by their
+// values (", " between) on an axis named by the keys; else labelled "point K" on an axis
+// named "sweep point". Columns are the layouts and series the methods in the order they
+// first appear in the points' results; a (layout, method) a point did not run has no
+// value there. With one replicate there are no bars.
 #pragma once
 
 #include <string>
