@@ -361,11 +361,13 @@ std::string sweep_summary_csv(const Sweep& sweep, const std::vector<ExperimentRe
           const std::string window = final_step ? "final" : "mean";
           const std::string name = s.methods[m] + "/" + metric + "/" + window;
           const auto scores = method_scores(s, r, m, localization, final_step);
-          Rng rng = Rng::stream(s.seed, "sweep-iqm/" + name, i);
+          // Stream index 0 at every point: values equal to another point's (a method the
+          // sweep does not change, its stages shared) get the same interval.
+          Rng rng = Rng::stream(s.seed, "sweep-iqm/" + name, 0);
           const Interval iqm = interquartile_mean_interval(scores, s.output.bootstrap_resamples, rng);
           std::string improvement = ",,";  // random itself, or no random in the point
           if (random != s.methods.end() && s.methods[m] != "random") {
-            Rng prng = Rng::stream(s.seed, "sweep-improvement/" + name, i);
+            Rng prng = Rng::stream(s.seed, "sweep-improvement/" + name, 0);
             const Interval p = probability_of_improvement_interval(scores, random_scores[localization][final_step],
                                                                    s.output.bootstrap_resamples, prng);
             improvement = format_fixed(p.mean) + ',' + format_fixed(p.lo) + ',' + format_fixed(p.hi);

@@ -57,7 +57,8 @@ std::string sweep_csv(const Sweep& sweep, const std::vector<ExperimentResult>& r
 // replicates (runs) of the per-replicate values (core/run_metrics.h): the interquartile
 // mean with its 95 % stratified bootstrap interval, and the probability that the method
 // improves on random, P(method > random), with its interval (empty for random, or when the
-// point has no random). Each statistic draws from its own stream (seed, name, point).
+// point has no random). Each statistic draws from its own stream (seed, name, 0), the same
+// at every point: a point whose values equal another's gets the same numbers.
 std::string sweep_summary_csv(const Sweep& sweep, const std::vector<ExperimentResult>& results);
 // sweep_pairs.csv (sweep.paired_with given; empty otherwise): per point other than K,
 // layout, method that point K also runs, metric (detected, localization) and window

@@ -143,6 +143,36 @@ TEST_F(SweepFiles, APointReusesTheStagesItsOverridesDoNotTouch) {
   EXPECT_NE(curves_csv(results[1]), curves_csv(results[0]));
 }
 
+// sweep_summary.csv draws each statistic's resamples from the same stream at every point:
+// two points whose runs are the same bytes (a setting no method reads) have the same
+// numbers, intervals included (5 replicates, so an interval depends on the draws; with 2
+// it is nearly always the two values' range).
+TEST_F(SweepFiles, SummaryOfTheSameRunsIsTheSameAtEveryPoint) {
+  write("same.yaml",
+        "name: same\nlayouts: [circular]\nmethods: [random, forward]\nseeds: 5\nepisode: {steps: 8}\n"
+        "domain_shift: {train_environments: 12, test_environments: 3}\n");
+  const Sweep sw = load_sweep_file(write("a.yaml", "scenario: same.yaml\ngrid:\n  nnql.alpha: [0.1, 0.4]\n"));
+  std::vector<ExperimentResult> results;
+  for (const SweepPoint& p : sw.points) results.push_back(run_experiment(p.scenario, RunOptions{1, "", ""}));
+  ASSERT_EQ(curves_csv(results[0]), curves_csv(results[1]));
+  std::vector<std::string> rows[2];  // per point: each row from its method on
+  const std::string summary = sweep_summary_csv(sw, results);
+  for (const std::string_view row : split(summary, '\n')) {
+    const std::vector<std::string_view> f = split(row, ',');
+    if (f.size() != 13u || f[0] == "point") continue;
+    rows[std::stoi(std::string(f[0]))].emplace_back(
+        row.substr(row.find(",random,") != std::string_view::npos ? row.find(",random,") : row.find(",forward,")));
+  }
+  ASSERT_EQ(rows[0].size(), 8u);  // 2 methods x 2 metrics x 2 windows
+  EXPECT_EQ(rows[1], rows[0]);
+  bool wide = false;  // some interval is more than its mean
+  for (const std::string& row : rows[0]) {
+    const std::vector<std::string_view> f = split(row, ',');  // "", method, metric, window, layouts, seeds, iqm, lo, hi
+    wide = wide || (*parse_double(f[7]) < *parse_double(f[6]) && *parse_double(f[8]) > *parse_double(f[6]));
+  }
+  EXPECT_TRUE(wide) << summary;
+}
+
 // sweep_pairs.csv: every other point's methods against the same method at point K,
 // episode by episode; the mean paired difference is the difference of the two curves'
 // means at t = T, a point that is point K's scenario again differs by exactly 0.
