@@ -7,7 +7,7 @@ find_package(pybind11 CONFIG REQUIRED)
 set(AMM_PY_DIR ${PROJECT_BINARY_DIR}/python/amm)
 # Links the libraries only: app/ holds the environment, scan and localize helpers it
 # shares with the `amm` program.
-pybind11_add_module(amm_python MODULE NO_EXTRAS amm_module.cpp)
+pybind11_add_module(amm_python MODULE NO_EXTRAS amm_module.cpp arguments.cpp functions.cpp env_core.cpp)
 target_link_libraries(amm_python PRIVATE amm::app amm::experiment amm::render)
 set_target_properties(amm_python PROPERTIES
   OUTPUT_NAME _amm
