@@ -26,6 +26,22 @@ int ground_feature(const NnqlDef& def, const LocalMap& map, const Pose2& robot, 
   return 3 * bin(ahead, def.ground_range) + bin(behind, def.ground_range);
 }
 
+GroundDistances ground_distances(const LocalMap& map, const Pose2& robot, const Pose2& frame) {
+  KnownGround ground(map, kGroundCell);
+  const Vec2 heading{std::cos(robot.theta), std::sin(robot.theta)};
+  const Vec2 axis{std::cos(frame.theta), std::sin(frame.theta)};
+  GroundDistances d;
+  d.ahead = ground.unknown_along(robot.p, heading, kGroundSearch);
+  d.behind = ground.unknown_along(robot.p, heading * -1.0, kGroundSearch);
+  d.axis_ahead = ground.unknown_along(robot.p, axis, kGroundSearch);
+  d.axis_behind = ground.unknown_along(robot.p, axis * -1.0, kGroundSearch);
+  return d;
+}
+
+GroundDistances ground_distances(const Perception& perception) {
+  return ground_distances(perception.local_map(), perception.robot(), perception.frame());
+}
+
 int ground_feature(const NnqlDef& def, const Perception& perception) {
   return ground_feature(def, perception.local_map(), perception.robot(), perception.frame());
 }

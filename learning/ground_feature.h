@@ -25,6 +25,17 @@ class LocalMap;
 inline constexpr double kGroundCell = 1.0;      // m, the lattice (the frontier policy's cell)
 inline constexpr double kGroundSearch = 200.0;  // m, how far along each ray unknown ground is sought
 
+// The four distances the features read, for an observer that wants them whole (the Python
+// Env's `ground` observation, docs/PYTHON.md): from robot.p to the first unknown cell
+// along robot's heading (ahead) and against it (behind), and along frame's heading and
+// against it (axis_ahead, axis_behind), each as KnownGround::unknown_along out to
+// kGroundSearch metres, +infinity when none. ground_feature() is a function of them.
+struct GroundDistances {
+  double ahead = 0, behind = 0, axis_ahead = 0, axis_behind = 0;
+};
+GroundDistances ground_distances(const LocalMap& map, const Pose2& robot, const Pose2& frame);
+GroundDistances ground_distances(const Perception& perception);
+
 // The feature of a robot at `robot` with the action frame `frame` (both in the
 // local-map frame; only frame's heading is read) in `map`.
 int ground_feature(const NnqlDef& def, const LocalMap& map, const Pose2& robot, const Pose2& frame);

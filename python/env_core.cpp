@@ -18,6 +18,7 @@
 #include "episode/episode_runner.h"
 #include "episode/reference_planners.h"
 #include "experiment/experiment.h"
+#include "learning/ground_feature.h"
 #include "learning/model.h"
 #include "python/arguments.h"
 #include "python/bindings.h"
@@ -52,7 +53,7 @@ class EnvCore {
  public:
   EnvCore(const py::object& scenario, const py::object& layout, const py::object& split, const py::object& method,
           bool record, const py::object& overrides, bool strict_actions, const std::string& landmarks,
-          int max_landmarks, bool flat)
+          int max_landmarks, bool flat, bool ground)
       : scenario_(load_scenario(scenario_path(scenario), overrides_arg(overrides))),
         layout_(layout_of(scenario_, layout)),
         envs_(make_environment_set(scenario_, layout_)),
@@ -60,7 +61,8 @@ class EnvCore {
         record_(record),
         strict_actions_(strict_actions),
         max_landmarks_(max_landmarks),
-        flat_(flat) {
+        flat_(flat),
+        ground_(ground) {
     if (const MethodSpec* spec = find_method_spec(method_)) {
       spec_ = *spec;
     } else {
@@ -322,10 +324,12 @@ class EnvCore {
   }
   int max_landmarks() const { return max_landmarks_; }
   bool flat() const { return flat_; }
+  bool ground() const { return ground_; }
   bool strict_actions() const { return strict_actions_; }
-  // The length of the flat observation: ranges, lmd_bits, rrf, padded landmarks and count.
+  // The length of the flat observation: ranges, lmd_bits, rrf, ground, padded landmarks and
+  // count.
   int flat_size() const {
-    int n = rays() + 64 + num_classes();
+    int n = rays() + 64 + num_classes() + (ground_ ? 4 : 0);
     if (landmarks_ == LandmarksMode::Padded) n += 2 * max_landmarks_ + 1;
     return n;
   }
@@ -369,6 +373,15 @@ class EnvCore {
     }
   }
 
+  // The `ground` observation, 4 floats at `f`: learning/ground_feature.h's distances
+  // (ahead, behind, axis_ahead, axis_behind), none found within kGroundSearch read as
+  // kGroundSearch (a finite bound: an observation holds no infinity).
+  static void write_ground(float* f, const Perception& perception) {
+    const GroundDistances d = ground_distances(perception);
+    for (const double v : {d.ahead, d.behind, d.axis_ahead, d.axis_behind})
+      *f++ = static_cast<float>(std::min(v, kGroundSearch));
+  }
+
   py::object observation() const {
     const Episode& e = *episode_;
     const Scan& scan = e.scan();
@@ -386,6 +399,10 @@ class EnvCore {
       if (model_) {
         write_rrf(f, code);
         f += model_->recognizer->num_classes();
+      }
+      if (ground_) {
+        write_ground(f, perception);
+        f += 4;
       }
       if (landmarks_ == LandmarksMode::Padded) {
         std::fill(f, f + 2 * max_landmarks_, 0.0f);
@@ -410,6 +427,11 @@ class EnvCore {
       auto rrf = vector_array<float>(static_cast<std::size_t>(model_->recognizer->num_classes()));
       write_rrf(rrf.mutable_data(), code);
       obs["rrf"] = std::move(rrf);
+    }
+    if (ground_) {
+      auto ground = vector_array<float>(4);
+      write_ground(ground.mutable_data(), perception);
+      obs["ground"] = std::move(ground);
     }
     if (landmarks_ == LandmarksMode::Sequence) {
       auto landmarks = matrix(lms.size(), 2);
@@ -489,6 +511,7 @@ class EnvCore {
   LandmarksMode landmarks_ = LandmarksMode::None;
   int max_landmarks_ = 0;
   bool flat_ = false;
+  bool ground_ = false;
   std::vector<std::vector<int>> detected_;
   std::vector<std::vector<Vec2>> rays_;
   std::unique_ptr<Canvas> canvas_;
@@ -537,10 +560,10 @@ std::unique_ptr<PolicyCore> make_policy(EnvCore& env, const std::string& kind, c
 void bind_env(py::module_& m) {
   py::class_<EnvCore>(m, "EnvCore")
       .def(py::init<const py::object&, const py::object&, const py::object&, const py::object&, bool, const py::object&,
-                    bool, const std::string&, int, bool>(),
+                    bool, const std::string&, int, bool, bool>(),
            py::arg("scenario"), py::arg("layout"), py::arg("split"), py::arg("method"), py::arg("record"),
            py::arg("overrides"), py::arg("strict_actions"), py::arg("landmarks"), py::arg("max_landmarks"),
-           py::arg("flat"))
+           py::arg("flat"), py::arg("ground") = false)
       .def("attach_model", &EnvCore::attach_model, py::arg("path"))
       .def("reset", &EnvCore::reset, py::arg("seed"), py::arg("env"), py::arg("episode") = py::none())
       .def("step", &EnvCore::step, py::arg("action"))
@@ -564,6 +587,7 @@ void bind_env(py::module_& m) {
       .def_property_readonly("landmarks", &EnvCore::landmarks_mode)
       .def_property_readonly("max_landmarks", &EnvCore::max_landmarks)
       .def_property_readonly("flat", &EnvCore::flat)
+      .def_property_readonly("ground", &EnvCore::ground)
       .def_property_readonly("flat_size", &EnvCore::flat_size)
       .def_property_readonly("strict_actions", &EnvCore::strict_actions)
       .def_property_readonly("translations", &EnvCore::translations)

@@ -62,13 +62,15 @@ class Env(_Base):
 
     ``Env(scenario=None, layout=0, split="test", method="lmd_rrt_axis_origin",
     render_mode=None, *, overrides=(), obs_mode="dict", landmarks="none",
-    max_landmarks=256, invalid_action="noop", render_size=400, render_rays=True)``:
+    max_landmarks=256, ground=False, invalid_action="noop", render_size=400,
+    render_rays=True)``:
     ``scenario`` is a YAML scenario file (None: the built-in quick scenario), ``layout`` a
     layout name or index, ``split`` "train" or "test" (which environments episodes run
     in), ``method`` one of ``amm.methods()``: it sets the ICS mode (hence the action frame
     and the descriptor). ``overrides``: scenario values as ``amm --set`` takes them.
     ``obs_mode="flat"`` gives one float32 vector; ``landmarks`` adds the local map
-    ("padded": fixed size, "sequence": variable length, dict mode only);
+    ("padded": fixed size, "sequence": variable length, dict mode only); ``ground=True``
+    adds the distances to unexplored ground (what NNQL's ``nnql.ground`` reads);
     ``invalid_action="raise"`` makes a non-executable action a ValueError instead of a
     no-op step. docs/PYTHON.md has every convention.
     """
@@ -77,7 +79,7 @@ class Env(_Base):
 
     def __init__(self, scenario=None, layout=0, split="test", method="lmd_rrt_axis_origin",
                  render_mode=None, *, overrides=(), obs_mode="dict", landmarks="none", max_landmarks=256,
-                 invalid_action="noop", render_size=400, render_rays=True):
+                 ground=False, invalid_action="noop", render_size=400, render_rays=True):
         if render_mode is not None and render_mode not in RENDER_MODES:
             raise ValueError(f"render_mode: expected None or one of {RENDER_MODES}, got {render_mode!r}")
         _choice(obs_mode, "obs_mode", OBS_MODES)
@@ -85,6 +87,9 @@ class Env(_Base):
         _choice(invalid_action, "invalid_action", INVALID_ACTIONS)
         render_size = _whole(render_size, "render_size", 64, 8192)
         max_landmarks = _whole(max_landmarks, "max_landmarks", 1, 100000)
+        if not isinstance(ground, (bool, np.bool_)):
+            raise ValueError(f"ground: expected True or False, got {ground!r}")
+        ground = bool(ground)
         if isinstance(overrides, str):
             overrides = [overrides]
         overrides = list(overrides) if isinstance(overrides, (list, tuple)) else overrides
@@ -97,11 +102,11 @@ class Env(_Base):
             if isinstance(path, (str, bytes)) and "\0" not in os.fsdecode(path):
                 scenario = os.path.abspath(os.fsdecode(path))
         self._core = _amm.EnvCore(scenario, layout, split, method, render_mode is not None, overrides,
-                                  invalid_action == "raise", landmarks, max_landmarks, obs_mode == "flat")
+                                  invalid_action == "raise", landmarks, max_landmarks, obs_mode == "flat", ground)
         # Everything needed to make this environment again (pickle, deepcopy).
         self._kwargs = dict(scenario=scenario, layout=layout, split=split, method=method, render_mode=render_mode,
                             overrides=overrides, obs_mode=obs_mode, landmarks=landmarks,
-                            max_landmarks=max_landmarks, invalid_action=invalid_action,
+                            max_landmarks=max_landmarks, ground=ground, invalid_action=invalid_action,
                             render_size=render_size, render_rays=bool(render_rays))
         self._model_path = None
         self.render_mode = render_mode
@@ -200,6 +205,7 @@ class Env(_Base):
     num_classes = _core_property("num_classes", 'Place classes of the attached model (0: no model, no ``obs["rrf"]``).')
     landmarks = _core_property("landmarks", 'How the observation holds the local map: "none", "padded" or "sequence".')
     max_landmarks = _core_property("max_landmarks", 'Rows of the padded landmarks (landmarks="padded").')
+    ground = _core_property("ground", 'True when the observation holds ``ground`` (the distances to unexplored ground).')
 
     @property
     def num_envs(self):
@@ -215,7 +221,7 @@ class Env(_Base):
         self.action_space, self.observation_space = _spaces.make_spaces(
             self._core.n_actions, self._core.rays, self._core.max_range, self._core.num_classes,
             landmarks=self._core.landmarks, max_landmarks=self._core.max_landmarks, flat=self._core.flat,
-            flat_size=self._core.flat_size)
+            flat_size=self._core.flat_size, ground=self._core.ground)
 
     def __repr__(self):
         return (f"amm.Env(layout={self.layout!r}, split={self.split!r}, method={self.method!r}, "

@@ -155,11 +155,18 @@ class Dict(Space):
         return "Dict(" + ", ".join(f"{k!r}: {v!r}" for k, v in self.spaces.items()) + ")"
 
 
-def flat_bounds(rays, max_range, num_classes, landmarks, max_landmarks):
-    """low, high (float32) of the flat observation: ranges, lmd_bits, rrf, then with
-    landmarks="padded" the landmarks row by row (x, y) and their count."""
-    low = [np.zeros(rays), np.zeros(64), np.zeros(num_classes)]
-    high = [np.full(rays, max_range), np.ones(64), np.ones(num_classes)]
+# The `ground` observation's bound: a distance not found within it reads as it
+# (learning/ground_feature.h, kGroundSearch).
+GROUND_SEARCH = 200.0
+
+
+def flat_bounds(rays, max_range, num_classes, landmarks, max_landmarks, ground=False):
+    """low, high (float32) of the flat observation: ranges, lmd_bits, rrf, ground (4, with
+    ground=True), then with landmarks="padded" the landmarks row by row (x, y) and their
+    count."""
+    g = 4 if ground else 0
+    low = [np.zeros(rays), np.zeros(64), np.zeros(num_classes), np.zeros(g)]
+    high = [np.full(rays, max_range), np.ones(64), np.ones(num_classes), np.full(g, GROUND_SEARCH)]
     if landmarks == "padded":
         low += [np.full(2 * max_landmarks, -np.inf), np.zeros(1)]
         high += [np.full(2 * max_landmarks, np.inf), np.full(1, max_landmarks)]
@@ -167,11 +174,11 @@ def flat_bounds(rays, max_range, num_classes, landmarks, max_landmarks):
 
 
 def make_spaces(n_actions, rays, max_range, num_classes, *, landmarks="none", max_landmarks=256, flat=False,
-                flat_size=None):
+                flat_size=None, ground=False):
     """The (action_space, observation_space) of an Env: gymnasium's when available."""
     g = _gym.spaces if HAVE_GYMNASIUM else None
     if flat:
-        low, high = flat_bounds(rays, max_range, num_classes, landmarks, max_landmarks)
+        low, high = flat_bounds(rays, max_range, num_classes, landmarks, max_landmarks, ground)
         assert flat_size is None or low.shape == (flat_size,), (low.shape, flat_size)
         if g is not None:  # pragma: no cover - not installed on every machine
             return g.Discrete(n_actions), g.Box(low, high, dtype=np.float32)
@@ -183,6 +190,8 @@ def make_spaces(n_actions, rays, max_range, num_classes, *, landmarks="none", ma
         }
         if num_classes:
             obs["rrf"] = g.Box(0.0, 1.0, shape=(num_classes,), dtype=np.float32)
+        if ground:
+            obs["ground"] = g.Box(0.0, GROUND_SEARCH, shape=(4,), dtype=np.float32)
         if landmarks == "padded":
             obs["landmarks"] = g.Box(-np.inf, np.inf, shape=(max_landmarks, 2), dtype=np.float64)
             obs["landmark_count"] = g.Box(0, max_landmarks, shape=(1,), dtype=np.int64)
@@ -193,6 +202,8 @@ def make_spaces(n_actions, rays, max_range, num_classes, *, landmarks="none", ma
     obs = {"ranges": Box(0.0, max_range, (rays,), np.float32), "lmd_bits": MultiBinary(64)}
     if num_classes:
         obs["rrf"] = Box(0.0, 1.0, (num_classes,), np.float32)
+    if ground:
+        obs["ground"] = Box(0.0, GROUND_SEARCH, (4,), np.float32)
     if landmarks == "padded":
         obs["landmarks"] = Box(-np.inf, np.inf, (max_landmarks, 2), np.float64)
         obs["landmark_count"] = Box(0, max_landmarks, (1,), np.int64)

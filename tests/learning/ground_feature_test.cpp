@@ -116,6 +116,45 @@ TEST(GroundFeature, NnqlStatesCarryTheFeatureOfTheirPerception) {
   }
 }
 
+// ground_distances() along both headings by brute force, over whole episodes of every
+// layout, and every feature is its own function of them (the Python Env's `ground`).
+TEST(GroundFeature, DistancesAreTheFeaturesInputs) {
+  for (LayoutType t : kGeneratedLayouts) {
+    const PoleMap map = prototype_map(t, 9);
+    const EpisodeSetup setup = episode_setup(25, IcsMode::AxisOrigin);
+    NnqlPlanner nnql("lmd_code", ground_def(NnqlGround::None), StateKind::Code, 24, nullptr);
+    nnql.set_training(true, 0);
+    int finite = 0, apart = 0;
+    Checked checked(nnql, [&](const PlanContext& ctx, int) {
+      const Perception& p = *ctx.perception;
+      const LocalMap& lm = p.local_map();
+      const GroundDistances d = ground_distances(p);
+      const auto along = [&](double theta, double sign) {
+        return brute_unknown_along(lm, kGroundCell, p.robot().p, Vec2{std::cos(theta), std::sin(theta)} * sign,
+                                   kGroundSearch);
+      };
+      EXPECT_EQ(d.ahead, along(p.robot().theta, 1));
+      EXPECT_EQ(d.behind, along(p.robot().theta, -1));
+      EXPECT_EQ(d.axis_ahead, along(p.frame().theta, 1));
+      EXPECT_EQ(d.axis_behind, along(p.frame().theta, -1));
+      finite += std::isfinite(d.ahead) ? 1 : 0;
+      apart += d.ahead != d.axis_ahead ? 1 : 0;
+      for (NnqlGround g : {NnqlGround::Ahead, NnqlGround::AheadBehind, NnqlGround::Axis}) {
+        const NnqlDef def = ground_def(g);
+        const double a = g == NnqlGround::Axis ? d.axis_ahead : d.ahead;
+        const double b = g == NnqlGround::Axis ? d.axis_behind : d.behind;
+        const auto bin = [](double x) { return x <= 20 ? 0 : x <= 60 ? 1 : 2; };
+        const int want = g == NnqlGround::AheadBehind ? 3 * bin(a) + bin(b) : a <= 20 ? 0 : a <= b ? 1 : 2;
+        EXPECT_EQ(ground_feature(def, p), want) << nnql_ground_name(g);
+      }
+    });
+    Rng start(11), rng(12);
+    run_episode(map, setup, checked, start, rng);
+    EXPECT_GT(finite, 5) << layout_type_name(t);
+    EXPECT_GT(apart, 0) << layout_type_name(t) << ": the heading and the frame's axis never differed";
+  }
+}
+
 // Q(s, a) averages only the items stored with s's value.
 TEST(GroundFeature, ValuesSplitTheMemory) {
   NnqlPlanner p("lmd_code", ground_def(NnqlGround::Ahead), StateKind::Code, 2, nullptr);

@@ -101,6 +101,50 @@ def test_flatten_observation_and_flat_mode_agree():
     assert c.shape == (360 + 64 + 60 + 1,) and c[-1] == min(30, info["landmarks"])
 
 
+def test_ground_observation():
+    """ground=True: the distances to unexplored ground of learning/ground_feature.h."""
+    env_id = "amm/Road-v0"
+    env = gym.make(env_id, ground=True)
+    assert not checked(env.unwrapped), "check_env passes with the ground observation"
+    assert env.unwrapped.ground and not gym.make(env_id).unwrapped.ground
+    obs, info = env.reset(seed=5)
+    g = obs["ground"]
+    assert g.dtype == np.float32 and g.shape == (4,) and env.observation_space.contains(obs)
+    # At the start the map is one scan (range 10 m): unknown ground is near every way.
+    assert (g > 0).all() and (g <= 12).all(), g
+    seen_far, apart = False, False
+    for _ in range(40):
+        a = int(np.flatnonzero(info["action_mask"])[0])
+        obs, _, _, truncated, info = env.step(a)
+        g = obs["ground"]
+        assert ((g >= 0) & (g <= amm.spaces.GROUND_SEARCH)).all(), g
+        # Samples every quarter cell (kGroundCell / 4 = 0.25 m), or the bound when none.
+        assert ((np.round(g * 4) == g * 4) | (g == amm.spaces.GROUND_SEARCH)).all(), g
+        seen_far = seen_far or g.max() > 12
+        apart = apart or not np.array_equal(g[:2], g[2:])
+        if truncated:
+            break
+    assert seen_far, "walking along the road leaves known ground behind"
+    assert apart, "the axis+origin frame's axis is not always the heading"
+    # Without an ICS the action frame is the robot's own frame: its axis is the heading.
+    none = amm.Env(layout="road", method="lmd_rrt_none", ground=True)
+    obs, info = none.reset(seed=5)
+    for _ in range(20):
+        np.testing.assert_array_equal(obs["ground"][:2], obs["ground"][2:])
+        obs, _, _, _, info = none.step(int(np.flatnonzero(info["action_mask"])[-1]))
+    # The flat vector holds it after the RRF, before the landmarks.
+    d = amm.Env(layout="road", ground=True, landmarks="padded", max_landmarks=30)
+    f = amm.Env(layout="road", ground=True, landmarks="padded", max_landmarks=30, obs_mode="flat")
+    a, _ = d.reset(seed=9)
+    b, _ = f.reset(seed=9)
+    assert b.shape == (360 + 64 + 4 + 60 + 1,) and f.observation_space.contains(b)
+    np.testing.assert_array_equal(b, np.concatenate([a["ranges"], a["lmd_bits"], a["ground"],
+                                                     a["landmarks"].ravel(), a["landmark_count"]]).astype(np.float32))
+    assert pickle.loads(pickle.dumps(f)).ground
+    with pytest.raises(ValueError, match="ground: expected True or False"):
+        amm.Env(ground=1)
+
+
 def test_flat_mode_with_a_model_holds_the_rrf(tmp_path):
     model = tmp_path / "m.ammmodel"
     overrides = ["domain_shift.train_environments=20", "vpr.classes=50"]
