@@ -125,15 +125,15 @@ def train(amm, gym, scenario, layout, overrides, frame, seed, budget, ppo_kwargs
                   flush=True)
 
     env = training_env(amm, gym, scenario, layout, overrides, frame)
-    t0 = time.perf_counter()
+    t0, c0 = time.perf_counter(), time.process_time()
     model = MaskablePPO("MlpPolicy", env, seed=seed, device="cpu", verbose=0, **ppo_kwargs)
     model.learn(total_timesteps=budget, callback=Progress() if label else None)
-    return model, time.perf_counter() - t0, int(model.num_timesteps)
+    return model, time.perf_counter() - t0, time.process_time() - c0, int(model.num_timesteps)
 
 
 def test(amm, scenario, layout, overrides, frame, model):
     """Each test episode's (poles, detected per step 0..T) under the greedy masked policy
-    (model None: amm.policies.forward)."""
+    (model None: amm.policies.forward), the wall and the CPU seconds."""
     env = amm.Env(scenario, layout=layout, split="test", method=frame, obs_mode="flat", overrides=overrides)
     if model is None:
         forward = amm.policies.forward(env)
@@ -141,7 +141,7 @@ def test(amm, scenario, layout, overrides, frame, model):
     else:
         act = lambda obs, info: model.predict(obs, action_masks=env.action_masks(), deterministic=True)[0]  # noqa: E731
     episodes = []
-    t0 = time.perf_counter()
+    t0, c0 = time.perf_counter(), time.process_time()
     for k in range(env.split_size):
         obs, info = env.reset(options={"episode": k})
         detected = [int(info["detected"])]
@@ -150,7 +150,7 @@ def test(amm, scenario, layout, overrides, frame, model):
             obs, _, _, truncated, info = env.step(int(act(obs, info)))
             detected.append(int(info["detected"]))
         episodes.append((int(info["poles"]), detected))
-    return episodes, time.perf_counter() - t0
+    return episodes, time.perf_counter() - t0, time.process_time() - c0
 
 
 
@@ -206,13 +206,15 @@ def main(argv):
         overrides = list(a.sets) + [f"seed={seed}", "seeds=1"]
         for layout in layouts:
             if a.policy == METHOD:
-                model, train_s, trained = train(amm, gym, scenario, layout, overrides, a.frame, seed, budget,
-                                                a.ppo_kwargs, None if a.quiet else f"{layout} seed {seed}")
+                model, train_s, train_cpu, trained = train(amm, gym, scenario, layout, overrides, a.frame, seed,
+                                                           budget, a.ppo_kwargs,
+                                                           None if a.quiet else f"{layout} seed {seed}")
             else:
-                model, train_s, trained = None, 0.0, 0
-            episodes, test_s = test(amm, scenario, layout, overrides, a.frame, model)
+                model, train_s, train_cpu, trained = None, 0.0, 0.0, 0
+            episodes, test_s, test_cpu = test(amm, scenario, layout, overrides, a.frame, model)
             runs[(seed, layout)] = episodes
-            timing[(seed, layout)] = {"train": train_s, "test": test_s, "train_steps": trained}
+            timing[(seed, layout)] = {"train": train_s, "test": test_s, "train_cpu": train_cpu, "test_cpu": test_cpu,
+                                      "train_steps": trained}
             if not a.quiet:
                 final = np.mean([pct(e)[-1] for e in episodes])
                 print(f"{layout} seed {seed}: trained {trained} steps in {train_s:.1f} s, "
@@ -245,7 +247,7 @@ def main(argv):
                 m, lo, hi = iv[t]
                 f.write(f"{layout},{method},{t},{fmt(m)},,{fmt(lo)},{fmt(hi)},,\n")
             final, mean = iv[steps], iv[steps + 1]
-            sec = {k: sum(timing[(s, layout)][k] for s in seeds) for k in ("train", "test")}
+            sec = {k: sum(timing[(s, layout)][k] for s in seeds) for k in ("train", "test", "train_cpu", "test_cpu")}
             row = {"layout": layout, "method": method, "reference": method != METHOD}
             for key, iv in (("detected_pct_final", final), ("detected_pct_mean", mean)):
                 row[key], row[key + "_lo"], row[key + "_hi"] = iv
@@ -253,6 +255,9 @@ def main(argv):
                 row[key] = row[key + "_lo"] = row[key + "_hi"] = None
             row["train_steps"] = timing[(seeds[0], layout)]["train_steps"]
             row["seconds"] = {"train": round(sec["train"], 3), "test_layout": round(sec["test"], 3)}
+            # CPU seconds of this process (time.process_time: every thread, torch's and
+            # the simulator's), beside the wall seconds, which a shared machine inflates.
+            row["cpu_seconds"] = {"train": round(sec["train_cpu"], 3), "test_layout": round(sec["test_cpu"], 3)}
             results.append(row)
 
     comparisons = []

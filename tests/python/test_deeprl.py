@@ -171,6 +171,7 @@ def test_runner_end_to_end(tmp_path):
     assert summary["seeds"] == [1] and summary["budget"] == 240 and summary["torch_threads"] == 1
     (result,) = summary["results"]
     assert result["method"] == "maskable_ppo" and result["train_steps"] == 240 and result["seconds"]["train"] > 0
+    assert 0 < result["cpu_seconds"]["train"] and 0 < result["cpu_seconds"]["test_layout"]
     curves = list(csv.DictReader(open(ppo / "curves.csv")))
     assert [int(r["step"]) for r in curves] == list(range(13))
     assert all(0 <= float(r["detected_lo"]) <= float(r["detected_pct"]) <= float(r["detected_hi"]) <= 100 for r in curves)
