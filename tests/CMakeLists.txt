@@ -49,4 +49,15 @@ if(AMM_MPI AND MPIRUN_PROGRAM AND NOT AMM_SANITIZE)
              COMMAND ${PROJECT_SOURCE_DIR}/tests/mpi/mpi_test.sh $<TARGET_FILE:amm> ${MPIRUN_PROGRAM} ${m} ${n})
     set_tests_properties(mpi.${m}.${n} PROPERTIES TIMEOUT 600 LABELS mpi)
   endforeach()
+  # The executor contract over MPI processes (tests/mpi/executor_mpi_test.cpp): the same
+  # checks as the in-process ranks of tests/cluster/executor_test.cpp.
+  add_executable(executor_mpi_test mpi/executor_mpi_test.cpp)
+  target_link_libraries(executor_mpi_test PRIVATE amm::cluster)
+  target_include_directories(executor_mpi_test PRIVATE ${PROJECT_SOURCE_DIR}/tests)
+  foreach(n IN ITEMS 2 3 4)
+    add_test(NAME mpi.executor.${n}
+             COMMAND ${MPIRUN_PROGRAM} --allow-run-as-root --oversubscribe --quiet -n ${n}
+                     $<TARGET_FILE:executor_mpi_test> ${n})
+    set_tests_properties(mpi.executor.${n} PROPERTIES TIMEOUT 120 LABELS mpi)
+  endforeach()
 endif()

@@ -1,7 +1,9 @@
 // The executor contract (cluster/executor.h) against a plain loop: the items each rank
 // gets, the order rank 0 receives them in, the root-only step, and an error in one item
 // or step raised on every rank. The MpiExecutor runs over in-process ranks
-// (tests/support/thread_cluster.h); tests/mpi/mpi_test.sh runs it over MPI in `amm run`.
+// (tests/support/thread_cluster.h); the same contract checks (tests/support/
+// executor_contract.h) run over MPI processes in tests/mpi/executor_mpi_test.cpp, and
+// tests/mpi/mpi_test.sh runs whole `amm run`s over MPI.
 #include "cluster/executor.h"
 
 #include <gtest/gtest.h>
@@ -16,52 +18,13 @@
 #include "core/binary_io.h"
 #include "core/cancel.h"
 #include "core/error.h"
+#include "support/executor_contract.h"
 #include "support/thread_cluster.h"
 
 using namespace amm;
-using amm::testing::run_ranks;
+using namespace amm::testing;
 
 namespace {
-
-// An item's result: bytes of a length that varies with the item (none for some).
-std::string item_bytes(std::size_t i) {
-  return std::string(i % 4, static_cast<char>('a' + i % 26)) + std::to_string(i * i);
-}
-
-// What the split gives, by rank: the items run() got, the items encoded, the items rank 0
-// decoded (in call order), and the slots at the end.
-struct SplitSeen {
-  std::vector<std::vector<std::size_t>> runs;  // one entry per run() call
-  std::vector<std::size_t> encoded, decoded;
-  std::vector<std::string> slots;
-};
-
-SplitSeen split_once(Executor& ex, std::size_t n, std::size_t offset) {
-  SplitSeen seen;
-  seen.slots.assign(n, "");
-  ex.split(
-      n, offset,
-      [&](const std::vector<std::size_t>& mine) {
-        seen.runs.push_back(mine);
-        for (const std::size_t i : mine) seen.slots[i] = item_bytes(i);
-      },
-      [&](std::size_t i) {
-        seen.encoded.push_back(i);
-        return seen.slots[i];
-      },
-      [&](std::size_t i, std::string_view bytes) {
-        seen.decoded.push_back(i);
-        seen.slots[i] = std::string(bytes);
-      });
-  return seen;
-}
-
-// The plain loop: every item's result in item order.
-std::vector<std::string> plain_loop(std::size_t n) {
-  std::vector<std::string> out;
-  for (std::size_t i = 0; i < n; ++i) out.push_back(item_bytes(i));
-  return out;
-}
 
 std::string what_of(const std::exception_ptr& e) {
   try {
@@ -112,37 +75,16 @@ TEST(MpiExecutor, SplitGivesRankZeroEveryItemInItemOrder) {
   for (const int ranks : {1, 2, 3, 4}) {
     for (const std::size_t n : {0u, 1u, 2u, 7u, 13u}) {
       for (const std::size_t offset : {0u, 1u, 5u}) {
-        std::vector<SplitSeen> seen(static_cast<std::size_t>(ranks));
+        std::vector<std::string> problems(static_cast<std::size_t>(ranks));
         const auto errors = run_ranks(ranks, [&](Cluster& c) {
           MpiExecutor ex(c);
           EXPECT_EQ(ex.ranks(), ranks);
           EXPECT_EQ(ex.root(), c.rank() == 0);
-          seen[static_cast<std::size_t>(c.rank())] = split_once(ex, n, offset);
+          problems[static_cast<std::size_t>(c.rank())] =
+              split_problems(split_once(ex, n, offset), c.rank(), ranks, n, offset);
         });
         for (const auto& e : errors) ASSERT_FALSE(e) << what_of(e);
-        const std::string where =
-            "ranks " + std::to_string(ranks) + ", n " + std::to_string(n) + ", offset " + std::to_string(offset);
-        for (int r = 0; r < ranks; ++r) {
-          const SplitSeen& s = seen[static_cast<std::size_t>(r)];
-          std::vector<std::size_t> own;  // owner(offset + i) == r, ascending
-          for (std::size_t i = 0; i < n; ++i) {
-            if ((offset + i) % static_cast<std::size_t>(ranks) == static_cast<std::size_t>(r)) own.push_back(i);
-          }
-          ASSERT_EQ(s.runs.size(), 1u) << where;
-          EXPECT_EQ(s.runs[0], own) << where << ", rank " << r;
-          // Rank 0 keeps its results in their slots; every other rank encodes each of its
-          // items once, and only rank 0 decodes.
-          EXPECT_EQ(s.encoded, r == 0 ? std::vector<std::size_t>{} : own) << where << ", rank " << r;
-          if (r != 0) {
-            EXPECT_TRUE(s.decoded.empty()) << where;
-          }
-        }
-        std::vector<std::size_t> elsewhere;
-        for (std::size_t i = 0; i < n; ++i) {
-          if ((offset + i) % static_cast<std::size_t>(ranks) != 0) elsewhere.push_back(i);
-        }
-        EXPECT_EQ(seen[0].decoded, elsewhere) << where;  // in item order
-        EXPECT_EQ(seen[0].slots, plain_loop(n)) << where;
+        for (const std::string& p : problems) EXPECT_EQ(p, "");
       }
     }
   }
@@ -150,113 +92,54 @@ TEST(MpiExecutor, SplitGivesRankZeroEveryItemInItemOrder) {
 
 TEST(MpiExecutor, RootStepRunsOnRankZeroAndEveryRankGetsItsBytes) {
   for (const int ranks : {1, 3}) {
-    std::atomic<int> work{0}, encoded{0};
-    std::vector<std::string> got(static_cast<std::size_t>(ranks), "-");
+    std::vector<std::string> problems(static_cast<std::size_t>(ranks));
     const auto errors = run_ranks(ranks, [&](Cluster& c) {
       MpiExecutor ex(c);
-      std::string value;  // rank 0 makes it, the others receive it
-      ex.on_root(
-          [&] {
-            ++work;
-            value = "made on rank " + std::to_string(c.rank());
-          },
-          [&] {
-            ++encoded;
-            return value;
-          },
-          [&](std::string_view bytes) { value = std::string(bytes); });
-      got[static_cast<std::size_t>(c.rank())] = value;
-      ex.on_root([] {});  // nothing to share: every rank still passes the step
+      problems[static_cast<std::size_t>(c.rank())] = root_problems(root_once(ex, c.rank()), c.rank(), ranks);
     });
     for (const auto& e : errors) ASSERT_FALSE(e) << what_of(e);
-    EXPECT_EQ(work, 1);
-    EXPECT_EQ(encoded, ranks > 1 ? 1 : 0);  // one process shares nothing
-    for (const std::string& v : got) EXPECT_EQ(v, "made on rank 0");
+    for (const std::string& p : problems) EXPECT_EQ(p, "");
   }
 }
 
-TEST(MpiExecutor, AnErrorInOneItemIsRaisedOnEveryRank) {
-  // Item 4 of 9 (offset 0) is rank 1's over 3 ranks; rank 2's items are fine.
-  const auto errors = run_ranks(3, [&](Cluster& c) {
-    MpiExecutor ex(c);
-    ex.split(
-        9, 0,
-        [&](const std::vector<std::size_t>& mine) {
-          for (const std::size_t i : mine) {
-            if (i == 4) throw IoError("item 4 failed");
-          }
-        },
-        [](std::size_t) { return std::string("ok"); }, [](std::size_t, std::string_view) {});
-    ADD_FAILURE() << "rank " << c.rank() << " went on after the failed step";
-  });
-  for (int r = 0; r < 3; ++r) {
-    ASSERT_TRUE(errors[static_cast<std::size_t>(r)]) << "rank " << r;
-    try {
-      std::rethrow_exception(errors[static_cast<std::size_t>(r)]);
-    } catch (const RankFailed& e) {
-      EXPECT_EQ(e.rank, 1);
-      EXPECT_TRUE(e.input);  // an IoError is an input error: exit 2 on every rank
-      EXPECT_STREQ(e.what(), "rank 1: item 4 failed");
-    } catch (...) {
-      ADD_FAILURE() << "rank " << r << ": not RankFailed";
+// Item 4 failing on its owner, two failing ranks, rank 0's decode, the root step's work,
+// an interrupted root step and an interrupted rank: each raised on every rank as the
+// contract says (tests/support/executor_contract.h, failure_problems), at every rank
+// count the failure needs up to 4.
+TEST(MpiExecutor, EveryFailureIsRaisedOnEveryRank) {
+  for (const Failure f : kFailures) {
+    for (int ranks = failure_min_ranks(f); ranks <= 4; ++ranks) {
+      std::vector<std::string> problems(static_cast<std::size_t>(ranks));
+      const auto errors = run_ranks(ranks, [&](Cluster& c) {
+        MpiExecutor ex(c);
+        problems[static_cast<std::size_t>(c.rank())] =
+            failure_problems(f, fail_once(ex, f, c.rank(), ranks), c.rank(), ranks);
+        // The step raised everywhere: the ranks go on to the next step together.
+        problems[static_cast<std::size_t>(c.rank())] += split_problems(split_once(ex, 5, 0), c.rank(), ranks, 5, 0);
+      });
+      for (const auto& e : errors) ASSERT_FALSE(e) << what_of(e);
+      for (const std::string& p : problems) EXPECT_EQ(p, "") << failure_name(f) << ", " << ranks << " ranks";
     }
   }
 }
 
-TEST(MpiExecutor, RankZeroRethrowsItsOwnErrorAndTheSmallestFailingRankWins) {
-  // Ranks 0 and 2 both fail their items: rank 0's error wins, as its own exception there.
-  const auto errors = run_ranks(3, [&](Cluster& c) {
-    MpiExecutor ex(c);
-    ex.split(
-        6, 0,
-        [&](const std::vector<std::size_t>&) {
-          if (c.rank() == 0) throw IoError("rank 0's item");
-          if (c.rank() == 2) throw std::runtime_error("rank 2's item");
-        },
-        [](std::size_t) { return std::string(); }, [](std::size_t, std::string_view) {});
-  });
-  EXPECT_THROW(std::rethrow_exception(errors[0]), IoError);
-  for (int r = 1; r < 3; ++r) {
-    try {
-      std::rethrow_exception(errors[static_cast<std::size_t>(r)]);
-    } catch (const RankFailed& e) {
-      EXPECT_EQ(e.rank, 0);
-      EXPECT_TRUE(e.input);
-    } catch (...) {
-      ADD_FAILURE() << "rank " << r << ": not RankFailed";
-    }
-  }
-}
-
-TEST(MpiExecutor, FailuresInRankZerosDecodeAndRootStepReachEveryRank) {
-  // Rank 0 cannot read what rank 1 sent (decode throws inside the step).
-  auto errors = run_ranks(2, [&](Cluster& c) {
-    MpiExecutor ex(c);
-    ex.split(
-        4, 0, [](const std::vector<std::size_t>&) {}, [](std::size_t) { return std::string("bytes"); },
-        [](std::size_t, std::string_view) { throw FormatError("cannot read"); });
-  });
-  EXPECT_THROW(std::rethrow_exception(errors[0]), FormatError);
-  EXPECT_THROW(std::rethrow_exception(errors[1]), RankFailed);
-  // The root step's work fails, and an interrupted root step is Cancelled everywhere.
-  errors = run_ranks(3, [&](Cluster& c) { MpiExecutor(c).on_root([] { throw IoError("cannot write"); }); });
-  EXPECT_THROW(std::rethrow_exception(errors[0]), IoError);
-  for (int r = 1; r < 3; ++r) EXPECT_THROW(std::rethrow_exception(errors[static_cast<std::size_t>(r)]), RankFailed);
-  errors = run_ranks(3, [&](Cluster& c) { MpiExecutor(c).on_root([] { throw Cancelled(); }); });
-  for (const auto& e : errors) EXPECT_THROW(std::rethrow_exception(e), Cancelled);
-}
-
-TEST(MpiExecutor, AnInterruptedRankStopsEveryRank) {
-  const auto errors = run_ranks(3, [&](Cluster& c) {
-    MpiExecutor ex(c);
-    ex.split(
-        3, 0,
-        [&](const std::vector<std::size_t>&) {
-          if (c.rank() == 2) throw Cancelled();
-        },
-        [](std::size_t) { return std::string(); }, [](std::size_t, std::string_view) {});
-  });
-  for (const auto& e : errors) EXPECT_THROW(std::rethrow_exception(e), Cancelled);
+// The checks above can fail: a rank that saw another rank's items, or a wrong exception.
+TEST(MpiExecutor, TheContractChecksFindWrongViews) {
+  SplitSeen seen;
+  seen.runs = {{0, 2}};
+  seen.slots = plain_loop(4);
+  EXPECT_EQ(split_problems(seen, 0, 2, 4, 0), "split n 4 offset 0, rank 0 of 2: decoded [], not [1 3]\n");
+  seen.runs = {{1, 3}};
+  EXPECT_NE(split_problems(seen, 0, 2, 4, 0).find("run() got [1 3], not [0 2]"), std::string::npos);
+  EXPECT_NE(root_problems(RootSeen{1, 0, "made on rank 0"}, 1, 2), "");
+  EXPECT_EQ(root_problems(RootSeen{0, 0, "made on rank 0"}, 1, 2), "");
+  const auto thrown = [](auto x) { return std::make_exception_ptr(x); };
+  EXPECT_EQ(failure_problems(Failure::Item, thrown(RankFailed(1, "item 4 failed", true)), 0, 3), "");
+  EXPECT_NE(failure_problems(Failure::Item, thrown(RankFailed(2, "item 4 failed", true)), 0, 3), "");
+  EXPECT_NE(failure_problems(Failure::Item, thrown(IoError("item 4 failed")), 0, 3), "");  // rank 1 failed, not 0
+  EXPECT_EQ(failure_problems(Failure::Item, thrown(IoError("item 4 failed")), 0, 2), "");  // 4 % 2 = 0
+  EXPECT_NE(failure_problems(Failure::RootDecode, thrown(RankFailed(0, "cannot read", true)), 1, 2), "");
+  EXPECT_NE(failure_problems(Failure::RootCancel, nullptr, 1, 2), "");
 }
 
 TEST(Executor, MakeExecutorIsLocalForOneProcess) {
