@@ -31,7 +31,8 @@ void raise_with_message(PyObject* type, const char* what) {
 PYBIND11_MODULE(_amm, m) {
   m.doc() = "amm: the C++ core of the Python module (docs/PYTHON.md)";
 
-  py::register_exception_translator([](std::exception_ptr p) {
+  // By value: pybind11's translator type is void (*)(std::exception_ptr).
+  py::register_exception_translator([](std::exception_ptr p) {  // NOLINT(performance-unnecessary-value-param)
     try {
       if (p) std::rethrow_exception(p);
     } catch (const amm::InputError& e) {

@@ -205,7 +205,7 @@ Graph layering_line_edges(const std::string& md, const std::string& marker, std:
       std::find_if(ls.begin(), ls.end(), [&](const std::string& l) { return l.find(marker) != std::string::npos; });
   if (it == ls.end()) return g;
   for (++it; it != ls.end() && !trim(*it).empty(); ++it)
-    for (std::string chain : code_spans(*it)) {
+    for (const std::string& chain : code_spans(*it)) {
       if (spans) spans->push_back(trim(chain));
       std::vector<Set> groups;
       for (std::string group : split(chain, "→")) {
