@@ -64,7 +64,10 @@ inline SplitSeen split_once(Executor& ex, std::size_t n, std::size_t offset) {
 
 inline std::string list_text(const std::vector<std::size_t>& v) {
   std::string s = "[";
-  for (const std::size_t i : v) s += (s.size() > 1 ? " " : "") + std::to_string(i);
+  for (const std::size_t i : v) {
+    if (s.size() > 1) s += ' ';
+    s += std::to_string(i);
+  }
   return s + "]";
 }
 
