@@ -9,9 +9,9 @@
 
 #include <cstring>
 
+#include "core/error.h"
 #include "python/bindings.h"
 #include "render/canvas.h"
-#include "vpr/error.h"
 
 namespace py = pybind11;
 

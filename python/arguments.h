@@ -15,9 +15,9 @@
 #include <vector>
 
 #include "config/scenario.h"
+#include "core/error.h"
 #include "core/geometry.h"
 #include "sim/pole_map.h"
-#include "vpr/error.h"
 
 namespace amm::python {
 
